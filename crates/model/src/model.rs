@@ -1,0 +1,750 @@
+//! The assembled trailer model: geometry, generalised coordinates and the equations of motion.
+
+use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
+
+use crate::laws::{friction_force, lashing_tension, slide_anchor, support_reaction};
+use crate::params::{Chassis, Side, TrailerParams};
+use crate::{ModelError, Outputs};
+use lashsim_seakeeping::{ShipKinematics, ShipMotion};
+
+/// Coordinates per section: x, y, z of its centre of mass, roll θ, pitch α.
+pub const SECTION_DOF: usize = 5;
+/// Names of the per-section coordinates.
+pub const SECTION_DOF_NAMES: [&str; 5] = ["x", "y", "z", "roll", "pitch"];
+/// Names of the rigid chassis' own coordinates (followed by one roll per section).
+pub const CHASSIS_DOF_NAMES: [&str; 5] = ["x", "y", "z", "pitch", "yaw"];
+
+/// The state of the trailer relative to the deck.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Simulated time, s.
+    pub t: f64,
+    /// Generalised coordinates (m, rad), relative to the unloaded nominal geometry.
+    pub q: Vec<f64>,
+    /// Their rates.
+    pub v: Vec<f64>,
+    /// Friction anchors, one (x, y) pair per support side, m (see `laws::friction_force`).
+    pub anchors: Vec<[f64; 2]>,
+}
+
+/// The ship's loading expressed in the trailer frame, ready for evaluation at any point:
+/// specific force `f(p) = c + A·p − 2ω×ṗ` at trailer-frame position `p`.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameLoad {
+    c: Vector3<f64>,
+    a: Matrix3<f64>,
+    omega: Vector3<f64>,
+    omega_dot: Vector3<f64>,
+}
+
+/// A lashing with its geometry resolved.
+#[derive(Clone, Debug)]
+struct LashGeom {
+    section: usize,
+    /// Spar end relative to the section's centre of mass, section axes.
+    body: Vector3<f64>,
+    deck: Vector3<f64>,
+    k: f64,
+    c: f64,
+    rest_length: f64,
+}
+
+/// One side of a support with its geometry resolved.
+#[derive(Clone, Debug)]
+struct ContactGeom {
+    support: usize,
+    section: usize,
+    body: Vector3<f64>,
+    nominal: Vector3<f64>,
+    k: f64,
+    c: f64,
+    kt: f64,
+    ct: f64,
+    mu: f64,
+}
+
+/// How lashings act while [`TrailerModel::generalised_forces`] runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum LashingLaw {
+    /// Tension-only springs, the simulation.
+    Spring,
+    /// A constant tension equal to the pretension, for setting the lashings up.
+    Pretension,
+}
+
+/// Which force elements to include (the whole model, or one element to size it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Only {
+    All,
+    Inertia,
+    Lashing(usize),
+    Support(usize),
+    Spine,
+}
+
+impl Only {
+    fn lashing(self, i: usize) -> bool {
+        matches!(self, Only::All) || self == Only::Lashing(i)
+    }
+    fn support(self, i: usize) -> bool {
+        matches!(self, Only::All) || self == Only::Support(i)
+    }
+    fn has(self, other: Only) -> bool {
+        matches!(self, Only::All) || self == other
+    }
+}
+
+/// Scratch space for one evaluation of the equations of motion; no allocation per step.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    sec_q: Vec<f64>,
+    sec_v: Vec<f64>,
+    sec_f: Vec<f64>,
+    red: Vec<f64>,
+}
+
+impl Workspace {
+    pub(crate) fn reduced(&self) -> &[f64] {
+        &self.red
+    }
+}
+
+/// The lashed trailer: parameters resolved into geometry and the constant matrices of the
+/// chosen chassis model.
+#[derive(Clone, Debug)]
+pub struct TrailerModel {
+    params: TrailerParams,
+    n_sec: usize,
+    ndof: usize,
+    cg_nominal: Vec<Vector3<f64>>,
+    lashings: Vec<LashGeom>,
+    contacts: Vec<ContactGeom>,
+    /// Station about which the rigid chassis pitches and yaws (its centre of mass), m.
+    x_ref: f64,
+    /// Diagonal mass matrix in section coordinates.
+    sec_mass: Vec<f64>,
+    /// Inverse mass matrix of the rigid chassis, row-major, `ndof × ndof`.
+    rigid_mass_inv: Vec<f64>,
+    /// Spine stiffness in section coordinates, as (row, col, value) entries.
+    spine: Vec<(usize, usize, f64)>,
+    /// Stiffness-proportional damping factor of the spine, s.
+    spine_beta: f64,
+    trailer_from_ship: Rotation3<f64>,
+    origin_in_trailer: Vector3<f64>,
+    equilibrium: State,
+}
+
+impl TrailerModel {
+    /// Resolve the geometry, build the chassis model, settle the trailer on a level still
+    /// deck and set the lashings up on the settled geometry with their pretension.
+    pub fn new(params: TrailerParams) -> Result<Self, ModelError> {
+        crate::validate::check(&params)?;
+        let n_sec = params.sections.len();
+        let ndof = match params.chassis {
+            Chassis::Flexible => SECTION_DOF * n_sec,
+            Chassis::Rigid => 5 + n_sec,
+        };
+        let zg = params.cg_above_spine;
+        let cg_nominal: Vec<_> =
+            params.sections.iter().map(|s| Vector3::new(s.station, 0.0, params.spine_height + zg)).collect();
+        let lashings = params
+            .lashings
+            .iter()
+            .map(|l| LashGeom {
+                section: l.section,
+                body: Vector3::new(0.0, l.side.sign() * l.spar_half_width, -(zg + l.spar_below_spine)),
+                deck: Vector3::from(l.deck_point),
+                k: l.stiffness,
+                c: l.damping,
+                rest_length: f64::NAN, // set once the trailer has settled
+            })
+            .collect();
+        let mut contacts = Vec::new();
+        for (i, s) in params.supports.iter().enumerate() {
+            for side in Side::BOTH {
+                let body = Vector3::new(0.0, side.sign() * s.half_width, -(zg + s.below_spine));
+                contacts.push(ContactGeom {
+                    support: i,
+                    section: s.section,
+                    body,
+                    nominal: cg_nominal[s.section] + body,
+                    k: s.stiffness,
+                    c: s.damping,
+                    kt: s.tangential_stiffness,
+                    ct: s.tangential_damping,
+                    mu: s.friction,
+                });
+            }
+        }
+        let sec_mass: Vec<f64> =
+            params.sections.iter().flat_map(|s| [s.mass, s.mass, s.mass, s.roll_inertia, s.pitch_inertia]).collect();
+        let trailer_from_ship = Rotation3::from_axis_angle(&Vector3::z_axis(), -params.placement.yaw);
+        let origin_in_trailer = trailer_from_ship * Vector3::from(params.placement.origin_in_ship);
+        let mut model = Self {
+            x_ref: params.cg_station(),
+            n_sec,
+            ndof,
+            cg_nominal,
+            lashings,
+            contacts,
+            sec_mass,
+            rigid_mass_inv: Vec::new(),
+            spine: Vec::new(),
+            spine_beta: 0.0,
+            trailer_from_ship,
+            origin_in_trailer,
+            equilibrium: State { t: 0.0, q: vec![0.0; ndof], v: vec![0.0; ndof], anchors: Vec::new() },
+            params,
+        };
+        model.equilibrium.anchors = vec![[0.0; 2]; model.contacts.len()];
+        model.build_mass_and_spine()?;
+        model.set_up_lashings()?;
+        Ok(model)
+    }
+
+    /// The parameters the model was built from.
+    pub fn params(&self) -> &TrailerParams {
+        &self.params
+    }
+    /// Number of generalised coordinates.
+    pub fn ndof(&self) -> usize {
+        self.ndof
+    }
+    /// Number of sections.
+    pub fn n_sections(&self) -> usize {
+        self.n_sec
+    }
+    /// The settled state on a level still deck, lashings at their pretension: where runs start.
+    pub fn initial_state(&self) -> State {
+        self.equilibrium.clone()
+    }
+    /// Rest length L₀ of each lashing after set-up, m.
+    pub fn rest_lengths(&self) -> Vec<f64> {
+        self.lashings.iter().map(|l| l.rest_length).collect()
+    }
+    /// A fresh workspace for [`Self::accelerations`].
+    pub fn workspace(&self) -> Workspace {
+        let n = SECTION_DOF * self.n_sec;
+        Workspace { sec_q: vec![0.0; n], sec_v: vec![0.0; n], sec_f: vec![0.0; n], red: vec![0.0; self.ndof] }
+    }
+
+    /// Name of generalised coordinate `i`, for messages.
+    pub fn dof_name(&self, i: usize) -> String {
+        match self.params.chassis {
+            Chassis::Flexible => {
+                format!(
+                    "section '{}' {}",
+                    self.params.sections[i / SECTION_DOF].name,
+                    SECTION_DOF_NAMES[i % SECTION_DOF]
+                )
+            }
+            Chassis::Rigid if i < 5 => format!("chassis {}", CHASSIS_DOF_NAMES[i]),
+            Chassis::Rigid => format!("section '{}' roll", self.params.sections[i - 5].name),
+        }
+    }
+
+    /// Whether coordinate `i` is an angle.
+    pub fn dof_is_angle(&self, i: usize) -> bool {
+        match self.params.chassis {
+            Chassis::Flexible => i % SECTION_DOF >= 3,
+            Chassis::Rigid => i >= 3,
+        }
+    }
+
+    /// The ship's loading in the trailer frame.
+    pub fn frame_load(&self, kin: &ShipKinematics) -> FrameLoad {
+        let k = kin.rotated(&self.trailer_from_ship);
+        let (c, a) = k.specific_force_affine();
+        FrameLoad { c: c + a * self.origin_in_trailer, a, omega: k.omega_in_ship, omega_dot: k.omega_dot_in_ship }
+    }
+
+    /// The ship's loading for a motion sample.
+    pub fn frame_load_of(&self, m: &ShipMotion) -> FrameLoad {
+        self.frame_load(&ShipKinematics::from_motion(m, self.params.gravity))
+    }
+
+    /// Section coordinates (x, y, z, θ, α per section) from generalised coordinates.
+    pub fn expand(&self, q: &[f64], sec: &mut [f64]) {
+        match self.params.chassis {
+            Chassis::Flexible => sec.copy_from_slice(q),
+            Chassis::Rigid => {
+                let zg = self.params.cg_above_spine;
+                let (x, y, z, pitch, yaw) = (q[0], q[1], q[2], q[3], q[4]);
+                for j in 0..self.n_sec {
+                    let arm = self.params.sections[j].station - self.x_ref;
+                    let roll = q[5 + j];
+                    let s = &mut sec[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+                    // The spine node (zg below the centre of mass) moves with the chassis;
+                    // the section rolls about it.
+                    s[0] = x + zg * pitch;
+                    s[1] = y + yaw * arm - zg * roll;
+                    s[2] = z - pitch * arm;
+                    s[3] = roll;
+                    s[4] = pitch;
+                }
+            }
+        }
+    }
+
+    /// Generalised forces from section forces: `Tᵀ·f` for the rigid chassis.
+    fn reduce(&self, sec_f: &[f64], out: &mut [f64]) {
+        match self.params.chassis {
+            Chassis::Flexible => out.copy_from_slice(sec_f),
+            Chassis::Rigid => {
+                let zg = self.params.cg_above_spine;
+                out[..5].fill(0.0);
+                for j in 0..self.n_sec {
+                    let arm = self.params.sections[j].station - self.x_ref;
+                    let f = &sec_f[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+                    out[0] += f[0];
+                    out[1] += f[1];
+                    out[2] += f[2];
+                    out[3] += zg * f[0] - arm * f[2] + f[4];
+                    out[4] += arm * f[1];
+                    out[5 + j] = -zg * f[1] + f[3];
+                }
+            }
+        }
+    }
+
+    /// Generalised accelerations `q̈ = M⁻¹·Q(q, q̇, t)`: the equations of motion.
+    pub fn accelerations(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        anchors: &[[f64; 2]],
+        load: &FrameLoad,
+        ws: &mut Workspace,
+        acc: &mut [f64],
+    ) {
+        self.generalised_forces(q, v, anchors, load, LashingLaw::Spring, Only::All, ws, None);
+        match self.params.chassis {
+            Chassis::Flexible => {
+                for ((a, f), m) in acc.iter_mut().zip(&ws.red).zip(&self.sec_mass) {
+                    *a = f / m;
+                }
+            }
+            Chassis::Rigid => {
+                let n = self.ndof;
+                for (i, a) in acc.iter_mut().enumerate() {
+                    let row = &self.rigid_mass_inv[i * n..(i + 1) * n];
+                    *a = row.iter().zip(&ws.red).map(|(m, f)| m * f).sum();
+                }
+            }
+        }
+    }
+
+    /// Generalised forces on the trailer, left in `ws.red`; with `out`, also the per-element
+    /// forces for the step's outputs.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn generalised_forces(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        anchors: &[[f64; 2]],
+        load: &FrameLoad,
+        law: LashingLaw,
+        only: Only,
+        ws: &mut Workspace,
+        mut out: Option<&mut Outputs>,
+    ) {
+        let Workspace { sec_q, sec_v, sec_f, red } = ws;
+        self.expand(q, sec_q);
+        self.expand(v, sec_v);
+        sec_f.fill(0.0);
+        let y_axis = Vector3::y();
+
+        // Per-section kinematics, computed once and shared by every element on the section.
+        // R = Ry(α)·Rx(θ): the section rolls about the spine, which pitches with the chassis.
+        let section = |j: usize| {
+            let s = &sec_q[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+            let d = &sec_v[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+            let (st, ct) = s[3].sin_cos();
+            let (sa, ca) = s[4].sin_cos();
+            let e_roll = Vector3::new(ca, 0.0, -sa);
+            let omega = e_roll * d[3] + y_axis * d[4];
+            let cg = self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]);
+            let cg_vel = Vector3::new(d[0], d[1], d[2]);
+            (st, ct, sa, ca, e_roll, omega, cg, cg_vel)
+        };
+        let rotate = |st: f64, ct: f64, sa: f64, ca: f64, b: &Vector3<f64>| {
+            let (y1, z1) = (b.y * ct - b.z * st, b.y * st + b.z * ct);
+            Vector3::new(b.x * ca + z1 * sa, y1, -b.x * sa + z1 * ca)
+        };
+        // Apply force `f` at offset `r` (from the centre of mass) on section j.
+        let apply = |sec_f: &mut [f64], j: usize, e_roll: &Vector3<f64>, r: &Vector3<f64>, f: &Vector3<f64>| {
+            let m = r.cross(f);
+            let s = &mut sec_f[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+            s[0] += f.x;
+            s[1] += f.y;
+            s[2] += f.z;
+            s[3] += m.dot(e_roll);
+            s[4] += m.y;
+        };
+
+        // Gravity and the ship's inertial loading on each lumped mass: eqs (25)–(36) in
+        // vector form, plus the Coriolis force of the relative velocity and the moments of the
+        // ship's angular acceleration on each section's own inertia.
+        if only.has(Only::Inertia) {
+            for (j, sec) in self.params.sections.iter().enumerate() {
+                let (_, _, _, _, e_roll, _, cg, cg_vel) = section(j);
+                let f = (load.c + load.a * cg - 2.0 * load.omega.cross(&cg_vel)) * sec.mass;
+                apply(sec_f, j, &e_roll, &Vector3::zeros(), &f);
+                let s = &mut sec_f[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+                s[3] -= sec.roll_inertia * load.omega_dot.dot(&e_roll);
+                s[4] -= sec.pitch_inertia * load.omega_dot.y;
+            }
+        }
+
+        // Lashings, eqs (11)–(24).
+        for (i, l) in self.lashings.iter().enumerate() {
+            if !only.lashing(i) {
+                continue;
+            }
+            let (st, ct, sa, ca, e_roll, omega, cg, cg_vel) = section(l.section);
+            let r = rotate(st, ct, sa, ca, &l.body);
+            let p = cg + r;
+            let p_vel = cg_vel + omega.cross(&r);
+            let span = l.deck - p;
+            let length = span.norm();
+            let length_rate = -span.dot(&p_vel) / length;
+            let tension = match law {
+                LashingLaw::Spring => lashing_tension(l.k, l.c, l.rest_length, length, length_rate),
+                LashingLaw::Pretension => self.params.lashings[i].pretension,
+            };
+            let force = span * (tension / length);
+            apply(sec_f, l.section, &e_roll, &r, &force);
+            if let Some(o) = out.as_deref_mut() {
+                o.set_lashing(i, tension, force, length, length - l.rest_length, r, cg);
+            }
+        }
+
+        // Trestle and suspension, eqs (5)–(10), with friction at each contact, eqs (38), (41)–(42).
+        for (i, c) in self.contacts.iter().enumerate() {
+            if !only.support(c.support) {
+                continue;
+            }
+            let (st, ct, sa, ca, e_roll, omega, cg, cg_vel) = section(c.section);
+            let r = rotate(st, ct, sa, ca, &c.body);
+            let p = cg + r;
+            let p_vel = cg_vel + omega.cross(&r);
+            let normal = support_reaction(c.k, c.c, c.nominal.z - p.z, -p_vel.z);
+            let a = anchors[i];
+            let stretch = [p.x - c.nominal.x - a[0], p.y - c.nominal.y - a[1]];
+            let [fx, fy] = friction_force(c.kt, c.ct, c.mu, normal, stretch, [p_vel.x, p_vel.y]);
+            let force = Vector3::new(fx, fy, normal);
+            apply(sec_f, c.section, &e_roll, &r, &force);
+            if let Some(o) = out.as_deref_mut() {
+                o.set_contact(i, force, r, cg);
+            }
+        }
+
+        // The spine: torsion between sections (S_K), and for the flexible chassis bending and
+        // axial stiffness, with stiffness-proportional damping.
+        if only.has(Only::Spine) {
+            for &(r, c, k) in &self.spine {
+                sec_f[r] -= k * (sec_q[c] + self.spine_beta * sec_v[c]);
+            }
+        }
+        self.reduce(sec_f, red);
+    }
+
+    /// The step's outputs: per-lashing and per-support forces for a state and ship sample.
+    pub fn outputs(&self, state: &State, ship: &ShipMotion, ws: &mut Workspace, out: &mut Outputs) {
+        let load = self.frame_load_of(ship);
+        out.reset(self);
+        out.t = state.t;
+        self.generalised_forces(
+            &state.q,
+            &state.v,
+            &state.anchors,
+            &load,
+            LashingLaw::Spring,
+            Only::All,
+            ws,
+            Some(out),
+        );
+    }
+
+    /// Slide the friction anchors after a completed step (see `laws::slide_anchor`).
+    pub fn update_anchors(&self, state: &mut State, ws: &mut Workspace) {
+        if self.contacts.iter().all(|c| c.mu == 0.0) {
+            return;
+        }
+        self.expand(&state.q, &mut ws.sec_q);
+        self.expand(&state.v, &mut ws.sec_v);
+        for (i, c) in self.contacts.iter().enumerate() {
+            let (p, p_vel) = self.point_motion(ws, c.section, &c.body);
+            let normal = support_reaction(c.k, c.c, c.nominal.z - p.z, -p_vel.z);
+            let disp = [p.x - c.nominal.x, p.y - c.nominal.y];
+            state.anchors[i] = slide_anchor(c.kt, c.mu, normal, disp, state.anchors[i]);
+        }
+    }
+
+    /// Position and velocity (trailer frame) of a point fixed to section j, from `ws.sec_q/sec_v`.
+    fn point_motion(&self, ws: &Workspace, j: usize, body: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let s = &ws.sec_q[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+        let d = &ws.sec_v[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+        let rot =
+            Rotation3::from_axis_angle(&Vector3::y_axis(), s[4]) * Rotation3::from_axis_angle(&Vector3::x_axis(), s[3]);
+        let r = rot * body;
+        let e_roll = Vector3::new(s[4].cos(), 0.0, -s[4].sin());
+        let omega = e_roll * d[3] + Vector3::y() * d[4];
+        let p = self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]) + r;
+        (p, Vector3::new(d[0], d[1], d[2]) + omega.cross(&r))
+    }
+
+    /// Total mechanical energy, J, for a ship held still or at a constant attitude
+    /// (the potential of the loading is only defined when the ship does not rotate).
+    pub fn energy(&self, state: &State, ship: &ShipMotion) -> f64 {
+        let load = self.frame_load_of(ship);
+        let mut ws = self.workspace();
+        self.expand(&state.q, &mut ws.sec_q);
+        self.expand(&state.v, &mut ws.sec_v);
+        let mut e = 0.0;
+        for j in 0..self.n_sec {
+            let m = &self.sec_mass[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+            let d = &ws.sec_v[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+            e += 0.5 * m.iter().zip(d).map(|(m, v)| m * v * v).sum::<f64>();
+            let (p, _) = self.point_motion(&ws, j, &Vector3::zeros());
+            e -= m[0] * load.c.dot(&p);
+        }
+        for l in &self.lashings {
+            let (p, _) = self.point_motion(&ws, l.section, &l.body);
+            let stretch = (l.deck - p).norm() - l.rest_length;
+            if stretch > 0.0 {
+                e += 0.5 * l.k * stretch * stretch;
+            }
+        }
+        for (i, c) in self.contacts.iter().enumerate() {
+            let (p, _) = self.point_motion(&ws, c.section, &c.body);
+            let compression = c.nominal.z - p.z;
+            if compression > 0.0 {
+                e += 0.5 * c.k * compression * compression;
+            }
+            if c.mu > 0.0 {
+                let a = state.anchors[i];
+                let (sx, sy) = (p.x - c.nominal.x - a[0], p.y - c.nominal.y - a[1]);
+                e += 0.5 * c.kt * (sx * sx + sy * sy);
+            }
+        }
+        for &(r, c, k) in &self.spine {
+            e += 0.5 * ws.sec_q[r] * k * ws.sec_q[c];
+        }
+        e
+    }
+
+    // ---- construction ------------------------------------------------------------------
+
+    /// Mass matrix of the generalised coordinates (dense).
+    pub fn mass_matrix(&self) -> DMatrix<f64> {
+        let t = self.transform();
+        let m = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&self.sec_mass));
+        t.transpose() * m * t
+    }
+
+    /// The constant map T from generalised to section coordinates (`sec = T·q`).
+    pub fn transform(&self) -> DMatrix<f64> {
+        let n = SECTION_DOF * self.n_sec;
+        let mut t = DMatrix::zeros(n, self.ndof);
+        let mut e = vec![0.0; self.ndof];
+        let mut col = vec![0.0; n];
+        for k in 0..self.ndof {
+            e.fill(0.0);
+            e[k] = 1.0;
+            self.expand(&e, &mut col);
+            t.set_column(k, &nalgebra::DVector::from_column_slice(&col));
+        }
+        t
+    }
+
+    fn build_mass_and_spine(&mut self) -> Result<(), ModelError> {
+        let n = SECTION_DOF * self.n_sec;
+        let zg = self.params.cg_above_spine;
+        let sp = &self.params.spine;
+        let mut k = DMatrix::<f64>::zeros(n, n);
+        let idx = |j: usize, d: usize| SECTION_DOF * j + d;
+        let add_outer = |k: &mut DMatrix<f64>, g: &[(usize, f64)], stiff: f64| {
+            for &(a, ga) in g {
+                for &(b, gb) in g {
+                    k[(a, b)] += stiff * ga * gb;
+                }
+            }
+        };
+        for j in 0..self.n_sec.saturating_sub(1) {
+            // Torsion S_K between adjacent sections (eqs 40, 44, 48).
+            add_outer(&mut k, &[(idx(j, 3), 1.0), (idx(j + 1, 3), -1.0)], sp.torsional_stiffness);
+        }
+        if self.params.chassis == Chassis::Flexible {
+            let x: Vec<f64> = self.params.sections.iter().map(|s| s.station).collect();
+            for j in 0..self.n_sec - 1 {
+                let len = x[j + 1] - x[j];
+                // Axial: node x = x − zg·α.
+                add_outer(
+                    &mut k,
+                    &[(idx(j + 1, 0), 1.0), (idx(j + 1, 4), -zg), (idx(j, 0), -1.0), (idx(j, 4), zg)],
+                    sp.axial_stiffness / len,
+                );
+                // Vertical bending: an Euler–Bernoulli beam on (w, φ) = (z, −α) at each end.
+                let ei = sp.bending_stiffness / len.powi(3);
+                let ke = [
+                    [12.0, 6.0 * len, -12.0, 6.0 * len],
+                    [6.0 * len, 4.0 * len * len, -6.0 * len, 2.0 * len * len],
+                    [-12.0, -6.0 * len, 12.0, -6.0 * len],
+                    [6.0 * len, 2.0 * len * len, -6.0 * len, 4.0 * len * len],
+                ];
+                let map = [(idx(j, 2), 1.0), (idx(j, 4), -1.0), (idx(j + 1, 2), 1.0), (idx(j + 1, 4), -1.0)];
+                for (a, &(ra, sa)) in map.iter().enumerate() {
+                    for (b, &(rb, sb)) in map.iter().enumerate() {
+                        k[(ra, rb)] += ei * ke[a][b] * sa * sb;
+                    }
+                }
+            }
+            // Lateral bending: sections have no yaw coordinate, so a three-node curvature
+            // spring on the spine nodes' y = y + zg·θ, stiff as a simply supported beam over
+            // the two spans, holds the nodes on a straight line.
+            for j in 1..self.n_sec - 1 {
+                let (la, lb) = (x[j] - x[j - 1], x[j + 1] - x[j]);
+                let span = la + lb;
+                let (wa, wb) = (lb / span, la / span);
+                let stiff = 48.0 * sp.bending_stiffness / span.powi(3);
+                add_outer(
+                    &mut k,
+                    &[
+                        (idx(j, 1), 1.0),
+                        (idx(j, 3), zg),
+                        (idx(j - 1, 1), -wa),
+                        (idx(j - 1, 3), -wa * zg),
+                        (idx(j + 1, 1), -wb),
+                        (idx(j + 1, 3), -wb * zg),
+                    ],
+                    stiff,
+                );
+            }
+        }
+        // Spine damping: β·K with β set so that the spine's stiffest mode has the given ratio.
+        let t = self.transform();
+        let m = self.mass_matrix();
+        let kr = t.transpose() * &k * &t;
+        let omega_max = max_frequency(&m, &kr).unwrap_or(0.0);
+        self.spine_beta = if omega_max > 0.0 { 2.0 * sp.damping_ratio / omega_max } else { 0.0 };
+        let scale = k.amax();
+        self.spine = (0..n)
+            .flat_map(|r| (0..n).map(move |c| (r, c)))
+            .filter_map(|(r, c)| {
+                let v = k[(r, c)];
+                (v.abs() > 1e-13 * scale).then_some((r, c, v))
+            })
+            .collect();
+        if self.params.chassis == Chassis::Rigid {
+            let inv = m.clone().cholesky().ok_or(ModelError::SingularMass)?.inverse();
+            self.rigid_mass_inv = inv.transpose().as_slice().to_vec();
+        }
+        Ok(())
+    }
+
+    /// Settle on a level still deck with each lashing pulling its pretension, then set each
+    /// lashing's rest length so that the spring gives exactly that tension there.
+    fn set_up_lashings(&mut self) -> Result<(), ModelError> {
+        let still = self.frame_load_of(&ShipMotion::still(0.0));
+        // Start with every support compressed, so that Newton sees the loaded stiffness.
+        let k_total: f64 = self.contacts.iter().map(|c| c.k).sum();
+        let mut q = vec![0.0; self.ndof];
+        let drop = -self.params.total_mass() * self.params.gravity / k_total;
+        match self.params.chassis {
+            Chassis::Rigid => q[2] = drop,
+            Chassis::Flexible => (0..self.n_sec).for_each(|j| q[SECTION_DOF * j + 2] = drop),
+        }
+        let anchors = vec![[0.0; 2]; self.contacts.len()];
+        let q = crate::equilibrium::solve_static(self, q, &anchors, &still, LashingLaw::Pretension)?;
+        let mut ws = self.workspace();
+        self.expand(&q, &mut ws.sec_q);
+        ws.sec_v.fill(0.0);
+        for (i, l) in self.params.lashings.iter().enumerate() {
+            let g = &self.lashings[i];
+            let (p, _) = self.point_motion(&ws, g.section, &g.body);
+            let length = (g.deck - p).norm();
+            self.lashings[i].rest_length = length - l.pretension / l.stiffness;
+        }
+        self.equilibrium = State { t: 0.0, q, v: vec![0.0; self.ndof], anchors };
+        Ok(())
+    }
+
+    pub(crate) fn forces_into(
+        &self,
+        q: &[f64],
+        anchors: &[[f64; 2]],
+        load: &FrameLoad,
+        law: LashingLaw,
+        only: Only,
+        ws: &mut Workspace,
+        out: &mut [f64],
+    ) {
+        let v = vec![0.0; self.ndof];
+        self.generalised_forces(q, &v, anchors, load, law, only, ws, None);
+        out.copy_from_slice(&ws.red);
+    }
+
+    pub(crate) fn element_names(&self) -> Vec<(Only, String)> {
+        let mut v: Vec<(Only, String)> = self
+            .params
+            .lashings
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (Only::Lashing(i), format!("lashing '{}'", l.id)))
+            .collect();
+        v.extend(
+            self.params.supports.iter().enumerate().map(|(i, s)| (Only::Support(i), format!("support '{}'", s.name))),
+        );
+        v.push((Only::Spine, "spine".to_string()));
+        v
+    }
+
+    /// Nominal (unloaded) centre of mass of section j in the trailer frame, m.
+    pub fn cg_nominal(&self, j: usize) -> Vector3<f64> {
+        self.cg_nominal[j]
+    }
+    /// Position of section j's centre of mass relative to the ship's motion reference point,
+    /// in trailer axes, for a state. m.
+    pub fn cg_from_ship_reference(&self, state: &State, j: usize) -> Vector3<f64> {
+        let mut sec = vec![0.0; SECTION_DOF * self.n_sec];
+        self.expand(&state.q, &mut sec);
+        self.origin_in_trailer
+            + self.cg_nominal[j]
+            + Vector3::new(sec[SECTION_DOF * j], sec[SECTION_DOF * j + 1], sec[SECTION_DOF * j + 2])
+    }
+    /// Rotation taking ship-axes vectors into trailer axes.
+    pub fn trailer_from_ship(&self) -> Rotation3<f64> {
+        self.trailer_from_ship
+    }
+    /// Number of support contacts (two per support).
+    pub fn n_contacts(&self) -> usize {
+        self.contacts.len()
+    }
+}
+
+/// Largest undamped natural frequency of `M·q̈ + K·q = 0`, rad/s.
+pub(crate) fn max_frequency(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Option<f64> {
+    let (w, _) = modes(m, k)?;
+    w.iter().cloned().fold(None, |acc: Option<f64>, x| Some(acc.map_or(x, |a| a.max(x))))
+}
+
+/// Undamped natural frequencies (rad/s, ascending) and mass-normalised mode shapes of
+/// `M·q̈ + K·q = 0`, by the symmetric eigenproblem `L⁻¹·K·L⁻ᵀ` with `M = L·Lᵀ`.
+pub fn modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    let chol = m.clone().cholesky()?;
+    let l = chol.l();
+    let l_inv = l.clone().try_inverse()?;
+    let ksym = &l_inv * k * l_inv.transpose();
+    let ksym = (&ksym + ksym.transpose()) * 0.5;
+    let eig = ksym.symmetric_eigen();
+    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let freqs = order.iter().map(|&i| eig.eigenvalues[i].max(0.0).sqrt()).collect();
+    let mut shapes = DMatrix::zeros(m.nrows(), m.nrows());
+    for (c, &i) in order.iter().enumerate() {
+        let phi = l_inv.transpose() * eig.eigenvectors.column(i);
+        shapes.set_column(c, &phi);
+    }
+    Some((freqs, shapes))
+}

@@ -1,0 +1,196 @@
+//! From the file's units to the model's SI parameters, and the step check.
+
+use lashsim_model as model;
+use lashsim_model::TrailerModel;
+use lashsim_seakeeping::{Harmonic, HarmonicDof, MotionSource, Ramp, StaticAttitude};
+
+use crate::ScenarioError;
+use crate::schema::*;
+
+const T: f64 = 1e3; // t → kg
+const MN: f64 = 1e6; // MN → N
+const KN: f64 = 1e3; // kN → N
+
+/// A scenario made ready to run.
+#[derive(Debug)]
+pub struct Built {
+    /// The trailer model, settled and with its lashings set up.
+    pub model: TrailerModel,
+    /// The ship-motion source.
+    pub motion: MotionSource,
+    /// Exchange step, s.
+    pub step: f64,
+    /// RK4 steps per exchange step.
+    pub substeps: usize,
+    /// Number of exchange steps in the run.
+    pub steps: u64,
+    /// The stiffest mode and the largest stable step.
+    pub stability: model::Stability,
+}
+
+impl Scenario {
+    fn section_index(&self, name: &str) -> usize {
+        self.trailer.sections.iter().position(|s| s.name == name).expect("validated")
+    }
+
+    /// The trailer-frame origin in ship axes, relative to the motion reference point, m.
+    ///
+    /// `placement.x_over_l` places the trailer's centre of gravity; the origin (station 0 on
+    /// the deck) is found from it along the trailer's yawed x axis.
+    pub fn trailer_origin_in_ship(&self) -> [f64; 3] {
+        let sh = &self.ship;
+        let deck = sh.decks.iter().find(|d| d.name == self.placement.deck).expect("validated");
+        let total: f64 = self.trailer.sections.iter().map(|s| s.mass_t).sum();
+        let cg_station = self.trailer.sections.iter().map(|s| s.mass_t * s.station_m).sum::<f64>() / total;
+        let yaw = self.placement.yaw_deg.to_radians();
+        let cg = [
+            self.placement.x_over_l * sh.length_bp_m - sh.motion_reference_from_ap_m,
+            self.placement.y_from_centreline_m,
+            deck.height_above_keel_m - sh.motion_reference_above_keel_m,
+        ];
+        [cg[0] - cg_station * yaw.cos(), cg[1] - cg_station * yaw.sin(), cg[2]]
+    }
+
+    /// The model's parameters in SI units.
+    pub fn trailer_params(&self) -> model::TrailerParams {
+        let t = &self.trailer;
+        model::TrailerParams {
+            chassis: t.chassis,
+            spine_height: t.spine_height_m,
+            cg_above_spine: t.cg_above_spine_m,
+            sections: t
+                .sections
+                .iter()
+                .map(|s| model::Section {
+                    name: s.name.clone(),
+                    station: s.station_m,
+                    mass: s.mass_t * T,
+                    roll_inertia: s.roll_inertia_t_m2 * T,
+                    pitch_inertia: s.pitch_inertia_t_m2 * T,
+                })
+                .collect(),
+            spine: model::Spine {
+                torsional_stiffness: t.spine.torsional_stiffness_mn_m_per_rad * MN,
+                bending_stiffness: t.spine.bending_stiffness_mn_m2 * MN,
+                axial_stiffness: t.spine.axial_stiffness_mn * MN,
+                damping_ratio: t.spine.damping_ratio,
+            },
+            supports: t
+                .supports
+                .iter()
+                .map(|s| model::Support {
+                    name: s.name.clone(),
+                    kind: s.kind,
+                    section: self.section_index(&s.section),
+                    half_width: s.half_width_m,
+                    below_spine: s.below_spine_m,
+                    stiffness: s.stiffness_mn_per_m * MN,
+                    damping: s.damping_kn_s_per_m * KN,
+                    tangential_stiffness: s.tangential_stiffness_mn_per_m * MN,
+                    tangential_damping: s.tangential_damping_kn_s_per_m * KN,
+                    friction: s.friction_coefficient,
+                })
+                .collect(),
+            lashings: self
+                .lashings
+                .iter()
+                .map(|l| model::Lashing {
+                    id: l.id.clone(),
+                    section: self.section_index(&l.section),
+                    side: l.side,
+                    spar_half_width: l.spar_half_width_m,
+                    spar_below_spine: l.spar_below_spine_m,
+                    deck_point: l.deck_point_m,
+                    stiffness: l.stiffness_mn_per_m * MN,
+                    damping: l.damping_kn_s_per_m * KN,
+                    msl: l.msl_kn * KN,
+                    pretension: l.pretension_kn * KN,
+                })
+                .collect(),
+            placement: model::Placement {
+                origin_in_ship: self.trailer_origin_in_ship(),
+                yaw: self.placement.yaw_deg.to_radians(),
+            },
+            gravity: self.ship.gravity_m_per_s2,
+            runaway_displacement: self.solver.runaway_limit,
+        }
+    }
+
+    /// The ship-motion source.
+    pub fn motion_source(&self) -> MotionSource {
+        match &self.motion {
+            Motion::Still => MotionSource::Still,
+            Motion::Static(s) => MotionSource::Static(StaticAttitude {
+                heel: s.heel_deg.to_radians(),
+                trim: s.trim_deg.to_radians(),
+                ramp: Ramp { duration: s.ramp_s },
+            }),
+            Motion::Harmonic(h) => {
+                let tr = |d: Option<HarmonicTranslation>| {
+                    d.map(|d| HarmonicDof {
+                        amplitude: d.amplitude_m,
+                        period: d.period_s,
+                        phase: d.phase_deg.to_radians(),
+                    })
+                };
+                let rot = |d: Option<HarmonicRotation>| {
+                    d.map(|d| HarmonicDof {
+                        amplitude: d.amplitude_deg.to_radians(),
+                        period: d.period_s,
+                        phase: d.phase_deg.to_radians(),
+                    })
+                };
+                MotionSource::Harmonic(Harmonic {
+                    dofs: [tr(h.surge), tr(h.sway), tr(h.heave), rot(h.roll), rot(h.pitch), rot(h.yaw)],
+                    ramp: Ramp { duration: h.ramp_s },
+                })
+            }
+        }
+    }
+
+    /// Number of exchange steps in the run.
+    pub fn steps(&self) -> u64 {
+        (self.solver.duration_s / self.solver.step_s).round() as u64
+    }
+
+    /// Build the model and check the step against its stiffest mode. `file` names the
+    /// scenario in errors.
+    pub fn build(&self, file: &str) -> Result<Built, ScenarioError> {
+        let err = |field: &str, reason: String| ScenarioError {
+            file: file.to_string(),
+            position: None,
+            field: Some(field.to_string()),
+            reason,
+        };
+        let model = TrailerModel::new(self.trailer_params()).map_err(|e| err("trailer", e.to_string()))?;
+        let stability = model.stability();
+        let h = self.solver.step_s / self.solver.substeps as f64;
+        // Keep a 10 % margin below the stability limit: damping and the nonlinear springs
+        // move the eigenvalues a little from the undamped linearisation.
+        let limit = 0.9 * stability.max_step;
+        if h > limit {
+            let need = (self.solver.step_s / limit).ceil() as usize;
+            return Err(err(
+                "solver.substeps",
+                format!(
+                    "the integration step of {:.3} ms (solver.step_s {} s / {} substeps) is too large for the stiffest \
+                     spring, {} (ω = {:.0} rad/s): the largest stable step is {:.3} ms; set solver.substeps to {need} or more",
+                    h * 1e3,
+                    self.solver.step_s,
+                    self.solver.substeps,
+                    stability.stiffest,
+                    stability.omega_max,
+                    limit * 1e3
+                ),
+            ));
+        }
+        Ok(Built {
+            model,
+            motion: self.motion_source(),
+            step: self.solver.step_s,
+            substeps: self.solver.substeps,
+            steps: self.steps(),
+            stability,
+        })
+    }
+}

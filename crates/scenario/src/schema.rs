@@ -1,0 +1,316 @@
+//! The scenario file's schema. Field names carry their units; `deny_unknown_fields`
+//! everywhere so that a misspelt key is an error, not a silent default.
+
+use serde::{Deserialize, Serialize};
+
+pub use lashsim_model::{Chassis, Side, SupportKind};
+
+/// One run: the ship, the trailer and its lashings, where it stands, how the ship moves,
+/// and how to integrate and write it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name used in file names and recordings.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// The ship.
+    pub ship: Ship,
+    /// Where the trailer stands.
+    pub placement: Placement,
+    /// The trailer.
+    pub trailer: Trailer,
+    /// The lashings.
+    pub lashings: Vec<Lashing>,
+    /// Where the ship's motion comes from.
+    pub motion: Motion,
+    /// Integration.
+    pub solver: Solver,
+    /// Outputs.
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// Principal particulars of the ship (Table 1) and its decks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ship {
+    /// Length between perpendiculars, m.
+    pub length_bp_m: f64,
+    /// Moulded breadth, m.
+    pub breadth_m: f64,
+    /// Draught, m.
+    pub draught_m: f64,
+    /// Depth to the main deck, m.
+    pub depth_m: f64,
+    /// Service speed, kn.
+    pub speed_kn: f64,
+    /// Metacentric height, m.
+    pub gm_m: f64,
+    /// Displacement, t.
+    pub displacement_t: f64,
+    /// Gravitational acceleration, m/s².
+    #[serde(default = "default_gravity")]
+    pub gravity_m_per_s2: f64,
+    /// Longitudinal position of the motion reference point (centre of roll and pitch)
+    /// from the aft perpendicular, m.
+    pub motion_reference_from_ap_m: f64,
+    /// Height of the motion reference point above the keel, m.
+    pub motion_reference_above_keel_m: f64,
+    /// The decks a trailer can stand on.
+    pub decks: Vec<Deck>,
+}
+
+fn default_gravity() -> f64 {
+    9.81
+}
+
+/// A vehicle deck.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Deck {
+    /// Name, referred to by `placement.deck`.
+    pub name: String,
+    /// Height of the deck surface above the keel, m.
+    pub height_above_keel_m: f64,
+}
+
+/// Position of the trailer on the ship.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Placement {
+    /// Longitudinal position of the trailer's centre of gravity, fraction of L_BP from the AP.
+    pub x_over_l: f64,
+    /// Lateral position of the trailer's centreline, m, port positive.
+    #[serde(default)]
+    pub y_from_centreline_m: f64,
+    /// Name of the deck it stands on.
+    pub deck: String,
+    /// Rotation of the trailer's x axis from the ship's, degrees, anticlockwise seen from above.
+    #[serde(default)]
+    pub yaw_deg: f64,
+}
+
+/// The trailer (Table 5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Trailer {
+    /// Chassis model: `rigid` or `flexible`.
+    pub chassis: Chassis,
+    /// Height of the spine above the deck (Z_T), m.
+    pub spine_height_m: f64,
+    /// Height of the lumped masses above the spine (Z_G), m.
+    pub cg_above_spine_m: f64,
+    /// Lumped masses, by increasing station.
+    pub sections: Vec<Section>,
+    /// The spine.
+    pub spine: Spine,
+    /// Trestle and suspension.
+    pub supports: Vec<Support>,
+}
+
+/// A lumped mass.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Section {
+    /// Name, referred to by supports and lashings.
+    pub name: String,
+    /// Station along the spine from the trailer origin, m.
+    pub station_m: f64,
+    /// Mass, t.
+    pub mass_t: f64,
+    /// Roll moment of inertia about its centre, t·m².
+    pub roll_inertia_t_m2: f64,
+    /// Pitch moment of inertia about its centre, t·m².
+    pub pitch_inertia_t_m2: f64,
+}
+
+/// The spine.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spine {
+    /// Torsional stiffness between adjacent sections (S_K), MN·m/rad.
+    pub torsional_stiffness_mn_m_per_rad: f64,
+    /// Bending stiffness EI (flexible chassis), MN·m².
+    pub bending_stiffness_mn_m2: f64,
+    /// Axial stiffness EA (flexible chassis), MN.
+    pub axial_stiffness_mn: f64,
+    /// Damping ratio of the spine's stiffest mode.
+    #[serde(default)]
+    pub damping_ratio: f64,
+}
+
+/// A pair of supports (left and right).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    /// Name used in outputs.
+    pub name: String,
+    /// `trestle` or `suspension`.
+    pub kind: SupportKind,
+    /// Name of the section it carries.
+    pub section: String,
+    /// Half the distance between the two contact points (B_T, B_S), m.
+    pub half_width_m: f64,
+    /// Height of the spine above the contact points (Z_TS, Z_SS), m.
+    pub below_spine_m: f64,
+    /// Vertical stiffness per side (K_T1, K_S), MN/m.
+    pub stiffness_mn_per_m: f64,
+    /// Vertical damping per side (λ), kN·s/m.
+    #[serde(default)]
+    pub damping_kn_s_per_m: f64,
+    /// Tangential stiffness per side while sticking (K_T2 for the trestle), MN/m.
+    pub tangential_stiffness_mn_per_m: f64,
+    /// Tangential damping per side while sticking, kN·s/m.
+    #[serde(default)]
+    pub tangential_damping_kn_s_per_m: f64,
+    /// Coulomb friction coefficient (μ_T, μ_S); 0 for none.
+    pub friction_coefficient: f64,
+}
+
+/// A lashing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lashing {
+    /// Identifier, e.g. "L1".
+    pub id: String,
+    /// Name of the section whose spar holds it.
+    pub section: String,
+    /// `port` or `starboard` side of the trailer.
+    pub side: Side,
+    /// Lateral distance of the spar end from the spine (B_L), m.
+    pub spar_half_width_m: f64,
+    /// Depth of the spar end below the spine (Z_L), m.
+    pub spar_below_spine_m: f64,
+    /// Deck point in the trailer frame [x, y, z], m.
+    pub deck_point_m: [f64; 3],
+    /// Axial stiffness (K_L), MN/m.
+    pub stiffness_mn_per_m: f64,
+    /// Axial damping while taut, kN·s/m.
+    #[serde(default)]
+    pub damping_kn_s_per_m: f64,
+    /// Maximum securing load, kN.
+    pub msl_kn: f64,
+    /// Tension set after the trailer has settled, kN.
+    #[serde(default)]
+    pub pretension_kn: f64,
+}
+
+/// Where the ship's motion comes from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Motion {
+    /// `motion = "still"`: the ship at rest.
+    Still,
+    /// `[motion.static]`: a constant heel and trim.
+    Static(StaticMotion),
+    /// `[motion.harmonic]`: prescribed harmonic motion per degree of freedom.
+    Harmonic(HarmonicMotion),
+}
+
+/// A constant heel and trim.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StaticMotion {
+    /// Heel, degrees, positive starboard down.
+    #[serde(default)]
+    pub heel_deg: f64,
+    /// Trim, degrees, positive bow down.
+    #[serde(default)]
+    pub trim_deg: f64,
+    /// Time over which the attitude is reached smoothly, s.
+    #[serde(default)]
+    pub ramp_s: f64,
+}
+
+/// Harmonic motion of a translation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicTranslation {
+    /// Amplitude, m.
+    pub amplitude_m: f64,
+    /// Period, s.
+    pub period_s: f64,
+    /// Phase, degrees.
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// Harmonic motion of a rotation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicRotation {
+    /// Amplitude, degrees.
+    pub amplitude_deg: f64,
+    /// Period, s.
+    pub period_s: f64,
+    /// Phase, degrees.
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// Prescribed harmonic motion: `A·sin(2πt/T + phase)` per degree of freedom.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicMotion {
+    /// Start-up ramp, s.
+    #[serde(default)]
+    pub ramp_s: f64,
+    /// Surge.
+    pub surge: Option<HarmonicTranslation>,
+    /// Sway.
+    pub sway: Option<HarmonicTranslation>,
+    /// Heave.
+    pub heave: Option<HarmonicTranslation>,
+    /// Roll.
+    pub roll: Option<HarmonicRotation>,
+    /// Pitch.
+    pub pitch: Option<HarmonicRotation>,
+    /// Yaw.
+    pub yaw: Option<HarmonicRotation>,
+}
+
+/// Integration settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Solver {
+    /// Exchange step, s: one ship-motion sample and one output per step.
+    pub step_s: f64,
+    /// RK4 steps per exchange step.
+    pub substeps: usize,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// A coordinate beyond this many metres or radians stops the run.
+    #[serde(default = "default_runaway")]
+    pub runaway_limit: f64,
+}
+
+fn default_runaway() -> f64 {
+    1.0
+}
+
+/// Output settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Directory for recordings.
+    #[serde(default = "default_directory")]
+    pub directory: String,
+    /// Write every n-th step.
+    #[serde(default = "default_decimation")]
+    pub decimation: usize,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self { directory: default_directory(), decimation: default_decimation() }
+    }
+}
+
+fn default_directory() -> String {
+    "recordings".into()
+}
+fn default_decimation() -> usize {
+    1
+}

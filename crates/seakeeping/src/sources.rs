@@ -1,0 +1,143 @@
+//! Synthesised ship-motion sources that need no wave model: still, static attitude, harmonic.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{ShipMotion, dof};
+
+/// A smooth start: `s(τ) = 10τ³ − 15τ⁴ + 6τ⁵` for `τ = t/duration` in 0..1, then 1.
+///
+/// Its first and second derivatives vanish at both ends, so a ramped motion starts from
+/// rest without an impulse and joins the steady motion without a jump in acceleration.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Ramp {
+    /// Ramp duration, s (0 for none).
+    pub duration: f64,
+}
+
+impl Ramp {
+    /// `(s, ds/dt, d²s/dt²)` at time `t`.
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        if self.duration <= 0.0 || t >= self.duration {
+            return (1.0, 0.0, 0.0);
+        }
+        if t <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let d = self.duration;
+        let x = t / d;
+        let s = x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+        let ds = 30.0 * x * x * (1.0 - x) * (1.0 - x) / d;
+        let dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / (d * d);
+        (s, ds, dds)
+    }
+}
+
+/// A ship held at a constant heel and trim, reached through a [`Ramp`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StaticAttitude {
+    /// Heel (roll) angle, rad; positive lowers starboard.
+    pub heel: f64,
+    /// Trim (pitch) angle, rad; positive lowers the bow.
+    pub trim: f64,
+    /// How the attitude is reached from level.
+    pub ramp: Ramp,
+}
+
+/// One harmonic degree of freedom, `A·sin(2πt/T + phase)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HarmonicDof {
+    /// Amplitude (m for translations, rad for angles).
+    pub amplitude: f64,
+    /// Period, s.
+    pub period: f64,
+    /// Phase, rad.
+    pub phase: f64,
+}
+
+/// Prescribed harmonic motion in each degree of freedom, as Turnbull & Dawson used,
+/// multiplied by a start-up [`Ramp`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Harmonic {
+    /// Per degree of freedom, in [`dof`] order; `None` holds it at zero.
+    pub dofs: [Option<HarmonicDof>; 6],
+    /// Start-up ramp.
+    pub ramp: Ramp,
+}
+
+/// Where ship motion comes from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum MotionSource {
+    /// The ship at rest on a level keel.
+    Still,
+    /// A constant heel and trim.
+    Static(StaticAttitude),
+    /// Prescribed harmonic motion.
+    Harmonic(Harmonic),
+}
+
+impl MotionSource {
+    /// The motion at time `t`. Pure: the same `t` always gives the same sample.
+    pub fn sample(&self, t: f64) -> ShipMotion {
+        let mut m = ShipMotion::still(t);
+        match self {
+            MotionSource::Still => {}
+            MotionSource::Static(s) => {
+                let (r, dr, ddr) = s.ramp.eval(t);
+                for (i, angle) in [(dof::ROLL, s.heel), (dof::PITCH, s.trim)] {
+                    m.disp[i] = angle * r;
+                    m.vel[i] = angle * dr;
+                    m.acc[i] = angle * ddr;
+                }
+            }
+            MotionSource::Harmonic(h) => {
+                let (r, dr, ddr) = h.ramp.eval(t);
+                for (i, d) in h.dofs.iter().enumerate() {
+                    let Some(d) = d else { continue };
+                    let w = std::f64::consts::TAU / d.period;
+                    let (s, c) = (w * t + d.phase).sin_cos();
+                    let (x, dx, ddx) = (d.amplitude * s, d.amplitude * w * c, -d.amplitude * w * w * s);
+                    // Product rule on r(t)·x(t).
+                    m.disp[i] = r * x;
+                    m.vel[i] = dr * x + r * dx;
+                    m.acc[i] = ddr * x + 2.0 * dr * dx + r * ddx;
+                }
+            }
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn harmonic_roll() -> MotionSource {
+        let mut dofs = [None; 6];
+        dofs[dof::ROLL] = Some(HarmonicDof { amplitude: 0.2, period: 9.25, phase: 0.3 });
+        MotionSource::Harmonic(Harmonic { dofs, ramp: Ramp { duration: 9.25 } })
+    }
+
+    /// Rates and accelerations agree with central differences of the displacement,
+    /// inside the ramp and after it.
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let src = harmonic_roll();
+        let h = 1e-4;
+        for &t in &[1.0, 4.6, 8.0, 12.0, 30.0] {
+            let (m0, mp, mm) = (src.sample(t), src.sample(t + h), src.sample(t - h));
+            let v = (mp.disp[dof::ROLL] - mm.disp[dof::ROLL]) / (2.0 * h);
+            let a = (mp.disp[dof::ROLL] - 2.0 * m0.disp[dof::ROLL] + mm.disp[dof::ROLL]) / (h * h);
+            assert!((v - m0.vel[dof::ROLL]).abs() < 1e-7, "t={t}: {v} vs {}", m0.vel[dof::ROLL]);
+            assert!((a - m0.acc[dof::ROLL]).abs() < 1e-4, "t={t}: {a} vs {}", m0.acc[dof::ROLL]);
+        }
+    }
+
+    #[test]
+    fn ramp_starts_from_rest_and_reaches_one() {
+        let r = Ramp { duration: 5.0 };
+        assert_eq!(r.eval(0.0), (0.0, 0.0, 0.0));
+        assert_eq!(r.eval(5.0), (1.0, 0.0, 0.0));
+        let (s, _, _) = r.eval(2.5);
+        assert!((s - 0.5).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,13 @@
+//! `lashsim scenario`: print the embedded default scenario, to start a new one from.
+
+use anyhow::Result;
+
+/// Arguments of `lashsim scenario`.
+#[derive(Debug, clap::Args)]
+pub struct Args {}
+
+/// Print the embedded scenario exactly as shipped (with its comments).
+pub fn run(_: Args) -> Result<()> {
+    print!("{}", lashsim_scenario::PAPER_SCENARIO);
+    Ok(())
+}

@@ -1,0 +1,104 @@
+//! `lashsim simulate`: run a scenario in one process.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use lashsim::run::{SummaryBuilder, run as run_steps};
+
+/// Arguments of `lashsim simulate`.
+#[derive(Debug, Default, clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML); the embedded paper scenario if omitted.
+    pub scenario: Option<PathBuf>,
+    /// Simulated duration, s (overrides solver.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Override a scenario field by its dotted path, e.g. `--set lashings[0].pretension_kn=10`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+    /// Write the run's summary as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    pub summary_json: Option<PathBuf>,
+}
+
+/// Run and print the summary.
+pub fn run(args: Args) -> Result<()> {
+    let mut overrides = args.set.clone();
+    if let Some(d) = args.duration {
+        overrides.push(format!("solver.duration_s={d}"));
+    }
+    let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &overrides)?;
+    if let Some(path) = &args.summary_json {
+        // Fail before the run, not after it, if the summary cannot be written.
+        std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .with_context(|| format!("{}: cannot write the summary", path.display()))?;
+    }
+    let built = scenario.build(&file)?;
+    let mut stats = SummaryBuilder::new(&built);
+    let started = Instant::now();
+    run_steps(&built, built.steps, |_, _, _, out| stats.push(out))
+        .with_context(|| format!("{file}: the simulation stopped"))?;
+    let wall = started.elapsed().as_secs_f64();
+    let summary = stats.finish(&scenario.name, &built);
+
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "scenario  {} ({file})", scenario.name)?;
+    writeln!(
+        o,
+        "run       {:.1} s simulated in {} steps of {} s ({} RK4 substeps), {:.2} s wall, {:.0}x real time",
+        summary.duration_s,
+        summary.steps,
+        built.step,
+        built.substeps,
+        wall,
+        summary.duration_s / wall
+    )?;
+    writeln!(
+        o,
+        "model     {:?} chassis, {} coordinates; stiffest mode {:.0} rad/s ({})",
+        built.model.params().chassis,
+        built.model.ndof(),
+        built.stability.omega_max,
+        built.stability.stiffest
+    )?;
+    writeln!(o)?;
+    writeln!(
+        o,
+        "{:<8} {:<10} {:>10} {:>10} {:>10} {:>8} {:>7}",
+        "lashing", "side", "peak kN", "mean kN", "final kN", "MSL kN", "util"
+    )?;
+    for l in &summary.lashings {
+        writeln!(
+            o,
+            "{:<8} {:<10} {:>10.2} {:>10.2} {:>10.2} {:>8.1} {:>6.0}%{}",
+            l.id,
+            l.side,
+            l.tension_kn.peak,
+            l.tension_kn.mean,
+            l.tension_kn.last,
+            l.msl_kn,
+            100.0 * l.peak_utilisation,
+            if l.peak_utilisation > 1.0 { "  over MSL" } else { "" }
+        )?;
+    }
+    writeln!(o)?;
+    writeln!(o, "{:<19} {:>10} {:>10} {:>10}", "support (vertical)", "peak kN", "mean kN", "final kN")?;
+    for s in &summary.supports {
+        writeln!(
+            o,
+            "{:<19} {:>10.2} {:>10.2} {:>10.2}",
+            s.name, s.reaction_kn.peak, s.reaction_kn.mean, s.reaction_kn.last
+        )?;
+    }
+    if let Some(path) = &args.summary_json {
+        let json = serde_json::to_string_pretty(&summary)?;
+        std::fs::write(path, json + "\n").with_context(|| format!("{}: cannot write the summary", path.display()))?;
+        writeln!(o, "\nsummary written to {}", path.display())?;
+    }
+    Ok(())
+}

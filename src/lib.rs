@@ -1,0 +1,8 @@
+//! lashsim: a semi-trailer lashed to the deck of a Ro/Ro ship, simulated as the ship rolls
+//! and pitches, with every lashing force recorded.
+//!
+//! This crate is the `lashsim` command line and the in-process run loop that it and the
+//! nodes share. The physics is in `lashsim-model`, ship motion in `lashsim-seakeeping`, the
+//! scenario file in `lashsim-scenario`.
+
+pub mod run;
