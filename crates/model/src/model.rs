@@ -11,6 +11,9 @@ use lashsim_seakeeping::{ShipKinematics, ShipMotion};
 pub const SECTION_DOF: usize = 5;
 /// Names of the per-section coordinates.
 pub const SECTION_DOF_NAMES: [&str; 5] = ["x", "y", "z", "roll", "pitch"];
+/// Stride of the internal per-section arrays: the five coordinates and the section's yaw,
+/// which is not a coordinate of its own but follows from the spine (see `yaw_map`).
+const SEC: usize = 6;
 /// Names of the rigid chassis' own coordinates (followed by one roll per section).
 pub const CHASSIS_DOF_NAMES: [&str; 5] = ["x", "y", "z", "pitch", "yaw"];
 
@@ -35,6 +38,17 @@ pub struct FrameLoad {
     a: Matrix3<f64>,
     omega: Vector3<f64>,
     omega_dot: Vector3<f64>,
+}
+
+impl FrameLoad {
+    /// Specific force (N/kg) on a body at trailer-frame position `p` moving with relative
+    /// velocity `p_vel`: gravity, the reference point's acceleration, the tangential
+    /// `−ω̇×r` and centripetal `−ω×(ω×r)` terms (eqs 25–36 in vector form) and Coriolis
+    /// `−2ω×ṗ`. `r` is measured from the ship's motion reference point.
+    #[inline]
+    pub fn specific_force(&self, p: &Vector3<f64>, p_vel: &Vector3<f64>) -> Vector3<f64> {
+        self.c + self.a * p - 2.0 * self.omega.cross(p_vel)
+    }
 }
 
 /// A lashing with its geometry resolved.
@@ -125,10 +139,13 @@ pub struct TrailerModel {
     sec_mass: Vec<f64>,
     /// Inverse mass matrix of the rigid chassis, row-major, `ndof × ndof`.
     rigid_mass_inv: Vec<f64>,
-    /// Spine stiffness in section coordinates, as (row, col, value) entries.
-    spine: Vec<(usize, usize, f64)>,
-    /// Stiffness-proportional damping factor of the spine, s.
-    spine_beta: f64,
+    /// Per section, the yaw angle as a linear combination of generalised coordinates:
+    /// the chassis yaw for the rigid chassis, the slope of the spine's lateral line at the
+    /// section's node for the flexible one.
+    yaw_map: Vec<Vec<(usize, f64)>>,
+    /// Spine stiffness and damping in generalised coordinates, as (row, col, stiffness,
+    /// damping) entries.
+    spine: Vec<(usize, usize, f64, f64)>,
     trailer_from_ship: Rotation3<f64>,
     origin_in_trailer: Vector3<f64>,
     equilibrium: State,
@@ -189,14 +206,15 @@ impl TrailerModel {
             contacts,
             sec_mass,
             rigid_mass_inv: Vec::new(),
+            yaw_map: Vec::new(),
             spine: Vec::new(),
-            spine_beta: 0.0,
             trailer_from_ship,
             origin_in_trailer,
             equilibrium: State { t: 0.0, q: vec![0.0; ndof], v: vec![0.0; ndof], anchors: Vec::new() },
             params,
         };
         model.equilibrium.anchors = vec![[0.0; 2]; model.contacts.len()];
+        model.yaw_map = model.build_yaw_map();
         model.build_mass_and_spine()?;
         model.set_up_lashings()?;
         Ok(model)
@@ -224,7 +242,7 @@ impl TrailerModel {
     }
     /// A fresh workspace for [`Self::accelerations`].
     pub fn workspace(&self) -> Workspace {
-        let n = SECTION_DOF * self.n_sec;
+        let n = SEC * self.n_sec;
         Workspace { sec_q: vec![0.0; n], sec_v: vec![0.0; n], sec_f: vec![0.0; n], red: vec![0.0; self.ndof] }
     }
 
@@ -263,17 +281,22 @@ impl TrailerModel {
         self.frame_load(&ShipKinematics::from_motion(m, self.params.gravity))
     }
 
-    /// Section coordinates (x, y, z, θ, α per section) from generalised coordinates.
+    /// Section coordinates (x, y, z, θ, α and the derived yaw ψ per section) from
+    /// generalised coordinates (or their rates: the map is linear).
     pub fn expand(&self, q: &[f64], sec: &mut [f64]) {
         match self.params.chassis {
-            Chassis::Flexible => sec.copy_from_slice(q),
+            Chassis::Flexible => {
+                for j in 0..self.n_sec {
+                    sec[SEC * j..SEC * j + SECTION_DOF].copy_from_slice(&q[SECTION_DOF * j..SECTION_DOF * (j + 1)]);
+                }
+            }
             Chassis::Rigid => {
                 let zg = self.params.cg_above_spine;
                 let (x, y, z, pitch, yaw) = (q[0], q[1], q[2], q[3], q[4]);
                 for j in 0..self.n_sec {
                     let arm = self.params.sections[j].station - self.x_ref;
                     let roll = q[5 + j];
-                    let s = &mut sec[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+                    let s = &mut sec[SEC * j..SEC * (j + 1)];
                     // The spine node (zg below the centre of mass) moves with the chassis;
                     // the section rolls about it.
                     s[0] = x + zg * pitch;
@@ -284,18 +307,25 @@ impl TrailerModel {
                 }
             }
         }
+        for (j, map) in self.yaw_map.iter().enumerate() {
+            sec[SEC * j + 5] = map.iter().map(|&(i, w)| w * q[i]).sum();
+        }
     }
 
-    /// Generalised forces from section forces: `Tᵀ·f` for the rigid chassis.
+    /// Generalised forces from section forces: the transpose of [`Self::expand`].
     fn reduce(&self, sec_f: &[f64], out: &mut [f64]) {
         match self.params.chassis {
-            Chassis::Flexible => out.copy_from_slice(sec_f),
+            Chassis::Flexible => {
+                for j in 0..self.n_sec {
+                    out[SECTION_DOF * j..SECTION_DOF * (j + 1)].copy_from_slice(&sec_f[SEC * j..SEC * j + SECTION_DOF]);
+                }
+            }
             Chassis::Rigid => {
                 let zg = self.params.cg_above_spine;
                 out[..5].fill(0.0);
                 for j in 0..self.n_sec {
                     let arm = self.params.sections[j].station - self.x_ref;
-                    let f = &sec_f[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+                    let f = &sec_f[SEC * j..SEC * (j + 1)];
                     out[0] += f[0];
                     out[1] += f[1];
                     out[2] += f[2];
@@ -303,6 +333,45 @@ impl TrailerModel {
                     out[4] += arm * f[1];
                     out[5 + j] = -zg * f[1] + f[3];
                 }
+            }
+        }
+        for (j, map) in self.yaw_map.iter().enumerate() {
+            let m = sec_f[SEC * j + 5];
+            for &(i, w) in map {
+                out[i] += w * m;
+            }
+        }
+    }
+
+    fn build_yaw_map(&self) -> Vec<Vec<(usize, f64)>> {
+        match self.params.chassis {
+            Chassis::Rigid => vec![vec![(4, 1.0)]; self.n_sec],
+            Chassis::Flexible => {
+                let x: Vec<f64> = self.params.sections.iter().map(|s| s.station).collect();
+                let zg = self.params.cg_above_spine;
+                let n = self.n_sec;
+                // Slope of the spine's lateral line at each node, node y = y + zg·θ: the
+                // derivative of the parabola through the node and its neighbours, one-sided
+                // at the ends. Each set of weights sums to 0 and is exact for a straight line.
+                (0..n)
+                    .map(|j| {
+                        let w: Vec<(usize, f64)> = if j == 0 || j == n - 1 {
+                            let (a, b) = if j == 0 { (0, 1) } else { (n - 2, n - 1) };
+                            let d = x[b] - x[a];
+                            vec![(a, -1.0 / d), (b, 1.0 / d)]
+                        } else {
+                            let (h1, h2) = (x[j] - x[j - 1], x[j + 1] - x[j]);
+                            vec![
+                                (j - 1, -h2 / (h1 * (h1 + h2))),
+                                (j, (h2 - h1) / (h1 * h2)),
+                                (j + 1, h1 / (h2 * (h1 + h2))),
+                            ]
+                        };
+                        w.into_iter()
+                            .flat_map(|(k, c)| [(SECTION_DOF * k + 1, c), (SECTION_DOF * k + 3, c * zg)])
+                            .collect()
+                    })
+                    .collect()
             }
         }
     }
@@ -352,34 +421,29 @@ impl TrailerModel {
         self.expand(q, sec_q);
         self.expand(v, sec_v);
         sec_f.fill(0.0);
-        let y_axis = Vector3::y();
+        let z_axis = Vector3::z();
 
-        // Per-section kinematics, computed once and shared by every element on the section.
-        // R = Ry(α)·Rx(θ): the section rolls about the spine, which pitches with the chassis.
+        // Per-section kinematics, shared by every element on the section.
+        // R = Rz(ψ)·Ry(α)·Rx(θ): the section rolls about the spine, which pitches and yaws.
         let section = |j: usize| {
-            let s = &sec_q[SECTION_DOF * j..SECTION_DOF * (j + 1)];
-            let d = &sec_v[SECTION_DOF * j..SECTION_DOF * (j + 1)];
-            let (st, ct) = s[3].sin_cos();
-            let (sa, ca) = s[4].sin_cos();
-            let e_roll = Vector3::new(ca, 0.0, -sa);
-            let omega = e_roll * d[3] + y_axis * d[4];
+            let s = &sec_q[SEC * j..SEC * (j + 1)];
+            let d = &sec_v[SEC * j..SEC * (j + 1)];
+            let rot = SectionRotation::new(s[3], s[4], s[5]);
+            let omega = rot.e_roll * d[3] + rot.e_pitch * d[4] + z_axis * d[5];
             let cg = self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]);
             let cg_vel = Vector3::new(d[0], d[1], d[2]);
-            (st, ct, sa, ca, e_roll, omega, cg, cg_vel)
-        };
-        let rotate = |st: f64, ct: f64, sa: f64, ca: f64, b: &Vector3<f64>| {
-            let (y1, z1) = (b.y * ct - b.z * st, b.y * st + b.z * ct);
-            Vector3::new(b.x * ca + z1 * sa, y1, -b.x * sa + z1 * ca)
+            (rot, omega, cg, cg_vel)
         };
         // Apply force `f` at offset `r` (from the centre of mass) on section j.
-        let apply = |sec_f: &mut [f64], j: usize, e_roll: &Vector3<f64>, r: &Vector3<f64>, f: &Vector3<f64>| {
+        let apply = |sec_f: &mut [f64], j: usize, rot: &SectionRotation, r: &Vector3<f64>, f: &Vector3<f64>| {
             let m = r.cross(f);
-            let s = &mut sec_f[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+            let s = &mut sec_f[SEC * j..SEC * (j + 1)];
             s[0] += f.x;
             s[1] += f.y;
             s[2] += f.z;
-            s[3] += m.dot(e_roll);
-            s[4] += m.y;
+            s[3] += m.dot(&rot.e_roll);
+            s[4] += m.dot(&rot.e_pitch);
+            s[5] += m.z;
         };
 
         // Gravity and the ship's inertial loading on each lumped mass: eqs (25)–(36) in
@@ -387,12 +451,14 @@ impl TrailerModel {
         // ship's angular acceleration on each section's own inertia.
         if only.has(Only::Inertia) {
             for (j, sec) in self.params.sections.iter().enumerate() {
-                let (_, _, _, _, e_roll, _, cg, cg_vel) = section(j);
-                let f = (load.c + load.a * cg - 2.0 * load.omega.cross(&cg_vel)) * sec.mass;
-                apply(sec_f, j, &e_roll, &Vector3::zeros(), &f);
-                let s = &mut sec_f[SECTION_DOF * j..SECTION_DOF * (j + 1)];
-                s[3] -= sec.roll_inertia * load.omega_dot.dot(&e_roll);
-                s[4] -= sec.pitch_inertia * load.omega_dot.y;
+                let (rot, _, cg, cg_vel) = section(j);
+                let f = load.specific_force(&cg, &cg_vel) * sec.mass;
+                let s = &mut sec_f[SEC * j..SEC * (j + 1)];
+                s[0] += f.x;
+                s[1] += f.y;
+                s[2] += f.z;
+                s[3] -= sec.roll_inertia * load.omega_dot.dot(&rot.e_roll);
+                s[4] -= sec.pitch_inertia * load.omega_dot.dot(&rot.e_pitch);
             }
         }
 
@@ -401,8 +467,8 @@ impl TrailerModel {
             if !only.lashing(i) {
                 continue;
             }
-            let (st, ct, sa, ca, e_roll, omega, cg, cg_vel) = section(l.section);
-            let r = rotate(st, ct, sa, ca, &l.body);
+            let (rot, omega, cg, cg_vel) = section(l.section);
+            let r = rot.apply(&l.body);
             let p = cg + r;
             let p_vel = cg_vel + omega.cross(&r);
             let span = l.deck - p;
@@ -413,7 +479,7 @@ impl TrailerModel {
                 LashingLaw::Pretension => self.params.lashings[i].pretension,
             };
             let force = span * (tension / length);
-            apply(sec_f, l.section, &e_roll, &r, &force);
+            apply(sec_f, l.section, &rot, &r, &force);
             if let Some(o) = out.as_deref_mut() {
                 o.set_lashing(i, tension, force, length, length - l.rest_length, r, cg);
             }
@@ -424,8 +490,8 @@ impl TrailerModel {
             if !only.support(c.support) {
                 continue;
             }
-            let (st, ct, sa, ca, e_roll, omega, cg, cg_vel) = section(c.section);
-            let r = rotate(st, ct, sa, ca, &c.body);
+            let (rot, omega, cg, cg_vel) = section(c.section);
+            let r = rot.apply(&c.body);
             let p = cg + r;
             let p_vel = cg_vel + omega.cross(&r);
             let normal = support_reaction(c.k, c.c, c.nominal.z - p.z, -p_vel.z);
@@ -433,20 +499,20 @@ impl TrailerModel {
             let stretch = [p.x - c.nominal.x - a[0], p.y - c.nominal.y - a[1]];
             let [fx, fy] = friction_force(c.kt, c.ct, c.mu, normal, stretch, [p_vel.x, p_vel.y]);
             let force = Vector3::new(fx, fy, normal);
-            apply(sec_f, c.section, &e_roll, &r, &force);
+            apply(sec_f, c.section, &rot, &r, &force);
             if let Some(o) = out.as_deref_mut() {
                 o.set_contact(i, force, r, cg);
             }
         }
 
+        self.reduce(sec_f, red);
         // The spine: torsion between sections (S_K), and for the flexible chassis bending and
         // axial stiffness, with stiffness-proportional damping.
         if only.has(Only::Spine) {
-            for &(r, c, k) in &self.spine {
-                sec_f[r] -= k * (sec_q[c] + self.spine_beta * sec_v[c]);
+            for &(r, c, k, damping) in &self.spine {
+                red[r] -= k * q[c] + damping * v[c];
             }
         }
-        self.reduce(sec_f, red);
     }
 
     /// The step's outputs: per-lashing and per-support forces for a state and ship sample.
@@ -483,13 +549,11 @@ impl TrailerModel {
 
     /// Position and velocity (trailer frame) of a point fixed to section j, from `ws.sec_q/sec_v`.
     fn point_motion(&self, ws: &Workspace, j: usize, body: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let s = &ws.sec_q[SECTION_DOF * j..SECTION_DOF * (j + 1)];
-        let d = &ws.sec_v[SECTION_DOF * j..SECTION_DOF * (j + 1)];
-        let rot =
-            Rotation3::from_axis_angle(&Vector3::y_axis(), s[4]) * Rotation3::from_axis_angle(&Vector3::x_axis(), s[3]);
-        let r = rot * body;
-        let e_roll = Vector3::new(s[4].cos(), 0.0, -s[4].sin());
-        let omega = e_roll * d[3] + Vector3::y() * d[4];
+        let s = &ws.sec_q[SEC * j..SEC * (j + 1)];
+        let d = &ws.sec_v[SEC * j..SEC * (j + 1)];
+        let rot = SectionRotation::new(s[3], s[4], s[5]);
+        let r = rot.apply(body);
+        let omega = rot.e_roll * d[3] + rot.e_pitch * d[4] + Vector3::z() * d[5];
         let p = self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]) + r;
         (p, Vector3::new(d[0], d[1], d[2]) + omega.cross(&r))
     }
@@ -504,7 +568,7 @@ impl TrailerModel {
         let mut e = 0.0;
         for j in 0..self.n_sec {
             let m = &self.sec_mass[SECTION_DOF * j..SECTION_DOF * (j + 1)];
-            let d = &ws.sec_v[SECTION_DOF * j..SECTION_DOF * (j + 1)];
+            let d = &ws.sec_v[SEC * j..SEC * j + SECTION_DOF];
             e += 0.5 * m.iter().zip(d).map(|(m, v)| m * v * v).sum::<f64>();
             let (p, _) = self.point_motion(&ws, j, &Vector3::zeros());
             e -= m[0] * load.c.dot(&p);
@@ -528,8 +592,8 @@ impl TrailerModel {
                 e += 0.5 * c.kt * (sx * sx + sy * sy);
             }
         }
-        for &(r, c, k) in &self.spine {
-            e += 0.5 * ws.sec_q[r] * k * ws.sec_q[c];
+        for &(r, c, k, _) in &self.spine {
+            e += 0.5 * state.q[r] * k * state.q[c];
         }
         e
     }
@@ -548,12 +612,16 @@ impl TrailerModel {
         let n = SECTION_DOF * self.n_sec;
         let mut t = DMatrix::zeros(n, self.ndof);
         let mut e = vec![0.0; self.ndof];
-        let mut col = vec![0.0; n];
+        let mut sec = vec![0.0; SEC * self.n_sec];
         for k in 0..self.ndof {
             e.fill(0.0);
             e[k] = 1.0;
-            self.expand(&e, &mut col);
-            t.set_column(k, &nalgebra::DVector::from_column_slice(&col));
+            self.expand(&e, &mut sec);
+            for j in 0..self.n_sec {
+                for d in 0..SECTION_DOF {
+                    t[(SECTION_DOF * j + d, k)] = sec[SEC * j + d];
+                }
+            }
         }
         t
     }
@@ -575,6 +643,9 @@ impl TrailerModel {
             // Torsion S_K between adjacent sections (eqs 40, 44, 48).
             add_outer(&mut k, &[(idx(j, 3), 1.0), (idx(j + 1, 3), -1.0)], sp.torsional_stiffness);
         }
+        // Torsion and bending are damped separately, each in proportion to its own stiffness,
+        // so that torsion is damped alike in the flexible and the rigid chassis.
+        let k_torsion = k.clone();
         if self.params.chassis == Chassis::Flexible {
             let x: Vec<f64> = self.params.sections.iter().map(|s| s.station).collect();
             for j in 0..self.n_sec - 1 {
@@ -622,18 +693,35 @@ impl TrailerModel {
                 );
             }
         }
-        // Spine damping: β·K with β set so that the spine's stiffest mode has the given ratio.
+        // Spine damping: β·K, with β set so that the stiffest mode of the part has the given
+        // damping ratio.
         let t = self.transform();
         let m = self.mass_matrix();
-        let kr = t.transpose() * &k * &t;
-        let omega_max = max_frequency(&m, &kr).unwrap_or(0.0);
-        self.spine_beta = if omega_max > 0.0 { 2.0 * sp.damping_ratio / omega_max } else { 0.0 };
-        let scale = k.amax();
-        self.spine = (0..n)
-            .flat_map(|r| (0..n).map(move |c| (r, c)))
+        let to_gen = |k: &DMatrix<f64>| t.transpose() * k * &t;
+        let (kt, kb) = (to_gen(&k_torsion), to_gen(&(&k - &k_torsion)));
+        let beta = |k: &DMatrix<f64>| match max_frequency(&m, k) {
+            Some(w) if w > 0.0 => 2.0 * sp.damping_ratio / w,
+            _ => 0.0,
+        };
+        // The torsion's β from the chain of section rolls about the spine (inertia I + m·Z_G²),
+        // the same for both chassis models.
+        let ns = self.n_sec;
+        let m_roll = DMatrix::from_fn(ns, ns, |a, b| {
+            if a == b { self.params.sections[a].roll_inertia + self.params.sections[a].mass * zg * zg } else { 0.0 }
+        });
+        let k_roll = DMatrix::from_fn(ns, ns, |a, b| k_torsion[(SECTION_DOF * a + 3, SECTION_DOF * b + 3)]);
+        let beta_t = match max_frequency(&m_roll, &k_roll) {
+            Some(w) if w > 0.0 => 2.0 * sp.damping_ratio / w,
+            _ => 0.0,
+        };
+        let beta_b = beta(&(&kt + &kb));
+        let scale = (&kt + &kb).amax();
+        let nd = self.ndof;
+        self.spine = (0..nd)
+            .flat_map(|r| (0..nd).map(move |c| (r, c)))
             .filter_map(|(r, c)| {
-                let v = k[(r, c)];
-                (v.abs() > 1e-13 * scale).then_some((r, c, v))
+                let (vt, vb) = (kt[(r, c)], kb[(r, c)]);
+                (vt.abs() + vb.abs() > 1e-13 * scale).then_some((r, c, vt + vb, beta_t * vt + beta_b * vb))
             })
             .collect();
         if self.params.chassis == Chassis::Rigid {
@@ -704,14 +792,15 @@ impl TrailerModel {
     pub fn cg_nominal(&self, j: usize) -> Vector3<f64> {
         self.cg_nominal[j]
     }
-    /// Position of section j's centre of mass relative to the ship's motion reference point,
-    /// in trailer axes, for a state. m.
-    pub fn cg_from_ship_reference(&self, state: &State, j: usize) -> Vector3<f64> {
-        let mut sec = vec![0.0; SECTION_DOF * self.n_sec];
+    /// Position of section j's centre of mass in the trailer frame for a state, m.
+    pub fn cg_in_trailer(&self, state: &State, j: usize) -> Vector3<f64> {
+        let mut sec = vec![0.0; SEC * self.n_sec];
         self.expand(&state.q, &mut sec);
+        self.cg_nominal[j] + Vector3::new(sec[SEC * j], sec[SEC * j + 1], sec[SEC * j + 2])
+    }
+    /// The trailer-frame origin relative to the ship's motion reference point, in trailer axes, m.
+    pub fn origin_in_trailer(&self) -> Vector3<f64> {
         self.origin_in_trailer
-            + self.cg_nominal[j]
-            + Vector3::new(sec[SECTION_DOF * j], sec[SECTION_DOF * j + 1], sec[SECTION_DOF * j + 2])
     }
     /// Rotation taking ship-axes vectors into trailer axes.
     pub fn trailer_from_ship(&self) -> Rotation3<f64> {
@@ -747,4 +836,45 @@ pub fn modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Option<(Vec<f64>, DMatrix<f6
         shapes.set_column(c, &phi);
     }
     Some((freqs, shapes))
+}
+
+/// Orientation of a section, `R = Rz(ψ)·Ry(α)·Rx(θ)`, with the axes of its roll and pitch.
+#[derive(Clone, Copy, Debug)]
+struct SectionRotation {
+    st: f64,
+    ct: f64,
+    sa: f64,
+    ca: f64,
+    sp: f64,
+    cp: f64,
+    /// Axis of the section's roll: `Rz(ψ)·Ry(α)·x̂`.
+    e_roll: Vector3<f64>,
+    /// Axis of its pitch: `Rz(ψ)·ŷ`.
+    e_pitch: Vector3<f64>,
+}
+
+impl SectionRotation {
+    #[inline]
+    fn new(roll: f64, pitch: f64, yaw: f64) -> Self {
+        let (st, ct) = roll.sin_cos();
+        let (sa, ca) = pitch.sin_cos();
+        let (sp, cp) = yaw.sin_cos();
+        Self {
+            st,
+            ct,
+            sa,
+            ca,
+            sp,
+            cp,
+            e_roll: Vector3::new(cp * ca, sp * ca, -sa),
+            e_pitch: Vector3::new(-sp, cp, 0.0),
+        }
+    }
+
+    #[inline]
+    fn apply(&self, b: &Vector3<f64>) -> Vector3<f64> {
+        let (y1, z1) = (b.y * self.ct - b.z * self.st, b.y * self.st + b.z * self.ct);
+        let (x2, z2) = (b.x * self.ca + z1 * self.sa, -b.x * self.sa + z1 * self.ca);
+        Vector3::new(x2 * self.cp - y1 * self.sp, x2 * self.sp + y1 * self.cp, z2)
+    }
 }
