@@ -5,7 +5,7 @@
 mod common;
 
 use common::{advance, paper, run_collect};
-use lashsim_model::{Chassis, Outputs, Simulator};
+use lashsim_model::{Outputs, Simulator};
 use lashsim_seakeeping::{Harmonic, HarmonicDof, MotionSource, Ramp, ShipKinematics, ShipMotion, StaticAttitude, dof};
 use nalgebra::Vector3;
 
@@ -111,4 +111,347 @@ fn static_heel_and_trim_balance_the_weight() {
             }
         }
     }
+}
+
+/// Overrides that turn every damper and friction off, with the lashings pretensioned so that
+/// they stay taut: a smooth conservative system.
+fn conservative(chassis: &str, substeps: usize, pretension_kn: f64) -> Vec<String> {
+    let mut o = vec![
+        format!("trailer.chassis={chassis}"),
+        format!("solver.substeps={substeps}"),
+        "trailer.spine.damping_ratio=0".into(),
+    ];
+    for i in 0..2 {
+        for f in ["damping_kn_s_per_m", "tangential_damping_kn_s_per_m", "friction_coefficient"] {
+            o.push(format!("trailer.supports[{i}].{f}=0"));
+        }
+    }
+    for i in 0..8 {
+        o.push(format!("lashings[{i}].damping_kn_s_per_m=0"));
+        o.push(format!("lashings[{i}].pretension_kn={pretension_kn}"));
+    }
+    o
+}
+
+fn built_from(o: &[String]) -> lashsim_scenario::Built {
+    let refs: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
+    paper(&refs)
+}
+
+/// A kick: every coordinate gets a small velocity.
+fn kicked(sim: &mut Simulator, scale: f64) {
+    let mut st = sim.state().clone();
+    for (i, v) in st.v.iter_mut().enumerate() {
+        *v = scale * (0.5 + 0.1 * i as f64) * if i % 2 == 0 { 1.0 } else { -1.0 };
+    }
+    sim.set_state(st);
+}
+
+/// Energy at every step of a still-ship run from a kicked state.
+fn energy_history(built: &lashsim_scenario::Built, steps: u64, kick: f64) -> Vec<f64> {
+    let mut sim = Simulator::new(built.model.clone());
+    kicked(&mut sim, kick);
+    let still = ShipMotion::still(0.0);
+    let mut e = vec![built.model.energy(sim.state(), &still)];
+    for k in 0..steps {
+        let (a, b) = (ShipMotion::still(k as f64 * built.step), ShipMotion::still((k + 1) as f64 * built.step));
+        sim.advance(&a, &b, built.substeps).unwrap();
+        e.push(built.model.energy(sim.state(), &still));
+    }
+    e
+}
+
+/// Acceptance 3a: with damping on, the mechanical energy never increases after a kick.
+#[test]
+fn energy_never_increases_with_damping() {
+    for (chassis, substeps) in both_chassis() {
+        let set_chassis = format!("trailer.chassis={chassis}");
+        // Pretension keeps the lashings taut; friction stays on: the stick springs store
+        // energy and sliding dissipates it.
+        let pre: Vec<String> = (0..8).map(|i| format!("lashings[{i}].pretension_kn=20")).collect();
+        let mut o = vec![set_chassis.as_str(), substeps];
+        o.extend(pre.iter().map(|s| s.as_str()));
+        let built = paper(&o);
+        let e = energy_history(&built, 1000, 0.05);
+        let e0 = e[0];
+        let kinetic0 = e0 - built.model.energy(&built.model.initial_state(), &ShipMotion::still(0.0));
+        assert!(kinetic0 > 10.0, "the kick must inject energy: {kinetic0} J");
+        let mut worst = 0.0f64;
+        for w in e.windows(2) {
+            worst = worst.max(w[1] - w[0]);
+        }
+        // Round-off on a total of ~1e6 J (gravity is measured from the deck) is ~1e-9 J.
+        assert!(worst <= 1e-7 * kinetic0, "{chassis}: energy rose by {worst} J in a step (kick {kinetic0} J)");
+        let last = *e.last().unwrap() - (e0 - kinetic0);
+        assert!(last < 0.5 * kinetic0, "{chassis}: the kick's energy should decay, {last} J of {kinetic0} J left");
+    }
+}
+
+/// Acceptance 3b: without damping and friction, energy is conserved to the integrator's
+/// error, and that error falls with the step at the method's order.
+///
+/// RK4 is fourth order in the state. Its energy error on a linear(ised) undamped system is
+/// one order higher: the amplification factor on an oscillator of frequency ω satisfies
+/// `|R(iωh)|² = 1 − (ωh)⁶/72 + O(h⁸)`, so over a fixed time the energy drifts by O(h⁵).
+/// The test measures both orders.
+#[test]
+fn energy_and_state_errors_fall_at_rk4_order() {
+    // Steps chosen so that ω_max·h is at most about 0.25 at the coarsest step: the asymptotic regime
+    // for every mode, including the flexible spine's stiffest (ω ≈ 1.4e4 rad/s).
+    for (chassis, base, steps) in [("rigid", 4usize, 200u64), ("flexible", 600, 30)] {
+        let run = |m: usize| {
+            let built = built_from(&conservative(chassis, base * m, 30.0));
+            let e = energy_history(&built, steps, 0.02);
+            let kick = e[0] - built.model.energy(&built.model.initial_state(), &ShipMotion::still(0.0));
+            // Largest energy error relative to the energy the kick put in.
+            let err = e.iter().map(|x| (x - e[0]).abs()).fold(0.0, f64::max) / kick;
+            let mut sim = Simulator::new(built.model.clone());
+            kicked(&mut sim, 0.02);
+            advance(&mut sim, &MotionSource::Still, built.step, built.substeps, steps);
+            (err, sim.state().q.clone())
+        };
+        let (_, reference) = run(16);
+        let mut energy = Vec::new();
+        let mut state = Vec::new();
+        for m in [1usize, 2, 4] {
+            let (e, q) = run(m);
+            energy.push(e);
+            state.push(q.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
+        }
+        let order = |v: &[f64]| v.windows(2).map(|w| (w[0] / w[1]).log2()).collect::<Vec<_>>();
+        let (oe, os) = (order(&energy), order(&state));
+        eprintln!("{chassis}: relative energy errors {energy:?}, orders {oe:.3?}; state errors {state:?} m, orders {os:.3?}");
+        assert!(energy[0] < 1e-2, "{chassis}: energy error {} of the kick's energy", energy[0]);
+        for o in &os {
+            assert!((o - 4.0).abs() < 0.3, "{chassis}: state error order {o} ({state:?})");
+        }
+        for o in &oe {
+            assert!((o - 5.0).abs() < 0.3, "{chassis}: energy error order {o} ({energy:?})");
+        }
+    }
+}
+
+/// Acceptance 4: a lashing never pushes; the roll slackens lashing L1, and it carries
+/// nothing while slack.
+#[test]
+fn lashings_never_push() {
+    let built = paper(&["solver.duration_s=40"]);
+    let (_, outs) = run_collect(&built, &built.motion, built.steps);
+    let (mut slack_steps, mut taut_steps) = (0, 0);
+    for o in &outs {
+        for l in &o.lashings {
+            assert!(l.tension >= 0.0);
+            if l.elongation <= 0.0 {
+                assert_eq!(l.tension, 0.0);
+                assert!(l.slack);
+            }
+            assert!(l.force.iter().all(|f| f.is_finite()));
+        }
+        let l1 = &o.lashings[0];
+        if l1.elongation < 0.0 {
+            slack_steps += 1;
+            assert_eq!(l1.force, [0.0, 0.0, 0.0]);
+        } else if l1.tension > 1e3 {
+            taut_steps += 1;
+        }
+    }
+    assert!(slack_steps > 100 && taut_steps > 100, "L1 slack {slack_steps}, taut {taut_steps} steps");
+}
+
+fn harmonic_roll(amplitude_deg: f64, period: f64) -> MotionSource {
+    let mut dofs = [None; 6];
+    dofs[dof::ROLL] = Some(HarmonicDof { amplitude: amplitude_deg.to_radians(), period, phase: 0.0 });
+    MotionSource::Harmonic(Harmonic { dofs, ramp: Ramp { duration: period } })
+}
+
+/// Acceptance 5a: with every lashing taut, the response scales linearly with the excitation.
+#[test]
+fn small_roll_response_is_linear() {
+    let pre: Vec<String> = (0..8).map(|i| format!("lashings[{i}].pretension_kn=30")).collect();
+    let refs: Vec<&str> = pre.iter().map(|s| s.as_str()).collect();
+    let built = paper(&refs);
+    let period = 9.25;
+    let steps = (8.0 * period / built.step) as u64;
+    let tail = (2.0 * period / built.step) as usize;
+    let amplitude = |deg: f64| {
+        let (_, outs) = run_collect(&built, &harmonic_roll(deg, period), steps);
+        let t: Vec<f64> = outs[outs.len() - tail..].iter().map(|o| o.lashings[0].tension).collect();
+        let (lo, hi) = t.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        assert!(lo > 0.0, "L1 must stay taut");
+        (hi - lo) / 2.0
+    };
+    let (a1, a2) = (amplitude(0.5), amplitude(1.0));
+    eprintln!("L1 tension amplitude: {a1:.2} N at 0.5°, {a2:.2} N at 1°, ratio {:.5}", a2 / a1);
+    assert!(a1 > 100.0, "response {a1} N");
+    assert!((a2 / a1 / 2.0 - 1.0).abs() < 0.01, "doubling the roll changed L1's tension amplitude by {}", a2 / a1);
+}
+
+/// Acceptance 5b: free-vibration frequencies in the simulation match the eigenvalues of the
+/// linearised model.
+#[test]
+fn free_vibration_matches_linearised_eigenvalues() {
+    for (chassis, substeps) in [("rigid", 10usize), ("flexible", 80)] {
+        let built = built_from(&conservative(chassis, substeps, 30.0));
+        let model = &built.model;
+        let eq = model.initial_state();
+        let lin = model.linearise(&eq);
+        let (freqs, shapes) = lin.modes().unwrap();
+        let m = &lin.mass;
+        for k in [0usize, 1, 2, 3, 5] {
+            let omega = freqs[k];
+            let phi = shapes.column(k).into_owned();
+            let mut st = eq.clone();
+            let scale = 1e-4 / phi.amax();
+            for (q, p) in st.q.iter_mut().zip(phi.iter()) {
+                *q += scale * p;
+            }
+            let mut sim = Simulator::with_state(model.clone(), st);
+            // Modal coordinate η = φᵀ·M·(q − q_eq), sampled every step for 12 periods.
+            let periods = 12.0;
+            let steps = (periods * std::f64::consts::TAU / omega / built.step).ceil() as u64;
+            let mut crossings = Vec::new();
+            let mut prev = (0.0, scale);
+            for s in 1..=steps {
+                advance(&mut sim, &MotionSource::Still, built.step, built.substeps, 1);
+                let dq = nalgebra::DVector::from_iterator(eq.q.len(), sim.state().q.iter().zip(&eq.q).map(|(a, b)| a - b));
+                let eta = (phi.transpose() * m * dq)[0];
+                let t = s as f64 * built.step;
+                if prev.1 > 0.0 && eta <= 0.0 || prev.1 < 0.0 && eta >= 0.0 {
+                    crossings.push(prev.0 + (t - prev.0) * prev.1 / (prev.1 - eta));
+                }
+                prev = (t, eta);
+            }
+            let n = crossings.len();
+            assert!(n >= 10, "{chassis} mode {k}: {n} crossings");
+            let half_period = (crossings[n - 1] - crossings[0]) / (n - 1) as f64;
+            let omega_sim = std::f64::consts::PI / half_period;
+            eprintln!("{chassis} mode {k}: linearised {omega:.3} rad/s, simulated {omega_sim:.3} rad/s");
+            assert!((omega_sim / omega - 1.0).abs() < 0.01, "{chassis} mode {k}: {omega_sim} vs {omega} rad/s");
+        }
+    }
+}
+
+/// Acceptance 6: as the spine stiffens, the flexible model's lashing forces converge to the
+/// rigid chassis'; at the default stiffness they agree within 1 %.
+#[test]
+fn flexible_chassis_converges_to_rigid() {
+    let peaks = |o: &[&str]| {
+        let built = paper(o);
+        let mut p = vec![0.0f64; 8];
+        lashsim::run::run(&built, 2000, |_, _, _, out| {
+            for (x, l) in p.iter_mut().zip(&out.lashings) {
+                *x = x.max(l.tension);
+            }
+        })
+        .unwrap();
+        p
+    };
+    let rigid = peaks(&[]);
+    let mut devs = Vec::new();
+    for (ei, substeps) in [(200.0, 8), (2000.0, 20), (20000.0, 60), (200000.0, 185)] {
+        let (a, b, c) = (
+            format!("trailer.spine.bending_stiffness_mn_m2={ei}"),
+            format!("trailer.spine.axial_stiffness_mn={ei}"),
+            format!("solver.substeps={substeps}"),
+        );
+        let flex = peaks(&["trailer.chassis=flexible", &a, &b, &c]);
+        let dev = flex.iter().zip(&rigid).map(|(f, r)| ((f - r) / r).abs()).fold(0.0, f64::max);
+        eprintln!("EI = EA = {ei:>8} MN(m²): largest difference in peak lashing tension {:.2} %", 100.0 * dev);
+        devs.push((ei, dev));
+    }
+    for w in devs.windows(2) {
+        assert!(w[1].1 < w[0].1, "no convergence: {devs:?}");
+    }
+    let default = devs.iter().find(|d| d.0 == 20000.0).unwrap().1;
+    assert!(default < 0.01, "default spine differs by {default}");
+}
+
+/// Acceptance 7: two runs of one scenario are bit-identical.
+#[test]
+fn runs_are_bit_identical() {
+    let built = paper(&["solver.duration_s=20"]);
+    let collect = || {
+        let mut bits = Vec::new();
+        lashsim::run::run(&built, built.steps, |_, _, sim, out| {
+            bits.extend(sim.state().q.iter().chain(&sim.state().v).map(|x| x.to_bits()));
+            for l in &out.lashings {
+                bits.extend([l.tension, l.length, l.force[0], l.force[1], l.force[2]].map(f64::to_bits));
+            }
+            for c in &out.contacts {
+                bits.extend([c.normal, c.friction[0], c.friction[1]].map(f64::to_bits));
+            }
+        })
+        .unwrap();
+        bits
+    };
+    let (a, b) = (collect(), collect());
+    assert_eq!(a.len(), b.len());
+    assert!(a == b, "the two runs differ");
+}
+
+/// Acceptance 8: for roll (or pitch) alone the load on a mass is the paper's eqs 25–30
+/// (31–36), corrected as docs/model.md derives them.
+#[test]
+fn roll_and_pitch_loads_match_the_papers_equations() {
+    let built = paper(&[]);
+    let model = &built.model;
+    let zero = Vector3::zeros();
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
+    for (phi, dphi, ddphi) in [(0.2, 0.1, -0.3), (-0.35, -0.2, 0.15), (0.05, 0.4, 0.6)] {
+        let mut m = ShipMotion::still(0.0);
+        (m.disp[dof::ROLL], m.vel[dof::ROLL], m.acc[dof::ROLL]) = (phi, dphi, ddphi);
+        let load = model.frame_load_of(&m);
+        for j in 0..model.n_sections() {
+            let p = model.cg_nominal(j);
+            let r = model.origin_in_trailer() + p; // from the centre of roll, ship axes
+            let f = load.specific_force(&p, &zero);
+            let mass = model.params().sections[j].mass;
+            // Eqs 25–30 with r₁ = |(r_y, r_z)|, r_y = r₁ cos β, r_z = r₁ sin β, ξ = 0.
+            let r1 = (r.y * r.y + r.z * r.z).sqrt();
+            let beta = r.z.atan2(r.y);
+            let t_ry = mass * r1 * ddphi * beta.sin();
+            let c_ry = mass * r1 * dphi * dphi * beta.cos();
+            let t_rz = mass * r1 * ddphi * beta.cos();
+            let c_rz = mass * r1 * dphi * dphi * beta.sin();
+            let r_ry = -mass * G * phi.sin() + t_ry + c_ry;
+            let r_rz = mass * G * phi.cos() + t_rz - c_rz; // positive down on the deck
+            assert!(rel(mass * f.y, r_ry) < 1e-9, "R_Ry {} vs {r_ry}", mass * f.y);
+            assert!(rel(-mass * f.z, r_rz) < 1e-9, "R_Rz {} vs {r_rz}", -mass * f.z);
+            assert!(f.x.abs() < 1e-12);
+        }
+    }
+    for (xi, dxi, ddxi) in [(0.05, 0.08, -0.1), (-0.03, -0.05, 0.2)] {
+        let mut m = ShipMotion::still(0.0);
+        (m.disp[dof::PITCH], m.vel[dof::PITCH], m.acc[dof::PITCH]) = (xi, dxi, ddxi);
+        let load = model.frame_load_of(&m);
+        for j in 0..model.n_sections() {
+            let p = model.cg_nominal(j);
+            let r = model.origin_in_trailer() + p;
+            let f = load.specific_force(&p, &zero);
+            let mass = model.params().sections[j].mass;
+            // Eqs 31–36 with r₂ = |(r_x, r_z)|, r_x = r₂ cos δ, r_z = r₂ sin δ, φ = 0.
+            let r2 = (r.x * r.x + r.z * r.z).sqrt();
+            let delta = r.z.atan2(r.x);
+            let t_pz = mass * r2 * ddxi * delta.cos();
+            let t_px = mass * r2 * ddxi * delta.sin();
+            let c_px = mass * r2 * dxi * dxi * delta.cos();
+            let c_pz = mass * r2 * dxi * dxi * delta.sin();
+            let r_pz = mass * G * xi.cos() - t_pz - c_pz; // positive down on the deck
+            let r_px = mass * G * xi.sin() - t_px + c_px; // eq 32 with g·sin ξ
+            assert!(rel(-mass * f.z, r_pz) < 1e-9, "R_Pz {} vs {r_pz}", -mass * f.z);
+            assert!(rel(mass * f.x, r_px) < 1e-9, "R_Px {} vs {r_px}", mass * f.x);
+            assert!(f.y.abs() < 1e-12);
+        }
+    }
+    // The vector field itself against the seakeeping crate's independent evaluation.
+    let mut m = ShipMotion::still(0.0);
+    m.disp[3..6].copy_from_slice(&[0.1, -0.05, 0.02]);
+    m.vel[3..6].copy_from_slice(&[0.05, 0.02, -0.01]);
+    m.acc[3..6].copy_from_slice(&[-0.2, 0.1, 0.03]);
+    let kin = ShipKinematics::from_motion(&m, G);
+    let load = model.frame_load_of(&m);
+    let p = model.cg_nominal(2);
+    let a = load.specific_force(&p, &zero);
+    let b = kin.specific_force_at(&(model.origin_in_trailer() + p));
+    assert!((a - b).norm() < 1e-9 * b.norm());
 }
