@@ -220,7 +220,9 @@ fn energy_and_state_errors_fall_at_rk4_order() {
         }
         let order = |v: &[f64]| v.windows(2).map(|w| (w[0] / w[1]).log2()).collect::<Vec<_>>();
         let (oe, os) = (order(&energy), order(&state));
-        eprintln!("{chassis}: relative energy errors {energy:?}, orders {oe:.3?}; state errors {state:?} m, orders {os:.3?}");
+        eprintln!(
+            "{chassis}: relative energy errors {energy:?}, orders {oe:.3?}; state errors {state:?} m, orders {os:.3?}"
+        );
         assert!(energy[0] < 1e-2, "{chassis}: energy error {} of the kick's energy", energy[0]);
         for o in &os {
             assert!((o - 4.0).abs() < 0.3, "{chassis}: state error order {o} ({state:?})");
@@ -313,7 +315,8 @@ fn free_vibration_matches_linearised_eigenvalues() {
             let mut prev = (0.0, scale);
             for s in 1..=steps {
                 advance(&mut sim, &MotionSource::Still, built.step, built.substeps, 1);
-                let dq = nalgebra::DVector::from_iterator(eq.q.len(), sim.state().q.iter().zip(&eq.q).map(|(a, b)| a - b));
+                let dq =
+                    nalgebra::DVector::from_iterator(eq.q.len(), sim.state().q.iter().zip(&eq.q).map(|(a, b)| a - b));
                 let eta = (phi.transpose() * m * dq)[0];
                 let t = s as f64 * built.step;
                 if prev.1 > 0.0 && eta <= 0.0 || prev.1 < 0.0 && eta >= 0.0 {

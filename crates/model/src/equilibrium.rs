@@ -29,6 +29,11 @@ pub(crate) fn solve_static(
             return Ok(q);
         }
         let j = jacobian(model, &q, anchors, load, law, Only::All, &mut ws);
+        // A column of zeros: nothing resists that coordinate.
+        let scale = j.amax();
+        if let Some(k) = (0..n).find(|&k| j.column(k).amax() <= 1e-12 * scale) {
+            return Err(ModelError::Unrestrained { dof: model.dof_name(k) });
+        }
         let dq = j
             .lu()
             .solve(&DVector::from_column_slice(&f))
@@ -55,7 +60,7 @@ fn jacobian(
     let mut qp = q.to_vec();
     let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
     for k in 0..n {
-        let h = if model.dof_is_angle(k) { 1e-7 } else { 1e-7 };
+        let h = 1e-7;
         qp[k] = q[k] + h;
         model.forces_into(&qp, anchors, load, law, only, ws, &mut fp);
         qp[k] = q[k] - h;
@@ -104,19 +109,23 @@ pub const RK4_IMAGINARY_LIMIT: f64 = 2.0 * std::f64::consts::SQRT_2;
 impl TrailerModel {
     /// Linearise about `state` with the ship still (friction anchors as in the state).
     pub fn linearise(&self, state: &State) -> Linearised {
+        self.linearise_with(state, LashingLaw::Spring)
+    }
+
+    fn linearise_with(&self, state: &State, law: LashingLaw) -> Linearised {
         let load = self.frame_load_of(&ShipMotion::still(0.0));
         let mut ws = self.workspace();
-        let stiffness = -jacobian(self, &state.q, &state.anchors, &load, LashingLaw::Spring, Only::All, &mut ws);
+        let stiffness = -jacobian(self, &state.q, &state.anchors, &load, law, Only::All, &mut ws);
         let n = self.ndof();
         let mut damping = DMatrix::zeros(n, n);
         let mut v = state.v.clone();
         let h = 1e-6;
         for k in 0..n {
             v[k] = state.v[k] + h;
-            self.generalised_forces(&state.q, &v, &state.anchors, &load, LashingLaw::Spring, Only::All, &mut ws, None);
+            self.generalised_forces(&state.q, &v, &state.anchors, &load, law, Only::All, &mut ws, None);
             let fp = ws_red(&ws);
             v[k] = state.v[k] - h;
-            self.generalised_forces(&state.q, &v, &state.anchors, &load, LashingLaw::Spring, Only::All, &mut ws, None);
+            self.generalised_forces(&state.q, &v, &state.anchors, &load, law, Only::All, &mut ws, None);
             let fm = ws_red(&ws);
             v[k] = state.v[k];
             for i in 0..n {
@@ -127,10 +136,11 @@ impl TrailerModel {
     }
 
     /// The stiffest mode at the settled state, which element it belongs to, and the
-    /// largest stable RK4 step.
+    /// largest stable RK4 step. Every lashing counts as taut, even one set up without
+    /// pretension, since it is taut whenever it carries load.
     pub fn stability(&self) -> Stability {
         let state = self.initial_state();
-        let lin = self.linearise(&state);
+        let lin = self.linearise_with(&state, LashingLaw::Bilateral);
         let Some((freqs, shapes)) = lin.modes() else {
             return Stability { omega_max: f64::INFINITY, stiffest: "the model".into(), max_step: 0.0 };
         };
@@ -148,8 +158,8 @@ impl TrailerModel {
         let (qp, qm) = (shifted(eps), shifted(-eps));
         let mut best = (f64::NEG_INFINITY, String::from("the model"));
         for (only, name) in self.element_names() {
-            self.forces_into(&qp, &state.anchors, &load, LashingLaw::Spring, only, &mut ws, &mut fp);
-            self.forces_into(&qm, &state.anchors, &load, LashingLaw::Spring, only, &mut ws, &mut fm);
+            self.forces_into(&qp, &state.anchors, &load, LashingLaw::Bilateral, only, &mut ws, &mut fp);
+            self.forces_into(&qm, &state.anchors, &load, LashingLaw::Bilateral, only, &mut ws, &mut fm);
             let energy: f64 = (0..n).map(|i| -mode[i] * (fp[i] - fm[i]) / (2.0 * eps)).sum();
             if energy > best.0 {
                 best = (energy, name);

@@ -14,6 +14,14 @@ pub enum ModelError {
     /// The mass matrix is not positive definite.
     #[error("the mass matrix is singular: every section needs positive mass and inertias")]
     SingularMass,
+    /// Some direction has no stiffness at all on a level deck, so no equilibrium is defined.
+    #[error(
+        "the trailer is not held in every direction on a level still deck ({dof} has no restraint): give the supports friction or the lashings pretension"
+    )]
+    Unrestrained {
+        /// A coordinate along which nothing holds the trailer.
+        dof: String,
+    },
     /// No static equilibrium was found on a level still deck.
     #[error(
         "the trailer finds no static equilibrium on a level deck (residual {residual:.3e} N after {iterations} Newton iterations): check that the supports carry it"

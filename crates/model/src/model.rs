@@ -84,6 +84,8 @@ pub(crate) enum LashingLaw {
     Spring,
     /// A constant tension equal to the pretension, for setting the lashings up.
     Pretension,
+    /// Springs that also push: every lashing as stiff as when taut, for sizing the step.
+    Bilateral,
 }
 
 /// Which force elements to include (the whole model, or one element to size it).
@@ -477,6 +479,7 @@ impl TrailerModel {
             let tension = match law {
                 LashingLaw::Spring => lashing_tension(l.k, l.c, l.rest_length, length, length_rate),
                 LashingLaw::Pretension => self.params.lashings[i].pretension,
+                LashingLaw::Bilateral => l.k * (length - l.rest_length) + l.c * length_rate,
             };
             let force = span * (tension / length);
             apply(sec_f, l.section, &rot, &r, &force);

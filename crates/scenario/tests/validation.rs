@@ -1,0 +1,175 @@
+//! Bad scenarios are refused with the file, the line or field, and the reason.
+
+use lashsim_scenario::{PAPER_SCENARIO, Scenario, ScenarioError};
+
+/// The paper scenario with the first occurrence of `from` replaced by `to`.
+fn edited(from: &str, to: &str) -> String {
+    assert!(PAPER_SCENARIO.contains(from), "test edit not found: {from}");
+    PAPER_SCENARIO.replacen(from, to, 1)
+}
+
+fn refused(text: &str) -> ScenarioError {
+    match Scenario::parse(text, "case.toml", &[]) {
+        Ok(_) => panic!("accepted a bad scenario"),
+        Err(e) => e,
+    }
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).expect("needle in text") + 1
+}
+
+#[test]
+fn the_embedded_scenario_is_valid_and_builds() {
+    let s = Scenario::paper();
+    assert_eq!(s.lashings.len(), 8);
+    assert_eq!(s.trailer.sections.len(), 6);
+    let built = s.build("paper").expect("builds");
+    // Table 5: R_L = 1.154 m (nominal, unloaded geometry).
+    let total: f64 = s.trailer.sections.iter().map(|x| x.mass_t).sum();
+    assert_eq!(total, 30.0);
+    assert!(built.steps > 0);
+}
+
+#[test]
+fn the_shipped_file_equals_the_embedded_scenario() {
+    let file = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml")).unwrap();
+    assert_eq!(file, PAPER_SCENARIO);
+}
+
+#[test]
+fn a_round_trip_through_toml_keeps_every_field() {
+    let s = Scenario::paper();
+    let again = Scenario::parse(&s.to_toml(), "again.toml", &[]).unwrap();
+    assert_eq!(s, again);
+}
+
+#[test]
+fn unknown_key_names_line_and_key() {
+    let text = edited("mass_t = 10.0", "mas_t = 10.0");
+    let e = refused(&text);
+    let msg = e.to_string();
+    assert!(msg.starts_with("case.toml:"), "{msg}");
+    assert!(msg.contains("unknown field `mas_t`"), "{msg}");
+    assert_eq!(e.position.unwrap().0, line_of(&text, "mas_t"), "{msg}");
+}
+
+#[test]
+fn missing_field_is_named() {
+    let text = edited("stiffness_mn_per_m = 8.0\n", "");
+    let msg = refused(&text).to_string();
+    assert!(msg.contains("missing field `stiffness_mn_per_m`"), "{msg}");
+    assert!(msg.starts_with("case.toml:"), "{msg}");
+}
+
+#[test]
+fn wrong_type_is_refused() {
+    let msg = refused(&edited("mass_t = 10.0", "mass_t = \"ten\"")).to_string();
+    assert!(msg.contains("invalid type") || msg.contains("expected"), "{msg}");
+}
+
+#[test]
+fn non_positive_mass_names_field_and_line() {
+    let text = edited("mass_t = 2.5", "mass_t = -2.5");
+    let e = refused(&text);
+    assert_eq!(e.field.as_deref(), Some("trailer.sections[1].mass_t"));
+    assert_eq!(e.position.unwrap().0, line_of(&text, "mass_t = -2.5"));
+    assert!(e.reason.contains("must be positive"), "{e}");
+    let msg = e.to_string();
+    assert!(msg.starts_with(&format!("case.toml:{}:", line_of(&text, "mass_t = -2.5"))), "{msg}");
+}
+
+#[test]
+fn non_positive_stiffness_is_refused() {
+    let e = refused(&edited("stiffness_mn_per_m = 8.0", "stiffness_mn_per_m = 0.0"));
+    assert_eq!(e.field.as_deref(), Some("lashings[0].stiffness_mn_per_m"));
+    let e = refused(&edited("stiffness_mn_per_m = 40.0", "stiffness_mn_per_m = -1.0"));
+    assert_eq!(e.field.as_deref(), Some("trailer.supports[0].stiffness_mn_per_m"));
+}
+
+#[test]
+fn non_finite_numbers_are_refused() {
+    for (from, to, field) in [
+        ("gm_m = 2.019", "gm_m = nan", "ship.gm_m"),
+        ("msl_kn = 98.1", "msl_kn = inf", "lashings[0].msl_kn"),
+        ("deck_point_m = [1.5, 1.5, 0.0]", "deck_point_m = [1.5, nan, 0.0]", "lashings[0].deck_point_m[1]"),
+    ] {
+        let e = refused(&edited(from, to));
+        assert_eq!(e.field.as_deref(), Some(field), "{e}");
+        assert!(e.reason.contains("finite"), "{e}");
+        assert!(e.position.is_some(), "{e}");
+    }
+}
+
+#[test]
+fn a_lashing_that_cannot_be_built_is_refused() {
+    // Deck point on the spar end.
+    let e = refused(&edited("deck_point_m = [1.5, 1.5, 0.0]", "deck_point_m = [1.0, 0.9, 0.85]"));
+    assert_eq!(e.field.as_deref(), Some("lashings[0].deck_point_m"));
+    assert!(e.reason.contains("cannot be built"), "{e}");
+    // Spar end below the deck.
+    let e = refused(&edited("spar_below_spine_m = 0.15", "spar_below_spine_m = 1.5"));
+    assert_eq!(e.field.as_deref(), Some("lashings[0].spar_below_spine_m"));
+    // A section that does not exist.
+    let e = refused(&edited("section = \"spar-1\"", "section = \"spar-9\""));
+    assert_eq!(e.field.as_deref(), Some("lashings[0].section"));
+    assert!(e.reason.contains("no section named `spar-9`"), "{e}");
+}
+
+#[test]
+fn a_step_too_large_for_the_stiffest_spring_names_it_and_the_largest_step() {
+    let s = Scenario::parse(PAPER_SCENARIO, "case.toml", &["solver.substeps=1".into(), "solver.step_s=0.05".into()])
+        .unwrap();
+    let e = s.build("case.toml").unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("solver.substeps"));
+    let msg = e.to_string();
+    assert!(msg.contains("too large for the stiffest spring, support 'trestle'"), "{msg}");
+    assert!(msg.contains("the largest stable step is"), "{msg}");
+    // The largest step it names is stable: rebuilding with the substeps it asks for works.
+    let need: usize = msg.rsplit("set solver.substeps to ").next().unwrap().split(' ').next().unwrap().parse().unwrap();
+    let ok =
+        Scenario::parse(PAPER_SCENARIO, "case.toml", &["solver.step_s=0.05".into(), format!("solver.substeps={need}")])
+            .unwrap();
+    ok.build("case.toml").expect("the suggested substeps are accepted");
+    // A stiffer lashing becomes the stiffest spring.
+    let o: Vec<String> =
+        (0..8).map(|i| format!("lashings[{i}].stiffness_mn_per_m=800")).chain(["solver.substeps=1".into()]).collect();
+    let e = Scenario::parse(PAPER_SCENARIO, "case.toml", &o).unwrap().build("case.toml").unwrap_err();
+    assert!(e.to_string().contains("stiffest spring, lashing '"), "{e}");
+}
+
+#[test]
+fn overrides_change_fields_and_bad_ones_are_refused() {
+    let s = Scenario::parse(
+        PAPER_SCENARIO,
+        "case.toml",
+        &["lashings[2].pretension_kn=12.5".into(), "trailer.chassis=flexible".into()],
+    )
+    .unwrap();
+    assert_eq!(s.lashings[2].pretension_kn, 12.5);
+    assert_eq!(s.trailer.chassis, lashsim_scenario::Chassis::Flexible);
+    let e = Scenario::parse(PAPER_SCENARIO, "case.toml", &["trailer.sections[0].mass_t=-1".into()]).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("trailer.sections[0].mass_t"));
+    assert!(e.reason.contains("set by --set"), "{e}");
+    let e = Scenario::parse(PAPER_SCENARIO, "case.toml", &["trailer.sections[9].mass_t=1".into()]).unwrap_err();
+    assert!(e.reason.contains("no index 9"), "{e}");
+    let e = Scenario::parse(PAPER_SCENARIO, "case.toml", &["trailer.spine.colour=3".into()]).unwrap_err();
+    assert!(e.reason.contains("unknown field `colour`"), "{e}");
+    let e = Scenario::parse(PAPER_SCENARIO, "case.toml", &["novalue".into()]).unwrap_err();
+    assert!(e.reason.contains("FIELD=VALUE"), "{e}");
+}
+
+#[test]
+fn a_position_outside_the_ship_is_refused() {
+    let e = refused(&edited("x_over_l = 0.9", "x_over_l = 1.2"));
+    assert_eq!(e.field.as_deref(), Some("placement.x_over_l"));
+    let e = refused(&edited("deck = \"main\"", "deck = \"poop\""));
+    assert!(e.reason.contains("no deck named `poop`"), "{e}");
+}
+
+#[test]
+fn a_syntax_error_names_the_line() {
+    let text = edited("gm_m = 2.019", "gm_m = = 2.019");
+    let e = refused(&text);
+    assert_eq!(e.position.unwrap().0, line_of(&text, "gm_m = ="), "{e}");
+}

@@ -1,0 +1,122 @@
+//! The `lashsim` command line at the process boundary.
+
+use std::process::Command;
+
+fn lashsim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_lashsim"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lashsim-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn simulate_writes_a_summary_json() {
+    let path = tmp("summary.json");
+    let out = lashsim().args(["simulate", "--duration", "2", "--summary-json"]).arg(&path).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("L1") && stdout.contains("trestle"), "{stdout}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(v["duration_s"].as_f64(), Some(2.0));
+    assert_eq!(v["steps"].as_u64(), Some(201));
+    let lashings = v["lashings"].as_array().unwrap();
+    assert_eq!(lashings.len(), 8);
+    for l in lashings {
+        for k in ["peak", "mean", "final"] {
+            assert!(l["tension_kn"][k].as_f64().unwrap() >= 0.0);
+        }
+        assert_eq!(l["msl_kn"].as_f64(), Some(98.1));
+        assert!(["port", "starboard"].contains(&l["side"].as_str().unwrap()));
+    }
+    assert_eq!(lashings[0]["id"], "L1");
+    let supports = v["supports"].as_array().unwrap();
+    assert_eq!(supports.len(), 2);
+    // The two supports carry the 30 t trailer: their mean reactions add up to about its weight
+    // (the lashings add a little downward pull and the ship's heave is zero).
+    let total: f64 = supports.iter().map(|s| s["reaction_kn"]["mean"].as_f64().unwrap()).sum();
+    assert!(total > 0.95 * 30.0 * 9.81 && total < 1.2 * 30.0 * 9.81, "{total}");
+}
+
+#[test]
+fn no_arguments_runs_the_default_simulation() {
+    let out = lashsim().output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("paper-0.9L-main-deck"));
+}
+
+#[test]
+fn scenario_prints_the_embedded_default() {
+    let out = lashsim().arg("scenario").output().unwrap();
+    assert!(out.status.success());
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml")).unwrap();
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), shipped);
+}
+
+#[test]
+fn set_overrides_a_field() {
+    let path = tmp("set.json");
+    let out = lashsim()
+        .args(["simulate", "--duration", "1", "--set", "lashings[0].pretension_kn=20", "--summary-json"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    // With the ship still at the start, L1 begins at its pretension of 20 kN.
+    assert!(v["lashings"][0]["tension_kn"]["peak"].as_f64().unwrap() >= 20.0);
+}
+
+#[test]
+fn bad_input_is_a_clear_error_not_a_panic() {
+    let missing = lashsim().args(["simulate", "no-such-file.toml"]).output().unwrap();
+    assert!(!missing.status.success());
+    let err = String::from_utf8_lossy(&missing.stderr);
+    assert!(err.contains("no-such-file.toml") && err.contains("cannot read"), "{err}");
+
+    let bad = tmp("bad.toml");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml")).unwrap();
+    std::fs::write(&bad, text.replacen("mass_t = 2.5", "mass_t = 0", 1)).unwrap();
+    let out = lashsim().arg("simulate").arg(&bad).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.toml:") && err.contains("trailer.sections[1].mass_t") && err.contains("must be positive"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+
+    let out = lashsim().args(["simulate", "--summary-json", "/nonexistent-dir/x.json"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write the summary"));
+}
+
+#[test]
+fn a_trailer_that_breaks_loose_stops_with_the_time_and_coordinate() {
+    // No lashings, little friction and a 15° heel: the trailer slides off to starboard.
+    let out = lashsim()
+        .args([
+            "simulate",
+            "--duration",
+            "60",
+            "--set",
+            "lashings=[]",
+            "--set",
+            "motion={ static = { heel_deg = 15.0, ramp_s = 2.0 } }",
+        ])
+        .args([
+            "--set",
+            "trailer.supports[0].friction_coefficient=0.05",
+            "--set",
+            "trailer.supports[1].friction_coefficient=0.05",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("ran away at t ="), "{err}");
+    assert!(err.contains("chassis y"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
