@@ -117,6 +117,16 @@ pub struct Workspace {
     sec_v: Vec<f64>,
     sec_f: Vec<f64>,
     red: Vec<f64>,
+    kin: Vec<SectionKin>,
+}
+
+/// A section's orientation, angular velocity, and centre of mass position and velocity.
+#[derive(Clone, Copy, Debug)]
+struct SectionKin {
+    rot: SectionRotation,
+    omega: Vector3<f64>,
+    cg: Vector3<f64>,
+    cg_vel: Vector3<f64>,
 }
 
 impl Workspace {
@@ -245,7 +255,19 @@ impl TrailerModel {
     /// A fresh workspace for [`Self::accelerations`].
     pub fn workspace(&self) -> Workspace {
         let n = SEC * self.n_sec;
-        Workspace { sec_q: vec![0.0; n], sec_v: vec![0.0; n], sec_f: vec![0.0; n], red: vec![0.0; self.ndof] }
+        let still = SectionKin {
+            rot: SectionRotation::new(0.0, 0.0, 0.0),
+            omega: Vector3::zeros(),
+            cg: Vector3::zeros(),
+            cg_vel: Vector3::zeros(),
+        };
+        Workspace {
+            sec_q: vec![0.0; n],
+            sec_v: vec![0.0; n],
+            sec_f: vec![0.0; n],
+            red: vec![0.0; self.ndof],
+            kin: vec![still; self.n_sec],
+        }
     }
 
     /// Name of generalised coordinate `i`, for messages.
@@ -419,22 +441,28 @@ impl TrailerModel {
         ws: &mut Workspace,
         mut out: Option<&mut Outputs>,
     ) {
-        let Workspace { sec_q, sec_v, sec_f, red } = ws;
+        let Workspace { sec_q, sec_v, sec_f, red, kin } = ws;
         self.expand(q, sec_q);
         self.expand(v, sec_v);
         sec_f.fill(0.0);
         let z_axis = Vector3::z();
 
-        // Per-section kinematics, shared by every element on the section.
-        // R = Rz(ψ)·Ry(α)·Rx(θ): the section rolls about the spine, which pitches and yaws.
-        let section = |j: usize| {
+        // Per-section kinematics, once per evaluation and shared by every element on the
+        // section. R = Rz(ψ)·Ry(α)·Rx(θ): the section rolls about the spine, which pitches and yaws.
+        for (j, k) in kin.iter_mut().enumerate() {
             let s = &sec_q[SEC * j..SEC * (j + 1)];
             let d = &sec_v[SEC * j..SEC * (j + 1)];
             let rot = SectionRotation::new(s[3], s[4], s[5]);
-            let omega = rot.e_roll * d[3] + rot.e_pitch * d[4] + z_axis * d[5];
-            let cg = self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]);
-            let cg_vel = Vector3::new(d[0], d[1], d[2]);
-            (rot, omega, cg, cg_vel)
+            *k = SectionKin {
+                rot,
+                omega: rot.e_roll * d[3] + rot.e_pitch * d[4] + z_axis * d[5],
+                cg: self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]),
+                cg_vel: Vector3::new(d[0], d[1], d[2]),
+            };
+        }
+        let section = |j: usize| {
+            let k = &kin[j];
+            (k.rot, k.omega, k.cg, k.cg_vel)
         };
         // Apply force `f` at offset `r` (from the centre of mass) on section j.
         let apply = |sec_f: &mut [f64], j: usize, rot: &SectionRotation, r: &Vector3<f64>, f: &Vector3<f64>| {
