@@ -44,7 +44,11 @@ fn rhs_cost(name: &str, b: &lashsim_scenario::Built) {
             t.elapsed().as_secs_f64() / n as f64
         })
         .collect();
-    println!("rhs/{name:<9} {:>8.1} ns per evaluation of the equations of motion ({} coordinates)", median(runs) * 1e9, model.ndof());
+    println!(
+        "rhs/{name:<9} {:>8.1} ns per evaluation of the equations of motion ({} coordinates)",
+        median(runs) * 1e9,
+        model.ndof()
+    );
 }
 
 fn realtime(name: &str, b: &lashsim_scenario::Built, simulated: f64) {

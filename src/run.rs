@@ -116,7 +116,8 @@ impl SummaryBuilder {
         Summary {
             scenario: name.to_string(),
             duration_s: self.t,
-            steps: self.steps,
+            // The first sample is the settled start, not a step.
+            steps: self.steps.saturating_sub(1),
             lashings: p
                 .lashings
                 .iter()

@@ -21,7 +21,7 @@ fn simulate_writes_a_summary_json() {
     assert!(stdout.contains("L1") && stdout.contains("trestle"), "{stdout}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(v["duration_s"].as_f64(), Some(2.0));
-    assert_eq!(v["steps"].as_u64(), Some(201));
+    assert_eq!(v["steps"].as_u64(), Some(200));
     let lashings = v["lashings"].as_array().unwrap();
     assert_eq!(lashings.len(), 8);
     for l in lashings {

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Runs every test of lashsim. Installs what the tests need first, so it works on a fresh clone.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
+
+log="$(mktemp)"
+trap 'rm -f "$log"' EXIT
+
+# Release profile: the physics tests integrate many steps, and the binary the end-to-end tests
+# run is the one `cargo build --release` makes (one target directory for all of it).
+set +e
+cargo test --release --workspace --lib --bins --tests 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+set -e
+
+# One closing line for the whole run, summed over every test binary.
+passed=$(grep -Eo '^test result: .* ([0-9]+) passed' "$log" | grep -Eo '[0-9]+ passed' | awk '{s+=$1} END {print s+0}')
+failed=$(grep -Eo '[0-9]+ failed;' "$log" | awk '{s+=$1} END {print s+0}')
+echo
+echo "lashsim: ${passed} passed, ${failed} failed"
+exit "$status"
