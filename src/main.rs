@@ -18,6 +18,8 @@ enum Command {
     Simulate(cmd::simulate::Args),
     /// Print the embedded default scenario (the paper's case).
     Scenario(cmd::scenario::Args),
+    /// The prescriptive Cargo Securing Manual check (IMO CSS Code, Annex 13).
+    Csm(cmd::csm::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -25,9 +27,18 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command.unwrap_or(Command::Simulate(cmd::simulate::Args::default())) {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Scenario(a) => cmd::scenario::run(a),
+        Command::Csm(a) => cmd::csm::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        // A closed pipe (`lashsim csm | head`) is not a failure of the command.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            std::process::ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             std::process::ExitCode::FAILURE

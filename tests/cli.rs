@@ -120,3 +120,40 @@ fn a_trailer_that_breaks_loose_stops_with_the_time_and_coordinate() {
     assert!(err.contains("chassis y"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn csm_json_has_forces_and_checks() {
+    let out = lashsim().args(["csm", "--method", "paper", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in ["x", "y", "z"] {
+        assert!(v["forces_kn"][k].as_f64().is_some());
+    }
+    assert!((v["forces_kn"]["y"].as_f64().unwrap() - 237.18).abs() < 1e-9);
+    let checks = v["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 6);
+    for c in checks {
+        for k in ["check", "side", "unit"] {
+            assert!(c[k].is_string(), "{k}");
+        }
+        for k in ["demand", "capacity"] {
+            assert!(c[k].is_f64(), "{k}");
+        }
+        assert!(c["ok"].is_boolean());
+        assert!(!c["lashings"].as_array().unwrap().is_empty());
+    }
+}
+
+#[test]
+fn csm_reads_cargo_unit_files_and_refuses_bad_arguments() {
+    let example = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml");
+    let out = lashsim().args(["csm", example, "--method", "alternative"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("Annex 13 §7.3"));
+    let out = lashsim().args(["csm", example, "--deck", "main"]).output().unwrap();
+    assert!(!out.status.success());
+    let out = lashsim().args(["csm", "--deck", "poop"]).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no deck named `poop`") && !err.contains("panicked"), "{err}");
+}

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod csm;
 pub mod scenario;
 pub mod simulate;
 

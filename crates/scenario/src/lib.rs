@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 mod convert;
+mod csm;
 mod locate;
 mod overrides;
 mod schema;

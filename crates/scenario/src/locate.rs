@@ -40,3 +40,13 @@ pub(crate) fn find(text: &str, path: &str) -> Option<(usize, usize)> {
     }
     span.map(|s| line_col(text, s.start))
 }
+
+/// Position of a field in a file on disk, if the file can be read.
+pub(crate) fn find_in_file(file: &str, path: &str) -> Option<(usize, usize)> {
+    let text = if file == crate::PAPER_SCENARIO_NAME {
+        crate::PAPER_SCENARIO.to_string()
+    } else {
+        std::fs::read_to_string(file).ok()?
+    };
+    find(&text, path)
+}

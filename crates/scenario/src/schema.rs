@@ -30,6 +30,34 @@ pub struct Scenario {
     /// Outputs.
     #[serde(default)]
     pub output: Output,
+    /// What the prescriptive check needs beyond the dynamic model.
+    pub csm: Option<Csm>,
+}
+
+/// `[csm]`: inputs of the prescriptive Cargo Securing Manual check that the dynamic model
+/// does not need. Every field is optional.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Csm {
+    /// Friction coefficient between unit and deck (default: the lowest of the supports').
+    pub friction_coefficient: Option<f64>,
+    /// Lever arm of stableness b, m: horizontal distance from the centre of gravity to the
+    /// tipping axis (default: the supports' largest half width).
+    pub tipping_lever_m: Option<f64>,
+    /// The unit's length, breadth and height, m, for the wind and sloshing areas.
+    pub length_m: Option<f64>,
+    /// m.
+    pub breadth_m: Option<f64>,
+    /// m.
+    pub height_m: Option<f64>,
+    /// Whether wind and sea sloshing act (default: on the on-deck levels).
+    pub weather_exposed: Option<bool>,
+    /// Vertical and horizontal securing angles for `--method paper`, degrees (Table 1 states
+    /// 45° and 45°); the other methods take the angles from the lashings' geometry.
+    pub paper_angles_deg: Option<[f64; 2]>,
+    /// Allow extrapolation beyond Tables 7 and 8.
+    #[serde(default)]
+    pub extrapolate: bool,
 }
 
 /// Principal particulars of the ship (Table 1) and its decks.
@@ -74,6 +102,8 @@ pub struct Deck {
     pub name: String,
     /// Height of the deck surface above the keel, m.
     pub height_above_keel_m: f64,
+    /// Stowage level for the prescriptive check (Annex 13 Table 1's rows).
+    pub stowage_level: Option<lashsim_csm::Level>,
 }
 
 /// Position of the trailer on the ship.

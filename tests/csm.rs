@@ -1,0 +1,245 @@
+//! The prescriptive Cargo Securing Manual check (issue 3).
+
+use lashsim_csm::{CargoUnit, Check, CsmError, Method, Report, check, parse_cargo_unit};
+use lashsim_scenario::Scenario;
+
+fn paper(deck: &str) -> Report {
+    let unit = Scenario::paper().cargo_unit("paper", Some(deck), true).unwrap();
+    check(&unit, Method::Paper).unwrap()
+}
+
+fn find<'a>(r: &'a Report, name: &str, side: &str) -> &'a Check {
+    r.checks.iter().find(|c| c.check == name && c.side == side).unwrap_or_else(|| panic!("no {name} {side}"))
+}
+
+/// `x` printed with `decimals` decimals, as the paper prints it.
+fn printed(x: f64, decimals: usize) -> String {
+    format!("{x:.decimals$}")
+}
+
+/// Acceptance 1: every number of the paper's Tables 2, 3 and 4, main and upper deck, at the
+/// printed precision.
+#[test]
+fn paper_method_reproduces_tables_2_to_4() {
+    // (deck, Table 2: F_y, μmg, lashings, total, ok; Table 3: F_y·h, bmg, lashings, total, ok;
+    //  Table 4: F_x (integer), μ(mg − F_z), lashings (integer), total, ok)
+    let rows = [
+        (
+            "main",
+            ["237.2", "88.3", "170.0", "258.3"],
+            true,
+            ["438.8", "367.9", "359.7", "727.6"],
+            true,
+            ["108", "-9.4", "170", "160.6"],
+            true,
+        ),
+        (
+            "upper",
+            ["275.3", "88.3", "170.0", "258.3"],
+            false,
+            ["509.3", "367.9", "359.7", "727.6"],
+            true,
+            ["141", "-14.4", "170", "155.6"],
+            true,
+        ),
+    ];
+    for (deck, t2, ok2, t3, ok3, t4, ok4) in rows {
+        let r = paper(deck);
+        // Table 2 prints the lashings' term as 170.1, but its own total 258.3 = 88.3 + 170.0:
+        // 4 × (98.1/1.5) × (0.3·sin 45° + cos 45°)·cos 45° = 4 × 65.4 × 0.65 = 170.04.
+        let s = find(&r, "transverse sliding", "port");
+        assert_eq!(
+            [printed(s.demand, 1), printed(s.friction, 1), printed(s.lashing_total, 1), printed(s.capacity, 1)],
+            t2,
+            "{deck}"
+        );
+        assert_eq!(s.ok, ok2, "{deck} Table 2 balance");
+        let t = find(&r, "transverse tipping", "port");
+        assert_eq!(
+            [printed(t.demand, 1), printed(t.friction, 1), printed(t.lashing_total, 1), printed(t.capacity, 1)],
+            t3,
+            "{deck}"
+        );
+        assert_eq!(t.ok, ok3, "{deck} Table 3 balance");
+        for dir in ["forward", "aft"] {
+            let l = find(&r, "longitudinal sliding", dir);
+            assert_eq!(
+                [printed(l.demand, 0), printed(l.friction, 1), printed(l.lashing_total, 0), printed(l.capacity, 1)],
+                t4,
+                "{deck} {dir}"
+            );
+            assert_eq!(l.ok, ok4, "{deck} Table 4 balance");
+        }
+        // The two sides are symmetric.
+        assert_eq!(find(&r, "transverse sliding", "starboard").capacity, s.capacity);
+        assert_eq!(find(&r, "transverse tipping", "starboard").capacity, t.capacity);
+    }
+    // Table 2's misprint: its printed lashing term does not add up to its printed total.
+    assert!(((88.3f64 + 170.1) - 258.3).abs() > 0.05);
+}
+
+fn unit() -> CargoUnit {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+    parse_cargo_unit(&text).unwrap()
+}
+
+fn close(a: f64, b: f64, what: &str) {
+    assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{what}: {a} vs hand calculation {b}");
+}
+
+/// Acceptance 2a: the advanced method against a hand calculation, for the example cargo unit
+/// (40 t in the 'tween deck at 0.35 L of a 150 m, 17 kn ship with B/GM 10.5).
+#[test]
+fn advanced_method_matches_a_hand_calculation() {
+    let r = check(&unit(), Method::Advanced).unwrap();
+    // Table 6, 'tween deck: a_y at 0.3 L is 5.5 and at 0.4 L 5.4, so at 0.35 L 5.45;
+    // a_z 5.0 and 4.3, so 4.65; a_x 2.0.
+    let (ax, ay, az) = (2.0, 5.45, 4.65);
+    // Table 7, L = 150 m between 140 and 160: at 15 kn (0.80 + 0.73)/2 = 0.765,
+    // at 18 kn (0.89 + 0.82)/2 = 0.855; at 17 kn 0.765 + (0.855 − 0.765)·2/3 = 0.825.
+    let f_ls = 0.765 + (0.855 - 0.765) * 2.0 / 3.0;
+    close(f_ls, 0.825, "Table 7");
+    // Table 8, 'tween deck, B/GM = 21/2 = 10.5 between 10 (1.09) and 11 (1.06): 1.075.
+    let f_bgm = 1.075;
+    close(r.loads.length_speed_factor.unwrap(), f_ls, "length-speed factor");
+    close(r.loads.b_gm_factor, f_bgm, "B/GM factor");
+    // §7.2: a_y × both, a_x and a_z × the length–speed factor; no wind or sloshing below deck.
+    let m = 40.0;
+    let (fx, fy, fz) = (m * ax * f_ls, m * ay * f_ls * f_bgm, m * az * f_ls);
+    close(r.forces_kn.x, fx, "F_x");
+    close(r.forces_kn.y, fy, "F_y");
+    close(r.forces_kn.z, fz, "F_z");
+    close(fy, 193.33875, "F_y by hand"); // 40 × 5.45 × 0.825 × 1.075 = 193.33875 kN
+    // CS = MSL/1.5; P1's MSL is 50 % of its 200 kN breaking load (chain).
+    let (cs_p, cs_s) = (100.0 / 1.5, 80.0 / 1.5);
+    let f = |a: f64| 0.3 * a.to_radians().sin() + a.to_radians().cos();
+    let weight = m * 9.81;
+    // Transverse sliding to starboard, held by the port lashings: P2 at 65° does not count.
+    let s = find(&r, "transverse sliding", "port");
+    close(s.friction, 0.3 * weight, "μ·m·g");
+    close(s.capacity, 0.3 * weight + cs_p * f(30.0), "port sliding capacity");
+    assert!(!s.lashings[1].counted && s.lashings[1].term == 0.0);
+    assert!(!s.ok, "117.72 + 67.74 = 185.46 kN < 193.34 kN");
+    let s = find(&r, "transverse sliding", "starboard");
+    close(s.capacity, 0.3 * weight + cs_s * (f(40.0) + f(35.0)), "starboard sliding capacity");
+    assert!(s.ok);
+    // Transverse tipping: F_y·a against b·m·g + Σ CS·c (no angle limit).
+    let t = find(&r, "transverse tipping", "port");
+    close(t.demand, fy * 1.6, "tipping moment");
+    close(t.capacity, 1.2 * weight + cs_p * (2.2 + 2.4), "port tipping capacity");
+    let t = find(&r, "transverse tipping", "starboard");
+    close(t.capacity, 1.2 * weight + cs_s * (2.0 + 2.1), "starboard tipping capacity");
+    // Longitudinal sliding: μ(m·g − F_z) + Σ CS·f of the lashings pulling the other way.
+    let fw = find(&r, "longitudinal sliding", "forward");
+    close(fw.friction, 0.3 * (weight - fz), "μ(mg − F_z)");
+    close(fw.capacity, 0.3 * (weight - fz) + cs_s * f(35.0), "forward: P2 too steep, S2 counts");
+    let aft = find(&r, "longitudinal sliding", "aft");
+    close(aft.capacity, 0.3 * (weight - fz) + cs_p * f(30.0) + cs_s * f(40.0), "aft: P1 and S1");
+    // Rule of thumb: port MSL 100 kN (P2 too steep) and starboard 160 kN against 392.4 kN.
+    assert!(r.rule_of_thumb.iter().all(|c| !c.ok));
+    close(r.rule_of_thumb[0].capacity, 100.0, "port MSL");
+}
+
+/// Acceptance 2b: the alternative method against a hand calculation, same unit.
+#[test]
+fn alternative_method_matches_a_hand_calculation() {
+    let r = check(&unit(), Method::Alternative).unwrap();
+    let m = 40.0;
+    let weight = m * 9.81;
+    let fz = m * 4.65 * 0.825;
+    // §7.3: CS = MSL/1.35; f_y = μ sin α + cos α cos β, f_x = μ sin α + cos α sin β.
+    let (cs_p, cs_s) = (100.0 / 1.35, 80.0 / 1.35);
+    let fy = |a: f64, b: f64| 0.3 * a.to_radians().sin() + a.to_radians().cos() * b.to_radians().cos();
+    let fx = |a: f64, b: f64| 0.3 * a.to_radians().sin() + a.to_radians().cos() * b.to_radians().sin();
+    // By hand: f_y(30°, 20°) = 0.15 + 0.866025 × 0.939693 = 0.963798.
+    close((fy(30.0, 20.0) * 1e6).round() / 1e6, 0.963798, "f_y by hand");
+    let s = find(&r, "transverse sliding", "port");
+    close(s.capacity, 0.3 * weight + cs_p * (fy(30.0, 20.0) + fy(65.0, 10.0)), "port sliding (P2 counts here)");
+    assert!(s.ok);
+    let s = find(&r, "transverse sliding", "starboard");
+    close(s.capacity, 0.3 * weight + cs_s * (fy(40.0, 30.0) + fy(35.0, 25.0)), "starboard sliding");
+    // Tipping: 0.9 × Σ CS·c.
+    let t = find(&r, "transverse tipping", "port");
+    close(t.capacity, 1.2 * weight + 0.9 * cs_p * (2.2 + 2.4), "port tipping");
+    let fw = find(&r, "longitudinal sliding", "forward");
+    close(fw.capacity, 0.3 * (weight - fz) + cs_p * fx(65.0, 10.0) + cs_s * fx(35.0, 25.0), "forward sliding");
+    let aft = find(&r, "longitudinal sliding", "aft");
+    close(aft.capacity, 0.3 * (weight - fz) + cs_p * fx(30.0, 20.0) + cs_s * fx(40.0, 30.0), "aft sliding");
+}
+
+/// The advanced method on the paper's case (for the README): every demand is larger than the
+/// paper's, since it applies the length–speed factor and adds wind and sloshing.
+#[test]
+fn advanced_method_on_the_papers_case_is_stricter_than_the_papers() {
+    let s = Scenario::paper();
+    let adv = check(&s.cargo_unit("paper", Some("main"), false).unwrap(), Method::Advanced).unwrap();
+    let pap = paper("main");
+    assert!(adv.forces_kn.y > pap.forces_kn.y + 100.0, "{} vs {}", adv.forces_kn.y, pap.forces_kn.y);
+    assert!(!find(&adv, "transverse sliding", "port").ok);
+    assert!(find(&pap, "transverse sliding", "port").ok);
+}
+
+fn edited(from: &str, to: &str) -> Result<CargoUnit, CsmError> {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    parse_cargo_unit(&text.replacen(from, to, 1))
+}
+
+fn refused_field(r: Result<CargoUnit, CsmError>) -> String {
+    match r {
+        Err(CsmError::Field { field, reason }) => format!("{field}: {reason}"),
+        Err(CsmError::OutOfTable { .. }) => panic!("unexpected table error"),
+        Ok(_) => panic!("accepted bad input"),
+    }
+}
+
+/// Acceptance 4: bad input is refused with the field and the reason.
+#[test]
+fn bad_input_is_refused_with_field_and_reason() {
+    let e = refused_field(edited("mass_t = 40.0", "mass_t = -40.0"));
+    assert!(e.starts_with("cargo.mass_t: must be positive"), "{e}");
+    let e = refused_field(edited("vertical_angle_deg = 30.0", "vertical_angle_deg = 95.0"));
+    assert!(e.starts_with("lashings[0].vertical_angle_deg: must be within −90..90°"), "{e}");
+    let e = refused_field(edited("side = \"port\"\ndirection = \"forward\"", "direction = \"forward\""));
+    assert!(e.starts_with("lashings[0].side: missing"), "{e}");
+    let e = refused_field(edited("x_over_l = 0.35", "x_over_l = 1.35"));
+    assert!(e.starts_with("stowage.x_over_l: must be within 0..1"), "{e}");
+    let e = refused_field(edited("mass_t = 40.0", "mas_t = 40.0"));
+    assert!(e.contains("unknown field `mas_t`") && e.starts_with("line "), "{e}");
+    // Every lashing on one side: the other side is unsecured.
+    let e = refused_field(edited("side = \"starboard\"", "side = \"port\"").and_then(|_| {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+        parse_cargo_unit(&text.replace("side = \"starboard\"", "side = \"port\""))
+    }));
+    assert!(e.contains("no lashing on the starboard side"), "{e}");
+}
+
+#[test]
+fn arguments_outside_the_tables_are_errors_unless_extrapolation_is_asked_for() {
+    let u = edited("speed_kn = 17.0", "speed_kn = 26.0").unwrap();
+    match check(&u, Method::Advanced) {
+        Err(CsmError::OutOfTable { field, table, range, .. }) => {
+            assert_eq!(field, "ship.speed_kn");
+            assert!(table.contains("Table 7"));
+            assert_eq!(range, (9.0, 24.0));
+        }
+        other => panic!("{other:?}"),
+    }
+    let msg = check(&u, Method::Advanced).unwrap_err().to_string();
+    assert!(msg.contains("Table 7") && msg.contains("9 to 24") && msg.contains("extrapolate"), "{msg}");
+    let u = edited("length_bp_m = 150.0", "length_bp_m = 240.0").unwrap();
+    assert!(check(&u, Method::Advanced).unwrap_err().to_string().contains("ship.length_bp_m"));
+    let u = edited("gm_m = 2.0", "gm_m = 4.0").unwrap(); // B/GM 5.25 < 7
+    assert!(check(&u, Method::Advanced).unwrap_err().to_string().contains("Table 8"));
+    // With extrapolation: Table 7 continued linearly beyond 24 kn.
+    let u = edited("extrapolate = false", "extrapolate = true").and_then(|_| {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+        parse_cargo_unit(
+            &text.replace("extrapolate = false", "extrapolate = true").replace("speed_kn = 17.0", "speed_kn = 27.0"),
+        )
+    });
+    let r = check(&u.unwrap(), Method::Advanced).unwrap();
+    // At 150 m: 24 kn gives (1.07 + 0.98)/2 = 1.025, 21 kn (0.98 + 0.90)/2 = 0.94; at 27 kn
+    // 1.025 + (1.025 − 0.94) = 1.11.
+    close(r.loads.length_speed_factor.unwrap(), 1.11, "extrapolated Table 7");
+}
