@@ -158,6 +158,7 @@ fn print_report(o: &mut impl Write, u: &CargoUnit, r: &Report) -> std::io::Resul
             c.unit,
             if c.ok { "holds" } else { "FAILS" }
         )?;
+        writeln!(o, "    {}", c.clause)?;
         for t in &c.lashings {
             let why = t.excluded_because.as_deref().map(|w| format!("  (not counted: {w})")).unwrap_or_default();
             writeln!(

@@ -486,7 +486,7 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
             Method::Advanced => {
                 let f = mu * al.sin() + al.cos();
                 let why = (l.vertical_angle_deg.abs() > 60.0).then(|| {
-                    format!("vertical angle {:.1}° is steeper than 60° (Annex 13 §7.2.1)", l.vertical_angle_deg)
+                    format!("vertical angle {:.1}° is steeper than 60° (Annex 13 §7.2)", l.vertical_angle_deg)
                 });
                 ("f", f, why)
             }

@@ -1,5 +1,6 @@
-//! The Code's acceleration tables as the paper prints them (its Tables 6–8; Annex 13
-//! Tables 1–3), with their interpolation and range checks.
+//! The Code's tables of basic accelerations, length–speed correction and B/GM correction,
+//! as the paper prints them (its Tables 6–8), with their interpolation and range checks.
+//! Table 8's 'tween-deck value at B/GM 12 is the paper's 1.00.
 
 use serde::{Deserialize, Serialize};
 
