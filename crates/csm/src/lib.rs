@@ -468,14 +468,14 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
     let rnd = |x: f64| if method == Method::Paper { round1(x) } else { x };
     let (clause_slide, clause_tip, clause_long) = match method {
         Method::Advanced => (
-            "Annex 13 §7.2.1, transverse sliding",
-            "Annex 13 §7.2.1, transverse tipping",
-            "Annex 13 §7.2.1, longitudinal sliding",
+            "Annex 13 §7.2 (advanced): F_y ≤ μ·m·g + Σ CS·f",
+            "Annex 13 §7.2 (advanced): F_y·a ≤ b·m·g + Σ CS·c",
+            "Annex 13 §7.2 (advanced): F_x ≤ μ·(m·g − F_z) + Σ CS·f",
         ),
         Method::Alternative => (
-            "Annex 13 §7.3.2, transverse sliding",
-            "Annex 13 §7.3.3, transverse tipping",
-            "Annex 13 §7.3.4, longitudinal sliding",
+            "Annex 13 §7.3 (alternative): F_y ≤ μ·m·g + Σ CS·f_y",
+            "Annex 13 §7.3 (alternative): F_y·a ≤ b·m·g + 0.9·Σ CS·c",
+            "Annex 13 §7.3 (alternative): F_x ≤ μ·(m·g − F_z) + Σ CS·f_x",
         ),
         Method::Paper => ("paper eq (2), Table 2", "paper eq (3), Table 3", "paper eq (4), Table 4"),
     };
