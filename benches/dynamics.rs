@@ -32,7 +32,8 @@ fn rhs_cost(name: &str, b: &lashsim_scenario::Built) {
     }
     let mut ws = model.workspace();
     let mut acc = vec![0.0; model.ndof()];
-    let load = model.frame_load_of(&b.motion.sample(3.0));
+    let mut motion = b.motion.generator(b.step).unwrap();
+    let load = model.frame_load_of(&motion.sample(300).unwrap());
     let n = 200_000;
     let runs: Vec<f64> = (0..7)
         .map(|_| {
@@ -58,9 +59,10 @@ fn realtime(name: &str, b: &lashsim_scenario::Built, simulated: f64) {
             let mut sim = Simulator::new(b.model.clone());
             let mut out = Outputs::new(&b.model);
             let t = Instant::now();
-            let mut prev = b.motion.sample(0.0);
+            let mut motion = b.motion.generator(b.step).unwrap();
+            let mut prev = motion.sample(0).unwrap();
             for k in 1..=steps {
-                let next = b.motion.sample(k as f64 * b.step);
+                let next = motion.sample(k).unwrap();
                 sim.advance(&prev, &next, b.substeps).unwrap();
                 // The per-step outputs are part of every real run (recorder or summary).
                 sim.outputs(&next, &mut out);

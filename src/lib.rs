@@ -5,4 +5,5 @@
 //! nodes share. The physics is in `lashsim-model`, ship motion in `lashsim-seakeeping`, the
 //! scenario file in `lashsim-scenario`.
 
+pub mod plot;
 pub mod run;

@@ -20,6 +20,8 @@ enum Command {
     Scenario(cmd::scenario::Args),
     /// The prescriptive Cargo Securing Manual check (IMO CSS Code, Annex 13).
     Csm(cmd::csm::Args),
+    /// Write the ship's motion for inspection (CSV, figure).
+    Motion(cmd::motion::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -28,6 +30,7 @@ fn main() -> std::process::ExitCode {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Scenario(a) => cmd::scenario::run(a),
         Command::Csm(a) => cmd::csm::run(a),
+        Command::Motion(a) => cmd::motion::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -2,7 +2,7 @@
 
 use lashsim_model::{DynamicsError, Outputs, Simulator};
 use lashsim_scenario::Built;
-use lashsim_seakeeping::ShipMotion;
+use lashsim_seakeeping::{MotionError, ShipMotion};
 use serde::Serialize;
 
 /// Running peak, mean and last value of a signal.
@@ -144,26 +144,33 @@ impl SummaryBuilder {
     }
 }
 
-/// Ship-motion sample `k` of a run: sampled at `k·step`, never by accumulating time, so
-/// that every process computes the same instants.
-pub fn sample(built: &Built, k: u64) -> ShipMotion {
-    built.motion.sample(k as f64 * built.step)
+/// Why a run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The ship-motion source failed.
+    #[error("ship motion: {0}")]
+    Motion(#[from] MotionError),
+    /// The trailer dynamics stopped.
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
 }
 
 /// Run `steps` exchange steps in process, calling `on_step` with each step's index, ship
-/// sample and outputs (step 0 is the settled start).
+/// sample and outputs (step 0 is the settled start). Ship motion is sampled at `k·step`,
+/// never by accumulating time, so that every process computes the same instants.
 pub fn run(
     built: &Built,
     steps: u64,
     mut on_step: impl FnMut(u64, &ShipMotion, &Simulator, &Outputs),
-) -> Result<Simulator, DynamicsError> {
+) -> Result<Simulator, RunError> {
+    let mut motion = built.motion.generator(built.step)?;
     let mut sim = Simulator::new(built.model.clone());
     let mut out = Outputs::new(&built.model);
-    let mut prev = sample(built, 0);
+    let mut prev = motion.sample(0)?;
     sim.outputs(&prev, &mut out);
     on_step(0, &prev, &sim, &out);
     for k in 1..=steps {
-        let next = sample(built, k);
+        let next = motion.sample(k)?;
         sim.advance(&prev, &next, built.substeps)?;
         sim.outputs(&next, &mut out);
         on_step(k, &next, &sim, &out);

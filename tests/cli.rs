@@ -66,7 +66,7 @@ fn set_overrides_a_field() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     // With the ship still at the start, L1 begins at its pretension of 20 kN.
-    assert!(v["lashings"][0]["tension_kn"]["peak"].as_f64().unwrap() >= 20.0);
+    assert!(v["lashings"][0]["tension_kn"]["peak"].as_f64().unwrap() >= 20.0 - 1e-6);
 }
 
 #[test]

@@ -338,8 +338,14 @@ fn free_vibration_matches_linearised_eigenvalues() {
 /// rigid chassis'; at the default stiffness they agree within 1 %.
 #[test]
 fn flexible_chassis_converges_to_rigid() {
+    // Harmonic roll 12° and pitch 3° at the paper's encounter period, the loading the table
+    // in docs/model.md was made with.
+    const MOTION: &str = "motion={ harmonic = { ramp_s = 9.25, roll = { amplitude_deg = 12.0, period_s = 9.25 }, \
+                          pitch = { amplitude_deg = 3.0, period_s = 9.25, phase_deg = 90.0 } } }";
     let peaks = |o: &[&str]| {
-        let built = paper(o);
+        let mut o = o.to_vec();
+        o.push(MOTION);
+        let built = paper(&o);
         let mut p = vec![0.0f64; 8];
         lashsim::run::run(&built, 2000, |_, _, _, out| {
             for (x, l) in p.iter_mut().zip(&out.lashings) {

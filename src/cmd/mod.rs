@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod csm;
+pub mod motion;
 pub mod scenario;
 pub mod simulate;
 
@@ -17,7 +18,9 @@ pub fn load_scenario(path: Option<&Path>, overrides: &[String]) -> Result<(Scena
             let text = std::fs::read_to_string(p)
                 .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
             let name = p.display().to_string();
-            Ok((Scenario::parse(&text, &name, overrides)?, name, text))
+            let mut scenario = Scenario::parse(&text, &name, overrides)?;
+            scenario.base_dir = p.parent().map(|d| d.to_path_buf());
+            Ok((scenario, name, text))
         }
         None => Ok((
             Scenario::parse(PAPER_SCENARIO, PAPER_SCENARIO_NAME, overrides)?,

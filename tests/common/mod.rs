@@ -13,13 +13,14 @@ pub fn paper(overrides: &[&str]) -> Built {
 
 /// Run a built scenario with a given source for `steps`, collecting the outputs of every step.
 pub fn run_collect(built: &Built, source: &MotionSource, steps: u64) -> (Simulator, Vec<Outputs>) {
+    let mut motion = source.generator(built.step).unwrap();
     let mut sim = Simulator::new(built.model.clone());
     let mut out = Outputs::new(&built.model);
-    let mut prev = source.sample(0.0);
+    let mut prev = motion.sample(0).unwrap();
     sim.outputs(&prev, &mut out);
     let mut all = vec![out.clone()];
     for k in 1..=steps {
-        let next = source.sample(k as f64 * built.step);
+        let next = motion.sample(k).unwrap();
         sim.advance(&prev, &next, built.substeps).expect("integrates");
         sim.outputs(&next, &mut out);
         all.push(out.clone());

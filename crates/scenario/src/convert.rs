@@ -2,7 +2,10 @@
 
 use lashsim_model as model;
 use lashsim_model::TrailerModel;
-use lashsim_seakeeping::{Harmonic, HarmonicDof, MotionSource, Ramp, StaticAttitude};
+use lashsim_seakeeping::{
+    Decay, Harmonic, HarmonicDof, KNOT, MotionSource, Oscillator, Ramp, RaoTable, Replay, Response, ShipResponseModel,
+    Spectrum, StaticAttitude, WaveComponent, WaveMotion,
+};
 
 use crate::ScenarioError;
 use crate::schema::*;
@@ -116,9 +119,47 @@ impl Scenario {
         }
     }
 
-    /// The ship-motion source.
-    pub fn motion_source(&self) -> MotionSource {
-        match &self.motion {
+    /// The built-in response model of the ship.
+    pub fn response_model(&self) -> ShipResponseModel {
+        let o = |c: OscillatorConfig| Oscillator {
+            period: c.period_s,
+            damping_ratio: c.damping_ratio,
+            quadratic: c.quadratic_damping,
+        };
+        let m = &self.ship.motions;
+        ShipResponseModel {
+            roll: o(m.roll),
+            pitch: o(m.pitch),
+            heave: o(m.heave),
+            length: self.ship.length_bp_m,
+            breadth: self.ship.breadth_m,
+            draught: self.ship.draught_m,
+        }
+    }
+
+    fn resolve(&self, file: &str) -> std::path::PathBuf {
+        let p = std::path::Path::new(file);
+        match &self.base_dir {
+            Some(d) if p.is_relative() => d.join(p),
+            _ => p.to_path_buf(),
+        }
+    }
+
+    fn response(&self, rao: &Option<RaoFile>, field: &str) -> Result<Response, (String, String)> {
+        let Some(r) = rao else { return Ok(Response::Model(self.response_model())) };
+        let path = self.resolve(&r.file);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| (format!("{field}.rao.file"), format!("{}: cannot read the RAO file: {e}", path.display())))?;
+        let table = RaoTable::parse(&text, &path.display().to_string(), r.ulen_m)
+            .map_err(|e| (format!("{field}.rao.file"), e.to_string()))?;
+        Ok(Response::Rao(std::sync::Arc::new(table)))
+    }
+
+    /// The ship-motion source; files it names (RAO tables, CSV) are read here. An error is
+    /// `(field, reason)`.
+    pub fn motion_source(&self) -> Result<MotionSource, (String, String)> {
+        let g = self.ship.gravity_m_per_s2;
+        Ok(match &self.motion {
             Motion::Still => MotionSource::Still,
             Motion::Static(s) => MotionSource::Static(StaticAttitude {
                 heel: s.heel_deg.to_radians(),
@@ -145,7 +186,60 @@ impl Scenario {
                     ramp: Ramp { duration: h.ramp_s },
                 })
             }
-        }
+            Motion::RegularWave(w) => MotionSource::Waves(WaveMotion {
+                components: vec![WaveComponent {
+                    amplitude: w.height_m / 2.0,
+                    omega: std::f64::consts::TAU / w.period_s,
+                    phase: w.phase_deg.to_radians(),
+                }],
+                heading: w.heading_deg.to_radians(),
+                speed: w.speed_kn.unwrap_or(self.ship.speed_kn) * KNOT,
+                response: self.response(&w.rao, "motion.regular-wave")?,
+                ramp: Ramp { duration: w.ramp_s },
+                gravity: g,
+            }),
+            Motion::IrregularSea(w) => {
+                let spectrum = match w.spectrum {
+                    SpectrumKind::Jonswap => Spectrum::Jonswap { hs: w.hs_m, tp: w.tp_s, gamma: w.gamma },
+                    SpectrumKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz { hs: w.hs_m, tp: w.tp_s },
+                };
+                MotionSource::Waves(WaveMotion {
+                    components: spectrum.discretise(w.components, w.seed),
+                    heading: w.heading_deg.to_radians(),
+                    speed: w.speed_kn.unwrap_or(self.ship.speed_kn) * KNOT,
+                    response: self.response(&w.rao, "motion.irregular-sea")?,
+                    ramp: Ramp { duration: w.ramp_s },
+                    gravity: g,
+                })
+            }
+            Motion::Decay(d) => MotionSource::Decay(Decay {
+                model: self.response_model(),
+                roll: d.roll_deg.to_radians(),
+                pitch: d.pitch_deg.to_radians(),
+                heave: d.heave_m,
+            }),
+            Motion::Csv(c) => {
+                let path = self.resolve(&c.file);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    ("motion.csv.file".to_string(), format!("{}: cannot read the motion file: {e}", path.display()))
+                })?;
+                let replay = Replay::parse(&text, &path.display().to_string())
+                    .map_err(|e| ("motion.csv.file".to_string(), e.to_string()))?;
+                let (a, b) = replay.span();
+                if b - a + 1e-9 < self.solver.duration_s {
+                    return Err((
+                        "solver.duration_s".into(),
+                        format!(
+                            "the run is {} s but {} covers only {:.3} s",
+                            self.solver.duration_s,
+                            path.display(),
+                            b - a
+                        ),
+                    ));
+                }
+                MotionSource::Replay(std::sync::Arc::new(replay))
+            }
+        })
     }
 
     /// Number of exchange steps in the run.
@@ -184,9 +278,13 @@ impl Scenario {
                 ),
             ));
         }
+        let motion = self.motion_source().map_err(|(f, r)| err(&f, r))?;
+        lashsim_seakeeping::MotionGenerator::new(motion.clone(), self.solver.step_s)
+            .and_then(|mut g| g.sample(0))
+            .map_err(|e| err("motion", e.to_string()))?;
         Ok(Built {
             model,
-            motion: self.motion_source(),
+            motion,
             step: self.solver.step_s,
             substeps: self.solver.substeps,
             steps: self.steps(),

@@ -95,7 +95,9 @@ impl Scenario {
             field: None,
             reason: format!("cannot read the scenario: {e}"),
         })?;
-        Self::parse(&text, &file, overrides)
+        let mut s = Self::parse(&text, &file, overrides)?;
+        s.base_dir = path.parent().map(|p| p.to_path_buf());
+        Ok(s)
     }
 
     /// The scenario as TOML text (for `lashsim scenario` and for recordings).

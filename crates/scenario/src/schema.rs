@@ -32,6 +32,9 @@ pub struct Scenario {
     pub output: Output,
     /// What the prescriptive check needs beyond the dynamic model.
     pub csm: Option<Csm>,
+    /// Directory of the scenario file, against which file paths in it are resolved.
+    #[serde(skip)]
+    pub base_dir: Option<std::path::PathBuf>,
 }
 
 /// `[csm]`: inputs of the prescriptive Cargo Securing Manual check that the dynamic model
@@ -88,6 +91,9 @@ pub struct Ship {
     pub motion_reference_above_keel_m: f64,
     /// The decks a trailer can stand on.
     pub decks: Vec<Deck>,
+    /// The built-in response model (roll, pitch, heave oscillators).
+    #[serde(default)]
+    pub motions: ShipMotions,
 }
 
 fn default_gravity() -> f64 {
@@ -237,6 +243,161 @@ pub enum Motion {
     Static(StaticMotion),
     /// `[motion.harmonic]`: prescribed harmonic motion per degree of freedom.
     Harmonic(HarmonicMotion),
+    /// `[motion.regular-wave]`: one regular wave and the ship's response.
+    RegularWave(RegularWaveMotion),
+    /// `[motion.irregular-sea]`: a spectrum, seeded phases and the ship's response.
+    IrregularSea(IrregularSeaMotion),
+    /// `[motion.decay]`: free decay of the ship's roll, pitch or heave.
+    Decay(DecayMotion),
+    /// `[motion.csv]`: replay of a recorded time series.
+    Csv(CsvMotion),
+}
+
+/// A WAMIT `.4` motion-RAO file to use instead of the built-in response model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RaoFile {
+    /// Path, relative to the scenario file.
+    pub file: String,
+    /// WAMIT's length scale ULEN, m (rotations in the file are multiplied by it).
+    #[serde(default = "one")]
+    pub ulen_m: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// One regular wave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegularWaveMotion {
+    /// Wave height (crest to trough), m.
+    pub height_m: f64,
+    /// Wave period, s.
+    pub period_s: f64,
+    /// Heading, degrees: 0 following seas, 90 beam seas from port, 180 head seas.
+    pub heading_deg: f64,
+    /// Ship speed, kn (default: `ship.speed_kn`).
+    pub speed_kn: Option<f64>,
+    /// Phase of the wave at the reference point, degrees.
+    #[serde(default)]
+    pub phase_deg: f64,
+    /// Start-up ramp, s.
+    #[serde(default)]
+    pub ramp_s: f64,
+    /// RAO table instead of the built-in model.
+    pub rao: Option<RaoFile>,
+}
+
+/// Spectrum family.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpectrumKind {
+    /// JONSWAP with peak enhancement γ.
+    Jonswap,
+    /// Pierson–Moskowitz / Bretschneider.
+    PiersonMoskowitz,
+}
+
+/// An irregular sea.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IrregularSeaMotion {
+    /// `jonswap` or `pierson-moskowitz`.
+    pub spectrum: SpectrumKind,
+    /// Significant wave height, m.
+    pub hs_m: f64,
+    /// Peak period, s.
+    pub tp_s: f64,
+    /// JONSWAP peak enhancement factor.
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    /// Heading, degrees (as for regular waves).
+    pub heading_deg: f64,
+    /// Ship speed, kn (default: `ship.speed_kn`).
+    pub speed_kn: Option<f64>,
+    /// Seed of the random phases and frequencies.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Number of wave components.
+    #[serde(default = "default_components")]
+    pub components: usize,
+    /// Start-up ramp, s.
+    #[serde(default)]
+    pub ramp_s: f64,
+    /// RAO table instead of the built-in model.
+    pub rao: Option<RaoFile>,
+}
+
+fn default_gamma() -> f64 {
+    3.3
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_components() -> usize {
+    200
+}
+
+/// Free decay from an initial attitude.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DecayMotion {
+    /// Initial roll, degrees.
+    #[serde(default)]
+    pub roll_deg: f64,
+    /// Initial pitch, degrees.
+    #[serde(default)]
+    pub pitch_deg: f64,
+    /// Initial heave, m.
+    #[serde(default)]
+    pub heave_m: f64,
+}
+
+/// Replay from CSV (see `lashsim_seakeeping::replay` for the format).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CsvMotion {
+    /// Path, relative to the scenario file.
+    pub file: String,
+}
+
+/// One degree of freedom of the built-in response model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OscillatorConfig {
+    /// Natural period as a free-decay test measures it, s.
+    pub period_s: f64,
+    /// Linear damping ratio.
+    pub damping_ratio: f64,
+    /// Quadratic damping coefficient, per rad (roll, pitch) or per m (heave).
+    #[serde(default)]
+    pub quadratic_damping: f64,
+}
+
+/// The ship's built-in roll, pitch and heave response.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShipMotions {
+    /// Roll.
+    pub roll: OscillatorConfig,
+    /// Pitch.
+    pub pitch: OscillatorConfig,
+    /// Heave.
+    pub heave: OscillatorConfig,
+}
+
+impl Default for ShipMotions {
+    /// The paper's ship: roll 10 s and pitch 8.5 s from its decay tests; damping and heave
+    /// assumed (docs/ship-motion.md).
+    fn default() -> Self {
+        Self {
+            roll: OscillatorConfig { period_s: 10.0, damping_ratio: 0.05, quadratic_damping: 0.5 },
+            pitch: OscillatorConfig { period_s: 8.5, damping_ratio: 0.3, quadratic_damping: 0.0 },
+            heave: OscillatorConfig { period_s: 5.5, damping_ratio: 0.3, quadratic_damping: 0.0 },
+        }
+    }
 }
 
 /// A constant heel and trim.

@@ -208,6 +208,69 @@ pub(crate) fn check(s: &Scenario) -> Check {
                 }
             }
         }
+        _ => {}
+    }
+
+    for (name, o) in [("roll", sh.motions.roll), ("pitch", sh.motions.pitch), ("heave", sh.motions.heave)] {
+        let f = |n: &str| format!("ship.motions.{name}.{n}");
+        positive(&f("period_s"), o.period_s)?;
+        non_negative(&f("damping_ratio"), o.damping_ratio)?;
+        if o.damping_ratio >= 1.0 {
+            return fail(f("damping_ratio"), "must be below 1 (an oscillator, not overdamped)");
+        }
+        non_negative(&f("quadratic_damping"), o.quadratic_damping)?;
+    }
+    let rao = |path: &str, r: &Option<RaoFile>| -> Check {
+        if let Some(r) = r {
+            if r.file.trim().is_empty() {
+                return fail(format!("{path}.rao.file"), "must name a file");
+            }
+            positive(&format!("{path}.rao.ulen_m"), r.ulen_m)?;
+        }
+        Ok(())
+    };
+    match &s.motion {
+        Motion::RegularWave(w) => {
+            let p = "motion.regular-wave";
+            positive(&format!("{p}.height_m"), w.height_m)?;
+            positive(&format!("{p}.period_s"), w.period_s)?;
+            finite(&format!("{p}.heading_deg"), w.heading_deg)?;
+            finite(&format!("{p}.phase_deg"), w.phase_deg)?;
+            non_negative(&format!("{p}.ramp_s"), w.ramp_s)?;
+            if let Some(v) = w.speed_kn {
+                non_negative(&format!("{p}.speed_kn"), v)?;
+            }
+            rao(p, &w.rao)?;
+        }
+        Motion::IrregularSea(w) => {
+            let p = "motion.irregular-sea";
+            positive(&format!("{p}.hs_m"), w.hs_m)?;
+            positive(&format!("{p}.tp_s"), w.tp_s)?;
+            finite(&format!("{p}.gamma"), w.gamma)?;
+            if w.gamma < 1.0 {
+                return fail(format!("{p}.gamma"), format!("must be at least 1, got {}", w.gamma));
+            }
+            finite(&format!("{p}.heading_deg"), w.heading_deg)?;
+            non_negative(&format!("{p}.ramp_s"), w.ramp_s)?;
+            if let Some(v) = w.speed_kn {
+                non_negative(&format!("{p}.speed_kn"), v)?;
+            }
+            if !(1..=100_000).contains(&w.components) {
+                return fail(format!("{p}.components"), format!("must be 1..100000, got {}", w.components));
+            }
+            rao(p, &w.rao)?;
+        }
+        Motion::Decay(d) => {
+            finite("motion.decay.roll_deg", d.roll_deg)?;
+            finite("motion.decay.pitch_deg", d.pitch_deg)?;
+            finite("motion.decay.heave_m", d.heave_m)?;
+        }
+        Motion::Csv(c) => {
+            if c.file.trim().is_empty() {
+                return fail("motion.csv.file", "must name a file");
+            }
+        }
+        _ => {}
     }
 
     positive("solver.step_s", s.solver.step_s)?;

@@ -16,11 +16,21 @@
 //!   starboard side; positive pitch lowers the bow.
 #![warn(missing_docs)]
 
+mod generator;
 mod kinematics;
+pub mod rao;
+pub mod replay;
+pub mod response;
 mod sources;
+pub mod waves;
 
+pub use generator::{MotionError, MotionGenerator};
 pub use kinematics::{DeckPoint, ShipKinematics};
-pub use sources::{Harmonic, HarmonicDof, MotionSource, Ramp, StaticAttitude};
+pub use rao::{RaoError, RaoTable};
+pub use replay::{Replay, ReplayError};
+pub use response::{Oscillator, ShipResponseModel};
+pub use sources::{Decay, Harmonic, HarmonicDof, MotionSource, Ramp, Response, StaticAttitude, WaveMotion};
+pub use waves::{KNOT, Spectrum, WaveComponent, encounter_frequency, wave_number};
 
 /// Index of each degree of freedom in the six-element arrays of a [`ShipMotion`].
 pub mod dof {

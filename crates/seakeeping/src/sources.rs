@@ -64,8 +64,50 @@ pub struct Harmonic {
     pub ramp: Ramp,
 }
 
+/// Waves and the ship's response to them: a regular wave is one component, an irregular sea
+/// many (see [`crate::Spectrum::discretise`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WaveMotion {
+    /// The wave components.
+    pub components: Vec<crate::WaveComponent>,
+    /// Heading μ, rad (see [`crate::waves`] for the convention).
+    pub heading: f64,
+    /// Ship speed, m/s.
+    pub speed: f64,
+    /// How the ship responds.
+    pub response: Response,
+    /// Start-up ramp on the excitation (model) or the response (RAO).
+    pub ramp: Ramp,
+    /// Gravitational acceleration, m/s².
+    pub gravity: f64,
+}
+
+/// The ship's response to waves.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Response {
+    /// The built-in roll, pitch and heave oscillators, integrated in time (quadratic damping
+    /// included).
+    Model(crate::ShipResponseModel),
+    /// Motion RAOs, superposed in the frequency domain (linear).
+    Rao(std::sync::Arc<crate::RaoTable>),
+}
+
+/// Free decay of the built-in model from an initial attitude: the numerical decay tests of
+/// the paper's Figures 12 and 13.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Decay {
+    /// The oscillators.
+    pub model: crate::ShipResponseModel,
+    /// Initial roll, rad.
+    pub roll: f64,
+    /// Initial pitch, rad.
+    pub pitch: f64,
+    /// Initial heave, m.
+    pub heave: f64,
+}
+
 /// Where ship motion comes from.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum MotionSource {
     /// The ship at rest on a level keel.
     Still,
@@ -73,11 +115,19 @@ pub enum MotionSource {
     Static(StaticAttitude),
     /// Prescribed harmonic motion.
     Harmonic(Harmonic),
+    /// Regular or irregular waves.
+    Waves(WaveMotion),
+    /// Free decay.
+    Decay(Decay),
+    /// A recorded time series.
+    Replay(std::sync::Arc<crate::Replay>),
 }
 
 impl MotionSource {
-    /// The motion at time `t`. Pure: the same `t` always gives the same sample.
-    pub fn sample(&self, t: f64) -> ShipMotion {
+    /// The motion at time `t` of a source that is a pure function of time (still, static,
+    /// harmonic, replay); `None` for sources that integrate in time (use
+    /// [`MotionSource::generator`]).
+    pub fn sample_pure(&self, t: f64) -> Option<ShipMotion> {
         let mut m = ShipMotion::still(t);
         match self {
             MotionSource::Still => {}
@@ -102,8 +152,23 @@ impl MotionSource {
                     m.acc[i] = ddr * x + 2.0 * dr * dx + r * ddx;
                 }
             }
+            MotionSource::Replay(r) => return Some(r.sample(t)),
+            MotionSource::Waves(_) | MotionSource::Decay(_) => return None,
         }
-        m
+        Some(m)
+    }
+
+    /// The motion at time `t`, for sources that are pure functions of time.
+    ///
+    /// # Panics
+    /// For wave and decay sources, which integrate in time: use [`MotionSource::generator`].
+    pub fn sample(&self, t: f64) -> ShipMotion {
+        self.sample_pure(t).expect("wave and decay sources are sampled through MotionSource::generator")
+    }
+
+    /// A generator of samples at `k·step`, k = 0, 1, 2, …
+    pub fn generator(&self, step: f64) -> Result<crate::MotionGenerator, crate::MotionError> {
+        crate::MotionGenerator::new(self.clone(), step)
     }
 }
 

@@ -1,0 +1,166 @@
+//! `lashsim motion`: write the ship's motion for inspection, as CSV or a figure.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, anyhow};
+use lashsim_seakeeping::{MotionSource, ShipMotion, dof, encounter_frequency};
+
+/// Arguments of `lashsim motion`.
+#[derive(Debug, Default, clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML); the embedded paper scenario if omitted.
+    pub scenario: Option<PathBuf>,
+    /// Duration, s (overrides solver.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Override a scenario field, as for `simulate`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+    /// Write every sample to this CSV file (the replay format, with rates and accelerations).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Draw roll and pitch (and heave and the wave elevation) against time into this PNG/SVG.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+const UNITS: [&str; 6] = ["m", "m", "m", "deg", "deg", "deg"];
+
+/// The CSV header: the replay format's column names.
+pub fn csv_header() -> String {
+    let mut h = vec!["time_s".to_string()];
+    for (kind, suffix) in [("", ""), ("_rate", "_per_s"), ("_accel", "_per_s2")] {
+        for (i, n) in dof::NAMES.iter().enumerate() {
+            h.push(format!("{n}{kind}_{}{suffix}", UNITS[i]));
+        }
+    }
+    h.push("wave_elevation_m".into());
+    h.join(",")
+}
+
+fn csv_row(m: &ShipMotion) -> String {
+    let scale = |i: usize| if i >= 3 { 180.0 / std::f64::consts::PI } else { 1.0 };
+    let mut r = vec![format!("{}", m.t)];
+    for arr in [&m.disp, &m.vel, &m.acc] {
+        for (i, v) in arr.iter().enumerate() {
+            r.push(format!("{}", v * scale(i)));
+        }
+    }
+    r.push(format!("{}", m.wave_elevation));
+    r.join(",")
+}
+
+/// Run.
+pub fn run(args: Args) -> Result<()> {
+    let mut overrides = args.set.clone();
+    if let Some(d) = args.duration {
+        overrides.push(format!("solver.duration_s={d}"));
+    }
+    let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &overrides)?;
+    if args.csv.is_none() && args.plot.is_none() {
+        return Err(anyhow!("say where to write the motion: --csv FILE and/or --plot FILE.png"));
+    }
+    let source = scenario.motion_source().map_err(|(f, r)| anyhow!("{file}: `{f}`: {r}"))?;
+    let step = scenario.solver.step_s;
+    let steps = scenario.steps();
+    let mut generator = source.generator(step).map_err(|e| anyhow!("{file}: {e}"))?;
+    let mut csv = match &args.csv {
+        Some(p) => Some(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("{}: cannot write the CSV", p.display()))?,
+        )),
+        None => None,
+    };
+    if let Some(w) = csv.as_mut() {
+        writeln!(w, "{}", csv_header())?;
+    }
+    let mut series: [Vec<(f64, f64)>; 4] = Default::default();
+    let mut peaks = [0.0f64; 6];
+    let decimate = (steps / 4000).max(1);
+    for k in 0..=steps {
+        let m = generator.sample(k).map_err(|e| anyhow!("{file}: {e}"))?;
+        for i in 0..6 {
+            peaks[i] = peaks[i].max(m.disp[i].abs());
+        }
+        if let Some(w) = csv.as_mut() {
+            writeln!(w, "{}", csv_row(&m))?;
+        }
+        if k % decimate == 0 {
+            series[0].push((m.t, m.disp[dof::ROLL].to_degrees()));
+            series[1].push((m.t, m.disp[dof::PITCH].to_degrees()));
+            series[2].push((m.t, m.disp[dof::HEAVE]));
+            series[3].push((m.t, m.wave_elevation));
+        }
+    }
+    if let Some(mut w) = csv {
+        w.flush()?;
+    }
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "scenario  {} ({file}), {} samples of {} s", scenario.name, steps + 1, step)?;
+    if let MotionSource::Waves(w) = &source {
+        if w.components.len() == 1 {
+            let c = &w.components[0];
+            let we = encounter_frequency(c.omega, w.speed, w.heading, w.gravity);
+            writeln!(
+                o,
+                "waves     regular, period {:.3} s, heading {:.1}°, {:.2} kn: encounter period {:.3} s",
+                std::f64::consts::TAU / c.omega,
+                w.heading.to_degrees(),
+                w.speed / lashsim_seakeeping::KNOT,
+                std::f64::consts::TAU / we.abs()
+            )?;
+        } else {
+            writeln!(
+                o,
+                "waves     irregular, {} components, heading {:.1}°",
+                w.components.len(),
+                w.heading.to_degrees()
+            )?;
+        }
+    }
+    writeln!(
+        o,
+        "largest   roll {:.2}°, pitch {:.2}°, heave {:.3} m",
+        peaks[dof::ROLL].to_degrees(),
+        peaks[dof::PITCH].to_degrees(),
+        peaks[dof::HEAVE]
+    )?;
+    if let Some(p) = &args.csv {
+        writeln!(o, "csv       {}", p.display())?;
+    }
+    if let Some(p) = &args.plot {
+        use lashsim::plot::{Panel, Series};
+        fn panel<'a>(title: &str, y: &str, s: Vec<Series<'a>>) -> Panel<'a> {
+            Panel {
+                title: title.to_string(),
+                x_label: "time (s)".into(),
+                y_label: y.to_string(),
+                series: s,
+                hlines: vec![],
+            }
+        }
+        lashsim::plot::line_panels(
+            p,
+            &[
+                panel(
+                    &format!("{}: roll and pitch", scenario.name),
+                    "angle (deg)",
+                    vec![
+                        Series { label: "roll".into(), points: &series[0] },
+                        Series { label: "pitch".into(), points: &series[1] },
+                    ],
+                ),
+                panel(
+                    "heave and wave elevation at the motion reference point",
+                    "(m)",
+                    vec![
+                        Series { label: "heave".into(), points: &series[2] },
+                        Series { label: "wave elevation".into(), points: &series[3] },
+                    ],
+                ),
+            ],
+        )?;
+        writeln!(o, "plot      {}", p.display())?;
+    }
+    Ok(())
+}

@@ -1,0 +1,140 @@
+//! Figures: line plots of time series to PNG (or SVG), with an embedded font so that they
+//! render the same on any machine.
+
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::{Context, Result, anyhow};
+use plotters::prelude::*;
+
+static FONT: Once = Once::new();
+
+fn register_font() {
+    FONT.call_once(|| {
+        // DejaVu Sans (Bitstream Vera licence, assets/fonts/DejaVu-LICENSE.txt).
+        let bytes: &'static [u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes);
+    });
+}
+
+/// One line of a panel.
+#[derive(Debug)]
+pub struct Series<'a> {
+    /// Legend label.
+    pub label: String,
+    /// (x, y) points.
+    pub points: &'a [(f64, f64)],
+}
+
+/// One panel: a title, axis labels with units, and its lines.
+#[derive(Debug)]
+pub struct Panel<'a> {
+    /// Title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Lines.
+    pub series: Vec<Series<'a>>,
+    /// Horizontal reference lines (value, label), e.g. an MSL.
+    pub hlines: Vec<(f64, String)>,
+}
+
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(23, 190, 207),
+];
+
+/// Draw panels stacked vertically into `path` (PNG, or SVG by extension).
+pub fn line_panels(path: &Path, panels: &[Panel<'_>]) -> Result<()> {
+    register_font();
+    let height = 320 * panels.len() as u32 + 20;
+    let is_svg = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg {
+        let root = SVGBackend::new(path, (1200, height)).into_drawing_area();
+        draw(root, panels)?;
+    } else {
+        let root = BitMapBackend::new(path, (1200, height)).into_drawing_area();
+        draw(root, panels)?;
+    }
+    // plotters reports some write failures only on drop; check the file is there.
+    std::fs::metadata(path).with_context(|| format!("{}: the figure was not written", path.display()))?;
+    Ok(())
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, panels: &[Panel<'_>]) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the figure: {e}");
+    root.fill(&WHITE).map_err(e)?;
+    let areas = root.margin(10, 10, 10, 10).split_evenly((panels.len(), 1));
+    for (area, p) in areas.iter().zip(panels) {
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for s in &p.series {
+            for &(x, y) in s.points {
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+                y0 = y0.min(y);
+                y1 = y1.max(y);
+            }
+        }
+        for (v, _) in &p.hlines {
+            y0 = y0.min(*v);
+            y1 = y1.max(*v);
+        }
+        if x0 > x1 {
+            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+        }
+        if y1 - y0 < 1e-12 {
+            (y0, y1) = (y0 - 1.0, y1 + 1.0);
+        }
+        let pad = 0.05 * (y1 - y0);
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, ("sans-serif", 22))
+            .margin(8)
+            .x_label_area_size(42)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc(&p.x_label)
+            .y_desc(&p.y_label)
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(e)?;
+        for (i, s) in p.series.iter().enumerate() {
+            let c = COLOURS[i % COLOURS.len()];
+            chart
+                .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
+                .map_err(e)?
+                .label(s.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        }
+        for (v, label) in &p.hlines {
+            let c = RGBColor(90, 90, 90);
+            chart
+                .draw_series(LineSeries::new([(x0, *v), (x1, *v)], c.stroke_width(1)))
+                .map_err(e)?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()
+            .map_err(e)?;
+    }
+    root.present().map_err(e)?;
+    Ok(())
+}
