@@ -157,3 +157,33 @@ fn csm_reads_cargo_unit_files_and_refuses_bad_arguments() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("no deck named `poop`") && !err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn motion_writes_csv_and_a_figure_and_the_csv_replays() {
+    let csv = tmp("motion.csv");
+    let png = tmp("motion.png");
+    let out =
+        lashsim().args(["motion", "--duration", "30", "--csv"]).arg(&csv).arg("--plot").arg(&png).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("encounter period 9.25"), "{stdout}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(bytes.len() > 20_000, "the figure has content");
+    // The CSV is the replay format: a scenario can sail it.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 3002);
+    let replay = lashsim_seakeeping::Replay::parse(&text, "motion.csv").unwrap();
+    assert_eq!(replay.span(), (0.0, 30.0));
+    let scenario = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml")).unwrap();
+    let start = scenario.find("[motion.regular-wave]").unwrap();
+    let end = scenario[start..].find("\n\n").unwrap() + start;
+    let replayed = format!("{}[motion.csv]\nfile = \"motion.csv\"\n{}", &scenario[..start], &scenario[end..]);
+    let path = tmp("replayed.toml");
+    std::fs::write(&path, replayed).unwrap();
+    let out = lashsim().args(["simulate", "--duration", "30"]).arg(&path).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = lashsim().args(["simulate", "--duration", "31"]).arg(&path).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("covers only 30.000 s"));
+}

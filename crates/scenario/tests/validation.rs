@@ -173,3 +173,52 @@ fn a_syntax_error_names_the_line() {
     let e = refused(&text);
     assert_eq!(e.position.unwrap().0, line_of(&text, "gm_m = ="), "{e}");
 }
+
+const IRREGULAR: &str = "[motion.irregular-sea]\nspectrum = \"jonswap\"\nhs_m = 4.0\ntp_s = 10.0\nheading_deg = 90.0\n";
+
+fn with_motion(block: &str) -> String {
+    let start = PAPER_SCENARIO.find("[motion.regular-wave]").unwrap();
+    let end = PAPER_SCENARIO[start..].find("\n\n").unwrap() + start;
+    format!("{}{}{}", &PAPER_SCENARIO[..start], block, &PAPER_SCENARIO[end..])
+}
+
+#[test]
+fn every_motion_source_parses() {
+    for block in [
+        IRREGULAR.to_string(),
+        "[motion.decay]\nroll_deg = 10.0\n".to_string(),
+        "[motion.harmonic]\nroll = { amplitude_deg = 5.0, period_s = 9.0 }\n".to_string(),
+        "[motion.static]\nheel_deg = 5.0\n".to_string(),
+    ] {
+        let s = Scenario::parse(&with_motion(&block), "case.toml", &[]).unwrap_or_else(|e| panic!("{block}: {e}"));
+        s.build("case.toml").unwrap_or_else(|e| panic!("{block}: {e}"));
+    }
+    // A unit variant is a bare value: `motion = "still"` before the tables, or by --set.
+    let s = Scenario::parse(PAPER_SCENARIO, "case.toml", &["motion=still".into()]).unwrap();
+    assert_eq!(s.motion, lashsim_scenario::Motion::Still);
+}
+
+#[test]
+fn a_spectrum_with_non_positive_hs_or_tp_is_refused() {
+    for (from, to, field) in [
+        ("hs_m = 4.0", "hs_m = 0.0", "motion.irregular-sea.hs_m"),
+        ("tp_s = 10.0", "tp_s = -3.0", "motion.irregular-sea.tp_s"),
+    ] {
+        let text = with_motion(&IRREGULAR.replace(from, to));
+        let e = refused(&text);
+        assert_eq!(e.field.as_deref(), Some(field), "{e}");
+        assert!(e.reason.contains("must be positive"), "{e}");
+        assert_eq!(e.position.unwrap().0, line_of(&text, to), "{e}");
+    }
+}
+
+#[test]
+fn motion_files_that_cannot_be_read_are_named() {
+    let text = with_motion("[motion.csv]\nfile = \"no-such-motion.csv\"\n");
+    let e = Scenario::parse(&text, "case.toml", &[]).unwrap().build("case.toml").unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("motion.csv.file"));
+    assert!(e.reason.contains("no-such-motion.csv") && e.reason.contains("cannot read"), "{e}");
+    let text = with_motion(&format!("{IRREGULAR}rao = {{ file = \"no-such.4\" }}\n"));
+    let e = Scenario::parse(&text, "case.toml", &[]).unwrap().build("case.toml").unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("motion.irregular-sea.rao.file"));
+}

@@ -2,7 +2,8 @@
 //!
 //! # Format
 //! A header row names each column with its unit: `time_s`, then any of `surge_m`, `sway_m`,
-//! `heave_m`, `roll_deg`, `pitch_deg`, `yaw_deg` (angles also in `_rad`). Rates and
+//! `heave_m`, `roll_deg`, `pitch_deg`, `yaw_deg` (angles also in `_rad`), and
+//! `wave_elevation_m`. Rates and
 //! accelerations may be given too: `roll_rate_deg_per_s`, `roll_accel_deg_per_s2`,
 //! `heave_rate_m_per_s`, `heave_accel_m_per_s2`, and so on. Columns may come in any order; a
 //! degree of freedom without a column is zero.
@@ -95,6 +96,7 @@ pub struct Replay {
     start: f64,
     end: f64,
     dofs: Vec<DofColumns>,
+    wave: Option<Spline>,
 }
 
 fn unit_scale(dofi: usize, unit: &str) -> Option<f64> {
@@ -122,7 +124,13 @@ impl Replay {
         // (dof index, kind 0 pos / 1 vel / 2 acc, scale) per column; None for time.
         let mut cols: Vec<Option<(usize, usize, f64)>> = Vec::new();
         let mut time_col = None;
+        let mut wave_col = None;
         for (c, name) in header.iter().enumerate() {
+            if name == "wave_elevation_m" {
+                wave_col = Some(c);
+                cols.push(None);
+                continue;
+            }
             if name == "time_s" {
                 time_col = Some(c);
                 cols.push(None);
@@ -221,7 +229,8 @@ impl Replay {
                 ));
             }
         }
-        Ok(Self { start: t[0], end: t[t.len() - 1], dofs })
+        let wave = wave_col.map(|c| Spline::new(t.clone(), data[c].clone()));
+        Ok(Self { start: t[0], end: t[t.len() - 1], dofs, wave })
     }
 
     /// First and last time of the record, s.
@@ -233,6 +242,7 @@ impl Replay {
     pub fn sample(&self, t: f64) -> ShipMotion {
         let at = self.start + t;
         let mut m = ShipMotion::still(t);
+        m.wave_elevation = self.wave.as_ref().map_or(0.0, |s| s.eval(at).0);
         for (d, c) in self.dofs.iter().enumerate() {
             let Some(pos) = &c.pos else { continue };
             let (x, dx, ddx) = pos.eval(at);
