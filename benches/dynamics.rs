@@ -2,8 +2,9 @@
 //!
 //! `cargo bench --bench dynamics` measures, on one core and in process with no output:
 //! - the cost of one evaluation of the equations of motion (rigid and flexible chassis);
-//! - simulated seconds per wall-clock second for the default scenario, and the wall time
-//!   one simulated hour would take.
+//! - simulated seconds per wall-clock second for the default scenario (the paper's regular
+//!   wave) and for a 200-component irregular sea, ship motion included, and the wall time one
+//!   simulated hour would take.
 //!
 //! Each figure is the median of several repetitions; the machine is shared, so compare
 //! figures measured side by side in one run.
@@ -90,5 +91,9 @@ fn main() {
     rhs_cost("rigid", &rigid);
     rhs_cost("flexible", &flexible);
     realtime("default", &rigid, 120.0);
+    let irregular = built(&[
+        "motion={ irregular-sea = { spectrum = \"jonswap\", hs_m = 4.0, tp_s = 10.0, heading_deg = 90.0, components = 200 } }",
+    ]);
+    realtime("irregular", &irregular, 120.0);
     realtime("flexible", &flexible, 20.0);
 }
