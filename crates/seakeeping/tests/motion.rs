@@ -375,3 +375,67 @@ fn bad_csv_is_refused_with_line_and_reason() {
     let e = Replay::parse("time_s,roll_m\n0,0\n0.1,1\n0.2,2\n0.3,3\n", "m.csv").unwrap_err();
     assert!(e.reason.contains("unit `m` is not one of deg, rad"), "{e}");
 }
+
+/// The RAO path against the built-in model, a second formulation: a table written from the
+/// model's own transfer functions (zero speed, at the wave's frequency) must give the same
+/// steady motion in the frequency domain as the model integrated in time. This checks the
+/// table's phase, heading (β = −μ) and mirror conventions end to end.
+#[test]
+fn rao_superposition_matches_the_time_domain_model() {
+    let model = paper_ship(0.0);
+    let (a, period) = (2.0, 11.0);
+    let omega = TAU / period;
+    // Table at WAMIT β = 0, 60, 120, 180, i.e. μ = 0, 300, 240, 180; periods around 11 s.
+    let mut text = String::new();
+    for per in [10.0, period, 12.0] {
+        let w = TAU / per;
+        for beta in [0.0f64, 60.0, 120.0, 180.0] {
+            let mu = (-beta).to_radians();
+            let e = model.excitation(&WaveComponent { amplitude: 1.0, omega: w, phase: 0.0 }, mu, G);
+            let i = nalgebra::Complex::new(0.0, 1.0);
+            // roll_eq = R·sin ψ = Re{−i·R·e^{iψ}}; heave_eq = Z·cos ψ.
+            let modes = [
+                nalgebra::Complex::new(0.0, 0.0),
+                nalgebra::Complex::new(0.0, 0.0),
+                model.heave.transfer(w) * e.heave,
+                -i * model.roll.transfer(w) * e.roll,
+                -i * model.pitch.transfer(w) * e.pitch,
+                nalgebra::Complex::new(0.0, 0.0),
+            ];
+            for (m, x) in modes.iter().enumerate() {
+                text += &format!("{per} {beta} {} {} {} {} {}\n", m + 1, x.norm(), x.arg().to_degrees(), x.re, x.im);
+            }
+        }
+    }
+    let table = std::sync::Arc::new(RaoTable::parse(&text, "model.4", 1.0).unwrap());
+    for mu_deg in [120.0f64, 180.0, 60.0] {
+        let wave = |response| {
+            MotionSource::Waves(WaveMotion {
+                components: vec![WaveComponent { amplitude: a, omega, phase: 0.7 }],
+                heading: mu_deg.to_radians(),
+                speed: 0.0,
+                response,
+                ramp: Ramp { duration: 20.0 },
+                gravity: G,
+            })
+        };
+        let td = series(&wave(Response::Model(model)), 0.01, 400.0);
+        let fd = series(&wave(Response::Rao(table.clone())), 0.01, 400.0);
+        for d in [dof::HEAVE, dof::ROLL, dof::PITCH] {
+            let amp = td[td.len() - 2000..].iter().map(|m| m.disp[d].abs()).fold(0.0, f64::max);
+            let diff = td[td.len() - 2000..]
+                .iter()
+                .zip(&fd[fd.len() - 2000..])
+                .map(|(x, y)| (x.disp[d] - y.disp[d]).abs())
+                .fold(0.0, f64::max);
+            // Head seas do not roll; otherwise every mode moves.
+            let still = mu_deg == 180.0 && d == dof::ROLL;
+            assert!(still || amp > 1e-4, "μ {mu_deg}: {} does not move", dof::NAMES[d]);
+            assert!(
+                diff <= 0.01 * amp.max(1e-9),
+                "μ {mu_deg} {}: RAO and model differ by {diff} of {amp}",
+                dof::NAMES[d]
+            );
+        }
+    }
+}
