@@ -6,4 +6,5 @@
 //! scenario file in `lashsim-scenario`.
 
 pub mod plot;
+pub mod record;
 pub mod run;

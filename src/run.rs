@@ -4,6 +4,7 @@ use lashsim_model::{DynamicsError, Outputs, Simulator};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::{MotionError, ShipMotion};
 use serde::Serialize;
+use std::ops::ControlFlow;
 
 /// Running peak, mean and last value of a signal.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -163,18 +164,35 @@ pub fn run(
     steps: u64,
     mut on_step: impl FnMut(u64, &ShipMotion, &Simulator, &Outputs),
 ) -> Result<Simulator, RunError> {
+    run_until(built, steps, |k, m, s, o| {
+        on_step(k, m, s, o);
+        ControlFlow::Continue(())
+    })
+    .map(|(sim, _)| sim)
+}
+
+/// As [`run`], but `on_step` may stop the run early; returns the simulator and the last step.
+pub fn run_until(
+    built: &Built,
+    steps: u64,
+    mut on_step: impl FnMut(u64, &ShipMotion, &Simulator, &Outputs) -> ControlFlow<()>,
+) -> Result<(Simulator, u64), RunError> {
     let mut motion = built.motion.generator(built.step)?;
     let mut sim = Simulator::new(built.model.clone());
     let mut out = Outputs::new(&built.model);
     let mut prev = motion.sample(0)?;
     sim.outputs(&prev, &mut out);
-    on_step(0, &prev, &sim, &out);
+    if on_step(0, &prev, &sim, &out).is_break() {
+        return Ok((sim, 0));
+    }
     for k in 1..=steps {
         let next = motion.sample(k)?;
         sim.advance(&prev, &next, built.substeps)?;
         sim.outputs(&next, &mut out);
-        on_step(k, &next, &sim, &out);
+        if on_step(k, &next, &sim, &out).is_break() {
+            return Ok((sim, k));
+        }
         prev = next;
     }
-    Ok(sim)
+    Ok((sim, steps))
 }

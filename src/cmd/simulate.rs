@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lashsim::run::{SummaryBuilder, run as run_steps};
+use std::ops::ControlFlow;
+
+use lashsim::run::{SummaryBuilder, run_until};
 
 /// Arguments of `lashsim simulate`.
 #[derive(Debug, Default, clap::Args)]
@@ -21,6 +23,12 @@ pub struct Args {
     /// Write the run's summary as JSON to this file.
     #[arg(long, value_name = "FILE")]
     pub summary_json: Option<PathBuf>,
+    /// Record every channel to this MCAP file, as `lashsim launch` does.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub out: Option<PathBuf>,
+    /// Run id written into the recording's channel names.
+    #[arg(long, default_value = "simulate")]
+    pub run: String,
 }
 
 /// Run and print the summary.
@@ -29,7 +37,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(d) = args.duration {
         overrides.push(format!("solver.duration_s={d}"));
     }
-    let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &overrides)?;
+    let (scenario, file, text) = super::load_scenario(args.scenario.as_deref(), &overrides)?;
     if let Some(path) = &args.summary_json {
         // Fail before the run, not after it, if the summary cannot be written.
         std::fs::OpenOptions::new()
@@ -39,11 +47,51 @@ pub fn run(args: Args) -> Result<()> {
             .with_context(|| format!("{}: cannot write the summary", path.display()))?;
     }
     let built = scenario.build(&file)?;
+    let mut recorder = match &args.out {
+        Some(path) => {
+            let p = built.model.params();
+            lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
+                .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+            let w = lashsim::record::create(path)?;
+            let info = lashsim::record::run_info(&built, &args.run, &scenario.name, &text);
+            Some(lashsim_recording::Recorder::new(w, &info)?)
+        }
+        None => None,
+    };
+    // Ctrl-C stops the run and still finishes the recording.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    if recorder.is_some() {
+        let s = stop.clone();
+        let _ = ctrlc::set_handler(move || s.store(true, std::sync::atomic::Ordering::SeqCst));
+    }
+    let decimation = scenario.output.decimation as u64;
     let mut stats = SummaryBuilder::new(&built);
+    let mut record_error = None;
     let started = Instant::now();
-    run_steps(&built, built.steps, |_, _, _, out| stats.push(out))
-        .with_context(|| format!("{file}: the simulation stopped"))?;
+    let result = run_until(&built, built.steps, |k, ship, sim, out| {
+        stats.push(out);
+        if let Some(rec) = recorder.as_mut() {
+            if k % decimation == 0 {
+                if let Err(e) = lashsim::record::record_step(rec, k, ship, sim, out) {
+                    record_error = Some(e);
+                    return ControlFlow::Break(());
+                }
+            }
+        }
+        if stop.load(std::sync::atomic::Ordering::SeqCst) { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    });
     let wall = started.elapsed().as_secs_f64();
+    if let Some(e) = record_error {
+        return Err(e);
+    }
+    let completed = matches!(result, Ok((_, k)) if k == built.steps);
+    if let (Some(rec), Some(path)) = (recorder.take(), &args.out) {
+        rec.finish(completed).with_context(|| format!("{}: finishing the recording", path.display()))?;
+    }
+    result.with_context(|| format!("{file}: the simulation stopped"))?;
+    if !completed {
+        anyhow::bail!("interrupted: the recording holds the run up to the interruption");
+    }
     let summary = stats.finish(&scenario.name, &built);
 
     let mut o = std::io::stdout().lock();
@@ -94,6 +142,9 @@ pub fn run(args: Args) -> Result<()> {
             "{:<19} {:>10.2} {:>10.2} {:>10.2}",
             s.name, s.reaction_kn.peak, s.reaction_kn.mean, s.reaction_kn.last
         )?;
+    }
+    if let Some(path) = &args.out {
+        writeln!(o, "\nrecording written to {}", path.display())?;
     }
     if let Some(path) = &args.summary_json {
         let json = serde_json::to_string_pretty(&summary)?;

@@ -1,0 +1,400 @@
+//! The payloads lashsim's nodes exchange over iceoryx2 shared memory, and their MCAP encoding.
+//!
+//! Each payload is `#[repr(C)]`, fixed-size and `ZeroCopySend`, with an explicit versioned
+//! type name so that Python, C and C++ processes can open the same services. Every payload
+//! carries its step index and simulated time. In MCAP each is written as ROS 2 CDR
+//! (`cdr` message encoding) against the `ros2msg` schema in `schemas/`, which this crate
+//! embeds; variable-length parts are sequences of the used entries only.
+#![warn(missing_docs)]
+// The ZeroCopySend derive implements an unsafe marker trait; the types are plain data.
+#![allow(unsafe_code)]
+
+mod cdr;
+
+use iceoryx2::prelude::*;
+use lashsim_model::{Outputs, State};
+use lashsim_seakeeping::ShipMotion;
+
+pub use cdr::CdrWriter;
+
+/// Largest number of lashings a payload carries.
+pub const MAX_LASHINGS: usize = 32;
+/// Largest number of supports (each with a port and a starboard contact).
+pub const MAX_SUPPORTS: usize = 8;
+/// Largest number of generalised coordinates.
+pub const MAX_DOF: usize = 96;
+
+/// Service names under a run id.
+pub mod service {
+    /// `lashsim/<run>/ship/motion`.
+    pub fn ship_motion(run: &str) -> String {
+        format!("lashsim/{run}/ship/motion")
+    }
+    /// `lashsim/<run>/trailer/state`.
+    pub fn trailer_state(run: &str) -> String {
+        format!("lashsim/{run}/trailer/state")
+    }
+    /// `lashsim/<run>/trailer/lashings`.
+    pub fn trailer_lashings(run: &str) -> String {
+        format!("lashsim/{run}/trailer/lashings")
+    }
+    /// `lashsim/<run>/trailer/supports`.
+    pub fn trailer_supports(run: &str) -> String {
+        format!("lashsim/{run}/trailer/supports")
+    }
+}
+
+/// A message with its schema.
+pub trait Schema {
+    /// ROS 2 type name, e.g. `lashsim/msg/ShipMotion`.
+    const SCHEMA_NAME: &'static str;
+    /// The `ros2msg` definition (the file in `schemas/`).
+    const SCHEMA: &'static str;
+    /// Channel topic suffix, e.g. `ship/motion`.
+    const TOPIC: &'static str;
+    /// Step index.
+    fn step(&self) -> u64;
+    /// Simulated time, s.
+    fn time(&self) -> f64;
+    /// The CDR encoding, with its 4-byte encapsulation header.
+    fn to_cdr(&self) -> Vec<u8>;
+}
+
+/// Ship motion at the reference point (`schemas/ShipMotion.msg`).
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[type_name("lashsim::ShipMotion::v1")]
+#[repr(C)]
+pub struct ShipMotionMsg {
+    /// Step index.
+    pub step: u64,
+    /// Simulated time, s.
+    pub t: f64,
+    /// Surge, sway, heave (m), roll, pitch, yaw (rad).
+    pub disp: [f64; 6],
+    /// Rates.
+    pub vel: [f64; 6],
+    /// Accelerations.
+    pub acc: [f64; 6],
+    /// Wave elevation at the reference point, m.
+    pub wave_elevation: f64,
+}
+
+impl ShipMotionMsg {
+    /// From a sample.
+    pub fn new(step: u64, m: &ShipMotion) -> Self {
+        Self { step, t: m.t, disp: m.disp, vel: m.vel, acc: m.acc, wave_elevation: m.wave_elevation }
+    }
+    /// Back to a sample.
+    pub fn motion(&self) -> ShipMotion {
+        ShipMotion { t: self.t, disp: self.disp, vel: self.vel, acc: self.acc, wave_elevation: self.wave_elevation }
+    }
+}
+
+impl Schema for ShipMotionMsg {
+    const SCHEMA_NAME: &'static str = "lashsim/msg/ShipMotion";
+    const SCHEMA: &'static str = include_str!("../../../schemas/ShipMotion.msg");
+    const TOPIC: &'static str = "ship/motion";
+    fn step(&self) -> u64 {
+        self.step
+    }
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn to_cdr(&self) -> Vec<u8> {
+        let mut w = CdrWriter::new();
+        w.u64(self.step);
+        w.f64(self.t);
+        w.f64s(&self.disp);
+        w.f64s(&self.vel);
+        w.f64s(&self.acc);
+        w.f64(self.wave_elevation);
+        w.finish()
+    }
+}
+
+/// The trailer's state (`schemas/TrailerState.msg`).
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[type_name("lashsim::TrailerState::v1")]
+#[repr(C)]
+pub struct TrailerStateMsg {
+    /// Step index.
+    pub step: u64,
+    /// Simulated time, s.
+    pub t: f64,
+    /// Number of coordinates used.
+    pub n_dof: u32,
+    /// Number of friction anchors used (support sides).
+    pub n_anchors: u32,
+    /// Coordinates (m, rad).
+    pub q: [f64; MAX_DOF],
+    /// Rates.
+    pub v: [f64; MAX_DOF],
+    /// Friction anchors (x, y) per support side, m.
+    pub anchors: [[f64; 2]; 2 * MAX_SUPPORTS],
+}
+
+impl TrailerStateMsg {
+    /// From a state.
+    pub fn new(step: u64, s: &State) -> Self {
+        let mut m = Self {
+            step,
+            t: s.t,
+            n_dof: s.q.len().min(MAX_DOF) as u32,
+            n_anchors: s.anchors.len().min(2 * MAX_SUPPORTS) as u32,
+            q: [0.0; MAX_DOF],
+            v: [0.0; MAX_DOF],
+            anchors: [[0.0; 2]; 2 * MAX_SUPPORTS],
+        };
+        let n = m.n_dof as usize;
+        m.q[..n].copy_from_slice(&s.q[..n]);
+        m.v[..n].copy_from_slice(&s.v[..n]);
+        let a = m.n_anchors as usize;
+        m.anchors[..a].copy_from_slice(&s.anchors[..a]);
+        m
+    }
+}
+
+impl Schema for TrailerStateMsg {
+    const SCHEMA_NAME: &'static str = "lashsim/msg/TrailerState";
+    const SCHEMA: &'static str = include_str!("../../../schemas/TrailerState.msg");
+    const TOPIC: &'static str = "trailer/state";
+    fn step(&self) -> u64 {
+        self.step
+    }
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn to_cdr(&self) -> Vec<u8> {
+        let mut w = CdrWriter::new();
+        w.u64(self.step);
+        w.f64(self.t);
+        let n = self.n_dof as usize;
+        w.seq_f64(&self.q[..n]);
+        w.seq_f64(&self.v[..n]);
+        let flat: Vec<f64> = self.anchors[..self.n_anchors as usize].iter().flatten().copied().collect();
+        w.seq_f64(&flat);
+        w.finish()
+    }
+}
+
+/// One lashing in a [`LashingsMsg`].
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct LashingMsg {
+    /// Tension, N.
+    pub tension: f64,
+    /// Force on the trailer in deck axes, N.
+    pub force: [f64; 3],
+    /// Length, m.
+    pub length: f64,
+    /// Elongation L − L₀, m.
+    pub elongation: f64,
+    /// Tension / MSL.
+    pub utilisation: f64,
+    /// Moment on the trailer about its nominal centre of gravity, N·m.
+    pub moment: [f64; 3],
+    /// 1 while slack, else 0.
+    pub slack: u8,
+    /// Padding, zero.
+    pub reserved: [u8; 7],
+}
+
+const EMPTY_LASHING: LashingMsg = LashingMsg {
+    tension: 0.0,
+    force: [0.0; 3],
+    length: 0.0,
+    elongation: 0.0,
+    utilisation: 0.0,
+    moment: [0.0; 3],
+    slack: 0,
+    reserved: [0; 7],
+};
+
+/// Every lashing (`schemas/Lashings.msg`).
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[type_name("lashsim::Lashings::v1")]
+#[repr(C)]
+pub struct LashingsMsg {
+    /// Step index.
+    pub step: u64,
+    /// Simulated time, s.
+    pub t: f64,
+    /// Number of lashings used.
+    pub count: u32,
+    /// Padding, zero.
+    pub reserved: u32,
+    /// The lashings, in scenario order.
+    pub lashings: [LashingMsg; MAX_LASHINGS],
+}
+
+impl LashingsMsg {
+    /// From a step's outputs.
+    pub fn new(step: u64, o: &Outputs) -> Self {
+        let mut m = Self {
+            step,
+            t: o.t,
+            count: o.lashings.len().min(MAX_LASHINGS) as u32,
+            reserved: 0,
+            lashings: [EMPTY_LASHING; MAX_LASHINGS],
+        };
+        for (i, (l, w)) in o.lashings.iter().zip(&o.lashing_wrenches).take(MAX_LASHINGS).enumerate() {
+            m.lashings[i] = LashingMsg {
+                tension: l.tension,
+                force: l.force,
+                length: l.length,
+                elongation: l.elongation,
+                utilisation: l.utilisation,
+                moment: w.moment,
+                slack: l.slack as u8,
+                reserved: [0; 7],
+            };
+        }
+        m
+    }
+    /// The used lashings.
+    pub fn used(&self) -> &[LashingMsg] {
+        &self.lashings[..self.count as usize]
+    }
+}
+
+impl Schema for LashingsMsg {
+    const SCHEMA_NAME: &'static str = "lashsim/msg/Lashings";
+    const SCHEMA: &'static str = include_str!("../../../schemas/Lashings.msg");
+    const TOPIC: &'static str = "trailer/lashings";
+    fn step(&self) -> u64 {
+        self.step
+    }
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn to_cdr(&self) -> Vec<u8> {
+        let mut w = CdrWriter::new();
+        w.u64(self.step);
+        w.f64(self.t);
+        w.u32(self.count);
+        for l in self.used() {
+            w.f64(l.tension);
+            w.f64s(&l.force);
+            w.f64(l.length);
+            w.f64(l.elongation);
+            w.f64(l.utilisation);
+            w.bool(l.slack != 0);
+            w.f64s(&l.moment);
+        }
+        w.finish()
+    }
+}
+
+/// One support in a [`SupportsMsg`].
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct SupportMsg {
+    /// Vertical reaction of the port contact, N.
+    pub port_normal: f64,
+    /// Its friction (x, y), N.
+    pub port_friction: [f64; 2],
+    /// Vertical reaction of the starboard contact, N.
+    pub starboard_normal: f64,
+    /// Its friction (x, y), N.
+    pub starboard_friction: [f64; 2],
+    /// Total force on the trailer, deck axes, N.
+    pub force: [f64; 3],
+    /// Total moment about the trailer's nominal centre of gravity, N·m.
+    pub moment: [f64; 3],
+}
+
+const EMPTY_SUPPORT: SupportMsg = SupportMsg {
+    port_normal: 0.0,
+    port_friction: [0.0; 2],
+    starboard_normal: 0.0,
+    starboard_friction: [0.0; 2],
+    force: [0.0; 3],
+    moment: [0.0; 3],
+};
+
+/// Trestle and suspension (`schemas/Supports.msg`).
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[type_name("lashsim::Supports::v1")]
+#[repr(C)]
+pub struct SupportsMsg {
+    /// Step index.
+    pub step: u64,
+    /// Simulated time, s.
+    pub t: f64,
+    /// Number of supports used.
+    pub count: u32,
+    /// Padding, zero.
+    pub reserved: u32,
+    /// The supports, in scenario order.
+    pub supports: [SupportMsg; MAX_SUPPORTS],
+}
+
+impl SupportsMsg {
+    /// From a step's outputs.
+    pub fn new(step: u64, o: &Outputs) -> Self {
+        let mut m = Self {
+            step,
+            t: o.t,
+            count: o.support_wrenches.len().min(MAX_SUPPORTS) as u32,
+            reserved: 0,
+            supports: [EMPTY_SUPPORT; MAX_SUPPORTS],
+        };
+        for (i, w) in o.support_wrenches.iter().take(MAX_SUPPORTS).enumerate() {
+            let (p, s) = (o.contacts[2 * i], o.contacts[2 * i + 1]);
+            m.supports[i] = SupportMsg {
+                port_normal: p.normal,
+                port_friction: p.friction,
+                starboard_normal: s.normal,
+                starboard_friction: s.friction,
+                force: w.force,
+                moment: w.moment,
+            };
+        }
+        m
+    }
+    /// The used supports.
+    pub fn used(&self) -> &[SupportMsg] {
+        &self.supports[..self.count as usize]
+    }
+}
+
+impl Schema for SupportsMsg {
+    const SCHEMA_NAME: &'static str = "lashsim/msg/Supports";
+    const SCHEMA: &'static str = include_str!("../../../schemas/Supports.msg");
+    const TOPIC: &'static str = "trailer/supports";
+    fn step(&self) -> u64 {
+        self.step
+    }
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn to_cdr(&self) -> Vec<u8> {
+        let mut w = CdrWriter::new();
+        w.u64(self.step);
+        w.f64(self.t);
+        w.u32(self.count);
+        for s in self.used() {
+            w.f64(s.port_normal);
+            w.f64s(&s.port_friction);
+            w.f64(s.starboard_normal);
+            w.f64s(&s.starboard_friction);
+            w.f64s(&s.force);
+            w.f64s(&s.moment);
+        }
+        w.finish()
+    }
+}
+
+/// Checks that a model fits the payloads' capacities.
+pub fn check_capacity(lashings: usize, supports: usize, ndof: usize) -> Result<(), String> {
+    if lashings > MAX_LASHINGS {
+        return Err(format!("{lashings} lashings: the messages carry at most {MAX_LASHINGS}"));
+    }
+    if supports > MAX_SUPPORTS {
+        return Err(format!("{supports} supports: the messages carry at most {MAX_SUPPORTS}"));
+    }
+    if ndof > MAX_DOF {
+        return Err(format!("{ndof} coordinates: the messages carry at most {MAX_DOF}"));
+    }
+    Ok(())
+}

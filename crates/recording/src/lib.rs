@@ -1,0 +1,188 @@
+//! Recording lashsim's channels to MCAP, as a library generic over the output (`Write + Seek`),
+//! so that the recorder node, `lashsim simulate --out` and tests share one writer.
+//!
+//! # What a recording holds
+//! - one channel per service (`lashsim/<run>/ship/motion`, `.../trailer/state`,
+//!   `.../trailer/lashings`, `.../trailer/supports`), each with its `ros2msg` schema from
+//!   `schemas/` embedded, messages in `cdr` encoding;
+//! - `log_time` and `publish_time` = the simulated time in ns, `sequence` = the step;
+//! - zstd-compressed chunks with message indexes, and the summary section with statistics and
+//!   chunk indexes;
+//! - a `lashsim` metadata record (run id, lashsim version, git revision, scenario name and
+//!   text) and the scenario file as an attachment;
+//! - at the end, a `lashsim.summary` metadata record: message counts per channel, the peak
+//!   tension of every lashing, and whether the run completed.
+//!
+//! # Flush cadence
+//! A chunk is closed, written and flushed to the operating system every
+//! [`Recorder::FLUSH_EVERY_STEPS`] steps (and at the end). A recorder killed with SIGKILL
+//! loses at most the chunk it was filling; everything before stays readable by any MCAP
+//! reader that reads a file without its summary.
+#![warn(missing_docs)]
+
+use std::collections::BTreeMap;
+use std::io::{Seek, Write};
+
+use lashsim_messages::{LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+
+/// A failure to write the recording.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordingError {
+    /// From the MCAP writer (including the underlying IO).
+    #[error("writing the MCAP recording: {0}")]
+    Mcap(#[from] mcap::McapError),
+    /// From the underlying IO.
+    #[error("writing the MCAP recording: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// What a recording says about its run.
+#[derive(Debug, Clone)]
+pub struct RunInfo {
+    /// Run id.
+    pub run_id: String,
+    /// Scenario name.
+    pub scenario_name: String,
+    /// The scenario file's text, as it was read.
+    pub scenario_text: String,
+    /// Lashing ids, in order.
+    pub lashing_ids: Vec<String>,
+    /// lashsim's version.
+    pub version: String,
+    /// Git revision of the build ("unknown" outside a checkout).
+    pub git_revision: String,
+}
+
+/// The four channels, in service order.
+pub const CHANNELS: [&str; 4] = [ShipMotionMsg::TOPIC, TrailerStateMsg::TOPIC, LashingsMsg::TOPIC, SupportsMsg::TOPIC];
+
+/// Writes one run.
+pub struct Recorder<W: Write + Seek> {
+    writer: mcap::Writer<W>,
+    channels: [u16; 4],
+    counts: [u64; 4],
+    peaks: Vec<f64>,
+    lashing_ids: Vec<String>,
+    last_flush_step: u64,
+}
+
+impl<W: Write + Seek> std::fmt::Debug for Recorder<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recorder").field("counts", &self.counts).finish()
+    }
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    /// Steps between flushed chunks.
+    pub const FLUSH_EVERY_STEPS: u64 = 500;
+
+    /// Start a recording: header, metadata, the scenario attachment, schemas and channels.
+    pub fn new(w: W, info: &RunInfo) -> Result<Self, RecordingError> {
+        let options = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .profile("ros2")
+            .library(format!("lashsim {}", info.version))
+            // Chunks close at our flush cadence, not by size.
+            .chunk_size(None);
+        let mut writer = options.create(w)?;
+        let mut meta = BTreeMap::new();
+        meta.insert("run_id".to_string(), info.run_id.clone());
+        meta.insert("lashsim_version".to_string(), info.version.clone());
+        meta.insert("git_revision".to_string(), info.git_revision.clone());
+        meta.insert("scenario_name".to_string(), info.scenario_name.clone());
+        meta.insert("scenario".to_string(), info.scenario_text.clone());
+        meta.insert("lashings".to_string(), info.lashing_ids.join(","));
+        writer.write_metadata(&mcap::records::Metadata { name: "lashsim".into(), metadata: meta })?;
+        writer.attach(&mcap::Attachment {
+            log_time: 0,
+            create_time: 0,
+            name: "scenario.toml".into(),
+            media_type: "application/toml".into(),
+            data: std::borrow::Cow::Borrowed(info.scenario_text.as_bytes()),
+        })?;
+        let mut channels = [0u16; 4];
+        let schemas = [
+            (ShipMotionMsg::SCHEMA_NAME, ShipMotionMsg::SCHEMA),
+            (TrailerStateMsg::SCHEMA_NAME, TrailerStateMsg::SCHEMA),
+            (LashingsMsg::SCHEMA_NAME, LashingsMsg::SCHEMA),
+            (SupportsMsg::SCHEMA_NAME, SupportsMsg::SCHEMA),
+        ];
+        for (i, ((name, text), topic)) in schemas.iter().zip(CHANNELS).enumerate() {
+            let schema = writer.add_schema(name, "ros2msg", text.as_bytes())?;
+            channels[i] =
+                writer.add_channel(schema, &format!("lashsim/{}/{topic}", info.run_id), "cdr", &BTreeMap::new())?;
+        }
+        Ok(Self {
+            writer,
+            channels,
+            counts: [0; 4],
+            peaks: vec![0.0; info.lashing_ids.len()],
+            lashing_ids: info.lashing_ids.clone(),
+            last_flush_step: 0,
+        })
+    }
+
+    fn write<M: Schema>(&mut self, index: usize, m: &M) -> Result<(), RecordingError> {
+        let time = (m.time() * 1e9).round().max(0.0) as u64;
+        let header = mcap::records::MessageHeader {
+            channel_id: self.channels[index],
+            sequence: m.step() as u32,
+            log_time: time,
+            publish_time: time,
+        };
+        self.writer.write_to_known_channel(&header, &m.to_cdr())?;
+        self.counts[index] += 1;
+        Ok(())
+    }
+
+    /// Record a ship-motion message.
+    pub fn ship_motion(&mut self, m: &ShipMotionMsg) -> Result<(), RecordingError> {
+        self.write(0, m)
+    }
+    /// Record a trailer-state message.
+    pub fn trailer_state(&mut self, m: &TrailerStateMsg) -> Result<(), RecordingError> {
+        self.write(1, m)
+    }
+    /// Record a lashings message (and keep every lashing's peak).
+    pub fn lashings(&mut self, m: &LashingsMsg) -> Result<(), RecordingError> {
+        for (p, l) in self.peaks.iter_mut().zip(m.used()) {
+            *p = p.max(l.tension);
+        }
+        self.write(2, m)
+    }
+    /// Record a supports message.
+    pub fn supports(&mut self, m: &SupportsMsg) -> Result<(), RecordingError> {
+        self.write(3, m)
+    }
+
+    /// Close and flush the current chunk if `step` is due at the flush cadence.
+    pub fn end_step(&mut self, step: u64) -> Result<(), RecordingError> {
+        if step >= self.last_flush_step + Self::FLUSH_EVERY_STEPS {
+            self.writer.flush()?;
+            self.last_flush_step = step;
+        }
+        Ok(())
+    }
+
+    /// Message counts per channel, in [`CHANNELS`] order.
+    pub fn counts(&self) -> [u64; 4] {
+        self.counts
+    }
+
+    /// Write the `lashsim.summary` record and the MCAP summary, and return the output.
+    pub fn finish(mut self, completed: bool) -> Result<W, RecordingError> {
+        let mut meta = BTreeMap::new();
+        meta.insert("completed".to_string(), completed.to_string());
+        for (c, n) in CHANNELS.iter().zip(self.counts) {
+            meta.insert(format!("messages.{c}"), n.to_string());
+        }
+        for (id, p) in self.lashing_ids.iter().zip(&self.peaks) {
+            meta.insert(format!("peak_tension_n.{id}"), format!("{p}"));
+        }
+        self.writer.write_metadata(&mcap::records::Metadata { name: "lashsim.summary".into(), metadata: meta })?;
+        self.writer.finish()?;
+        let mut w = self.writer.into_inner();
+        w.flush()?;
+        Ok(w)
+    }
+}

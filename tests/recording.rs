@@ -1,0 +1,219 @@
+//! MCAP recordings of `lashsim simulate --out` (issue 5, recording part): schemas, timing,
+//! metadata, compression, and decoding by third-party readers.
+
+mod common;
+
+use std::process::Command;
+
+use lashsim_messages::{LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use serde_json::Value;
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lashsim-rec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn record(duration: &str, path: &std::path::Path, extra: &[&str]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_lashsim"))
+        .args(["simulate", "--duration", duration, "--run", "test"])
+        .args(extra)
+        .arg("--out")
+        .arg(path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// The Python interpreter with `mcap` and `mcap-ros2-support` (scripts/test.sh makes it).
+fn python() -> String {
+    if let Ok(p) = std::env::var("LASHSIM_PYTHON") {
+        return p;
+    }
+    let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python");
+    assert!(
+        std::path::Path::new(venv).exists(),
+        "no Python with the mcap readers: run scripts/test.sh, which makes .venv"
+    );
+    venv.to_string()
+}
+
+fn decode(path: &std::path::Path) -> Value {
+    let out = Command::new(python())
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/decode_recording.py"))
+        .arg(path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn f64s(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+/// Issue 5, acceptance 3: the Python `mcap` and `mcap-ros2-support` readers decode every
+/// message and field, and the values equal the Rust side's, bit for bit.
+#[test]
+fn third_party_readers_decode_every_field() {
+    // A quick heel loads the lashings within the three seconds.
+    const HEEL: &str = "motion={ static = { heel_deg = 15.0, ramp_s = 1.0 } }";
+    let path = tmp("decode.mcap");
+    record("3", &path, &["--set", HEEL]);
+    let d = decode(&path);
+
+    // The Rust side: the same scenario run in process, its messages built directly.
+    let built = common::paper(&["solver.duration_s=3", HEEL]);
+    let mut want: Vec<(ShipMotionMsg, TrailerStateMsg, LashingsMsg, SupportsMsg)> = Vec::new();
+    lashsim::run::run(&built, built.steps, |k, ship, sim, out| {
+        want.push((
+            ShipMotionMsg::new(k, ship),
+            TrailerStateMsg::new(k, sim.state()),
+            LashingsMsg::new(k, out),
+            SupportsMsg::new(k, out),
+        ));
+    })
+    .unwrap();
+    let msgs = &d["messages"];
+    let topic = |t: &str| &msgs[format!("lashsim/test/{t}")];
+    let ship = topic(ShipMotionMsg::TOPIC).as_array().unwrap();
+    let state = topic(TrailerStateMsg::TOPIC).as_array().unwrap();
+    let lash = topic(LashingsMsg::TOPIC).as_array().unwrap();
+    let sup = topic(SupportsMsg::TOPIC).as_array().unwrap();
+    assert_eq!(ship.len(), want.len());
+    assert_eq!(state.len(), want.len());
+    assert_eq!(lash.len(), want.len());
+    assert_eq!(sup.len(), want.len());
+    for (k, (s, st, l, su)) in want.iter().enumerate() {
+        let m = &ship[k];
+        assert_eq!(m["step"].as_u64(), Some(s.step));
+        assert_eq!(m["t"].as_f64(), Some(s.t));
+        assert_eq!(f64s(&m["disp"]), s.disp);
+        assert_eq!(f64s(&m["vel"]), s.vel);
+        assert_eq!(f64s(&m["acc"]), s.acc);
+        assert_eq!(m["wave_elevation"].as_f64(), Some(s.wave_elevation));
+        let m = &state[k];
+        assert_eq!(f64s(&m["q"]), &st.q[..st.n_dof as usize]);
+        assert_eq!(f64s(&m["v"]), &st.v[..st.n_dof as usize]);
+        let anchors: Vec<f64> = st.anchors[..st.n_anchors as usize].iter().flatten().copied().collect();
+        assert_eq!(f64s(&m["anchors"]), anchors);
+        let ls = lash[k]["lashings"].as_array().unwrap();
+        assert_eq!(ls.len(), l.count as usize);
+        for (x, y) in ls.iter().zip(l.used()) {
+            assert_eq!(x["tension"].as_f64(), Some(y.tension));
+            assert_eq!(f64s(&x["force"]), y.force);
+            assert_eq!(x["length"].as_f64(), Some(y.length));
+            assert_eq!(x["elongation"].as_f64(), Some(y.elongation));
+            assert_eq!(x["utilisation"].as_f64(), Some(y.utilisation));
+            assert_eq!(x["slack"].as_bool(), Some(y.slack != 0));
+            assert_eq!(f64s(&x["moment"]), y.moment);
+        }
+        let ss = sup[k]["supports"].as_array().unwrap();
+        assert_eq!(ss.len(), su.count as usize);
+        for (x, y) in ss.iter().zip(su.used()) {
+            assert_eq!(x["port_normal"].as_f64(), Some(y.port_normal));
+            assert_eq!(f64s(&x["port_friction"]), y.port_friction);
+            assert_eq!(x["starboard_normal"].as_f64(), Some(y.starboard_normal));
+            assert_eq!(f64s(&x["starboard_friction"]), y.starboard_friction);
+            assert_eq!(f64s(&x["force"]), y.force);
+            assert_eq!(f64s(&x["moment"]), y.moment);
+        }
+    }
+    // Some lashing carried load, so the comparison covered non-trivial values.
+    assert!(want.iter().any(|w| w.2.used().iter().any(|l| l.tension > 1000.0)));
+}
+
+/// Schemas embedded in the file are the files in `schemas/`; times, sequences, compression,
+/// metadata, the attachment and the summary record are as documented.
+#[test]
+fn recordings_are_self_describing() {
+    let path = tmp("describe.mcap");
+    record("12", &path, &[]);
+    let d = decode(&path);
+    for (topic, name, file) in [
+        (ShipMotionMsg::TOPIC, "lashsim/msg/ShipMotion", "ShipMotion.msg"),
+        (TrailerStateMsg::TOPIC, "lashsim/msg/TrailerState", "TrailerState.msg"),
+        (LashingsMsg::TOPIC, "lashsim/msg/Lashings", "Lashings.msg"),
+        (SupportsMsg::TOPIC, "lashsim/msg/Supports", "Supports.msg"),
+    ] {
+        let s = &d["schemas"][format!("lashsim/test/{topic}")];
+        let on_disk = std::fs::read_to_string(format!("{}/schemas/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        assert_eq!(s[0], name);
+        assert_eq!(s[1], "ros2msg");
+        assert_eq!(s[2].as_str().unwrap(), on_disk, "the embedded schema of {topic} differs from schemas/{file}");
+        assert_eq!(s[3], "cdr");
+        // log_time = publish_time = simulated time in ns; sequence = step, contiguous.
+        let headers = d["headers"][format!("lashsim/test/{topic}")].as_array().unwrap();
+        assert_eq!(headers.len(), 1201);
+        for (k, h) in headers.iter().enumerate() {
+            assert_eq!(h[0].as_u64(), Some(k as u64));
+            assert_eq!(h[1].as_u64(), Some(k as u64 * 10_000_000));
+            assert_eq!(h[1], h[2]);
+        }
+    }
+    assert_eq!(d["statistics"]["message_count"].as_u64(), Some(4 * 1201));
+    assert_eq!(d["statistics"]["compression"], serde_json::json!(["zstd"]));
+    // 1200 steps at a flush every 500: three chunks.
+    assert_eq!(d["statistics"]["chunk_count"].as_u64(), Some(3));
+    let meta = &d["metadata"]["lashsim"];
+    assert_eq!(meta["run_id"], "test");
+    assert_eq!(meta["scenario_name"], "paper-0.9L-main-deck");
+    assert_eq!(meta["lashsim_version"], env!("CARGO_PKG_VERSION"));
+    assert!(meta["git_revision"].as_str().unwrap().len() >= 7);
+    assert_eq!(meta["scenario"].as_str().unwrap(), lashsim_scenario::PAPER_SCENARIO);
+    assert_eq!(d["attachments"]["scenario.toml"][0], "application/toml");
+    assert_eq!(d["attachments"]["scenario.toml"][1].as_str().unwrap(), lashsim_scenario::PAPER_SCENARIO);
+    let summary = &d["metadata"]["lashsim.summary"];
+    assert_eq!(summary["completed"], "true");
+    assert_eq!(summary["messages.trailer/lashings"], "1201");
+    // The summary's peaks are the peaks of the recorded tensions.
+    let lash = d["messages"]["lashsim/test/trailer/lashings"].as_array().unwrap();
+    for (i, id) in ["L1", "L2", "L3", "L4", "R1", "R2", "R3", "R4"].iter().enumerate() {
+        let peak = lash.iter().map(|m| m["lashings"][i]["tension"].as_f64().unwrap()).fold(0.0, f64::max);
+        let written: f64 = summary[format!("peak_tension_n.{id}")].as_str().unwrap().parse().unwrap();
+        assert_eq!(written, peak, "{id}");
+    }
+}
+
+/// A file cut short (as by a SIGKILL) still reads back up to its last flushed chunk with the
+/// MCAP crate's streaming reader.
+#[test]
+fn a_truncated_recording_reads_back_to_its_last_chunk() {
+    let path = tmp("truncate.mcap");
+    record("12", &path, &[]);
+    let bytes = std::fs::read(&path).unwrap();
+    let cut = &bytes[..bytes.len() * 3 / 4];
+    let mut steps = Vec::new();
+    for m in mcap::MessageStream::new(cut).unwrap() {
+        match m {
+            Ok(m) if m.channel.topic.ends_with("ship/motion") => steps.push(m.sequence),
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    // The first chunk (steps 0..=500, flushed at step 500) lies whole before the cut.
+    assert!(steps.len() >= 501, "{} messages before the cut", steps.len());
+    assert!(steps.len() < 1201, "the cut lost nothing?");
+    assert!(steps.iter().enumerate().all(|(i, s)| *s as usize == i));
+}
+
+#[test]
+fn decimation_thins_the_recording() {
+    let path = tmp("decimated.mcap");
+    record("2", &path, &["--set", "output.decimation=10"]);
+    let d = decode(&path);
+    let h = d["headers"]["lashsim/test/ship/motion"].as_array().unwrap();
+    assert_eq!(h.len(), 21);
+    assert_eq!(h[1][0].as_u64(), Some(10));
+}
+
+#[test]
+fn an_output_path_that_cannot_be_written_is_refused_before_the_run() {
+    let out = Command::new(env!("CARGO_BIN_EXE_lashsim"))
+        .args(["simulate", "--out", "/proc/no/such/dir/x.mcap"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/proc/no/such/dir") && !err.contains("panicked"), "{err}");
+}
