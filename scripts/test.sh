@@ -17,7 +17,7 @@ trap 'rm -f "$log"' EXIT
 # Release profile: the physics tests integrate many steps, and the binary the end-to-end tests
 # run is the one `cargo build --release` makes (one target directory for all of it).
 set +e
-cargo test --release --workspace --lib --bins --tests 2>&1 | tee "$log"
+cargo test --release --workspace --lib --bins --tests --no-fail-fast 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
 

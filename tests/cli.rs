@@ -28,7 +28,7 @@ fn simulate_writes_a_summary_json() {
         for k in ["peak", "mean", "final"] {
             assert!(l["tension_kn"][k].as_f64().unwrap() >= 0.0);
         }
-        assert_eq!(l["msl_kn"].as_f64(), Some(98.1));
+        assert!((l["msl_kn"].as_f64().unwrap() - 98.1).abs() < 1e-9);
         assert!(["port", "starboard"].contains(&l["side"].as_str().unwrap()));
     }
     assert_eq!(lashings[0]["id"], "L1");
