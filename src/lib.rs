@@ -5,6 +5,8 @@
 //! nodes share. The physics is in `lashsim-model`, ship motion in `lashsim-seakeeping`, the
 //! scenario file in `lashsim-scenario`.
 
+pub mod cosim;
+pub mod node_cli;
 pub mod plot;
 pub mod record;
 pub mod run;

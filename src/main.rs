@@ -14,6 +14,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run the co-simulation: ship-motion, trailer-dynamics and recorder nodes over shared memory.
+    Launch(cmd::launch::Args),
     /// Run a scenario in one process and print a summary.
     Simulate(cmd::simulate::Args),
     /// Print the embedded default scenario (the paper's case).
@@ -26,7 +28,8 @@ enum Command {
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command.unwrap_or(Command::Simulate(cmd::simulate::Args::default())) {
+    let result = match cli.command.unwrap_or(Command::Launch(cmd::launch::Args::default())) {
+        Command::Launch(a) => cmd::launch::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Scenario(a) => cmd::scenario::run(a),
         Command::Csm(a) => cmd::csm::run(a),

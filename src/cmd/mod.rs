@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod csm;
+pub mod launch;
 pub mod motion;
 pub mod scenario;
 pub mod simulate;

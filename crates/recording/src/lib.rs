@@ -83,7 +83,8 @@ impl<W: Write + Seek> Recorder<W> {
             .profile("ros2")
             .library(format!("lashsim {}", info.version))
             // Chunks close at our flush cadence, not by size.
-            .chunk_size(None);
+            .chunk_size(None)
+            .compression_level(1);
         let mut writer = options.create(w)?;
         let mut meta = BTreeMap::new();
         meta.insert("run_id".to_string(), info.run_id.clone());

@@ -1,0 +1,29 @@
+//! `lashsim-ship-motion`: publishes the scenario's ship motion on `lashsim/<run>/ship/motion`.
+
+use clap::Parser;
+use iceoryx2::prelude::*;
+use lashsim::node_cli::NodeArgs;
+
+/// Publish the ship's motion for one run.
+#[derive(Debug, Parser)]
+#[command(name = "lashsim-ship-motion", version)]
+struct Args {
+    #[command(flatten)]
+    common: NodeArgs,
+    /// Pace by the wall clock, FACTOR times real time.
+    #[arg(long, value_name = "FACTOR")]
+    realtime: Option<f64>,
+    /// Reliable subscribers to wait for before the first sample (trailer node and recorder).
+    #[arg(long, default_value_t = 2)]
+    subscribers: usize,
+}
+
+fn main() -> std::process::ExitCode {
+    lashsim::node_cli::main("ship-motion", || {
+        let a = Args::parse();
+        lashsim::cosim::install_stop_handler();
+        let loaded = a.common.load()?;
+        let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-ship-motion")?;
+        lashsim::cosim::ship_motion_node(&node, &a.common.run, &loaded.built, a.realtime, a.subscribers)
+    })
+}

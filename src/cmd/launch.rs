@@ -1,0 +1,255 @@
+//! `lashsim launch`: the co-simulation. Starts the recorder, the trailer-dynamics node and the
+//! ship-motion node as separate processes, prefixes their log lines with their names, shows
+//! progress, and supervises them: a failing node stops the others, and Ctrl-C stops them all
+//! and lets the recorder finish its file.
+
+use std::path::{Path, PathBuf};
+use std::process::Stdio;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, anyhow, bail};
+use tokio::io::{AsyncBufReadExt, BufReader};
+use tokio::process::{Child, Command};
+
+/// Arguments of `lashsim launch`.
+#[derive(Debug, Default, clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML); the embedded paper scenario if omitted.
+    pub scenario: Option<PathBuf>,
+    /// Run id (default: unique per launch). The services live under `lashsim/<run>/`.
+    #[arg(long)]
+    pub run: Option<String>,
+    /// The recording (default: `<output.directory>/<scenario>-<run>.mcap`).
+    #[arg(long, value_name = "FILE.mcap")]
+    pub out: Option<PathBuf>,
+    /// Pace the ship-motion node by the wall clock, FACTOR times real time (default 1).
+    #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1")]
+    pub realtime: Option<f64>,
+    /// Override a scenario field, as for `simulate`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+    /// Directory of the node binaries (default: beside this executable).
+    #[arg(long, hide = true)]
+    pub nodes_dir: Option<PathBuf>,
+}
+
+const NODES: [&str; 3] = ["recorder", "trailer-dynamics", "ship-motion"];
+
+/// Send a signal to a process.
+#[allow(unsafe_code)]
+fn signal(pid: u32, sig: i32) {
+    // SAFETY: kill(2) has no memory effects; a stale pid only yields ESRCH.
+    unsafe {
+        libc::kill(pid as libc::pid_t, sig);
+    }
+}
+
+fn describe(status: std::process::ExitStatus) -> String {
+    use std::os::unix::process::ExitStatusExt;
+    match (status.code(), status.signal()) {
+        (Some(c), _) => format!("exit status {c}"),
+        (None, Some(s)) => format!(
+            "signal {s}{}",
+            match s {
+                9 => " (SIGKILL)",
+                15 => " (SIGTERM)",
+                2 => " (SIGINT)",
+                11 => " (SIGSEGV)",
+                6 => " (SIGABRT)",
+                _ => "",
+            }
+        ),
+        _ => "an unknown status".into(),
+    }
+}
+
+/// Run.
+pub fn run(args: Args) -> Result<()> {
+    let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &args.set)?;
+    let built = scenario.build(&file)?;
+    let p = built.model.params();
+    lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
+        .map_err(|e| anyhow!("{file}: {e}"))?;
+    if let Some(f) = args.realtime {
+        if !(f.is_finite() && f > 0.0) {
+            bail!("--realtime takes a positive factor, got {f}");
+        }
+    }
+    let run_id = args.run.clone().unwrap_or_else(|| {
+        let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+        format!("run-{t}-{}", std::process::id())
+    });
+    if run_id.is_empty() || !run_id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+        bail!("--run `{run_id}`: use letters, digits, '-' and '_'");
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(&scenario.output.directory).join(format!("{}-{run_id}.mcap", scenario.name)));
+    // Refuse an unwritable output before any process starts.
+    drop(lashsim::record::create(&out)?);
+    let dir = match &args.nodes_dir {
+        Some(d) => d.clone(),
+        None => std::env::current_exe()?
+            .parent()
+            .map(Path::to_path_buf)
+            .ok_or_else(|| anyhow!("no directory for the node binaries"))?,
+    };
+    let binaries: Vec<PathBuf> = NODES.iter().map(|n| dir.join(format!("lashsim-{n}"))).collect();
+    for b in &binaries {
+        if !b.is_file() {
+            bail!("node binary {} not found: build it with `cargo build --release`", b.display());
+        }
+    }
+    iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
+    // A run killed with SIGKILL leaves shared memory behind: clean it before starting.
+    let cleaned = lashsim::cosim::clean_dead_nodes();
+    if cleaned > 0 {
+        eprintln!("launch: removed the shared memory of {cleaned} dead node(s)");
+    }
+    if lashsim::cosim::run_is_live(&run_id)? {
+        bail!("a run with id `{run_id}` is live: choose another --run, or stop that run first");
+    }
+
+    let mut common: Vec<String> = vec!["--run".into(), run_id.clone()];
+    if let Some(s) = &args.scenario {
+        common.push("--scenario".into());
+        common.push(s.display().to_string());
+    }
+    for s in &args.set {
+        common.push("--set".into());
+        common.push(s.clone());
+    }
+    let mut per_node: Vec<Vec<String>> = vec![common.clone(); 3];
+    per_node[0].extend(["--out".into(), out.display().to_string()]);
+    if let Some(f) = args.realtime {
+        per_node[2].extend(["--realtime".into(), f.to_string()]);
+    }
+
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
+    let steps = built.steps;
+    let step = built.step;
+    let outcome = rt.block_on(supervise(&binaries, &per_node, steps, step));
+    match outcome {
+        Ok(wall) => {
+            eprintln!(
+                "launch: run `{run_id}` complete: {steps} steps ({:.1} s simulated) in {wall:.2} s wall; recording {}",
+                steps as f64 * step,
+                out.display()
+            );
+            Ok(())
+        }
+        Err(e) => Err(e.context(format!("run `{run_id}`; whatever was recorded is in {}", out.display()))),
+    }
+}
+
+async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step: f64) -> Result<f64> {
+    let started = Instant::now();
+    let bar = indicatif::ProgressBar::new(steps);
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {msg}  eta {eta}").expect("template"),
+        );
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let mut children: Vec<Child> = Vec::new();
+    for (i, (b, a)) in binaries.iter().zip(args).enumerate() {
+        let mut child = Command::new(b)
+            .args(a)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .kill_on_drop(true)
+            // Their own process group: a Ctrl-C at the terminal reaches launch alone, which
+            // stops the nodes in order and lets the recorder finish.
+            .process_group(0)
+            .spawn()
+            .with_context(|| format!("starting {}", b.display()))?;
+        let name = NODES[i];
+        let out = child.stdout.take().expect("piped");
+        let err = child.stderr.take().expect("piped");
+        let bar_out = bar.clone();
+        tokio::spawn(async move {
+            let mut lines = BufReader::new(out).lines();
+            while let Ok(Some(line)) = lines.next_line().await {
+                if let Some(rest) = line.strip_prefix("progress ") {
+                    if let Some(k) = rest.split(' ').next().and_then(|k| k.parse::<u64>().ok()) {
+                        bar_out.set_position(k);
+                        let wall = started.elapsed().as_secs_f64().max(1e-9);
+                        bar_out.set_message(format!(
+                            "t = {:.1} s, {:.0}x real time",
+                            k as f64 * step,
+                            k as f64 * step / wall
+                        ));
+                    }
+                } else {
+                    bar_out.suspend(|| eprintln!("[{name}] {line}"));
+                }
+            }
+        });
+        let bar_err = bar.clone();
+        tokio::spawn(async move {
+            let mut lines = BufReader::new(err).lines();
+            while let Ok(Some(line)) = lines.next_line().await {
+                bar_err.suspend(|| eprintln!("[{name}] {line}"));
+            }
+        });
+        children.push(child);
+        // The recorder and the trailer node subscribe before the ship-motion node publishes.
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let pids: Vec<u32> = children.iter().map(|c| c.id().unwrap_or(0)).collect();
+    let mut done = [false; 3];
+    let mut failure: Option<String> = None;
+    let mut interrupted = false;
+    let mut deadline: Option<tokio::time::Instant> = None;
+    while done.iter().any(|d| !d) {
+        let (mut a, mut b, mut c) = (None, None, None);
+        {
+            let [c0, c1, c2] = &mut children[..] else { unreachable!() };
+            tokio::select! {
+                s = c0.wait(), if !done[0] => a = Some(s),
+                s = c1.wait(), if !done[1] => b = Some(s),
+                s = c2.wait(), if !done[2] => c = Some(s),
+                _ = tokio::signal::ctrl_c(), if !interrupted => {
+                    interrupted = true;
+                    bar.suspend(|| eprintln!("launch: interrupted: stopping every node"));
+                    for (i, pid) in pids.iter().enumerate() {
+                        if !done[i] { signal(*pid, libc::SIGTERM); }
+                    }
+                    deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
+                }
+                _ = async { match deadline { Some(d) => tokio::time::sleep_until(d).await, None => std::future::pending().await } } => {
+                    for (i, pid) in pids.iter().enumerate() {
+                        if !done[i] { signal(*pid, libc::SIGKILL); }
+                    }
+                    deadline = None;
+                }
+            }
+        }
+        for (i, s) in [a, b, c].into_iter().enumerate() {
+            let Some(s) = s else { continue };
+            done[i] = true;
+            let status = s?;
+            if !status.success() && failure.is_none() && !interrupted {
+                failure = Some(format!("the {} node failed with {}", NODES[i], describe(status)));
+                // Stop the others; SIGTERM lets the recorder finish its file.
+                for (j, pid) in pids.iter().enumerate() {
+                    if !done[j] {
+                        signal(*pid, libc::SIGTERM);
+                    }
+                }
+                deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
+            }
+        }
+    }
+    bar.finish_and_clear();
+    if let Some(f) = failure {
+        bail!("{f}");
+    }
+    if interrupted {
+        bail!("interrupted");
+    }
+    Ok(started.elapsed().as_secs_f64())
+}

@@ -1,0 +1,369 @@
+//! The co-simulation's node loops, generic over the iceoryx2 service type so that tests can
+//! run them in one process (`local::Service`) as well as across processes (`ipc::Service`).
+//!
+//! # Services
+//! Under a run id: `lashsim/<run>/ship/motion`, `.../trailer/state`, `.../trailer/lashings`,
+//! `.../trailer/supports`. These are **reliable**: no overflow, and publishers retry until
+//! delivered, so the trailer node and the recorder never lose a sample and a slow recorder
+//! slows the run. Each also has a **live** copy, `lashsim/<run>/live/...`, with safe overflow:
+//! monitors subscribe there, lossy, and can neither slow the run nor take samples from the
+//! recorder.
+//!
+//! # Start and end
+//! A publisher waits until its expected subscribers are connected before its first sample,
+//! and after its last sample until they have gone, so that nothing is sent to nobody and
+//! nothing queued is dropped. Every node stops cleanly on SIGINT, SIGTERM or SIGHUP; the
+//! recorder then finishes its file with `completed = false`.
+
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, anyhow, bail};
+use iceoryx2::port::update_connections::UpdateConnections as _;
+use iceoryx2::prelude::*;
+use iceoryx2::service::port_factory::PortFactory as _;
+use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
+use lashsim_messages::{LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_model::{Outputs, Simulator};
+use lashsim_scenario::Built;
+
+static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Stop every node loop of this process on SIGINT, SIGTERM or SIGHUP. (iceoryx2's own signal
+/// handling is off: it notices SIGINT only while sleeping.)
+pub fn install_stop_handler() {
+    let _ = ctrlc::set_handler(|| STOP.store(true, std::sync::atomic::Ordering::SeqCst));
+}
+
+/// Whether a stop was requested.
+pub fn stopped() -> bool {
+    STOP.load(std::sync::atomic::Ordering::SeqCst)
+}
+
+/// Sleep briefly; false if a stop was requested.
+fn pause(node: &Node<impl Service>, d: Duration) -> bool {
+    let _ = node.wait(d);
+    !stopped()
+}
+
+/// Samples a reliable subscriber can hold: the slack between publisher and subscriber.
+pub const BUFFER: usize = 256;
+/// How long a publisher waits for its subscribers to connect.
+pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Full service name of a topic under a run id.
+pub fn service_name(run: &str, topic: &str) -> String {
+    format!("lashsim/{run}/{topic}")
+}
+
+/// Live (lossy) copy of a topic.
+pub fn live_name(run: &str, topic: &str) -> String {
+    format!("lashsim/{run}/live/{topic}")
+}
+
+fn name(s: &str) -> Result<ServiceName> {
+    s.try_into().map_err(|e| anyhow!("service name `{s}`: {e:?}"))
+}
+
+/// Open (or create) a reliable service.
+pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
+    node: &Node<S>,
+    run: &str,
+) -> Result<PortFactory<S, T, ()>> {
+    let n = service_name(run, T::TOPIC);
+    node.service_builder(&name(&n)?)
+        .publish_subscribe::<T>()
+        .enable_safe_overflow(false)
+        .subscriber_max_buffer_size(BUFFER)
+        .history_size(0)
+        .max_publishers(1)
+        .max_subscribers(4)
+        .open_or_create()
+        .map_err(|e| anyhow!("service {n}: {e:?}"))
+}
+
+/// Open (or create) a live, lossy service.
+pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
+    node: &Node<S>,
+    run: &str,
+) -> Result<PortFactory<S, T, ()>> {
+    let n = live_name(run, T::TOPIC);
+    node.service_builder(&name(&n)?)
+        .publish_subscribe::<T>()
+        .enable_safe_overflow(true)
+        .subscriber_max_buffer_size(16)
+        .history_size(1)
+        .max_publishers(1)
+        .max_subscribers(32)
+        .open_or_create()
+        .map_err(|e| anyhow!("service {n}: {e:?}"))
+}
+
+/// A reliable publisher and its live copy.
+#[allow(missing_debug_implementations)]
+pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
+    service: PortFactory<S, T, ()>,
+    reliable: iceoryx2::port::publisher::Publisher<S, T, ()>,
+    live: iceoryx2::port::publisher::Publisher<S, T, ()>,
+    _live_service: PortFactory<S, T, ()>,
+    expected: usize,
+}
+
+impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Outlet<S, T> {
+    /// Create both publishers.
+    pub fn new(node: &Node<S>, run: &str) -> Result<Self> {
+        let service = reliable::<S, T>(node, run)?;
+        let reliable = service
+            .publisher_builder()
+            .backpressure_strategy(BackpressureStrategy::RetryUntilDelivered)
+            .create()
+            .map_err(|e| {
+                anyhow!("publisher on {}: {e:?} (is another run with this id live?)", service_name(run, T::TOPIC))
+            })?;
+        let live_service = live::<S, T>(node, run)?;
+        let live = live_service.publisher_builder().create().map_err(|e| anyhow!("live publisher: {e:?}"))?;
+        Ok(Self { service, reliable, live, _live_service: live_service, expected: 0 })
+    }
+    /// Wait until `n` reliable subscribers are connected.
+    ///
+    /// A subscriber's end of a connection exists once it has looked for samples; until then a
+    /// full buffer would make iceoryx2 drop a sample rather than block. Subscribers therefore
+    /// look at once after they are created ([`connect`]), and the publisher leaves them a
+    /// moment to do so; [`Outlet::send`] then checks that every sample reached all of them.
+    pub fn wait_for_subscribers(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()> {
+        let start = Instant::now();
+        while self.service.dynamic_config().number_of_subscribers() < n {
+            if start.elapsed() > CONNECT_TIMEOUT {
+                bail!("{} did not connect to {} within {:?}", who, T::TOPIC, CONNECT_TIMEOUT);
+            }
+            if !pause(node, Duration::from_millis(1)) {
+                bail!("interrupted while waiting for {who}");
+            }
+        }
+        let _ = self.reliable.update_connections();
+        std::thread::sleep(Duration::from_millis(20));
+        self.expected = n;
+        Ok(())
+    }
+    /// Wait until every reliable subscriber has gone (it has read everything it wanted).
+    pub fn wait_until_drained(&self, node: &Node<S>) {
+        while self.service.dynamic_config().number_of_subscribers() > 0 {
+            if !pause(node, Duration::from_millis(1)) {
+                return;
+            }
+        }
+    }
+    /// Send to both; a sample that does not reach every expected reliable subscriber is an
+    /// error, never a silent loss.
+    pub fn send(&self, value: T) -> Result<()> {
+        let delivered = self.reliable.send_copy(value).map_err(|e| anyhow!("sending {}: {e:?}", T::TOPIC))?;
+        if delivered < self.expected {
+            bail!(
+                "{} step {} reached {delivered} of its {} subscribers: a subscriber has gone",
+                T::TOPIC,
+                value.step(),
+                self.expected
+            );
+        }
+        let _ = self.live.send_copy(value);
+        Ok(())
+    }
+}
+
+/// Establish the subscriber's end of its connections now, so that a publisher that fills its
+/// buffer blocks instead of dropping.
+pub fn connect<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
+    sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
+) {
+    let _ = sub.has_samples();
+}
+
+/// Receive the next sample, waiting (with a termination check) until one arrives. While it
+/// waits it calls `keep` so that the caller can keep its other subscribers connected.
+pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + Copy + 'static>(
+    node: &Node<S>,
+    sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
+    keep: &dyn Fn(),
+) -> Result<Option<T>> {
+    let mut spins = 0u32;
+    loop {
+        if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
+            return Ok(Some(*s));
+        }
+        spins += 1;
+        if spins < 64 {
+            std::hint::spin_loop();
+        } else if spins < 256 {
+            std::thread::yield_now();
+        } else {
+            keep();
+            if !pause(node, Duration::from_micros(50)) {
+                return Ok(None);
+            }
+            spins = 200;
+        }
+    }
+}
+
+/// The ship-motion node: publish every sample of the scenario's motion, paced by the wall
+/// clock when `realtime` is given (a factor: 2 runs twice as fast as real time).
+pub fn ship_motion_node<S: Service>(
+    node: &Node<S>,
+    run: &str,
+    built: &Built,
+    realtime: Option<f64>,
+    subscribers: usize,
+) -> Result<()> {
+    let mut out = Outlet::<S, ShipMotionMsg>::new(node, run)?;
+    out.wait_for_subscribers(node, subscribers, "the trailer-dynamics node and the recorder")?;
+    let mut motion = built.motion.generator(built.step)?;
+    let start = Instant::now();
+    for k in 0..=built.steps {
+        if let Some(f) = realtime {
+            let due = Duration::from_secs_f64(k as f64 * built.step / f);
+            if let Some(wait) = due.checked_sub(start.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
+        out.send(ShipMotionMsg::new(k, &motion.sample(k)?))?;
+        if stopped() {
+            bail!("interrupted at step {k}");
+        }
+    }
+    out.wait_until_drained(node);
+    Ok(())
+}
+
+/// The trailer-dynamics node: integrate the trailer between consecutive ship samples and
+/// publish its state, lashings and supports every step.
+pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscribers: usize) -> Result<()> {
+    let mut state = Outlet::<S, TrailerStateMsg>::new(node, run)?;
+    let mut lashings = Outlet::<S, LashingsMsg>::new(node, run)?;
+    let mut supports = Outlet::<S, SupportsMsg>::new(node, run)?;
+    state.wait_for_subscribers(node, subscribers, "the recorder")?;
+    lashings.wait_for_subscribers(node, subscribers, "the recorder")?;
+    supports.wait_for_subscribers(node, subscribers, "the recorder")?;
+    // Subscribe to the ship's motion only now, and poll at once: the ship-motion node waits
+    // for this subscription, so nothing queues for a subscriber that is not yet connected.
+    let ship = reliable::<S, ShipMotionMsg>(node, run)?;
+    let sub = ship
+        .subscriber_builder()
+        .buffer_size(BUFFER)
+        .create()
+        .map_err(|e| anyhow!("subscribing to ship motion: {e:?}"))?;
+    connect(&sub);
+    let mut sim = Simulator::new(built.model.clone());
+    let mut out = Outputs::new(&built.model);
+    let mut prev: Option<ShipMotionMsg> = None;
+    for k in 0..=built.steps {
+        let Some(m) = receive(node, &sub, &|| ())? else { bail!("interrupted at step {k}") };
+        if m.step != k {
+            bail!("ship-motion sample {} arrived where {k} was due", m.step);
+        }
+        let next = m.motion();
+        if let Some(p) = prev {
+            sim.advance(&p.motion(), &next, built.substeps)?;
+        }
+        sim.outputs(&next, &mut out);
+        state.send(TrailerStateMsg::new(k, sim.state()))?;
+        lashings.send(LashingsMsg::new(k, &out))?;
+        supports.send(SupportsMsg::new(k, &out))?;
+        prev = Some(m);
+    }
+    drop(sub);
+    state.wait_until_drained(node);
+    lashings.wait_until_drained(node);
+    supports.wait_until_drained(node);
+    Ok(())
+}
+
+/// The recorder node's loop: receive every channel's sample of each step in order and hand
+/// them to `write`; `progress` hears every 1000th step. Returns the last step recorded and
+/// whether the run completed.
+pub fn recorder_node<S: Service>(
+    node: &Node<S>,
+    run: &str,
+    steps: u64,
+    mut write: impl FnMut(u64, &ShipMotionMsg, &TrailerStateMsg, &LashingsMsg, &SupportsMsg) -> Result<()>,
+    mut progress: impl FnMut(u64),
+) -> Result<(Option<u64>, bool)> {
+    let s0 = reliable::<S, ShipMotionMsg>(node, run)?;
+    let s1 = reliable::<S, TrailerStateMsg>(node, run)?;
+    let s2 = reliable::<S, LashingsMsg>(node, run)?;
+    let s3 = reliable::<S, SupportsMsg>(node, run)?;
+    let err = |e| anyhow!("subscribing: {e:?}");
+    let r0 = s0.subscriber_builder().buffer_size(BUFFER).create().map_err(err)?;
+    let r1 = s1.subscriber_builder().buffer_size(BUFFER).create().map_err(err)?;
+    let r2 = s2.subscriber_builder().buffer_size(BUFFER).create().map_err(err)?;
+    let r3 = s3.subscriber_builder().buffer_size(BUFFER).create().map_err(err)?;
+    connect(&r0);
+    connect(&r1);
+    connect(&r2);
+    connect(&r3);
+    let mut last = None;
+    for k in 0..=steps {
+        let keep = || {
+            connect(&r0);
+            connect(&r1);
+            connect(&r2);
+            connect(&r3);
+        };
+        let (Some(a), Some(b), Some(c), Some(d)) = (
+            receive(node, &r0, &keep)?,
+            receive(node, &r1, &keep)?,
+            receive(node, &r2, &keep)?,
+            receive(node, &r3, &keep)?,
+        ) else {
+            return Ok((last, false));
+        };
+        for (name, step) in [
+            ("ship/motion", a.step),
+            ("trailer/state", b.step),
+            ("trailer/lashings", c.step),
+            ("trailer/supports", d.step),
+        ] {
+            if step != k {
+                bail!("{name} sample {step} arrived where {k} was due");
+            }
+        }
+        write(k, &a, &b, &c, &d).context("recording")?;
+        last = Some(k);
+        if k % 1000 == 0 {
+            progress(k);
+        }
+    }
+    Ok((last, true))
+}
+
+/// Remove the shared-memory resources of nodes that died without cleaning up (SIGKILL).
+/// Returns how many dead nodes were cleaned.
+pub fn clean_dead_nodes() -> usize {
+    let mut cleaned = 0;
+    let _ = Node::<ipc::Service>::list(Config::global_config(), |state| {
+        if let NodeState::<ipc::Service>::Dead(view) = state {
+            if view.try_remove_stale_resources().is_ok() {
+                cleaned += 1;
+            }
+        }
+        CallbackProgression::Continue
+    });
+    cleaned
+}
+
+/// Whether a run with this id is live: its ship-motion service exists.
+pub fn run_is_live(run: &str) -> Result<bool> {
+    let n = service_name(run, ShipMotionMsg::TOPIC);
+    ipc::Service::does_exist(&name(&n)?, Config::global_config(), MessagingPattern::PublishSubscribe)
+        .map_err(|e| anyhow!("looking up {n}: {e:?}"))
+}
+
+/// Create an iceoryx2 node with a name.
+pub fn make_node<S: Service>(label: &str) -> Result<Node<S>> {
+    // iceoryx2 warns that it runs on its default configuration; lashsim means to.
+    set_log_level_from_env_or(LogLevel::Error);
+    let n: NodeName = label.try_into().map_err(|e| anyhow!("node name `{label}`: {e:?}"))?;
+    NodeBuilder::new()
+        .name(&n)
+        .signal_handling_mode(SignalHandlingMode::Disabled)
+        .create::<S>()
+        .map_err(|e| anyhow!("creating the iceoryx2 node: {e:?}"))
+}

@@ -1,0 +1,70 @@
+//! The arguments every node binary takes, and loading its scenario the same way in each.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use lashsim_scenario::{Built, Scenario};
+
+/// Common node arguments.
+#[derive(Debug, Clone, clap::Args)]
+pub struct NodeArgs {
+    /// Scenario file (TOML); the embedded paper scenario if omitted.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Override a scenario field, as for `lashsim simulate`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+    /// Run id: the services live under `lashsim/<run>/`.
+    #[arg(long)]
+    pub run: String,
+}
+
+/// A node's loaded scenario.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its name in messages.
+    pub file: String,
+    /// Its text.
+    pub text: String,
+    /// Built and checked.
+    pub built: Built,
+}
+
+impl NodeArgs {
+    /// Load and build the scenario.
+    pub fn load(&self) -> Result<Loaded> {
+        let (scenario, file, text) = match &self.scenario {
+            Some(p) => {
+                let text = std::fs::read_to_string(p)
+                    .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
+                let name = p.display().to_string();
+                let mut s = Scenario::parse(&text, &name, &self.set)?;
+                s.base_dir = p.parent().map(|d| d.to_path_buf());
+                (s, name, text)
+            }
+            None => (
+                Scenario::parse(lashsim_scenario::PAPER_SCENARIO, lashsim_scenario::PAPER_SCENARIO_NAME, &self.set)?,
+                lashsim_scenario::PAPER_SCENARIO_NAME.to_string(),
+                lashsim_scenario::PAPER_SCENARIO.to_string(),
+            ),
+        };
+        let built = scenario.build(&file)?;
+        let p = built.model.params();
+        lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
+            .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        Ok(Loaded { scenario, file, text, built })
+    }
+}
+
+/// Run a node's main, printing the error chain and exiting non-zero on failure.
+pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCode {
+    match f() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{label}: error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

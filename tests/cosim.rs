@@ -1,0 +1,287 @@
+//! The co-simulation at the process boundary (issue 5): three real processes over iceoryx2
+//! shared memory, supervised by `lashsim launch`.
+
+use std::collections::BTreeMap;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn lashsim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_lashsim"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lashsim-cosim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn run_id(tag: &str) -> String {
+    format!("t{}-{tag}", std::process::id())
+}
+
+/// Every message of a recording, per channel suffix (after `lashsim/<run>/`): (sequence,
+/// log_time, data).
+fn read(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(bytes.len() > 8, "{}: {} bytes", path.display(), bytes.len());
+    let mut out: BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let Ok(m) = m else { break };
+        let topic = m.channel.topic.splitn(3, '/').nth(2).unwrap().to_string();
+        out.entry(topic).or_default().push((m.sequence, m.log_time, m.data.to_vec()));
+    }
+    out
+}
+
+fn summary(path: &std::path::Path) -> BTreeMap<String, String> {
+    let bytes = std::fs::read(path).unwrap();
+    let s = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+    for idx in &s.metadata_indexes {
+        let m = mcap::read::metadata(&bytes, idx).unwrap();
+        if m.name == "lashsim.summary" {
+            return m.metadata;
+        }
+    }
+    panic!("no lashsim.summary record");
+}
+
+fn launch(args: &[&str]) -> std::process::Output {
+    lashsim().arg("launch").args(args).output().unwrap()
+}
+
+/// Acceptance 2: `launch` and `simulate` on one scenario record byte-identical payloads,
+/// channel by channel.
+#[test]
+fn launch_and_simulate_record_identical_payloads() {
+    let (a, b) = (tmp("launch.mcap"), tmp("simulate.mcap"));
+    let out = launch(&["--run", &run_id("same"), "--set", "solver.duration_s=30", "--out", a.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out =
+        lashsim().args(["simulate", "--set", "solver.duration_s=30", "--out", b.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (ra, rb) = (read(&a), read(&b));
+    assert_eq!(ra.keys().collect::<Vec<_>>(), rb.keys().collect::<Vec<_>>());
+    for (topic, msgs) in &ra {
+        assert_eq!(msgs.len(), 3001, "{topic}");
+        assert!(msgs == &rb[topic], "{topic}: payloads differ between launch and simulate");
+    }
+}
+
+/// Acceptance 1: over 10⁵ steps every sample reaches the trailer node and every message
+/// reaches the file: counts equal the steps, sequences contiguous.
+#[test]
+fn a_hundred_thousand_steps_arrive_complete_and_in_order() {
+    let path = tmp("long.mcap");
+    let out = launch(&["--run", &run_id("long"), "--set", "solver.duration_s=1000", "--out", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r = read(&path);
+    assert_eq!(r.len(), 4);
+    for (topic, msgs) in &r {
+        assert_eq!(msgs.len(), 100_001, "{topic}");
+        for (k, (seq, time, _)) in msgs.iter().enumerate() {
+            assert_eq!(*seq as usize, k, "{topic}");
+            assert_eq!(*time, k as u64 * 10_000_000, "{topic}");
+        }
+    }
+    let s = summary(&path);
+    assert_eq!(s["completed"], "true");
+    assert_eq!(s["messages.trailer/lashings"], "100001");
+}
+
+fn pid_of(pattern: &str) -> Option<u32> {
+    let out = Command::new("pgrep").args(["-f", pattern]).output().ok()?;
+    String::from_utf8_lossy(&out.stdout).lines().next()?.trim().parse().ok()
+}
+
+fn wait_for_pid(pattern: &str) -> u32 {
+    let start = Instant::now();
+    loop {
+        if let Some(p) = pid_of(pattern) {
+            return p;
+        }
+        assert!(start.elapsed() < Duration::from_secs(10), "no process matching {pattern}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn kill(pid: u32, sig: &str) {
+    Command::new("kill").args([sig, &pid.to_string()]).status().unwrap();
+}
+
+fn none_left(run: &str) {
+    std::thread::sleep(Duration::from_millis(200));
+    assert_eq!(pid_of(&format!("--run {run}")), None, "processes of run {run} are still running");
+}
+
+/// Acceptance 5a: killing the trailer node mid-run makes `launch` exit non-zero naming it;
+/// the recording is valid up to the failure, summary included.
+#[test]
+fn a_killed_trailer_node_is_named_and_the_recording_survives() {
+    let run = run_id("killtrailer");
+    let path = tmp("killtrailer.mcap");
+    let child = lashsim()
+        .args([
+            "launch",
+            "--run",
+            &run,
+            "--realtime",
+            "5",
+            "--set",
+            "solver.duration_s=60",
+            "--out",
+            path.to_str().unwrap(),
+        ])
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let pid = wait_for_pid(&format!("lashsim-trailer-dynamics --run {run}"));
+    std::thread::sleep(Duration::from_millis(1500));
+    kill(pid, "-KILL");
+    let out = child.wait_with_output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("the trailer-dynamics node failed with signal 9 (SIGKILL)"), "{err}");
+    none_left(&run);
+    let r = read(&path);
+    let n = r["trailer/lashings"].len();
+    assert!(n > 100 && n < 6001, "{n} steps recorded");
+    let s = summary(&path);
+    assert_eq!(s["completed"], "false");
+    assert_eq!(s["messages.trailer/lashings"], n.to_string());
+}
+
+/// Acceptance 5b: a recorder killed with SIGKILL leaves a file that reads back up to its last
+/// flushed chunk.
+#[test]
+fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
+    let run = run_id("killrec");
+    let path = tmp("killrec.mcap");
+    let child = lashsim()
+        .args([
+            "launch",
+            "--run",
+            &run,
+            "--realtime",
+            "5",
+            "--set",
+            "solver.duration_s=60",
+            "--out",
+            path.to_str().unwrap(),
+        ])
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let pid = wait_for_pid(&format!("lashsim-recorder --run {run}"));
+    std::thread::sleep(Duration::from_millis(2500));
+    kill(pid, "-KILL");
+    let out = child.wait_with_output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the recorder node failed with signal 9"));
+    none_left(&run);
+    let r = read(&path);
+    let n = r.get("ship/motion").map_or(0, |v| v.len());
+    // At 5x real time for 2.5 s: about 1250 steps, at least two flushed chunks of 500.
+    assert!(n >= 500, "{n} messages readable");
+    for (k, (seq, _, _)) in r["ship/motion"].iter().enumerate() {
+        assert_eq!(*seq as usize, k);
+    }
+}
+
+/// Acceptance 6: a run killed with SIGKILL leaves shared memory behind; the next launch with
+/// the same id still starts and cleans it up.
+#[test]
+fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
+    let run = run_id("stale");
+    let path = tmp("stale.mcap");
+    let child = lashsim()
+        .args([
+            "launch",
+            "--run",
+            &run,
+            "--realtime",
+            "2",
+            "--set",
+            "solver.duration_s=60",
+            "--out",
+            path.to_str().unwrap(),
+        ])
+        .stderr(Stdio::null())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let pids: Vec<u32> = ["recorder", "trailer-dynamics", "ship-motion"]
+        .iter()
+        .map(|n| wait_for_pid(&format!("lashsim-{n} --run {run}")))
+        .collect();
+    std::thread::sleep(Duration::from_millis(300));
+    let mut child = child;
+    child.kill().unwrap();
+    for p in pids {
+        kill(p, "-KILL");
+    }
+    let _ = child.wait();
+    none_left(&run);
+    let out = launch(&["--run", &run, "--set", "solver.duration_s=5", "--out", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("removed the shared memory of"));
+    assert_eq!(read(&path)["ship/motion"].len(), 501);
+}
+
+/// Two runs with different ids coexist; a second run with a live id is refused.
+#[test]
+fn runs_are_separated_by_id() {
+    let (r1, r2) = (run_id("one"), run_id("two"));
+    let (p1, p2) = (tmp("one.mcap"), tmp("two.mcap"));
+    let a = lashsim()
+        .args([
+            "launch",
+            "--run",
+            &r1,
+            "--realtime",
+            "10",
+            "--set",
+            "solver.duration_s=20",
+            "--out",
+            p1.to_str().unwrap(),
+        ])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_pid(&format!("lashsim-ship-motion --run {r1}"));
+    let same = launch(&["--run", &r1, "--set", "solver.duration_s=5", "--out", tmp("refused.mcap").to_str().unwrap()]);
+    assert!(!same.status.success());
+    assert!(String::from_utf8_lossy(&same.stderr).contains(&format!("a run with id `{r1}` is live")));
+    let other = launch(&["--run", &r2, "--set", "solver.duration_s=5", "--out", p2.to_str().unwrap()]);
+    assert!(other.status.success(), "{}", String::from_utf8_lossy(&other.stderr));
+    let out = a.wait_with_output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(read(&p1)["trailer/state"].len(), 2001);
+    assert_eq!(read(&p2)["trailer/state"].len(), 501);
+}
+
+/// Acceptance 7: bad input is a clear error and leaves no process running.
+#[test]
+fn bad_input_starts_nothing() {
+    let run = run_id("bad");
+    let out = launch(&["no-such-scenario.toml", "--run", &run]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-scenario.toml: cannot read"));
+    let bad = tmp("bad.toml");
+    std::fs::write(&bad, "name = 1\n").unwrap();
+    let out = launch(&[bad.to_str().unwrap(), "--run", &run]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.toml:"));
+    let out = launch(&["--run", &run, "--out", "/proc/nowhere/x.mcap"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/proc/nowhere"));
+    let empty = tmp("no-nodes");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out =
+        launch(&["--run", &run, "--nodes-dir", empty.to_str().unwrap(), "--out", tmp("x.mcap").to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("node binary") && err.contains("not found"), "{err}");
+    none_left(&run);
+}
