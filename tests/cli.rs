@@ -41,10 +41,17 @@ fn simulate_writes_a_summary_json() {
 }
 
 #[test]
-fn no_arguments_runs_the_default_simulation() {
-    let out = lashsim().output().unwrap();
+fn no_arguments_launches_the_default_co_simulation() {
+    let dir = tmp("no-args");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = lashsim().current_dir(&dir).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("paper-0.9L-main-deck"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("complete: 12000 steps (120.0 s simulated)"), "{err}");
+    let files: Vec<_> = std::fs::read_dir(dir.join("recordings")).unwrap().collect();
+    assert_eq!(files.len(), 1);
+    let name = files[0].as_ref().unwrap().file_name().into_string().unwrap();
+    assert!(name.starts_with("paper-0.9L-main-deck-run-") && name.ends_with(".mcap"), "{name}");
 }
 
 #[test]

@@ -224,9 +224,11 @@ fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
     let _ = child.wait();
     none_left(&run);
     let out = launch(&["--run", &run, "--set", "solver.duration_s=5", "--out", path.to_str().unwrap()]);
+    // It starts and completes on the same run id. (Which launch removes the dead nodes'
+    // shared memory depends on the tests running beside this one; every launch cleans first.)
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("removed the shared memory of"));
     assert_eq!(read(&path)["ship/motion"].len(), 501);
+    assert_eq!(summary(&path)["completed"], "true");
 }
 
 /// Two runs with different ids coexist; a second run with a live id is refused.
@@ -284,4 +286,107 @@ fn bad_input_starts_nothing() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("node binary") && err.contains("not found"), "{err}");
     none_left(&run);
+}
+
+/// Acceptance 4: a lossy monitor that joins mid-run receives live data; the run's duration
+/// and the recorder's counts are unchanged by it.
+#[test]
+fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
+    use iceoryx2::prelude::*;
+    let run = run_id("monitor");
+    let path = tmp("monitor.mcap");
+    let started = Instant::now();
+    let child = lashsim()
+        .args([
+            "launch",
+            "--run",
+            &run,
+            "--realtime",
+            "4",
+            "--set",
+            "solver.duration_s=16",
+            "--out",
+            path.to_str().unwrap(),
+        ])
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for_pid(&format!("lashsim-ship-motion --run {run}"));
+    std::thread::sleep(Duration::from_millis(1000));
+    let node = lashsim::cosim::make_node::<ipc::Service>("test-monitor").unwrap();
+    let service = lashsim::cosim::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, &run).unwrap();
+    let sub = service.subscriber_builder().create().unwrap();
+    let mut steps = Vec::new();
+    let until = Instant::now() + Duration::from_millis(1500);
+    while Instant::now() < until {
+        // A slow monitor: it reads a little, then dawdles.
+        while let Some(s) = sub.receive().unwrap() {
+            steps.push(s.step);
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    drop(sub);
+    let out = child.wait_with_output().unwrap();
+    let wall = started.elapsed().as_secs_f64();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(steps.len() >= 10, "the monitor received {} samples", steps.len());
+    assert!(steps.windows(2).all(|w| w[1] > w[0]), "live samples arrive in order");
+    assert!(steps[0] > 200, "it joined mid-run (first step {})", steps[0]);
+    // 16 s at 4x real time is 4 s; the monitor did not stretch it.
+    assert!(wall < 5.5, "the run took {wall:.2} s");
+    let r = read(&path);
+    for (topic, msgs) in &r {
+        assert_eq!(msgs.len(), 1601, "{topic}");
+    }
+}
+
+/// The node loops are generic over the service type: the three run as threads of one process
+/// over `local::Service`, and record what `simulate` records.
+#[test]
+fn node_loops_run_in_one_process_over_local_services() {
+    use iceoryx2::prelude::*;
+    let run = run_id("local");
+    let scenario =
+        lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["solver.duration_s=5".into()])
+            .unwrap();
+    let built = std::sync::Arc::new(scenario.build("paper").unwrap());
+    let steps = built.steps;
+    let (r1, b1) = (run.clone(), built.clone());
+    let recorder = std::thread::spawn(move || {
+        let node = lashsim::cosim::make_node::<local::Service>("rec").unwrap();
+        let mut got = Vec::new();
+        lashsim::cosim::recorder_node(
+            &node,
+            &r1,
+            b1.steps,
+            |_, a, _, c, _| {
+                got.push((*a, *c));
+                Ok(())
+            },
+            |_| {},
+        )
+        .unwrap();
+        got
+    });
+    let (r2, b2) = (run.clone(), built.clone());
+    let trailer = std::thread::spawn(move || {
+        let node = lashsim::cosim::make_node::<local::Service>("trailer").unwrap();
+        lashsim::cosim::trailer_node(&node, &r2, &b2, 1).unwrap();
+    });
+    let (r3, b3) = (run.clone(), built.clone());
+    let ship = std::thread::spawn(move || {
+        let node = lashsim::cosim::make_node::<local::Service>("ship").unwrap();
+        lashsim::cosim::ship_motion_node(&node, &r3, &b3, None, 2).unwrap();
+    });
+    ship.join().unwrap();
+    trailer.join().unwrap();
+    let got = recorder.join().unwrap();
+    let mut want = Vec::new();
+    lashsim::run::run(&built, steps, |k, m, _, o| {
+        want.push((lashsim_messages::ShipMotionMsg::new(k, m), lashsim_messages::LashingsMsg::new(k, o)));
+    })
+    .unwrap();
+    assert_eq!(got.len(), 501);
+    assert!(got == want, "the in-process co-simulation differs from simulate");
 }
