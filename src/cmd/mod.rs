@@ -11,6 +11,30 @@ use std::path::Path;
 use anyhow::Result;
 use lashsim_scenario::{PAPER_SCENARIO, PAPER_SCENARIO_NAME, Scenario};
 
+/// The scenario a command runs: a file or the embedded one, its duration and `--set` overrides.
+#[derive(Debug, Default, Clone, clap::Args)]
+pub struct ScenarioArgs {
+    /// Scenario file (TOML); the embedded paper scenario if omitted.
+    pub scenario: Option<std::path::PathBuf>,
+    /// Simulated duration, s (overrides solver.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Override a scenario field by its dotted path, e.g. `--set lashings[0].pretension_kn=10`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl ScenarioArgs {
+    /// Load it: (scenario, name for messages, text).
+    pub fn load(&self) -> Result<(Scenario, String, String)> {
+        let mut overrides = self.set.clone();
+        if let Some(d) = self.duration {
+            overrides.push(format!("solver.duration_s={d}"));
+        }
+        load_scenario(self.scenario.as_deref(), &overrides)
+    }
+}
+
 /// Load the scenario at `path`, or the embedded paper scenario; returns it with its name
 /// for messages and its text.
 pub fn load_scenario(path: Option<&Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {

@@ -9,14 +9,8 @@ use lashsim_seakeeping::{MotionSource, ShipMotion, dof, encounter_frequency};
 /// Arguments of `lashsim motion`.
 #[derive(Debug, Default, clap::Args)]
 pub struct Args {
-    /// Scenario file (TOML); the embedded paper scenario if omitted.
-    pub scenario: Option<PathBuf>,
-    /// Duration, s (overrides solver.duration_s).
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// Override a scenario field, as for `simulate`.
-    #[arg(long = "set", value_name = "FIELD=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub scenario: super::ScenarioArgs,
     /// Write every sample to this CSV file (the replay format, with rates and accelerations).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -53,11 +47,7 @@ fn csv_row(m: &ShipMotion) -> String {
 
 /// Run.
 pub fn run(args: Args) -> Result<()> {
-    let mut overrides = args.set.clone();
-    if let Some(d) = args.duration {
-        overrides.push(format!("solver.duration_s={d}"));
-    }
-    let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &overrides)?;
+    let (scenario, file, _) = args.scenario.load()?;
     if args.csv.is_none() && args.plot.is_none() {
         return Err(anyhow!("say where to write the motion: --csv FILE and/or --plot FILE.png"));
     }

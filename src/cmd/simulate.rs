@@ -12,14 +12,8 @@ use lashsim::run::{SummaryBuilder, run_until};
 /// Arguments of `lashsim simulate`.
 #[derive(Debug, Default, clap::Args)]
 pub struct Args {
-    /// Scenario file (TOML); the embedded paper scenario if omitted.
-    pub scenario: Option<PathBuf>,
-    /// Simulated duration, s (overrides solver.duration_s).
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// Override a scenario field by its dotted path, e.g. `--set lashings[0].pretension_kn=10`.
-    #[arg(long = "set", value_name = "FIELD=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub scenario: super::ScenarioArgs,
     /// Write the run's summary as JSON to this file.
     #[arg(long, value_name = "FILE")]
     pub summary_json: Option<PathBuf>,
@@ -33,11 +27,7 @@ pub struct Args {
 
 /// Run and print the summary.
 pub fn run(args: Args) -> Result<()> {
-    let mut overrides = args.set.clone();
-    if let Some(d) = args.duration {
-        overrides.push(format!("solver.duration_s={d}"));
-    }
-    let (scenario, file, text) = super::load_scenario(args.scenario.as_deref(), &overrides)?;
+    let (scenario, file, text) = args.scenario.load()?;
     if let Some(path) = &args.summary_json {
         // Fail before the run, not after it, if the summary cannot be written.
         std::fs::OpenOptions::new()
