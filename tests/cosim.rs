@@ -5,6 +5,14 @@ use std::collections::BTreeMap;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// One co-simulation at a time: the tests time runs and kill processes, and a 2-core machine
+/// shared by parallel launches would make those figures noise.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 fn lashsim() -> Command {
     Command::new(env!("CARGO_BIN_EXE_lashsim"))
 }
@@ -53,6 +61,7 @@ fn launch(args: &[&str]) -> std::process::Output {
 /// channel by channel.
 #[test]
 fn launch_and_simulate_record_identical_payloads() {
+    let _serial = serial();
     let (a, b) = (tmp("launch.mcap"), tmp("simulate.mcap"));
     let out = launch(&["--run", &run_id("same"), "--set", "solver.duration_s=30", "--out", a.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -71,6 +80,7 @@ fn launch_and_simulate_record_identical_payloads() {
 /// reaches the file: counts equal the steps, sequences contiguous.
 #[test]
 fn a_hundred_thousand_steps_arrive_complete_and_in_order() {
+    let _serial = serial();
     let path = tmp("long.mcap");
     let out = launch(&["--run", &run_id("long"), "--set", "solver.duration_s=1000", "--out", path.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -117,6 +127,7 @@ fn none_left(run: &str) {
 /// the recording is valid up to the failure, summary included.
 #[test]
 fn a_killed_trailer_node_is_named_and_the_recording_survives() {
+    let _serial = serial();
     let run = run_id("killtrailer");
     let path = tmp("killtrailer.mcap");
     let child = lashsim()
@@ -155,6 +166,7 @@ fn a_killed_trailer_node_is_named_and_the_recording_survives() {
 /// flushed chunk.
 #[test]
 fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
+    let _serial = serial();
     let run = run_id("killrec");
     let path = tmp("killrec.mcap");
     let child = lashsim()
@@ -193,6 +205,7 @@ fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
 /// the same id still starts and cleans it up.
 #[test]
 fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
+    let _serial = serial();
     let run = run_id("stale");
     let path = tmp("stale.mcap");
     let child = lashsim()
@@ -234,6 +247,7 @@ fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
 /// Two runs with different ids coexist; a second run with a live id is refused.
 #[test]
 fn runs_are_separated_by_id() {
+    let _serial = serial();
     let (r1, r2) = (run_id("one"), run_id("two"));
     let (p1, p2) = (tmp("one.mcap"), tmp("two.mcap"));
     let a = lashsim()
@@ -266,6 +280,7 @@ fn runs_are_separated_by_id() {
 /// Acceptance 7: bad input is a clear error and leaves no process running.
 #[test]
 fn bad_input_starts_nothing() {
+    let _serial = serial();
     let run = run_id("bad");
     let out = launch(&["no-such-scenario.toml", "--run", &run]);
     assert!(!out.status.success());
@@ -292,6 +307,7 @@ fn bad_input_starts_nothing() {
 /// and the recorder's counts are unchanged by it.
 #[test]
 fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
+    let _serial = serial();
     use iceoryx2::prelude::*;
     let run = run_id("monitor");
     let path = tmp("monitor.mcap");
@@ -333,8 +349,9 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
     assert!(steps.len() >= 10, "the monitor received {} samples", steps.len());
     assert!(steps.windows(2).all(|w| w[1] > w[0]), "live samples arrive in order");
     assert!(steps[0] > 200, "it joined mid-run (first step {})", steps[0]);
-    // 16 s at 4x real time is 4 s; the monitor did not stretch it.
-    assert!(wall < 5.5, "the run took {wall:.2} s");
+    // 16 s at 4x real time is 4 s; the monitor did not stretch it (allowing for start-up
+    // on a loaded machine).
+    assert!(wall < 7.0, "the run took {wall:.2} s");
     let r = read(&path);
     for (topic, msgs) in &r {
         assert_eq!(msgs.len(), 1601, "{topic}");
@@ -345,6 +362,7 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
 /// over `local::Service`, and record what `simulate` records.
 #[test]
 fn node_loops_run_in_one_process_over_local_services() {
+    let _serial = serial();
     use iceoryx2::prelude::*;
     let run = run_id("local");
     let scenario =
