@@ -137,6 +137,7 @@ pub fn run(args: Args) -> Result<()> {
                 steps as f64 * step,
                 out.display()
             );
+            print_peaks(&out, p)?;
             Ok(())
         }
         Err(e) => Err(e.context(format!("run `{run_id}`; whatever was recorded is in {}", out.display()))),
@@ -252,4 +253,34 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
         bail!("interrupted");
     }
     Ok(started.elapsed().as_secs_f64())
+}
+
+/// Every lashing's peak tension against its MSL, from the recording's summary record.
+fn print_peaks(path: &Path, p: &lashsim_model::TrailerParams) -> Result<()> {
+    let bytes = std::fs::read(path).with_context(|| format!("{}: reading the recording back", path.display()))?;
+    let summary = mcap::Summary::read(&bytes)?.ok_or_else(|| anyhow!("{}: no summary section", path.display()))?;
+    let Some(meta) = summary
+        .metadata_indexes
+        .iter()
+        .filter_map(|i| mcap::read::metadata(&bytes, i).ok())
+        .find(|m| m.name == "lashsim.summary")
+    else {
+        bail!("{}: no lashsim.summary record", path.display());
+    };
+    println!("{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util");
+    for l in &p.lashings {
+        let peak: f64 =
+            meta.metadata.get(&format!("peak_tension_n.{}", l.id)).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
+        let util = peak / l.msl;
+        println!(
+            "{:<8} {:<10} {:>10.2} {:>8.1} {:>6.0}%{}",
+            l.id,
+            l.side.name(),
+            peak / 1e3,
+            l.msl / 1e3,
+            100.0 * util,
+            if util > 1.0 { "  over MSL" } else { "" }
+        );
+    }
+    Ok(())
 }
