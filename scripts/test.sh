@@ -14,8 +14,10 @@ export LASHSIM_PYTHON="$PWD/.venv/bin/python"
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 
-# Release profile: the physics tests integrate many steps, and the binary the end-to-end tests
-# run is the one `cargo build --release` makes (one target directory for all of it).
+# Release profile: the physics tests integrate many steps. The end-to-end tests run the
+# binaries `cargo build --release` makes: `lashsim` and the three node binaries that `launch`
+# finds beside it (cargo test builds only test harnesses of other packages' binaries).
+cargo build --release
 set +e
 cargo test --release --workspace --lib --bins --tests --no-fail-fast 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
