@@ -7,7 +7,11 @@
 //! - (b) `lashsim simulate --out`: one process, with recording;
 //! - (c) `lashsim simulate`: one process, no output;
 //!
-//! and reports the ratios a/b and b/c and the recording's size per simulated hour.
+//! and reports the ratios a/b and b/c and the recording's size per simulated hour. Then, in
+//! real-time mode, the one-way latency from the ship-motion node's publish to the trailer
+//! node's receive (p50, p99), beside iceoryx2's own publish–subscribe latency between two
+//! processes of this machine (a busy-polling subscriber on the same payload), both timed on
+//! CLOCK_MONOTONIC.
 
 use std::process::Command;
 use std::time::Instant;
@@ -30,7 +34,47 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+fn percentiles(mut v: Vec<f64>) -> (f64, f64) {
+    v.sort_by(f64::total_cmp);
+    (v[v.len() / 2], v[(v.len() * 99) / 100])
+}
+
+fn read_marks(path: &std::path::Path) -> std::collections::BTreeMap<u64, u64> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut it = l.split(' ');
+            (it.next().unwrap().parse().unwrap(), it.next().unwrap().parse().unwrap())
+        })
+        .collect()
+}
+
+const BASELINE_SAMPLES: u64 = 2000;
+
+/// The baseline's subscriber process: receive by busy polling, mark each arrival.
+fn baseline_subscriber(run: &str, out: &str) {
+    use iceoryx2::prelude::*;
+    let node = lashsim::cosim::make_node::<ipc::Service>("baseline-sub").unwrap();
+    let service = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run).unwrap();
+    let sub = service.subscriber_builder().create().unwrap();
+    let mut marks = String::new();
+    let mut n = 0;
+    while n < BASELINE_SAMPLES {
+        if let Some(s) = sub.receive().unwrap() {
+            marks += &format!("{} {}\n", s.step, lashsim::cosim::monotonic_ns());
+            n += 1;
+        }
+    }
+    std::fs::write(out, marks).unwrap();
+}
+
 fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--baseline-sub") {
+        baseline_subscriber(&args[i + 1], &args[i + 2]);
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("lashsim-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (fa, fb) = (dir.join("a.mcap"), dir.join("b.mcap"));
@@ -50,5 +94,58 @@ fn main() {
     println!("  (c) simulate, one process, no output               {c:7.2} s");
     println!("  a/b = {:.2}   b/c = {:.2}", a / b, b / c);
     println!("  recording: {size:.0} MB per simulated hour ({:.0} bytes per step, 4 channels)", size * 1e6 / 360_001.0);
+
+    // Real-time latency of the co-simulation: 30 s at real time, 3001 samples.
+    let (ship, trailer) = (dir.join("ship.timing"), dir.join("trailer.timing"));
+    let run = format!("benchrt{}", std::process::id());
+    let out = Command::new(exe())
+        .args([
+            "launch",
+            "--run",
+            &run,
+            "--realtime",
+            "1",
+            "--set",
+            "solver.duration_s=30",
+            "--out",
+            fb.to_str().unwrap(),
+        ])
+        .env("LASHSIM_TIMING_SHIP", &ship)
+        .env("LASHSIM_TIMING_TRAILER", &trailer)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (p, r) = (read_marks(&ship), read_marks(&trailer));
+    let lat: Vec<f64> = p.iter().filter_map(|(k, t)| r.get(k).map(|u| (*u as f64 - *t as f64) / 1e3)).collect();
+    let (p50, p99) = percentiles(lat);
+
+    // iceoryx2's own: this binary as the subscriber process, a publisher here at 100 Hz.
+    use iceoryx2::prelude::*;
+    let run = format!("benchbase{}", std::process::id());
+    let marks = dir.join("baseline.timing");
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args(["--baseline-sub", &run, marks.to_str().unwrap()])
+        .spawn()
+        .unwrap();
+    let node = lashsim::cosim::make_node::<ipc::Service>("baseline-pub").unwrap();
+    let mut outlet = lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run).unwrap();
+    outlet.wait_for_subscribers(&node, 1, "the baseline subscriber").unwrap();
+    let mut sent = std::collections::BTreeMap::new();
+    let mut msg = lashsim_messages::ShipMotionMsg::new(0, &lashsim_seakeeping::ShipMotion::still(0.0));
+    for k in 0..BASELINE_SAMPLES {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        msg.step = k;
+        sent.insert(k, lashsim::cosim::monotonic_ns());
+        outlet.send(msg).unwrap();
+    }
+    child.wait().unwrap();
+    let got = read_marks(&marks);
+    let base: Vec<f64> = sent.iter().filter_map(|(k, t)| got.get(k).map(|u| (*u as f64 - *t as f64) / 1e3)).collect();
+    let (b50, b99) = percentiles(base);
+    println!("real-time one-way latency, CLOCK_MONOTONIC across processes:");
+    println!("  ship-motion publish -> trailer-dynamics receive (3001 samples)   p50 {p50:7.1} us   p99 {p99:7.1} us");
+    println!(
+        "  iceoryx2 publish -> busy-polling subscriber ({BASELINE_SAMPLES} samples)     p50 {b50:7.1} us   p99 {b99:7.1} us"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -204,6 +204,47 @@ pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + Copy + 'static>(
     }
 }
 
+/// Wall-clock (CLOCK_MONOTONIC, shared by every process of the machine) instants of each
+/// step, written to the file named by `LASHSIM_TIMING_<NODE>` when the node ends: the latency
+/// benchmark joins the ship-motion node's publish times with the trailer node's receive
+/// times. Off unless the variable is set; it never touches the payloads.
+struct Timing {
+    path: Option<std::path::PathBuf>,
+    marks: Vec<(u64, u64)>,
+}
+
+impl Timing {
+    fn new(node: &str) -> Self {
+        let path = std::env::var_os(format!("LASHSIM_TIMING_{node}")).map(std::path::PathBuf::from);
+        Self { marks: Vec::with_capacity(if path.is_some() { 1 << 16 } else { 0 }), path }
+    }
+    fn mark(&mut self, step: u64) {
+        if self.path.is_some() {
+            self.marks.push((step, monotonic_ns()));
+        }
+    }
+}
+
+impl Drop for Timing {
+    fn drop(&mut self) {
+        if let Some(p) = &self.path {
+            let text: String = self.marks.iter().map(|(k, t)| format!("{k} {t}\n")).collect();
+            let _ = std::fs::write(p, text);
+        }
+    }
+}
+
+/// CLOCK_MONOTONIC in ns: one clock for every process on the machine.
+pub fn monotonic_ns() -> u64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    #[allow(unsafe_code)]
+    // SAFETY: clock_gettime writes the timespec it is given and nothing else.
+    unsafe {
+        libc::clock_gettime(libc::CLOCK_MONOTONIC, &mut ts);
+    }
+    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+}
+
 /// The ship-motion node: publish every sample of the scenario's motion, paced by the wall
 /// clock when `realtime` is given (a factor: 2 runs twice as fast as real time).
 pub fn ship_motion_node<S: Service>(
@@ -216,6 +257,7 @@ pub fn ship_motion_node<S: Service>(
     let mut out = Outlet::<S, ShipMotionMsg>::new(node, run)?;
     out.wait_for_subscribers(node, subscribers, "the trailer-dynamics node and the recorder")?;
     let mut motion = built.motion.generator(built.step)?;
+    let mut timing = Timing::new("SHIP");
     let start = Instant::now();
     for k in 0..=built.steps {
         if let Some(f) = realtime {
@@ -224,7 +266,9 @@ pub fn ship_motion_node<S: Service>(
                 std::thread::sleep(wait);
             }
         }
-        out.send(ShipMotionMsg::new(k, &motion.sample(k)?))?;
+        let msg = ShipMotionMsg::new(k, &motion.sample(k)?);
+        timing.mark(k);
+        out.send(msg)?;
         if stopped() {
             bail!("interrupted at step {k}");
         }
@@ -254,8 +298,10 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
     let mut sim = Simulator::new(built.model.clone());
     let mut out = Outputs::new(&built.model);
     let mut prev: Option<ShipMotionMsg> = None;
+    let mut timing = Timing::new("TRAILER");
     for k in 0..=built.steps {
         let Some(m) = receive(node, &sub, &|| ())? else { bail!("interrupted at step {k}") };
+        timing.mark(k);
         if m.step != k {
             bail!("ship-motion sample {} arrived where {k} was due", m.step);
         }
