@@ -35,26 +35,33 @@ pub struct Loaded {
 impl NodeArgs {
     /// Load and build the scenario.
     pub fn load(&self) -> Result<Loaded> {
-        let (scenario, file, text) = match &self.scenario {
-            Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
-                let name = p.display().to_string();
-                let mut s = Scenario::parse(&text, &name, &self.set)?;
-                s.base_dir = p.parent().map(|d| d.to_path_buf());
-                (s, name, text)
-            }
-            None => (
-                Scenario::parse(lashsim_scenario::PAPER_SCENARIO, lashsim_scenario::PAPER_SCENARIO_NAME, &self.set)?,
-                lashsim_scenario::PAPER_SCENARIO_NAME.to_string(),
-                lashsim_scenario::PAPER_SCENARIO.to_string(),
-            ),
-        };
+        let (scenario, file, text) = load_scenario(self.scenario.as_deref(), &self.set)?;
         let built = scenario.build(&file)?;
         let p = built.model.params();
         lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
             .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         Ok(Loaded { scenario, file, text, built })
+    }
+}
+
+/// Load the scenario at `path` (file paths in it resolve against its directory), or the
+/// embedded paper scenario; returns it with its name for messages and its text. The CLI and
+/// every node load scenarios through this one function, so that they build the same model.
+pub fn load_scenario(path: Option<&std::path::Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {
+    match path {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
+            let name = p.display().to_string();
+            let mut scenario = Scenario::parse(&text, &name, overrides)?;
+            scenario.base_dir = p.parent().map(|d| d.to_path_buf());
+            Ok((scenario, name, text))
+        }
+        None => Ok((
+            Scenario::parse(lashsim_scenario::PAPER_SCENARIO, lashsim_scenario::PAPER_SCENARIO_NAME, overrides)?,
+            lashsim_scenario::PAPER_SCENARIO_NAME.to_string(),
+            lashsim_scenario::PAPER_SCENARIO.to_string(),
+        )),
     }
 }
 

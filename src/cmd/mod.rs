@@ -9,7 +9,7 @@ pub mod simulate;
 use std::path::Path;
 
 use anyhow::Result;
-use lashsim_scenario::{PAPER_SCENARIO, PAPER_SCENARIO_NAME, Scenario};
+use lashsim_scenario::Scenario;
 
 /// The scenario a command runs: a file or the embedded one, its duration and `--set` overrides.
 #[derive(Debug, Default, Clone, clap::Args)]
@@ -38,19 +38,5 @@ impl ScenarioArgs {
 /// Load the scenario at `path`, or the embedded paper scenario; returns it with its name
 /// for messages and its text.
 pub fn load_scenario(path: Option<&Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {
-    match path {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
-            let name = p.display().to_string();
-            let mut scenario = Scenario::parse(&text, &name, overrides)?;
-            scenario.base_dir = p.parent().map(|d| d.to_path_buf());
-            Ok((scenario, name, text))
-        }
-        None => Ok((
-            Scenario::parse(PAPER_SCENARIO, PAPER_SCENARIO_NAME, overrides)?,
-            PAPER_SCENARIO_NAME.into(),
-            PAPER_SCENARIO.into(),
-        )),
-    }
+    lashsim::node_cli::load_scenario(path, overrides)
 }
