@@ -46,10 +46,11 @@ pub fn record_step(
     sim: &Simulator,
     out: &Outputs,
 ) -> Result<()> {
-    rec.ship_motion(&ShipMotionMsg::new(k, ship))?;
-    rec.trailer_state(&TrailerStateMsg::new(k, sim.state()))?;
-    rec.lashings(&LashingsMsg::new(k, out))?;
-    rec.supports(&SupportsMsg::new(k, out))?;
-    rec.end_step(k)?;
+    rec.step(
+        &ShipMotionMsg::new(k, ship),
+        &TrailerStateMsg::new(k, sim.state()),
+        &LashingsMsg::new(k, out),
+        &SupportsMsg::new(k, out),
+    )?;
     Ok(())
 }

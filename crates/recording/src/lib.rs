@@ -156,6 +156,21 @@ impl<W: Write + Seek> Recorder<W> {
         self.write(3, m)
     }
 
+    /// Record one step's four messages, in channel order, and flush at the cadence.
+    pub fn step(
+        &mut self,
+        ship: &ShipMotionMsg,
+        state: &TrailerStateMsg,
+        lashings: &LashingsMsg,
+        supports: &SupportsMsg,
+    ) -> Result<(), RecordingError> {
+        self.ship_motion(ship)?;
+        self.trailer_state(state)?;
+        self.lashings(lashings)?;
+        self.supports(supports)?;
+        self.end_step(ship.step)
+    }
+
     /// Close and flush the current chunk if `step` is due at the flush cadence.
     pub fn end_step(&mut self, step: u64) -> Result<(), RecordingError> {
         if step >= self.last_flush_step + Self::FLUSH_EVERY_STEPS {

@@ -35,11 +35,7 @@ fn main() -> std::process::ExitCode {
             steps,
             |k, ship, state, lashings, supports| {
                 if k % decimation == 0 {
-                    rec.ship_motion(ship)?;
-                    rec.trailer_state(state)?;
-                    rec.lashings(lashings)?;
-                    rec.supports(supports)?;
-                    rec.end_step(k)?;
+                    rec.step(ship, state, lashings, supports)?;
                 }
                 Ok(())
             },
