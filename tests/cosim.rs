@@ -53,6 +53,26 @@ fn summary(path: &std::path::Path) -> BTreeMap<String, String> {
     panic!("no lashsim.summary record");
 }
 
+/// Start `lashsim launch` in the background at a real-time factor, for a test to act on mid-run.
+fn spawn_launch(run: &str, realtime: &str, duration_s: &str, out: &std::path::Path) -> std::process::Child {
+    lashsim()
+        .args([
+            "launch",
+            "--run",
+            run,
+            "--realtime",
+            realtime,
+            "--set",
+            &format!("solver.duration_s={duration_s}"),
+            "--out",
+        ])
+        .arg(out)
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
 fn launch(args: &[&str]) -> std::process::Output {
     lashsim().arg("launch").args(args).output().unwrap()
 }
@@ -130,22 +150,7 @@ fn a_killed_trailer_node_is_named_and_the_recording_survives() {
     let _serial = serial();
     let run = run_id("killtrailer");
     let path = tmp("killtrailer.mcap");
-    let child = lashsim()
-        .args([
-            "launch",
-            "--run",
-            &run,
-            "--realtime",
-            "5",
-            "--set",
-            "solver.duration_s=60",
-            "--out",
-            path.to_str().unwrap(),
-        ])
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
+    let child = spawn_launch(&run, "5", "60", &path);
     let pid = wait_for_pid(&format!("lashsim-trailer-dynamics --run {run}"));
     std::thread::sleep(Duration::from_millis(1500));
     kill(pid, "-KILL");
@@ -169,22 +174,7 @@ fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
     let _serial = serial();
     let run = run_id("killrec");
     let path = tmp("killrec.mcap");
-    let child = lashsim()
-        .args([
-            "launch",
-            "--run",
-            &run,
-            "--realtime",
-            "5",
-            "--set",
-            "solver.duration_s=60",
-            "--out",
-            path.to_str().unwrap(),
-        ])
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
+    let child = spawn_launch(&run, "5", "60", &path);
     let pid = wait_for_pid(&format!("lashsim-recorder --run {run}"));
     std::thread::sleep(Duration::from_millis(2500));
     kill(pid, "-KILL");
@@ -208,22 +198,7 @@ fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
     let _serial = serial();
     let run = run_id("stale");
     let path = tmp("stale.mcap");
-    let child = lashsim()
-        .args([
-            "launch",
-            "--run",
-            &run,
-            "--realtime",
-            "2",
-            "--set",
-            "solver.duration_s=60",
-            "--out",
-            path.to_str().unwrap(),
-        ])
-        .stderr(Stdio::null())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
+    let child = spawn_launch(&run, "2", "60", &path);
     let pids: Vec<u32> = ["recorder", "trailer-dynamics", "ship-motion"]
         .iter()
         .map(|n| wait_for_pid(&format!("lashsim-{n} --run {run}")))
@@ -250,21 +225,7 @@ fn runs_are_separated_by_id() {
     let _serial = serial();
     let (r1, r2) = (run_id("one"), run_id("two"));
     let (p1, p2) = (tmp("one.mcap"), tmp("two.mcap"));
-    let a = lashsim()
-        .args([
-            "launch",
-            "--run",
-            &r1,
-            "--realtime",
-            "10",
-            "--set",
-            "solver.duration_s=20",
-            "--out",
-            p1.to_str().unwrap(),
-        ])
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let a = spawn_launch(&r1, "10", "20", &p1);
     wait_for_pid(&format!("lashsim-ship-motion --run {r1}"));
     let same = launch(&["--run", &r1, "--set", "solver.duration_s=5", "--out", tmp("refused.mcap").to_str().unwrap()]);
     assert!(!same.status.success());
@@ -312,22 +273,7 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
     let run = run_id("monitor");
     let path = tmp("monitor.mcap");
     let started = Instant::now();
-    let child = lashsim()
-        .args([
-            "launch",
-            "--run",
-            &run,
-            "--realtime",
-            "4",
-            "--set",
-            "solver.duration_s=16",
-            "--out",
-            path.to_str().unwrap(),
-        ])
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
+    let child = spawn_launch(&run, "4", "16", &path);
     wait_for_pid(&format!("lashsim-ship-motion --run {run}"));
     std::thread::sleep(Duration::from_millis(1000));
     let node = lashsim::cosim::make_node::<ipc::Service>("test-monitor").unwrap();
