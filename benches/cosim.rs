@@ -136,7 +136,7 @@ fn main() {
         std::thread::sleep(std::time::Duration::from_millis(10));
         msg.step = k;
         sent.insert(k, lashsim::cosim::monotonic_ns());
-        outlet.send(msg).unwrap();
+        outlet.send(&msg).unwrap();
     }
     child.wait().unwrap();
     let got = read_marks(&marks);

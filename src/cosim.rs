@@ -98,13 +98,30 @@ pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
         .map_err(|e| anyhow!("service {n}: {e:?}"))
 }
 
+/// What a reliable publisher does while a subscriber's buffer is full: after a few quick
+/// retries, sleep (iceoryx2's own wait would yield in a loop and take a core from the very
+/// process it waits for); on a stop request, give up so that the node can end.
+fn backoff(info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::port::BackpressureAction {
+    if stopped() {
+        return iceoryx2::port::BackpressureAction::DiscardDataAndFail;
+    }
+    if info.retries > 8 {
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    iceoryx2::port::BackpressureAction::Retry
+}
+
+/// How long a publisher leaves its connected subscribers to look for samples once (see
+/// [`Outlet::wait_for_subscribers`]).
+const SUBSCRIBER_GRACE: Duration = Duration::from_millis(20);
+
 /// A reliable publisher and its live copy.
 #[allow(missing_debug_implementations)]
 pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
     service: PortFactory<S, T, ()>,
     reliable: iceoryx2::port::publisher::Publisher<S, T, ()>,
     live: iceoryx2::port::publisher::Publisher<S, T, ()>,
-    _live_service: PortFactory<S, T, ()>,
+    live_service: PortFactory<S, T, ()>,
     expected: usize,
 }
 
@@ -115,13 +132,14 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
         let reliable = service
             .publisher_builder()
             .backpressure_strategy(BackpressureStrategy::RetryUntilDelivered)
+            .set_backpressure_handler(backoff)
             .create()
             .map_err(|e| {
                 anyhow!("publisher on {}: {e:?} (is another run with this id live?)", service_name(run, T::TOPIC))
             })?;
         let live_service = live::<S, T>(node, run)?;
         let live = live_service.publisher_builder().create().map_err(|e| anyhow!("live publisher: {e:?}"))?;
-        Ok(Self { service, reliable, live, _live_service: live_service, expected: 0 })
+        Ok(Self { service, reliable, live, live_service: live_service, expected: 0 })
     }
     /// Wait until `n` reliable subscribers are connected.
     ///
@@ -130,6 +148,13 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
     /// look at once after they are created ([`connect`]), and the publisher leaves them a
     /// moment to do so; [`Outlet::send`] then checks that every sample reached all of them.
     pub fn wait_for_subscribers(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()> {
+        self.wait_for_subscribers_quietly(node, n, who)?;
+        std::thread::sleep(SUBSCRIBER_GRACE);
+        Ok(())
+    }
+    /// [`Outlet::wait_for_subscribers`] without the grace period, for a node that waits on
+    /// several outlets and then leaves one grace period for all.
+    pub fn wait_for_subscribers_quietly(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()> {
         let start = Instant::now();
         while self.service.dynamic_config().number_of_subscribers() < n {
             if start.elapsed() > CONNECT_TIMEOUT {
@@ -140,7 +165,6 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
             }
         }
         let _ = self.reliable.update_connections();
-        std::thread::sleep(Duration::from_millis(20));
         self.expected = n;
         Ok(())
     }
@@ -154,8 +178,8 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
     }
     /// Send to both; a sample that does not reach every expected reliable subscriber is an
     /// error, never a silent loss.
-    pub fn send(&self, value: T) -> Result<()> {
-        let delivered = self.reliable.send_copy(value).map_err(|e| anyhow!("sending {}: {e:?}", T::TOPIC))?;
+    pub fn send(&self, value: &T) -> Result<()> {
+        let delivered = self.reliable.send_copy(*value).map_err(|e| anyhow!("sending {}: {e:?}", T::TOPIC))?;
         if delivered < self.expected {
             bail!(
                 "{} step {} reached {delivered} of its {} subscribers: a subscriber has gone",
@@ -164,7 +188,10 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
                 self.expected
             );
         }
-        let _ = self.live.send_copy(value);
+        // A live copy nobody watches is not worth its copy.
+        if self.live_service.dynamic_config().number_of_subscribers() > 0 {
+            let _ = self.live.send_copy(*value);
+        }
         Ok(())
     }
 }
@@ -177,29 +204,42 @@ pub fn connect<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
     let _ = sub.has_samples();
 }
 
-/// Receive the next sample, waiting (with a termination check) until one arrives. While it
-/// waits it calls `keep` so that the caller can keep its other subscribers connected.
-pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + Copy + 'static>(
+/// How long a waiting subscriber sleeps between looks, once its quick retries are spent.
+/// The trailer node waits for the ship with the short one (it sets the real-time latency);
+/// the recorder, with `BUFFER` samples of slack, with the long one, which costs fewer
+/// wake-ups.
+pub const PAUSE_SHORT: Duration = Duration::from_micros(50);
+/// See [`PAUSE_SHORT`].
+pub const PAUSE_LONG: Duration = Duration::from_micros(400);
+
+/// Receive the next sample, waiting (with a termination check) until one arrives, sleeping
+/// `idle` between looks. While it waits it calls `keep` so that the caller can keep its other
+/// subscribers connected.
+pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
     node: &Node<S>,
     sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
+    idle: Duration,
     keep: &dyn Fn(),
-) -> Result<Option<T>> {
+) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
     let mut spins = 0u32;
     loop {
         if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
-            return Ok(Some(*s));
+            return Ok(Some(s));
         }
+        // Spin, then yield, then sleep; a short sleep keeps yielding between sleeps (it
+        // serves the real-time latency; a yield costs nothing when no one else is waiting).
         spins += 1;
-        if spins < 64 {
+        let (spin, yields) = if idle <= PAUSE_SHORT { (64, 256) } else { (32, 48) };
+        if spins < spin {
             std::hint::spin_loop();
-        } else if spins < 256 {
+        } else if spins < yields {
             std::thread::yield_now();
         } else {
             keep();
-            if !pause(node, Duration::from_micros(50)) {
+            if !pause(node, idle) {
                 return Ok(None);
             }
-            spins = 200;
+            spins = yields.saturating_sub(56).max(spin);
         }
     }
 }
@@ -268,7 +308,7 @@ pub fn ship_motion_node<S: Service>(
         }
         let msg = ShipMotionMsg::new(k, &motion.sample(k)?);
         timing.mark(k);
-        out.send(msg)?;
+        out.send(&msg)?;
         if stopped() {
             bail!("interrupted at step {k}");
         }
@@ -283,9 +323,10 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
     let mut state = Outlet::<S, TrailerStateMsg>::new(node, run)?;
     let mut lashings = Outlet::<S, LashingsMsg>::new(node, run)?;
     let mut supports = Outlet::<S, SupportsMsg>::new(node, run)?;
-    state.wait_for_subscribers(node, subscribers, "the recorder")?;
-    lashings.wait_for_subscribers(node, subscribers, "the recorder")?;
-    supports.wait_for_subscribers(node, subscribers, "the recorder")?;
+    state.wait_for_subscribers_quietly(node, subscribers, "the recorder")?;
+    lashings.wait_for_subscribers_quietly(node, subscribers, "the recorder")?;
+    supports.wait_for_subscribers_quietly(node, subscribers, "the recorder")?;
+    std::thread::sleep(SUBSCRIBER_GRACE);
     // Subscribe to the ship's motion only now, and poll at once: the ship-motion node waits
     // for this subscription, so nothing queues for a subscriber that is not yet connected.
     let ship = reliable::<S, ShipMotionMsg>(node, run)?;
@@ -299,20 +340,26 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
     let mut out = Outputs::new(&built.model);
     let mut prev: Option<ShipMotionMsg> = None;
     let mut timing = Timing::new("TRAILER");
+    let (mut state_msg, mut lashings_msg, mut supports_msg) =
+        (TrailerStateMsg::new(0, sim.state()), LashingsMsg::new(0, &out), SupportsMsg::new(0, &out));
     for k in 0..=built.steps {
-        let Some(m) = receive(node, &sub, &|| ())? else { bail!("interrupted at step {k}") };
+        let Some(m) = receive(node, &sub, PAUSE_SHORT, &|| ())? else { bail!("interrupted at step {k}") };
         timing.mark(k);
         if m.step != k {
             bail!("ship-motion sample {} arrived where {k} was due", m.step);
         }
+        let m = *m;
         let next = m.motion();
         if let Some(p) = prev {
             sim.advance(&p.motion(), &next, built.substeps)?;
         }
         sim.outputs(&next, &mut out);
-        state.send(TrailerStateMsg::new(k, sim.state()))?;
-        lashings.send(LashingsMsg::new(k, &out))?;
-        supports.send(SupportsMsg::new(k, &out))?;
+        state_msg.set(k, sim.state());
+        lashings_msg.set(k, &out);
+        supports_msg.set(k, &out);
+        state.send(&state_msg)?;
+        lashings.send(&lashings_msg)?;
+        supports.send(&supports_msg)?;
         prev = Some(m);
     }
     drop(sub);
@@ -354,10 +401,10 @@ pub fn recorder_node<S: Service>(
             connect(&r3);
         };
         let (Some(a), Some(b), Some(c), Some(d)) = (
-            receive(node, &r0, &keep)?,
-            receive(node, &r1, &keep)?,
-            receive(node, &r2, &keep)?,
-            receive(node, &r3, &keep)?,
+            receive(node, &r0, PAUSE_LONG, &keep)?,
+            receive(node, &r1, PAUSE_LONG, &keep)?,
+            receive(node, &r2, PAUSE_LONG, &keep)?,
+            receive(node, &r3, PAUSE_LONG, &keep)?,
         ) else {
             return Ok((last, false));
         };

@@ -8,5 +8,6 @@
 pub mod cosim;
 pub mod node_cli;
 pub mod plot;
+pub mod read;
 pub mod record;
 pub mod run;

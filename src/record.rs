@@ -3,11 +3,13 @@
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::thread::JoinHandle;
 
 use anyhow::{Context, Result};
-use lashsim_messages::{LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{CdrWriter, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
-use lashsim_recording::{Recorder, RunInfo};
+use lashsim_recording::{Recorder, RecordingError, RunInfo};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::ShipMotion;
 
@@ -38,19 +40,148 @@ pub fn create(path: &Path) -> Result<BufWriter<File>> {
     Ok(BufWriter::with_capacity(1 << 20, f))
 }
 
-/// Write one step's four messages.
-pub fn record_step(
-    rec: &mut Recorder<BufWriter<File>>,
-    k: u64,
-    ship: &ShipMotion,
-    sim: &Simulator,
-    out: &Outputs,
-) -> Result<()> {
-    rec.step(
-        &ShipMotionMsg::new(k, ship),
-        &TrailerStateMsg::new(k, sim.state()),
-        &LashingsMsg::new(k, out),
-        &SupportsMsg::new(k, out),
-    )?;
-    Ok(())
+/// Let the thread that runs the dynamics go first: the writer has its queue as slack, and
+/// on a machine with fewer free cores than busy threads it should be the one to wait.
+fn lower_priority() {
+    #[allow(unsafe_code)]
+    // SAFETY: gettid and setpriority take plain integers and touch no memory of ours.
+    unsafe {
+        let tid = libc::gettid();
+        let _ = libc::setpriority(libc::PRIO_PROCESS, tid as libc::id_t, 5);
+    }
+}
+
+/// Steps handed to the writer thread at a time.
+const BATCH: usize = 250;
+
+/// Encoded steps on their way to the writer thread.
+#[derive(Debug, Default)]
+struct Batch {
+    /// The CDR payloads, back to back.
+    bytes: Vec<u8>,
+    /// Per step: its index, time, and where each channel's payload ends in `bytes`.
+    steps: Vec<(u64, f64, [usize; 4])>,
+    /// The peak tension of each lashing over the batch.
+    peaks: Vec<f64>,
+}
+
+/// A [`Recorder`] on a thread of its own, so that the MCAP writer and zstd run beside the
+/// dynamics instead of after each step. The caller's thread encodes each step's messages
+/// (which balances the two threads); they go over in batches through a bounded channel, so
+/// that when the writer falls behind, [`BackgroundRecorder::push`] waits: backpressure,
+/// never loss.
+pub struct BackgroundRecorder {
+    batch: Batch,
+    cdr: CdrWriter,
+    messages: Option<Box<(TrailerStateMsg, LashingsMsg, SupportsMsg)>>,
+    full: Option<SyncSender<Batch>>,
+    empty: Receiver<Batch>,
+    thread: Option<JoinHandle<Result<Recorder<BufWriter<File>>, RecordingError>>>,
+}
+
+impl std::fmt::Debug for BackgroundRecorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BackgroundRecorder").field("pending", &self.batch.steps.len()).finish()
+    }
+}
+
+impl BackgroundRecorder {
+    /// Start the writer thread.
+    pub fn spawn(mut rec: Recorder<BufWriter<File>>) -> Self {
+        let (full, batches) = sync_channel::<Batch>(4);
+        let (give_back, empty) = sync_channel::<Batch>(6);
+        let thread = std::thread::Builder::new()
+            .name("recorder".into())
+            .spawn(move || {
+                lower_priority();
+                for mut batch in batches {
+                    let mut start = 0;
+                    for &(step, t, ends) in &batch.steps {
+                        for (channel, end) in ends.into_iter().enumerate() {
+                            rec.write_encoded(channel, step, t, &batch.bytes[start..end])?;
+                            start = end;
+                        }
+                        rec.end_step(step)?;
+                    }
+                    rec.note_peaks(batch.peaks.iter().copied());
+                    batch.bytes.clear();
+                    batch.steps.clear();
+                    batch.peaks.clear();
+                    let _ = give_back.try_send(batch);
+                }
+                Ok(rec)
+            })
+            .expect("spawning the recorder thread");
+        Self { batch: Batch::default(), cdr: CdrWriter::new(), messages: None, full: Some(full), empty, thread: Some(thread) }
+    }
+
+    /// Queue step `k` of an in-process run.
+    pub fn push(&mut self, k: u64, ship: &ShipMotion, sim: &Simulator, out: &Outputs) -> Result<()> {
+        // One set of messages, overwritten each step, as the trailer node does.
+        let mut m = self.messages.take().unwrap_or_else(|| {
+            Box::new((TrailerStateMsg::new(k, sim.state()), LashingsMsg::new(k, out), SupportsMsg::new(k, out)))
+        });
+        m.0.set(k, sim.state());
+        m.1.set(k, out);
+        m.2.set(k, out);
+        let r = self.push_messages(&ShipMotionMsg::new(k, ship), &m.0, &m.1, &m.2);
+        self.messages = Some(m);
+        r
+    }
+
+    /// Queue one step's four messages.
+    pub fn push_messages(
+        &mut self,
+        ship: &ShipMotionMsg,
+        state: &TrailerStateMsg,
+        lashings: &LashingsMsg,
+        supports: &SupportsMsg,
+    ) -> Result<()> {
+        let ends = [self.encode(ship), self.encode(state), self.encode(lashings), self.encode(supports)];
+        let b = &mut self.batch;
+        b.steps.push((ship.step, ship.time(), ends));
+        b.peaks.resize(lashings.used().len(), 0.0);
+        for (p, l) in b.peaks.iter_mut().zip(lashings.used()) {
+            *p = p.max(l.tension);
+        }
+        if b.steps.len() == BATCH { self.send() } else { Ok(()) }
+    }
+
+    fn encode(&mut self, m: &impl Schema) -> usize {
+        self.cdr.clear();
+        m.write_cdr(&mut self.cdr);
+        self.batch.bytes.extend_from_slice(self.cdr.as_bytes());
+        self.batch.bytes.len()
+    }
+
+    fn send(&mut self) -> Result<()> {
+        let next = self.empty.try_recv().unwrap_or_default();
+        let batch = std::mem::replace(&mut self.batch, next);
+        let sent = self.full.as_ref().is_some_and(|tx| tx.send(batch).is_ok());
+        if sent {
+            Ok(())
+        } else {
+            // The writer stopped: its error says why.
+            self.join().map(|_| ())
+        }
+    }
+
+    fn join(&mut self) -> Result<Recorder<BufWriter<File>>> {
+        self.full = None;
+        match self.thread.take().map(|t| t.join()) {
+            Some(Ok(Ok(rec))) => Ok(rec),
+            Some(Ok(Err(e))) => Err(e.into()),
+            Some(Err(_)) => Err(anyhow::anyhow!("the recorder thread panicked")),
+            None => Err(anyhow::anyhow!("the recorder already stopped")),
+        }
+    }
+
+    /// Write what is queued, the summary and the MCAP summary section.
+    pub fn finish(mut self, completed: bool) -> Result<()> {
+        if !self.batch.steps.is_empty() {
+            self.send()?;
+        }
+        self.join()?.finish(completed)?;
+        Ok(())
+    }
 }

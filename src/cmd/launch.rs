@@ -257,7 +257,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
 
 /// Every lashing's peak tension against its MSL, from the recording's summary record.
 fn print_peaks(path: &Path, p: &lashsim_model::TrailerParams) -> Result<()> {
-    let bytes = std::fs::read(path).with_context(|| format!("{}: reading the recording back", path.display()))?;
+    let bytes = lashsim::read::map(path)?;
     let summary = mcap::Summary::read(&bytes)?.ok_or_else(|| anyhow!("{}: no summary section", path.display()))?;
     let Some(meta) = summary
         .metadata_indexes

@@ -44,7 +44,7 @@ pub fn run(args: Args) -> Result<()> {
                 .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
             let w = lashsim::record::create(path)?;
             let info = lashsim::record::run_info(&built, &args.run, &scenario.name, &text);
-            Some(lashsim_recording::Recorder::new(w, &info)?)
+            Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?))
         }
         None => None,
     };
@@ -62,7 +62,7 @@ pub fn run(args: Args) -> Result<()> {
         stats.push(out);
         if let Some(rec) = recorder.as_mut() {
             if k % decimation == 0 {
-                if let Err(e) = lashsim::record::record_step(rec, k, ship, sim, out) {
+                if let Err(e) = rec.push(k, ship, sim, out) {
                     record_error = Some(e);
                     return ControlFlow::Break(());
                 }

@@ -5,9 +5,15 @@
 //! sequences are a `uint32` length followed by their elements; fixed arrays are their elements.
 
 /// Builds one CDR payload.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct CdrWriter {
     buf: Vec<u8>,
+}
+
+impl Default for CdrWriter {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 impl CdrWriter {
@@ -15,10 +21,18 @@ impl CdrWriter {
     pub fn new() -> Self {
         Self { buf: vec![0x00, 0x01, 0x00, 0x00] }
     }
+    /// Empty the payload back to its encapsulation header, keeping the allocation.
+    pub fn clear(&mut self) {
+        self.buf.truncate(4);
+    }
+    /// The payload so far.
+    pub fn as_bytes(&self) -> &[u8] {
+        &self.buf
+    }
     fn align(&mut self, n: usize) {
         let pos = self.buf.len() - 4;
         let pad = (n - pos % n) % n;
-        self.buf.extend(std::iter::repeat_n(0u8, pad));
+        self.buf.resize(self.buf.len() + pad, 0);
     }
     /// `uint64`.
     pub fn u64(&mut self, x: u64) {
@@ -41,8 +55,14 @@ impl CdrWriter {
     }
     /// `float64[N]`.
     pub fn f64s(&mut self, xs: &[f64]) {
+        if xs.is_empty() {
+            return;
+        }
+        // Aligned once, every further element is aligned too.
+        self.align(8);
+        self.buf.reserve(8 * xs.len());
         for &x in xs {
-            self.f64(x);
+            self.buf.extend_from_slice(&x.to_le_bytes());
         }
     }
     /// `float64[]`.

@@ -56,8 +56,14 @@ pub trait Schema {
     fn step(&self) -> u64;
     /// Simulated time, s.
     fn time(&self) -> f64;
+    /// Append the CDR encoding's fields to `w` (which holds the encapsulation header).
+    fn write_cdr(&self, w: &mut CdrWriter);
     /// The CDR encoding, with its 4-byte encapsulation header.
-    fn to_cdr(&self) -> Vec<u8>;
+    fn to_cdr(&self) -> Vec<u8> {
+        let mut w = CdrWriter::new();
+        self.write_cdr(&mut w);
+        w.finish()
+    }
 }
 
 /// Ship motion at the reference point (`schemas/ShipMotion.msg`).
@@ -100,15 +106,13 @@ impl Schema for ShipMotionMsg {
     fn time(&self) -> f64 {
         self.t
     }
-    fn to_cdr(&self) -> Vec<u8> {
-        let mut w = CdrWriter::new();
+    fn write_cdr(&self, w: &mut CdrWriter) {
         w.u64(self.step);
         w.f64(self.t);
         w.f64s(&self.disp);
         w.f64s(&self.vel);
         w.f64s(&self.acc);
         w.f64(self.wave_elevation);
-        w.finish()
     }
 }
 
@@ -139,18 +143,28 @@ impl TrailerStateMsg {
         let mut m = Self {
             step,
             t: s.t,
-            n_dof: s.q.len().min(MAX_DOF) as u32,
-            n_anchors: s.anchors.len().min(2 * MAX_SUPPORTS) as u32,
+            n_dof: 0,
+            n_anchors: 0,
             q: [0.0; MAX_DOF],
             v: [0.0; MAX_DOF],
             anchors: [[0.0; 2]; 2 * MAX_SUPPORTS],
         };
-        let n = m.n_dof as usize;
-        m.q[..n].copy_from_slice(&s.q[..n]);
-        m.v[..n].copy_from_slice(&s.v[..n]);
-        let a = m.n_anchors as usize;
-        m.anchors[..a].copy_from_slice(&s.anchors[..a]);
+        m.set(step, s);
         m
+    }
+    /// Overwrite with a later state of the same model (the unused tail stays as it was:
+    /// zero, if this came from [`TrailerStateMsg::new`]). A node that publishes every step
+    /// keeps one message and sets it, rather than building a new one.
+    pub fn set(&mut self, step: u64, s: &State) {
+        self.step = step;
+        self.t = s.t;
+        self.n_dof = s.q.len().min(MAX_DOF) as u32;
+        self.n_anchors = s.anchors.len().min(2 * MAX_SUPPORTS) as u32;
+        let n = self.n_dof as usize;
+        self.q[..n].copy_from_slice(&s.q[..n]);
+        self.v[..n].copy_from_slice(&s.v[..n]);
+        let a = self.n_anchors as usize;
+        self.anchors[..a].copy_from_slice(&s.anchors[..a]);
     }
 }
 
@@ -164,8 +178,7 @@ impl Schema for TrailerStateMsg {
     fn time(&self) -> f64 {
         self.t
     }
-    fn to_cdr(&self) -> Vec<u8> {
-        let mut w = CdrWriter::new();
+    fn write_cdr(&self, w: &mut CdrWriter) {
         w.u64(self.step);
         w.f64(self.t);
         let n = self.n_dof as usize;
@@ -173,7 +186,6 @@ impl Schema for TrailerStateMsg {
         w.seq_f64(&self.v[..n]);
         let flat: Vec<f64> = self.anchors[..self.n_anchors as usize].iter().flatten().copied().collect();
         w.seq_f64(&flat);
-        w.finish()
     }
 }
 
@@ -230,15 +242,18 @@ pub struct LashingsMsg {
 impl LashingsMsg {
     /// From a step's outputs.
     pub fn new(step: u64, o: &Outputs) -> Self {
-        let mut m = Self {
-            step,
-            t: o.t,
-            count: o.lashings.len().min(MAX_LASHINGS) as u32,
-            reserved: 0,
-            lashings: [EMPTY_LASHING; MAX_LASHINGS],
-        };
+        let mut m =
+            Self { step, t: o.t, count: 0, reserved: 0, lashings: [EMPTY_LASHING; MAX_LASHINGS] };
+        m.set(step, o);
+        m
+    }
+    /// Overwrite with a later step of the same model, as [`TrailerStateMsg::set`].
+    pub fn set(&mut self, step: u64, o: &Outputs) {
+        self.step = step;
+        self.t = o.t;
+        self.count = o.lashings.len().min(MAX_LASHINGS) as u32;
         for (i, (l, w)) in o.lashings.iter().zip(&o.lashing_wrenches).take(MAX_LASHINGS).enumerate() {
-            m.lashings[i] = LashingMsg {
+            self.lashings[i] = LashingMsg {
                 tension: l.tension,
                 force: l.force,
                 length: l.length,
@@ -249,7 +264,6 @@ impl LashingsMsg {
                 reserved: [0; 7],
             };
         }
-        m
     }
     /// The used lashings.
     pub fn used(&self) -> &[LashingMsg] {
@@ -267,8 +281,7 @@ impl Schema for LashingsMsg {
     fn time(&self) -> f64 {
         self.t
     }
-    fn to_cdr(&self) -> Vec<u8> {
-        let mut w = CdrWriter::new();
+    fn write_cdr(&self, w: &mut CdrWriter) {
         w.u64(self.step);
         w.f64(self.t);
         w.u32(self.count);
@@ -281,7 +294,6 @@ impl Schema for LashingsMsg {
             w.bool(l.slack != 0);
             w.f64s(&l.moment);
         }
-        w.finish()
     }
 }
 
@@ -332,16 +344,19 @@ pub struct SupportsMsg {
 impl SupportsMsg {
     /// From a step's outputs.
     pub fn new(step: u64, o: &Outputs) -> Self {
-        let mut m = Self {
-            step,
-            t: o.t,
-            count: o.support_wrenches.len().min(MAX_SUPPORTS) as u32,
-            reserved: 0,
-            supports: [EMPTY_SUPPORT; MAX_SUPPORTS],
-        };
+        let mut m =
+            Self { step, t: o.t, count: 0, reserved: 0, supports: [EMPTY_SUPPORT; MAX_SUPPORTS] };
+        m.set(step, o);
+        m
+    }
+    /// Overwrite with a later step of the same model, as [`TrailerStateMsg::set`].
+    pub fn set(&mut self, step: u64, o: &Outputs) {
+        self.step = step;
+        self.t = o.t;
+        self.count = o.support_wrenches.len().min(MAX_SUPPORTS) as u32;
         for (i, w) in o.support_wrenches.iter().take(MAX_SUPPORTS).enumerate() {
             let (p, s) = (o.contacts[2 * i], o.contacts[2 * i + 1]);
-            m.supports[i] = SupportMsg {
+            self.supports[i] = SupportMsg {
                 port_normal: p.normal,
                 port_friction: p.friction,
                 starboard_normal: s.normal,
@@ -350,7 +365,6 @@ impl SupportsMsg {
                 moment: w.moment,
             };
         }
-        m
     }
     /// The used supports.
     pub fn used(&self) -> &[SupportMsg] {
@@ -368,8 +382,7 @@ impl Schema for SupportsMsg {
     fn time(&self) -> f64 {
         self.t
     }
-    fn to_cdr(&self) -> Vec<u8> {
-        let mut w = CdrWriter::new();
+    fn write_cdr(&self, w: &mut CdrWriter) {
         w.u64(self.step);
         w.f64(self.t);
         w.u32(self.count);
@@ -381,7 +394,6 @@ impl Schema for SupportsMsg {
             w.f64s(&s.force);
             w.f64s(&s.moment);
         }
-        w.finish()
     }
 }
 

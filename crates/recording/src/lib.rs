@@ -23,7 +23,7 @@
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
-use lashsim_messages::{LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{CdrWriter, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 
 /// A failure to write the recording.
 #[derive(Debug, thiserror::Error)]
@@ -64,6 +64,7 @@ pub struct Recorder<W: Write + Seek> {
     peaks: Vec<f64>,
     lashing_ids: Vec<String>,
     last_flush_step: u64,
+    cdr: CdrWriter,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for Recorder<W> {
@@ -84,7 +85,10 @@ impl<W: Write + Seek> Recorder<W> {
             .library(format!("lashsim {}", info.version))
             // Chunks close at our flush cadence, not by size.
             .chunk_size(None)
-            .compression_level(1);
+            .compression_level(1)
+            // A chunk (500 steps, about 0.7 MB) is too small for zstd's worker threads to
+            // help; they only add locking. `BackgroundRecorder` gives the writer a thread.
+            .compression_threads(0);
         let mut writer = options.create(w)?;
         let mut meta = BTreeMap::new();
         meta.insert("run_id".to_string(), info.run_id.clone());
@@ -120,20 +124,40 @@ impl<W: Write + Seek> Recorder<W> {
             peaks: vec![0.0; info.lashing_ids.len()],
             lashing_ids: info.lashing_ids.clone(),
             last_flush_step: 0,
+            cdr: CdrWriter::new(),
         })
     }
 
     fn write<M: Schema>(&mut self, index: usize, m: &M) -> Result<(), RecordingError> {
-        let time = (m.time() * 1e9).round().max(0.0) as u64;
+        let mut cdr = std::mem::take(&mut self.cdr);
+        cdr.clear();
+        m.write_cdr(&mut cdr);
+        let r = self.write_encoded(index, m.step(), m.time(), cdr.as_bytes());
+        self.cdr = cdr;
+        r
+    }
+
+    /// Record one message already encoded as CDR (see [`Schema::write_cdr`]) on channel
+    /// `index` of [`CHANNELS`]. A lashings message written this way must also be passed to
+    /// [`Recorder::note_peaks`].
+    pub fn write_encoded(&mut self, index: usize, step: u64, time: f64, cdr: &[u8]) -> Result<(), RecordingError> {
+        let time = (time * 1e9).round().max(0.0) as u64;
         let header = mcap::records::MessageHeader {
             channel_id: self.channels[index],
-            sequence: m.step() as u32,
+            sequence: step as u32,
             log_time: time,
             publish_time: time,
         };
-        self.writer.write_to_known_channel(&header, &m.to_cdr())?;
+        self.writer.write_to_known_channel(&header, cdr)?;
         self.counts[index] += 1;
         Ok(())
+    }
+
+    /// Keep the peak of every lashing's tension, for the summary.
+    pub fn note_peaks(&mut self, tensions: impl IntoIterator<Item = f64>) {
+        for (p, t) in self.peaks.iter_mut().zip(tensions) {
+            *p = p.max(t);
+        }
     }
 
     /// Record a ship-motion message.
@@ -146,9 +170,7 @@ impl<W: Write + Seek> Recorder<W> {
     }
     /// Record a lashings message (and keep every lashing's peak).
     pub fn lashings(&mut self, m: &LashingsMsg) -> Result<(), RecordingError> {
-        for (p, l) in self.peaks.iter_mut().zip(m.used()) {
-            *p = p.max(l.tension);
-        }
+        self.note_peaks(m.used().iter().map(|l| l.tension));
         self.write(2, m)
     }
     /// Record a supports message.

@@ -25,7 +25,7 @@ fn main() -> std::process::ExitCode {
         let loaded = a.common.load()?;
         let w = lashsim::record::create(&a.out)?;
         let info = lashsim::record::run_info(&loaded.built, &a.common.run, &loaded.scenario.name, &loaded.text);
-        let mut rec = lashsim_recording::Recorder::new(w, &info)?;
+        let mut rec = lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?);
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-recorder")?;
         let decimation = loaded.scenario.output.decimation as u64;
         let steps = loaded.built.steps;
@@ -35,7 +35,7 @@ fn main() -> std::process::ExitCode {
             steps,
             |k, ship, state, lashings, supports| {
                 if k % decimation == 0 {
-                    rec.step(ship, state, lashings, supports)?;
+                    rec.push_messages(ship, state, lashings, supports)?;
                 }
                 Ok(())
             },
