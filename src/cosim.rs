@@ -285,18 +285,77 @@ pub fn monotonic_ns() -> u64 {
     ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
 }
 
-/// The ship-motion node: publish every sample of the scenario's motion, paced by the wall
-/// clock when `realtime` is given (a factor: 2 runs twice as fast as real time).
+/// Where the ship-motion node's samples come from.
+#[derive(Debug)]
+pub enum ShipSource {
+    /// The scenario's motion, generated step by step.
+    Scenario,
+    /// Samples recorded earlier (`lashsim replay --resimulate`), one per step from step 0.
+    Recorded(Vec<ShipMotionMsg>),
+}
+
+/// The ship-motion messages of a recording, checked against the run they are to drive:
+/// one per step from step 0, `step` apart.
+pub fn recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<Vec<ShipMotionMsg>> {
+    let rec = crate::read::Recording::open(path)?;
+    let mut msgs = Vec::new();
+    let warnings = rec.for_each(0, u64::MAX, |m| {
+        if m.index == Some(0) {
+            msgs.push(ShipMotionMsg::read_cdr(&m.data).with_context(|| format!("{}: ship motion", path.display()))?);
+        }
+        Ok(std::ops::ControlFlow::Continue(()))
+    })?;
+    for w in warnings.iter().chain(&rec.warnings) {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    for (k, m) in msgs.iter().enumerate() {
+        if m.step != k as u64 {
+            bail!("{}: ship-motion sample {k} has step {}: the recording's samples are not contiguous", path.display(), m.step);
+        }
+    }
+    if let [a, b, ..] = &msgs[..] {
+        let dt = b.t - a.t;
+        if (dt - built.step).abs() > 1e-9 * built.step.max(1.0) {
+            bail!(
+                "{}: the recorded motion is sampled every {dt} s, but the scenario's solver.step_s is {} s",
+                path.display(),
+                built.step
+            );
+        }
+    }
+    if (msgs.len() as u64) < built.steps + 1 {
+        bail!(
+            "{}: the recording holds {} ship-motion samples; the scenario's run needs {} (set solver.duration_s to at most {} s)",
+            path.display(),
+            msgs.len(),
+            built.steps + 1,
+            msgs.len().saturating_sub(1) as f64 * built.step
+        );
+    }
+    Ok(msgs)
+}
+
+/// The ship-motion node: publish every sample of the scenario's motion (or the recorded
+/// one), paced by the wall clock when `realtime` is given (a factor: 2 runs twice as fast
+/// as real time).
 pub fn ship_motion_node<S: Service>(
     node: &Node<S>,
     run: &str,
     built: &Built,
     realtime: Option<f64>,
     subscribers: usize,
+    source: ShipSource,
 ) -> Result<()> {
     let mut out = Outlet::<S, ShipMotionMsg>::new(node, run)?;
     out.wait_for_subscribers(node, subscribers, "the trailer-dynamics node and the recorder")?;
-    let mut motion = built.motion.generator(built.step)?;
+    let mut motion = match source {
+        ShipSource::Scenario => Some(built.motion.generator(built.step)?),
+        ShipSource::Recorded(_) => None,
+    };
+    let recorded = match source {
+        ShipSource::Recorded(r) => r,
+        ShipSource::Scenario => Vec::new(),
+    };
     let mut timing = Timing::new("SHIP");
     let start = Instant::now();
     for k in 0..=built.steps {
@@ -306,7 +365,10 @@ pub fn ship_motion_node<S: Service>(
                 std::thread::sleep(wait);
             }
         }
-        let msg = ShipMotionMsg::new(k, &motion.sample(k)?);
+        let msg = match motion.as_mut() {
+            Some(g) => ShipMotionMsg::new(k, &g.sample(k)?),
+            None => recorded[k as usize],
+        };
         timing.mark(k);
         out.send(&msg)?;
         if stopped() {
@@ -442,11 +504,21 @@ pub fn clean_dead_nodes() -> usize {
     cleaned
 }
 
-/// Whether a run with this id is live: its ship-motion service exists.
+/// Whether a run with this id is live: its ship-motion service has a publisher. (Subscribers
+/// waiting for a run, as a replay's are, do not make it live.)
 pub fn run_is_live(run: &str) -> Result<bool> {
     let n = service_name(run, ShipMotionMsg::TOPIC);
-    ipc::Service::does_exist(&name(&n)?, Config::global_config(), MessagingPattern::PublishSubscribe)
-        .map_err(|e| anyhow!("looking up {n}: {e:?}"))
+    let exists = ipc::Service::does_exist(&name(&n)?, Config::global_config(), MessagingPattern::PublishSubscribe)
+        .map_err(|e| anyhow!("looking up {n}: {e:?}"))?;
+    if !exists {
+        return Ok(false);
+    }
+    let node = make_node::<ipc::Service>("lashsim-probe")?;
+    Ok(match node.service_builder(&name(&n)?).publish_subscribe::<ShipMotionMsg>().open() {
+        Ok(s) => s.dynamic_config().number_of_publishers() > 0,
+        // Being created or torn down this moment: count it as live.
+        Err(_) => true,
+    })
 }
 
 /// Create an iceoryx2 node with a name.

@@ -7,6 +7,7 @@
 
 pub mod cosim;
 pub mod node_cli;
+pub mod fields;
 pub mod plot;
 pub mod read;
 pub mod record;

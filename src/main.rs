@@ -24,6 +24,18 @@ enum Command {
     Csm(cmd::csm::Args),
     /// Write the ship's motion for inspection (CSV, figure).
     Motion(cmd::motion::Args),
+    /// Describe a recording: channels, counts, time span, scenario, lashing peaks.
+    Info(cmd::inspect::InfoArgs),
+    /// Write a recording's channels as CSV files, one per channel.
+    Export(cmd::inspect::ExportArgs),
+    /// Draw a recording's figures (PNG and SVG).
+    Plot(cmd::inspect::PlotArgs),
+    /// Republish a recording onto the bus, or re-simulate the trailer against its ship motion.
+    Replay(cmd::replay::Args),
+    /// A terminal view of a live run: services, rates, ship motion, lashing utilisation.
+    Monitor(cmd::monitor::MonitorArgs),
+    /// Print a live service's messages as they arrive.
+    Echo(cmd::monitor::EchoArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -34,6 +46,12 @@ fn main() -> std::process::ExitCode {
         Command::Scenario(a) => cmd::scenario::run(a),
         Command::Csm(a) => cmd::csm::run(a),
         Command::Motion(a) => cmd::motion::run(a),
+        Command::Info(a) => cmd::inspect::info(a),
+        Command::Export(a) => cmd::inspect::export(a),
+        Command::Plot(a) => cmd::inspect::plot(a),
+        Command::Replay(a) => cmd::replay::run(a),
+        Command::Monitor(a) => cmd::monitor::monitor(a),
+        Command::Echo(a) => cmd::monitor::echo(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

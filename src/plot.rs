@@ -138,3 +138,108 @@ where
     root.present().map_err(e)?;
     Ok(())
 }
+
+/// Thin a long series for drawing: in each of `buckets` equal spans of the points, keep the
+/// lowest and the highest (in their order), so that every peak stays visible.
+pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64)> {
+    if points.len() <= 2 * buckets || buckets == 0 {
+        return points.to_vec();
+    }
+    let per = points.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    for chunk in points.chunks(per) {
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[lo].1 {
+                lo = i;
+            }
+            if p.1 > chunk[hi].1 {
+                hi = i;
+            }
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    out
+}
+
+/// A bar chart: one bar per label, with horizontal reference lines (value, label).
+pub fn bars(path: &Path, title: &str, y_label: &str, bars: &[(String, f64)], hlines: &[(f64, String)]) -> Result<()> {
+    register_font();
+    let is_svg = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg {
+        draw_bars(SVGBackend::new(path, (1000, 560)).into_drawing_area(), title, y_label, bars, hlines)?;
+    } else {
+        draw_bars(BitMapBackend::new(path, (1000, 560)).into_drawing_area(), title, y_label, bars, hlines)?;
+    }
+    std::fs::metadata(path).with_context(|| format!("{}: the figure was not written", path.display()))?;
+    Ok(())
+}
+
+fn draw_bars<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    y_label: &str,
+    bars: &[(String, f64)],
+    hlines: &[(f64, String)],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the figure: {e}");
+    root.fill(&WHITE).map_err(e)?;
+    let top = bars.iter().map(|b| b.1).chain(hlines.iter().map(|h| h.0)).fold(0.0f64, f64::max).max(1e-9) * 1.15;
+    let n = bars.len().max(1);
+    let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+    let mut chart = ChartBuilder::on(&root.margin(10, 10, 10, 10))
+        .caption(title, ("sans-serif", 22))
+        .margin(8)
+        .x_label_area_size(42)
+        .y_label_area_size(70)
+        .build_cartesian_2d((0..n.max(2) - 1).into_segmented(), 0.0..top)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("lashing")
+        .y_desc(y_label)
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) => labels.get(*i).cloned().unwrap_or_default(),
+            _ => String::new(),
+        })
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series(bars.iter().enumerate().map(|(i, b)| {
+            let c = if b.1 > 1.0 { COLOURS[1] } else { COLOURS[0] };
+            let mut r = Rectangle::new([(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), b.1)], c.filled());
+            r.set_margin(0, 0, 12, 12);
+            r
+        }))
+        .map_err(e)?;
+    for (v, label) in hlines {
+        let c = RGBColor(90, 90, 90);
+        chart
+            .draw_series(LineSeries::new([(SegmentValue::Exact(0), *v), (SegmentValue::Exact(n), *v)], c.stroke_width(2)))
+            .map_err(e)?
+            .label(label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    if !hlines.is_empty() {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()
+            .map_err(e)?;
+    }
+    root.present().map_err(e)?;
+    Ok(())
+}

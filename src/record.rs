@@ -19,9 +19,10 @@ pub fn version() -> (String, String) {
 }
 
 /// What a recording of `built` says about its run.
-pub fn run_info(built: &Built, run_id: &str, scenario_name: &str, scenario_text: &str) -> RunInfo {
+pub fn run_info(built: &Built, run_id: &str, scenario_name: &str, scenario_text: &str, overrides: &[String]) -> RunInfo {
     let (version, git_revision) = version();
     RunInfo {
+        overrides: overrides.to_vec(),
         run_id: run_id.to_string(),
         scenario_name: scenario_name.to_string(),
         scenario_text: scenario_text.to_string(),

@@ -341,7 +341,7 @@ fn node_loops_run_in_one_process_over_local_services() {
     let (r3, b3) = (run.clone(), built.clone());
     let ship = std::thread::spawn(move || {
         let node = lashsim::cosim::make_node::<local::Service>("ship").unwrap();
-        lashsim::cosim::ship_motion_node(&node, &r3, &b3, None, 2).unwrap();
+        lashsim::cosim::ship_motion_node(&node, &r3, &b3, None, 2, lashsim::cosim::ShipSource::Scenario).unwrap();
     });
     ship.join().unwrap();
     trailer.join().unwrap();

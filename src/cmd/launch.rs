@@ -31,6 +31,9 @@ pub struct Args {
     /// Directory of the node binaries (default: beside this executable).
     #[arg(long, hide = true)]
     pub nodes_dir: Option<PathBuf>,
+    /// Drive the run with the ship motion recorded in this file (`replay --resimulate`).
+    #[arg(skip)]
+    pub ship_from: Option<PathBuf>,
 }
 
 const NODES: [&str; 3] = ["recorder", "trailer-dynamics", "ship-motion"];
@@ -124,6 +127,11 @@ pub fn run(args: Args) -> Result<()> {
     per_node[0].extend(["--out".into(), out.display().to_string()]);
     if let Some(f) = args.realtime {
         per_node[2].extend(["--realtime".into(), f.to_string()]);
+    }
+    if let Some(f) = &args.ship_from {
+        // Checked here, before any process starts, as the ship-motion node will check it.
+        lashsim::cosim::recorded_ship_motion(f, &built)?;
+        per_node[2].extend(["--replay".into(), f.display().to_string()]);
     }
 
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;

@@ -1,7 +1,10 @@
 //! One module per subcommand.
 
 pub mod csm;
+pub mod inspect;
 pub mod launch;
+pub mod monitor;
+pub mod replay;
 pub mod motion;
 pub mod scenario;
 pub mod simulate;
@@ -27,11 +30,15 @@ pub struct ScenarioArgs {
 impl ScenarioArgs {
     /// Load it: (scenario, name for messages, text).
     pub fn load(&self) -> Result<(Scenario, String, String)> {
+        load_scenario(self.scenario.as_deref(), &self.overrides())
+    }
+    /// The overrides, `--duration` included.
+    pub fn overrides(&self) -> Vec<String> {
         let mut overrides = self.set.clone();
         if let Some(d) = self.duration {
             overrides.push(format!("solver.duration_s={d}"));
         }
-        load_scenario(self.scenario.as_deref(), &overrides)
+        overrides
     }
 }
 

@@ -43,7 +43,7 @@ pub fn run(args: Args) -> Result<()> {
             lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
                 .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
             let w = lashsim::record::create(path)?;
-            let info = lashsim::record::run_info(&built, &args.run, &scenario.name, &text);
+            let info = lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
             Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?))
         }
         None => None,

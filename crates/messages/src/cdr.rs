@@ -76,6 +76,92 @@ impl CdrWriter {
     }
 }
 
+/// Why a payload could not be decoded.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CdrError {
+    /// It does not start with the CDR little-endian encapsulation header.
+    #[error("not a little-endian CDR payload (header {0:02x?})")]
+    Header(Vec<u8>),
+    /// It ends before the field.
+    #[error("the payload ends inside `{field}` (at byte {at} of {len})")]
+    Short {
+        /// The field being read.
+        field: &'static str,
+        /// Where.
+        at: usize,
+        /// The payload's length.
+        len: usize,
+    },
+    /// A sequence is longer than the message type can hold.
+    #[error("`{field}` holds {n} elements, more than the {max} a message carries")]
+    TooLong {
+        /// The sequence.
+        field: &'static str,
+        /// Its length.
+        n: usize,
+        /// The capacity.
+        max: usize,
+    },
+}
+
+/// Reads one CDR payload written by [`CdrWriter`].
+#[derive(Debug)]
+pub struct CdrReader<'a> {
+    buf: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> CdrReader<'a> {
+    /// Check the encapsulation header.
+    pub fn new(buf: &'a [u8]) -> Result<Self, CdrError> {
+        if buf.len() < 4 || buf[..2] != [0x00, 0x01] {
+            return Err(CdrError::Header(buf[..buf.len().min(4)].to_vec()));
+        }
+        Ok(Self { buf, pos: 4 })
+    }
+    fn take(&mut self, n: usize, align: usize, field: &'static str) -> Result<&'a [u8], CdrError> {
+        let rel = self.pos - 4;
+        let start = self.pos + (align - rel % align) % align;
+        let end = start + n;
+        if end > self.buf.len() {
+            return Err(CdrError::Short { field, at: start, len: self.buf.len() });
+        }
+        self.pos = end;
+        Ok(&self.buf[start..end])
+    }
+    /// `uint64`.
+    pub fn u64(&mut self, field: &'static str) -> Result<u64, CdrError> {
+        Ok(u64::from_le_bytes(self.take(8, 8, field)?.try_into().expect("8 bytes")))
+    }
+    /// `uint32`.
+    pub fn u32(&mut self, field: &'static str) -> Result<u32, CdrError> {
+        Ok(u32::from_le_bytes(self.take(4, 4, field)?.try_into().expect("4 bytes")))
+    }
+    /// `float64`.
+    pub fn f64(&mut self, field: &'static str) -> Result<f64, CdrError> {
+        Ok(f64::from_le_bytes(self.take(8, 8, field)?.try_into().expect("8 bytes")))
+    }
+    /// `bool`.
+    pub fn bool(&mut self, field: &'static str) -> Result<bool, CdrError> {
+        Ok(self.take(1, 1, field)?[0] != 0)
+    }
+    /// `float64[N]` into `out`.
+    pub fn f64s(&mut self, out: &mut [f64], field: &'static str) -> Result<(), CdrError> {
+        for x in out {
+            *x = self.f64(field)?;
+        }
+        Ok(())
+    }
+    /// A sequence's length, checked against the capacity.
+    pub fn len(&mut self, max: usize, field: &'static str) -> Result<usize, CdrError> {
+        let n = self.u32(field)? as usize;
+        if n > max {
+            return Err(CdrError::TooLong { field, n, max });
+        }
+        Ok(n)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,5 +176,25 @@ mod tests {
         assert_eq!(b.len(), 20);
         assert_eq!(&b[..5], &[0, 1, 0, 0, 1]);
         assert_eq!(&b[12..], &1.0f64.to_le_bytes());
+    }
+
+    #[test]
+    fn reader_reads_what_the_writer_wrote() {
+        let mut w = CdrWriter::new();
+        w.bool(true);
+        w.f64(2.5);
+        w.u32(7);
+        w.seq_f64(&[1.0, -3.0]);
+        let b = w.finish();
+        let mut r = CdrReader::new(&b).unwrap();
+        assert!(r.bool("a").unwrap());
+        assert_eq!(r.f64("b").unwrap(), 2.5);
+        assert_eq!(r.u32("c").unwrap(), 7);
+        let n = r.len(4, "d").unwrap();
+        let mut xs = vec![0.0; n];
+        r.f64s(&mut xs, "d").unwrap();
+        assert_eq!(xs, [1.0, -3.0]);
+        assert!(matches!(r.f64("e"), Err(CdrError::Short { .. })));
+        assert!(matches!(CdrReader::new(&[1, 2]), Err(CdrError::Header(_))));
     }
 }

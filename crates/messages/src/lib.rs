@@ -15,7 +15,7 @@ use iceoryx2::prelude::*;
 use lashsim_model::{Outputs, State};
 use lashsim_seakeeping::ShipMotion;
 
-pub use cdr::CdrWriter;
+pub use cdr::{CdrError, CdrReader, CdrWriter};
 
 /// Largest number of lashings a payload carries.
 pub const MAX_LASHINGS: usize = 32;
@@ -58,6 +58,11 @@ pub trait Schema {
     fn time(&self) -> f64;
     /// Append the CDR encoding's fields to `w` (which holds the encapsulation header).
     fn write_cdr(&self, w: &mut CdrWriter);
+    /// Decode a payload written by [`Schema::write_cdr`]: the message is bit for bit the one
+    /// that was encoded (unused capacity is zero, as [`Schema`] types are built).
+    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError>
+    where
+        Self: Sized;
     /// The CDR encoding, with its 4-byte encapsulation header.
     fn to_cdr(&self) -> Vec<u8> {
         let mut w = CdrWriter::new();
@@ -113,6 +118,16 @@ impl Schema for ShipMotionMsg {
         w.f64s(&self.vel);
         w.f64s(&self.acc);
         w.f64(self.wave_elevation);
+    }
+    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
+        let mut r = CdrReader::new(bytes)?;
+        let mut m = Self::new(r.u64("step")?, &ShipMotion::still(0.0));
+        m.t = r.f64("t")?;
+        r.f64s(&mut m.disp, "disp")?;
+        r.f64s(&mut m.vel, "vel")?;
+        r.f64s(&mut m.acc, "acc")?;
+        m.wave_elevation = r.f64("wave_elevation")?;
+        Ok(m)
     }
 }
 
@@ -186,6 +201,33 @@ impl Schema for TrailerStateMsg {
         w.seq_f64(&self.v[..n]);
         let flat: Vec<f64> = self.anchors[..self.n_anchors as usize].iter().flatten().copied().collect();
         w.seq_f64(&flat);
+    }
+    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
+        let mut r = CdrReader::new(bytes)?;
+        let step = r.u64("step")?;
+        let t = r.f64("t")?;
+        let n = r.len(MAX_DOF, "q")?;
+        let mut m = Self {
+            step,
+            t,
+            n_dof: n as u32,
+            n_anchors: 0,
+            q: [0.0; MAX_DOF],
+            v: [0.0; MAX_DOF],
+            anchors: [[0.0; 2]; 2 * MAX_SUPPORTS],
+        };
+        r.f64s(&mut m.q[..n], "q")?;
+        let nv = r.len(MAX_DOF, "v")?;
+        if nv != n {
+            return Err(CdrError::TooLong { field: "v", n: nv, max: n });
+        }
+        r.f64s(&mut m.v[..n], "v")?;
+        let na = r.len(4 * MAX_SUPPORTS, "anchors")?;
+        m.n_anchors = (na / 2) as u32;
+        for a in &mut m.anchors[..na / 2] {
+            r.f64s(a, "anchors")?;
+        }
+        Ok(m)
     }
 }
 
@@ -295,6 +337,23 @@ impl Schema for LashingsMsg {
             w.f64s(&l.moment);
         }
     }
+    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
+        let mut r = CdrReader::new(bytes)?;
+        let step = r.u64("step")?;
+        let t = r.f64("t")?;
+        let n = r.len(MAX_LASHINGS, "lashings")?;
+        let mut m = Self { step, t, count: n as u32, reserved: 0, lashings: [EMPTY_LASHING; MAX_LASHINGS] };
+        for l in &mut m.lashings[..n] {
+            l.tension = r.f64("tension")?;
+            r.f64s(&mut l.force, "force")?;
+            l.length = r.f64("length")?;
+            l.elongation = r.f64("elongation")?;
+            l.utilisation = r.f64("utilisation")?;
+            l.slack = r.bool("slack")? as u8;
+            r.f64s(&mut l.moment, "moment")?;
+        }
+        Ok(m)
+    }
 }
 
 /// One support in a [`SupportsMsg`].
@@ -393,6 +452,78 @@ impl Schema for SupportsMsg {
             w.f64s(&s.starboard_friction);
             w.f64s(&s.force);
             w.f64s(&s.moment);
+        }
+    }
+    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
+        let mut r = CdrReader::new(bytes)?;
+        let step = r.u64("step")?;
+        let t = r.f64("t")?;
+        let n = r.len(MAX_SUPPORTS, "supports")?;
+        let mut m = Self { step, t, count: n as u32, reserved: 0, supports: [EMPTY_SUPPORT; MAX_SUPPORTS] };
+        for s in &mut m.supports[..n] {
+            s.port_normal = r.f64("port_normal")?;
+            r.f64s(&mut s.port_friction, "port_friction")?;
+            s.starboard_normal = r.f64("starboard_normal")?;
+            r.f64s(&mut s.starboard_friction, "starboard_friction")?;
+            r.f64s(&mut s.force, "force")?;
+            r.f64s(&mut s.moment, "moment")?;
+        }
+        Ok(m)
+    }
+}
+
+/// Any of the four messages, as read from a recording.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnyMsg {
+    /// `ship/motion`.
+    Ship(ShipMotionMsg),
+    /// `trailer/state`.
+    State(TrailerStateMsg),
+    /// `trailer/lashings`.
+    Lashings(LashingsMsg),
+    /// `trailer/supports`.
+    Supports(SupportsMsg),
+}
+
+/// The four topics, in channel order.
+pub const TOPICS: [&str; 4] = [ShipMotionMsg::TOPIC, TrailerStateMsg::TOPIC, LashingsMsg::TOPIC, SupportsMsg::TOPIC];
+
+impl AnyMsg {
+    /// Decode a payload of `topic` (one of [`TOPICS`]); `None` for another topic.
+    pub fn decode(topic: &str, bytes: &[u8]) -> Option<Result<Self, CdrError>> {
+        Some(match topic {
+            ShipMotionMsg::TOPIC => ShipMotionMsg::read_cdr(bytes).map(Self::Ship),
+            TrailerStateMsg::TOPIC => TrailerStateMsg::read_cdr(bytes).map(Self::State),
+            LashingsMsg::TOPIC => LashingsMsg::read_cdr(bytes).map(Self::Lashings),
+            SupportsMsg::TOPIC => SupportsMsg::read_cdr(bytes).map(Self::Supports),
+            _ => return None,
+        })
+    }
+    /// Its index in [`TOPICS`].
+    pub fn index(&self) -> usize {
+        match self {
+            Self::Ship(_) => 0,
+            Self::State(_) => 1,
+            Self::Lashings(_) => 2,
+            Self::Supports(_) => 3,
+        }
+    }
+    /// Its step.
+    pub fn step(&self) -> u64 {
+        match self {
+            Self::Ship(m) => m.step,
+            Self::State(m) => m.step,
+            Self::Lashings(m) => m.step,
+            Self::Supports(m) => m.step,
+        }
+    }
+    /// Its simulated time, s.
+    pub fn time(&self) -> f64 {
+        match self {
+            Self::Ship(m) => m.t,
+            Self::State(m) => m.t,
+            Self::Lashings(m) => m.t,
+            Self::Supports(m) => m.t,
         }
     }
 }

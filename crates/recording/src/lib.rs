@@ -47,6 +47,8 @@ pub struct RunInfo {
     pub scenario_text: String,
     /// Lashing ids, in order.
     pub lashing_ids: Vec<String>,
+    /// The `--set` overrides applied to the scenario text, in order.
+    pub overrides: Vec<String>,
     /// lashsim's version.
     pub version: String,
     /// Git revision of the build ("unknown" outside a checkout).
@@ -97,6 +99,8 @@ impl<W: Write + Seek> Recorder<W> {
         meta.insert("scenario_name".to_string(), info.scenario_name.clone());
         meta.insert("scenario".to_string(), info.scenario_text.clone());
         meta.insert("lashings".to_string(), info.lashing_ids.join(","));
+        // One per line: the scenario as run is the text with these applied.
+        meta.insert("overrides".to_string(), info.overrides.join("\n"));
         writer.write_metadata(&mcap::records::Metadata { name: "lashsim".into(), metadata: meta })?;
         writer.attach(&mcap::Attachment {
             log_time: 0,

@@ -16,6 +16,10 @@ struct Args {
     /// Reliable subscribers to wait for before the first sample (trailer node and recorder).
     #[arg(long, default_value_t = 2)]
     subscribers: usize,
+    /// Publish the ship motion recorded in this file instead of the scenario's
+    /// (`lashsim replay --resimulate`).
+    #[arg(long, value_name = "FILE.mcap")]
+    replay: Option<std::path::PathBuf>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -24,6 +28,10 @@ fn main() -> std::process::ExitCode {
         lashsim::cosim::install_stop_handler();
         let loaded = a.common.load()?;
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-ship-motion")?;
-        lashsim::cosim::ship_motion_node(&node, &a.common.run, &loaded.built, a.realtime, a.subscribers)
+        let source = match &a.replay {
+            Some(path) => lashsim::cosim::ShipSource::Recorded(lashsim::cosim::recorded_ship_motion(path, &loaded.built)?),
+            None => lashsim::cosim::ShipSource::Scenario,
+        };
+        lashsim::cosim::ship_motion_node(&node, &a.common.run, &loaded.built, a.realtime, a.subscribers, source)
     })
 }

@@ -1,0 +1,377 @@
+//! `lashsim info`, `lashsim export` and `lashsim plot`: a recording read back.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use lashsim::fields::{Labels, header, values};
+use lashsim::read::Recording;
+use lashsim_messages::{AnyMsg, TOPICS};
+
+/// Arguments of `lashsim info`.
+#[derive(Debug, clap::Args)]
+pub struct InfoArgs {
+    /// The recording.
+    pub file: PathBuf,
+    /// Also print the recorded scenario.
+    #[arg(long)]
+    pub scenario: bool,
+}
+
+/// Arguments of `lashsim export`.
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The recording.
+    pub file: PathBuf,
+    /// Directory for one CSV file per channel.
+    #[arg(long, value_name = "DIR")]
+    pub csv: PathBuf,
+}
+
+/// Arguments of `lashsim plot`.
+#[derive(Debug, clap::Args)]
+pub struct PlotArgs {
+    /// The recording.
+    pub file: PathBuf,
+    /// Directory for the figures (PNG and SVG).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+fn open(path: &Path) -> Result<Recording> {
+    let r = Recording::open(path)?;
+    for w in &r.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(r)
+}
+
+fn warn(path: &Path, warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+}
+
+/// A lashing as the recorded scenario describes it.
+#[derive(Debug, Clone)]
+struct LashingDesc {
+    id: String,
+    side: String,
+    msl_n: Option<f64>,
+}
+
+fn lashings(rec: &Recording) -> Vec<LashingDesc> {
+    let parsed = rec.scenario_text().and_then(|t| lashsim_scenario::Scenario::parse(t, "recorded scenario", &[]).ok());
+    let ids = rec.lashing_ids();
+    match parsed {
+        Some(s) => s
+            .lashings
+            .iter()
+            .map(|l| LashingDesc { id: l.id.clone(), side: format!("{:?}", l.side).to_lowercase(), msl_n: Some(l.msl_kn * 1e3) })
+            .collect(),
+        None => ids.into_iter().map(|id| LashingDesc { id, side: "?".into(), msl_n: None }).collect(),
+    }
+}
+
+/// What a pass over the messages finds.
+#[derive(Debug, Default)]
+struct Scan {
+    counts: BTreeMap<String, (u64, f64, f64)>,
+    peaks: Vec<f64>,
+    /// MSL implied by tension / utilisation, for a recording without a readable scenario.
+    msl_seen: Vec<Option<f64>>,
+}
+
+fn scan(rec: &Recording) -> Result<(Scan, Vec<String>)> {
+    let mut s = Scan::default();
+    let warnings = rec.for_each(0, u64::MAX, |m| {
+        let t = m.log_time as f64 * 1e-9;
+        let e = s.counts.entry(m.topic.clone()).or_insert((0, t, t));
+        e.0 += 1;
+        e.1 = e.1.min(t);
+        e.2 = e.2.max(t);
+        if let Some(Ok(AnyMsg::Lashings(l))) = m.decode() {
+            s.peaks.resize(l.count as usize, 0.0);
+            s.msl_seen.resize(l.count as usize, None);
+            for (i, x) in l.used().iter().enumerate() {
+                s.peaks[i] = s.peaks[i].max(x.tension);
+                if x.utilisation > 0.0 && s.msl_seen[i].is_none() {
+                    s.msl_seen[i] = Some(x.tension / x.utilisation);
+                }
+            }
+        }
+        Ok(ControlFlow::Continue(()))
+    })?;
+    Ok((s, warnings))
+}
+
+/// `lashsim info`.
+pub fn info(args: InfoArgs) -> Result<()> {
+    let rec = open(&args.file)?;
+    let mut o = std::io::stdout().lock();
+    let size = rec.bytes().len();
+    writeln!(o, "file      {} ({:.1} MB)", args.file.display(), size as f64 / 1e6)?;
+    writeln!(
+        o,
+        "run       {}, recorded by lashsim {} (revision {})",
+        rec.run_id().unwrap_or("?"),
+        rec.meta.get("lashsim_version").map_or("?", String::as_str),
+        rec.meta.get("git_revision").map_or("?", String::as_str)
+    )?;
+    writeln!(o, "scenario  {}", rec.meta.get("scenario_name").map_or("? (no lashsim metadata)", String::as_str))?;
+    let completed = rec.end_meta.as_ref().and_then(|m| m.get("completed")).map(String::as_str);
+    writeln!(
+        o,
+        "complete  {}",
+        match completed {
+            Some("true") => "yes: the run finished",
+            Some(_) => "no: the run was stopped before its end (the summary record says so)",
+            None => "unknown: no lashsim.summary record",
+        }
+    )?;
+    // Whole files are described from their summary; others by reading what is there.
+    let (channels, span, peaks, implied_msl) = match (rec.indexed_channels(), rec.indexed_span(), &rec.end_meta) {
+        (Some(ch), Some(span), Some(end)) => {
+            let peaks: Vec<f64> = rec
+                .lashing_ids()
+                .iter()
+                .map(|id| end.get(&format!("peak_tension_n.{id}")).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN))
+                .collect();
+            let ch: Vec<(String, String, String, u64)> =
+                ch.into_iter().map(|c| (c.topic, c.schema, c.encoding, c.count)).collect();
+            (ch, Some((span.0 as f64 * 1e-9, span.1 as f64 * 1e-9)), peaks, Vec::new())
+        }
+        _ => {
+            let (s, warnings) = scan(&rec)?;
+            warn(&args.file, &warnings);
+            let span = s.counts.values().fold(None, |acc: Option<(f64, f64)>, c| {
+                Some(acc.map_or((c.1, c.2), |a| (a.0.min(c.1), a.1.max(c.2))))
+            });
+            let schemas: BTreeMap<String, String> = rec
+                .indexed_channels()
+                .unwrap_or_default()
+                .into_iter()
+                .map(|c| (c.topic, c.schema))
+                .collect();
+            let ch = s
+                .counts
+                .iter()
+                .map(|(t, c)| {
+                    let schema = schemas.get(t).cloned().unwrap_or_else(|| {
+                        lashsim::read::topic_index(t)
+                            .map(|i| format!("lashsim/msg/{}", ["ShipMotion", "TrailerState", "Lashings", "Supports"][i]))
+                            .unwrap_or_default()
+                    });
+                    (t.clone(), schema, "cdr".to_string(), c.0)
+                })
+                .collect();
+            (ch, span, s.peaks, s.msl_seen)
+        }
+    };
+    match span {
+        Some((a, b)) => writeln!(o, "span      {a:.3} s to {b:.3} s ({:.3} s)", b - a)?,
+        None => writeln!(o, "span      no messages")?,
+    }
+    let mut channels = channels;
+    channels.sort_by_key(|c| (lashsim::read::topic_index(&c.0).unwrap_or(usize::MAX), c.0.clone()));
+    writeln!(o, "\n{:<40} {:<44} {:>10}", "channel", "schema / encoding", "messages")?;
+    for (topic, schema, encoding, count) in &channels {
+        writeln!(o, "{topic:<40} {:<44} {count:>10}", format!("{schema} / {encoding}"))?;
+    }
+    let descs = lashings(&rec);
+    writeln!(o, "\n{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util")?;
+    for (i, peak) in peaks.iter().enumerate() {
+        let d = descs.get(i);
+        let msl = d.and_then(|d| d.msl_n).or_else(|| implied_msl.get(i).copied().flatten());
+        let util = msl.map(|m| peak / m);
+        writeln!(
+            o,
+            "{:<8} {:<10} {:>10.2} {:>8} {:>7}{}",
+            d.map_or(format!("#{i}"), |d| d.id.clone()),
+            d.map_or("?", |d| d.side.as_str()),
+            peak / 1e3,
+            msl.map_or("?".into(), |m| format!("{:.1}", m / 1e3)),
+            util.map_or("?".into(), |u| format!("{:.0}%", 100.0 * u)),
+            if util.is_some_and(|u| u > 1.0) { "  over MSL" } else { "" }
+        )?;
+    }
+    if !rec.warnings.is_empty() {
+        writeln!(o, "\nwarning: the file is not whole; the figures above are of what could be read")?;
+    }
+    if args.scenario {
+        writeln!(o, "\n{}", rec.scenario_text().unwrap_or("(no scenario recorded)"))?;
+    }
+    Ok(())
+}
+
+/// `lashsim export --csv`.
+pub fn export(args: ExportArgs) -> Result<()> {
+    let rec = open(&args.file)?;
+    std::fs::create_dir_all(&args.csv).with_context(|| format!("{}: cannot create the directory", args.csv.display()))?;
+    let labels = Labels::new(rec.scenario_text(), rec.lashing_ids());
+    let mut files: [Option<(PathBuf, std::io::BufWriter<std::fs::File>)>; 4] = Default::default();
+    let mut counts = [0u64; 4];
+    let mut row = Vec::new();
+    let mut line = String::new();
+    let warnings = rec.for_each(0, u64::MAX, |m| {
+        let Some(decoded) = m.decode() else { return Ok(ControlFlow::Continue(())) };
+        let d = match decoded {
+            Ok(d) => d,
+            Err(e) => {
+                eprintln!("warning: {}: {e:#}: message skipped", args.file.display());
+                return Ok(ControlFlow::Continue(()));
+            }
+        };
+        let i = d.index();
+        if files[i].is_none() {
+            let path = args.csv.join(format!("{}.csv", TOPICS[i].replace('/', "_")));
+            let f = std::fs::File::create(&path).with_context(|| format!("{}: cannot write", path.display()))?;
+            let mut w = std::io::BufWriter::new(f);
+            writeln!(w, "{}", header(&d, &labels).join(","))?;
+            files[i] = Some((path, w));
+        }
+        let (path, w) = files[i].as_mut().expect("opened above");
+        values(&d, &mut row);
+        line.clear();
+        line.push_str(&d.step().to_string());
+        for v in &row {
+            line.push(',');
+            line.push_str(&v.to_string());
+        }
+        writeln!(w, "{line}").with_context(|| format!("{}: cannot write", path.display()))?;
+        counts[i] += 1;
+        Ok(ControlFlow::Continue(()))
+    })?;
+    warn(&args.file, &warnings);
+    for (i, f) in files.iter_mut().enumerate() {
+        if let Some((path, w)) = f {
+            w.flush().with_context(|| format!("{}: cannot write", path.display()))?;
+            println!("{:>10} rows  {}", counts[i], path.display());
+        }
+    }
+    Ok(())
+}
+
+/// `lashsim plot`.
+pub fn plot(args: PlotArgs) -> Result<()> {
+    use lashsim::plot::{Panel, Series, envelope};
+    let rec = open(&args.file)?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("{}: cannot create the directory", args.out.display()))?;
+    let descs = lashings(&rec);
+    let labels = Labels::new(rec.scenario_text(), rec.lashing_ids());
+    let mut roll = Vec::new();
+    let mut pitch = Vec::new();
+    let mut tension: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut util_peak: Vec<f64> = Vec::new();
+    let mut supports: Vec<[Vec<(f64, f64)>; 2]> = Vec::new();
+    let warnings = rec.for_each(0, u64::MAX, |m| {
+        match m.decode() {
+            Some(Ok(AnyMsg::Ship(s))) => {
+                roll.push((s.t, s.disp[3].to_degrees()));
+                pitch.push((s.t, s.disp[4].to_degrees()));
+            }
+            Some(Ok(AnyMsg::Lashings(l))) => {
+                tension.resize(l.count as usize, Vec::new());
+                util_peak.resize(l.count as usize, 0.0);
+                for (i, x) in l.used().iter().enumerate() {
+                    tension[i].push((l.t, x.tension / 1e3));
+                    util_peak[i] = util_peak[i].max(x.utilisation);
+                }
+            }
+            Some(Ok(AnyMsg::Supports(s))) => {
+                supports.resize(s.count as usize, [Vec::new(), Vec::new()]);
+                for (i, x) in s.used().iter().enumerate() {
+                    supports[i][0].push((s.t, x.port_normal / 1e3));
+                    supports[i][1].push((s.t, x.starboard_normal / 1e3));
+                }
+            }
+            _ => {}
+        }
+        Ok(ControlFlow::Continue(()))
+    })?;
+    warn(&args.file, &warnings);
+    const BUCKETS: usize = 1500;
+    let mut written = Vec::new();
+    let mut emit = |name: &str, draw: &dyn Fn(&Path) -> Result<()>| -> Result<()> {
+        if roll.is_empty() && name == "ship-motion"
+            || tension.is_empty() && (name == "lashing-tensions" || name == "peak-utilisation")
+            || supports.is_empty() && name == "support-forces"
+        {
+            eprintln!("warning: {}: no data for the {name} figure", args.file.display());
+            return Ok(());
+        }
+        for ext in ["png", "svg"] {
+            let p = args.out.join(format!("{name}.{ext}"));
+            draw(&p)?;
+            written.push(p);
+        }
+        Ok(())
+    };
+    let (roll, pitch) = (envelope(&roll, BUCKETS), envelope(&pitch, BUCKETS));
+    emit("ship-motion", &|p| {
+        lashsim::plot::line_panels(
+            p,
+            &[
+                Panel {
+                    title: "Roll".into(),
+                    x_label: "time (s)".into(),
+                    y_label: "roll (deg)".into(),
+                    series: vec![Series { label: "roll".into(), points: &roll }],
+                    hlines: vec![],
+                },
+                Panel {
+                    title: "Pitch".into(),
+                    x_label: "time (s)".into(),
+                    y_label: "pitch (deg)".into(),
+                    series: vec![Series { label: "pitch".into(), points: &pitch }],
+                    hlines: vec![],
+                },
+            ],
+        )
+    })?;
+    let tension: Vec<Vec<(f64, f64)>> = tension.iter().map(|t| envelope(t, BUCKETS)).collect();
+    let name = |i: usize| labels.lashings.get(i).cloned().unwrap_or_else(|| format!("lashing {i}"));
+    emit("lashing-tensions", &|p| {
+        let panels: Vec<Panel<'_>> = tension
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let d = descs.get(i);
+                Panel {
+                    title: format!("Lashing {} ({})", name(i), d.map_or("?", |d| d.side.as_str())),
+                    x_label: "time (s)".into(),
+                    y_label: "tension (kN)".into(),
+                    series: vec![Series { label: "tension".into(), points: t }],
+                    hlines: d.and_then(|d| d.msl_n).map(|m| vec![(m / 1e3, format!("MSL {:.1} kN", m / 1e3))]).unwrap_or_default(),
+                }
+            })
+            .collect();
+        lashsim::plot::line_panels(p, &panels)
+    })?;
+    let supports: Vec<[Vec<(f64, f64)>; 2]> =
+        supports.iter().map(|[a, b]| [envelope(a, BUCKETS), envelope(b, BUCKETS)]).collect();
+    emit("support-forces", &|p| {
+        let panels: Vec<Panel<'_>> = supports
+            .iter()
+            .enumerate()
+            .map(|(i, [a, b])| Panel {
+                title: format!("Support {}", labels.supports.get(i).cloned().unwrap_or_else(|| i.to_string())),
+                x_label: "time (s)".into(),
+                y_label: "vertical reaction (kN)".into(),
+                series: vec![Series { label: "port".into(), points: a }, Series { label: "starboard".into(), points: b }],
+                hlines: vec![],
+            })
+            .collect();
+        lashsim::plot::line_panels(p, &panels)
+    })?;
+    let bars: Vec<(String, f64)> = util_peak.iter().enumerate().map(|(i, u)| (name(i), *u)).collect();
+    emit("peak-utilisation", &|p| {
+        lashsim::plot::bars(p, "Peak utilisation per lashing", "peak tension / MSL", &bars, &[(1.0, "MSL".into())])
+    })?;
+    for p in &written {
+        println!("{}", p.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,303 @@
+//! `lashsim monitor` and `lashsim echo`: live views of a run (or a replay). Both subscribe to
+//! the lossy live copies `lashsim/<run>/live/...`, so they can neither slow the run nor take
+//! samples from its recorder.
+
+use std::io::Write;
+use std::time::{Duration, Instant};
+
+use anyhow::{Result, anyhow, bail};
+use iceoryx2::prelude::*;
+use lashsim::fields::{Labels, header, values};
+use lashsim_messages::{AnyMsg, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg};
+
+/// Arguments of `lashsim monitor`.
+#[derive(Debug, clap::Args)]
+pub struct MonitorArgs {
+    /// Run id (default: the one live run).
+    #[arg(long)]
+    pub run: Option<String>,
+    /// Utilisation (tension / MSL) above which a lashing is flagged.
+    #[arg(long, default_value_t = 0.8, value_name = "FRACTION")]
+    pub alarm: f64,
+    /// Lashing names from this scenario file (the messages carry indexes only).
+    #[arg(long, value_name = "SCENARIO")]
+    pub scenario: Option<std::path::PathBuf>,
+    /// Redraw interval, ms.
+    #[arg(long, default_value_t = 250)]
+    pub interval_ms: u64,
+    /// Stop after this many seconds (default: when the run ends, or on Ctrl-C).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f64>,
+    /// Seconds to wait for a run to appear.
+    #[arg(long, default_value_t = 10.0, value_name = "SECONDS")]
+    pub wait: f64,
+}
+
+/// Arguments of `lashsim echo`.
+#[derive(Debug, clap::Args)]
+pub struct EchoArgs {
+    /// The service: `ship/motion`, `trailer/state`, `trailer/lashings` or `trailer/supports`
+    /// (or its full name `lashsim/<run>/...`).
+    pub service: String,
+    /// Run id (default: the one live run, or the one in the full service name).
+    #[arg(long)]
+    pub run: Option<String>,
+    /// Stop after this many messages.
+    #[arg(long, short = 'n')]
+    pub count: Option<u64>,
+    /// Seconds to wait for a run to appear.
+    #[arg(long, default_value_t = 10.0, value_name = "SECONDS")]
+    pub wait: f64,
+}
+
+/// Run ids with live services.
+pub fn live_runs() -> Vec<String> {
+    let mut runs = Vec::new();
+    let _ = ipc::Service::list(Config::global_config(), |s| {
+        let name = s.static_details.name().to_string();
+        if let Some(rest) = name.strip_prefix("lashsim/") {
+            if let Some((run, topic)) = rest.split_once("/live/") {
+                if topic == ShipMotionMsg::TOPIC || topic == LashingsMsg::TOPIC {
+                    runs.push(run.to_string());
+                }
+            }
+        }
+        CallbackProgression::Continue
+    });
+    runs.sort();
+    runs.dedup();
+    runs
+}
+
+fn choose_run(run: Option<String>, wait: f64) -> Result<String> {
+    if let Some(r) = run {
+        return Ok(r);
+    }
+    let until = Instant::now() + Duration::from_secs_f64(wait.max(0.0));
+    loop {
+        let runs = live_runs();
+        match runs.len() {
+            1 => return Ok(runs[0].clone()),
+            0 if Instant::now() < until && !lashsim::cosim::stopped() => std::thread::sleep(Duration::from_millis(50)),
+            0 => bail!("no live run found (no lashsim/<run>/live/ services); start one with `lashsim launch`"),
+            _ => bail!("several runs are live ({}): choose one with --run", runs.join(", ")),
+        }
+    }
+}
+
+type Sub<T> = iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>;
+
+struct Live<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
+    _service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
+    sub: Sub<T>,
+    latest: Option<T>,
+    /// (wall, step) of the latest sample at the previous rate estimate.
+    mark: Option<(Instant, u64, f64)>,
+    rate: f64,
+    speed: f64,
+}
+
+impl<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Live<T> {
+    fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
+        let service = lashsim::cosim::live::<ipc::Service, T>(node, run)?;
+        let sub = service.subscriber_builder().create().map_err(|e| anyhow!("subscribing to {}: {e:?}", T::TOPIC))?;
+        Ok(Self { _service: service, sub, latest: None, mark: None, rate: 0.0, speed: 0.0 })
+    }
+    /// Take everything waiting; the latest stays.
+    fn drain(&mut self) -> Result<u64> {
+        let mut n = 0;
+        while let Some(s) = self.sub.receive().map_err(|e| anyhow!("receiving {}: {e:?}", T::TOPIC))? {
+            self.latest = Some(*s);
+            n += 1;
+        }
+        Ok(n)
+    }
+    /// Messages per second of wall time and simulated seconds per second, from the steps
+    /// (the live copy may skip samples; the steps do not).
+    fn estimate(&mut self, now: Instant) {
+        let Some(m) = self.latest else { return };
+        if let Some((w, k, t)) = self.mark {
+            let dt = now.duration_since(w).as_secs_f64();
+            if dt >= 0.5 {
+                self.rate = m.step().saturating_sub(k) as f64 / dt;
+                self.speed = (m.time() - t) / dt;
+                self.mark = Some((now, m.step(), m.time()));
+            }
+        } else {
+            self.mark = Some((now, m.step(), m.time()));
+        }
+    }
+    fn publishers(&self) -> usize {
+        self._service.dynamic_config().number_of_publishers()
+    }
+}
+
+/// `lashsim monitor`.
+pub fn monitor(args: MonitorArgs) -> Result<()> {
+    lashsim::cosim::install_stop_handler();
+    let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-monitor")?;
+    let run = choose_run(args.run.clone(), args.wait)?;
+    let names: Vec<String> = match &args.scenario {
+        Some(p) => lashsim_scenario::Scenario::load(p, &[])?.lashings.iter().map(|l| l.id.clone()).collect(),
+        None => Vec::new(),
+    };
+    let mut ship = Live::<ShipMotionMsg>::new(&node, &run)?;
+    let mut state = Live::<TrailerStateMsg>::new(&node, &run)?;
+    let mut lashings = Live::<LashingsMsg>::new(&node, &run)?;
+    let mut supports = Live::<SupportsMsg>::new(&node, &run)?;
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stdout());
+    let started = Instant::now();
+    let mut last_draw = Instant::now() - Duration::from_secs(1);
+    let mut seen_publisher = false;
+    let mut alarms: Vec<u64> = Vec::new();
+    loop {
+        ship.drain()?;
+        state.drain()?;
+        lashings.drain()?;
+        supports.drain()?;
+        let now = Instant::now();
+        if let Some(l) = &lashings.latest {
+            alarms.resize(l.count as usize, 0);
+            for (i, x) in l.used().iter().enumerate() {
+                if x.utilisation > args.alarm {
+                    alarms[i] += 1;
+                }
+            }
+        }
+        if now.duration_since(last_draw) >= Duration::from_millis(args.interval_ms) {
+            last_draw = now;
+            ship.estimate(now);
+            state.estimate(now);
+            lashings.estimate(now);
+            supports.estimate(now);
+            let mut o = String::new();
+            if tty {
+                o.push_str("\x1b[H\x1b[2J");
+            }
+            o.push_str(&format!("lashsim monitor  run {run}  (alarm above {:.0}% of MSL)\n\n", 100.0 * args.alarm));
+            o.push_str(&format!("{:<44} {:>10} {:>12} {:>9}\n", "service", "step", "msgs/s", "speed"));
+            let rows: [(String, Option<u64>, f64, f64); 4] = [
+                (ShipMotionMsg::TOPIC.into(), ship.latest.map(|m| m.step), ship.rate, ship.speed),
+                (TrailerStateMsg::TOPIC.into(), state.latest.map(|m| m.step), state.rate, state.speed),
+                (LashingsMsg::TOPIC.into(), lashings.latest.map(|m| m.step), lashings.rate, lashings.speed),
+                (SupportsMsg::TOPIC.into(), supports.latest.map(|m| m.step), supports.rate, supports.speed),
+            ];
+            for (topic, step, rate, speed) in rows {
+                o.push_str(&format!(
+                    "{:<44} {:>10} {:>12.0} {:>8.1}x\n",
+                    lashsim::cosim::live_name(&run, &topic),
+                    step.map_or("-".into(), |k| k.to_string()),
+                    rate,
+                    speed
+                ));
+            }
+            if let Some(m) = ship.latest {
+                o.push_str(&format!(
+                    "\nship  t {:9.2} s   roll {:+7.2} deg   pitch {:+6.2} deg   heave {:+6.2} m   wave {:+6.2} m\n",
+                    m.t,
+                    m.disp[3].to_degrees(),
+                    m.disp[4].to_degrees(),
+                    m.disp[2],
+                    m.wave_elevation
+                ));
+            }
+            if let Some(l) = lashings.latest {
+                o.push_str(&format!("\n{:<8} {:>9}  {:<30} {:>6}  {}\n", "lashing", "tension", "utilisation", "", "alarms"));
+                for (i, x) in l.used().iter().enumerate() {
+                    let name = names.get(i).cloned().unwrap_or_else(|| format!("#{}", i + 1));
+                    let u = x.utilisation.max(0.0);
+                    let filled = ((u.min(1.0)) * 30.0).round() as usize;
+                    let bar: String = "█".repeat(filled) + &"·".repeat(30 - filled);
+                    let alarm = u > args.alarm;
+                    let flag = if alarm { if tty { "\x1b[31mALARM\x1b[0m" } else { "ALARM" } } else { "" };
+                    o.push_str(&format!(
+                        "{name:<8} {:>6.1} kN  {bar} {:>5.0}%  {:>6} {flag}\n",
+                        x.tension / 1e3,
+                        100.0 * u,
+                        alarms.get(i).copied().unwrap_or(0)
+                    ));
+                }
+            }
+            let mut out = std::io::stdout().lock();
+            out.write_all(o.as_bytes())?;
+            if !tty {
+                out.write_all(b"\n")?;
+            }
+            out.flush()?;
+        }
+        let publishers = ship.publishers() + lashings.publishers();
+        seen_publisher |= publishers > 0;
+        if lashsim::cosim::stopped()
+            || args.duration.is_some_and(|d| started.elapsed().as_secs_f64() >= d)
+            || (seen_publisher && publishers == 0)
+        {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    Ok(())
+}
+
+/// `lashsim echo`.
+pub fn echo(args: EchoArgs) -> Result<()> {
+    lashsim::cosim::install_stop_handler();
+    let (run, topic) = match args.service.strip_prefix("lashsim/").and_then(|r| r.split_once('/')) {
+        Some((run, topic)) => (Some(run.to_string()), topic.trim_start_matches("live/").to_string()),
+        None => (args.run.clone(), args.service.trim_matches('/').to_string()),
+    };
+    let index = TOPICS
+        .iter()
+        .position(|t| *t == topic)
+        .ok_or_else(|| anyhow!("`{}` is not a lashsim service: use one of {}", args.service, TOPICS.join(", ")))?;
+    let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-echo")?;
+    let run = choose_run(run.or(args.run.clone()), args.wait)?;
+    match index {
+        0 => echo_loop::<ShipMotionMsg>(&node, &run, args.count, AnyMsg::Ship),
+        1 => echo_loop::<TrailerStateMsg>(&node, &run, args.count, AnyMsg::State),
+        2 => echo_loop::<LashingsMsg>(&node, &run, args.count, AnyMsg::Lashings),
+        _ => echo_loop::<SupportsMsg>(&node, &run, args.count, AnyMsg::Supports),
+    }
+}
+
+fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static>(
+    node: &Node<ipc::Service>,
+    run: &str,
+    count: Option<u64>,
+    wrap: fn(T) -> AnyMsg,
+) -> Result<()> {
+    let live = Live::<T>::new(node, run)?;
+    let labels = Labels::default();
+    let mut names: Option<Vec<String>> = None;
+    let mut row = Vec::new();
+    let mut printed = 0u64;
+    let mut seen_publisher = false;
+    let mut out = std::io::stdout().lock();
+    loop {
+        let mut got = false;
+        while let Some(s) = live.sub.receive().map_err(|e| anyhow!("receiving {}: {e:?}", T::TOPIC))? {
+            got = true;
+            let m = wrap(*s);
+            let h = names.get_or_insert_with(|| header(&m, &labels));
+            values(&m, &mut row);
+            let mut line = format!("{}={}", h[0], m.step());
+            for (n, v) in h.iter().skip(1).zip(&row) {
+                line.push_str(&format!(" {n}={v}"));
+            }
+            writeln!(out, "{line}")?;
+            printed += 1;
+            if count.is_some_and(|c| printed >= c) {
+                out.flush()?;
+                return Ok(());
+            }
+        }
+        out.flush()?;
+        let publishers = live.publishers();
+        seen_publisher |= publishers > 0;
+        if lashsim::cosim::stopped() || (seen_publisher && publishers == 0 && !got) {
+            return Ok(());
+        }
+        if !got {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+}

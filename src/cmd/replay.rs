@@ -1,0 +1,256 @@
+//! `lashsim replay`: a recording republished onto the run's iceoryx2 services, paced as it
+//! was recorded; or, with `--resimulate`, its ship motion fed to a fresh trailer-dynamics
+//! node and recorder.
+
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, anyhow, bail};
+use iceoryx2::prelude::*;
+use lashsim::cosim::Outlet;
+use lashsim::read::Recording;
+use lashsim_messages::{AnyMsg, LashingsMsg, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg};
+
+/// `--resimulate` without a scenario: the recorded one.
+const RECORDED: &str = "(the recorded scenario)";
+
+/// Arguments of `lashsim replay`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The recording.
+    pub file: PathBuf,
+    /// Run id to publish under (default: the recorded run's).
+    #[arg(long)]
+    pub run: Option<String>,
+    /// Speed relative to the recorded pacing (2 = twice as fast).
+    #[arg(long, default_value_t = 1.0, conflicts_with = "max_speed")]
+    pub speed: f64,
+    /// Publish as fast as the subscribers take it.
+    #[arg(long)]
+    pub max_speed: bool,
+    /// Only these topics (e.g. `ship/motion,trailer/lashings`).
+    #[arg(long, value_delimiter = ',', value_name = "TOPIC")]
+    pub topics: Vec<String>,
+    /// Start at this simulated time, s.
+    #[arg(long, value_name = "T")]
+    pub from: Option<f64>,
+    /// End at this simulated time, s.
+    #[arg(long, value_name = "T")]
+    pub to: Option<f64>,
+    /// Start again from the beginning at the end, until interrupted.
+    #[arg(long = "loop")]
+    pub repeat: bool,
+    /// Wait for this many reliable subscribers on each topic before the first message (they
+    /// then receive every message: backpressure, as in a live run).
+    #[arg(long, default_value_t = 0)]
+    pub subscribers: usize,
+    /// Feed the recorded ship motion to a fresh trailer-dynamics node and recorder, with this
+    /// scenario (default: the recorded one), and record to `--out`.
+    #[arg(long, value_name = "SCENARIO", num_args = 0..=1, default_missing_value = RECORDED)]
+    pub resimulate: Option<PathBuf>,
+    /// The new recording (with `--resimulate`).
+    #[arg(long, value_name = "NEW.mcap", requires = "resimulate")]
+    pub out: Option<PathBuf>,
+    /// Override a field of the scenario (with `--resimulate`).
+    #[arg(long = "set", value_name = "FIELD=VALUE", requires = "resimulate")]
+    pub set: Vec<String>,
+}
+
+/// Run.
+pub fn run(args: Args) -> Result<()> {
+    if args.resimulate.is_some() {
+        return resimulate(args);
+    }
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        bail!("--speed takes a positive factor, got {}", args.speed);
+    }
+    let rec = Recording::open(&args.file)?;
+    for w in &rec.warnings {
+        eprintln!("warning: {}: {w}", args.file.display());
+    }
+    let run = args.run.clone().or_else(|| rec.run_id().map(String::from)).unwrap_or_else(|| "replay".into());
+    let mut selected = [true; 4];
+    if !args.topics.is_empty() {
+        selected = [false; 4];
+        for t in &args.topics {
+            let t = t.trim_start_matches('/');
+            let i = TOPICS
+                .iter()
+                .position(|x| t == *x || t.ends_with(&format!("/{x}")))
+                .ok_or_else(|| anyhow!("--topics: `{t}` is not one of {}", TOPICS.join(", ")))?;
+            selected[i] = true;
+        }
+    }
+    let to_ns = |t: f64, what: &str| -> Result<u64> {
+        if !(t.is_finite() && t >= 0.0) {
+            bail!("{what} takes a time in seconds, at least 0; got {t}");
+        }
+        Ok((t * 1e9).round() as u64)
+    };
+    let from = args.from.map(|t| to_ns(t, "--from")).transpose()?.unwrap_or(0);
+    let to = args.to.map(|t| to_ns(t, "--to")).transpose()?.unwrap_or(u64::MAX);
+    if from > to {
+        bail!("--from is after --to");
+    }
+
+    lashsim::cosim::install_stop_handler();
+    let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-replay")?;
+    lashsim::cosim::clean_dead_nodes();
+    if lashsim::cosim::run_is_live(&run)? {
+        bail!("a run with id `{run}` is live: replay under another id with --run");
+    }
+    let mut outlets = Outlets::new(&node, &run, selected)?;
+    outlets.wait(&node, args.subscribers)?;
+    eprintln!("replay: publishing {} under lashsim/{run}/", args.file.display());
+
+    let mut sent = 0u64;
+    loop {
+        let started = Instant::now();
+        let mut t0: Option<u64> = None;
+        let warnings = rec.for_each(from, to, |m| {
+            let Some(i) = m.index else { return Ok(ControlFlow::Continue(())) };
+            if !selected[i] {
+                return Ok(ControlFlow::Continue(()));
+            }
+            if !args.max_speed {
+                let base = *t0.get_or_insert(m.log_time);
+                let due = Duration::from_secs_f64((m.log_time - base) as f64 * 1e-9 / args.speed);
+                wait_until(started + due);
+            }
+            let d = m.decode().expect("a lashsim topic")?;
+            outlets.send(&d)?;
+            sent += 1;
+            Ok(if lashsim::cosim::stopped() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
+        })?;
+        for w in &warnings {
+            eprintln!("warning: {}: {w}", args.file.display());
+        }
+        if !args.repeat || lashsim::cosim::stopped() {
+            break;
+        }
+    }
+    outlets.drain(&node);
+    eprintln!("replay: {sent} messages published");
+    if lashsim::cosim::stopped() {
+        bail!("interrupted after {sent} messages");
+    }
+    Ok(())
+}
+
+/// Sleep until `t`, the last fraction of a millisecond by spinning: the pacing is then
+/// within tens of microseconds.
+fn wait_until(t: Instant) {
+    let now = Instant::now();
+    if t <= now {
+        return;
+    }
+    let left = t - now;
+    if left > Duration::from_micros(300) {
+        std::thread::sleep(left - Duration::from_micros(200));
+    }
+    while Instant::now() < t {
+        std::hint::spin_loop();
+    }
+}
+
+/// A publisher per selected topic.
+struct Outlets {
+    ship: Option<Outlet<ipc::Service, ShipMotionMsg>>,
+    state: Option<Outlet<ipc::Service, TrailerStateMsg>>,
+    lashings: Option<Outlet<ipc::Service, LashingsMsg>>,
+    supports: Option<Outlet<ipc::Service, SupportsMsg>>,
+}
+
+impl Outlets {
+    fn new(node: &Node<ipc::Service>, run: &str, selected: [bool; 4]) -> Result<Self> {
+        Ok(Self {
+            ship: selected[0].then(|| Outlet::new(node, run)).transpose()?,
+            state: selected[1].then(|| Outlet::new(node, run)).transpose()?,
+            lashings: selected[2].then(|| Outlet::new(node, run)).transpose()?,
+            supports: selected[3].then(|| Outlet::new(node, run)).transpose()?,
+        })
+    }
+    fn wait(&mut self, node: &Node<ipc::Service>, n: usize) -> Result<()> {
+        if n == 0 {
+            return Ok(());
+        }
+        let who = "the subscribers (--subscribers)";
+        if let Some(o) = &mut self.ship {
+            o.wait_for_subscribers_quietly(node, n, who)?;
+        }
+        if let Some(o) = &mut self.state {
+            o.wait_for_subscribers_quietly(node, n, who)?;
+        }
+        if let Some(o) = &mut self.lashings {
+            o.wait_for_subscribers_quietly(node, n, who)?;
+        }
+        if let Some(o) = &mut self.supports {
+            o.wait_for_subscribers_quietly(node, n, who)?;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+        Ok(())
+    }
+    fn send(&self, m: &AnyMsg) -> Result<()> {
+        match m {
+            AnyMsg::Ship(x) => self.ship.as_ref().map_or(Ok(()), |o| o.send(x)),
+            AnyMsg::State(x) => self.state.as_ref().map_or(Ok(()), |o| o.send(x)),
+            AnyMsg::Lashings(x) => self.lashings.as_ref().map_or(Ok(()), |o| o.send(x)),
+            AnyMsg::Supports(x) => self.supports.as_ref().map_or(Ok(()), |o| o.send(x)),
+        }
+    }
+    fn drain(&self, node: &Node<ipc::Service>) {
+        if let Some(o) = &self.ship {
+            o.wait_until_drained(node);
+        }
+        if let Some(o) = &self.state {
+            o.wait_until_drained(node);
+        }
+        if let Some(o) = &self.lashings {
+            o.wait_until_drained(node);
+        }
+        if let Some(o) = &self.supports {
+            o.wait_until_drained(node);
+        }
+    }
+}
+
+/// `--resimulate`: `launch`, with the ship-motion node publishing the recorded motion.
+fn resimulate(args: Args) -> Result<()> {
+    let rec = Recording::open(&args.file)?;
+    for w in &rec.warnings {
+        eprintln!("warning: {}: {w}", args.file.display());
+    }
+    let Some(out) = args.out.clone() else { bail!("--resimulate needs --out NEW.mcap") };
+    let given = args.resimulate.clone().filter(|p| p.as_os_str() != RECORDED);
+    // The recorded scenario is re-run as it ran: its text with the recorded overrides, then
+    // the user's.
+    let mut set = if given.is_none() { rec.overrides() } else { Vec::new() };
+    set.extend(args.set.iter().cloned());
+    let scenario = match given {
+        Some(p) => p,
+        None => {
+            let text = rec
+                .scenario_text()
+                .ok_or_else(|| anyhow!("{}: no scenario recorded: name one after --resimulate", args.file.display()))?;
+            let dir = std::env::temp_dir().join(format!("lashsim-resimulate-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+            let p = dir.join("recorded-scenario.toml");
+            std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))?;
+            p
+        }
+    };
+    let result = super::launch::run(super::launch::Args {
+        scenario: Some(scenario.clone()),
+        run: args.run.clone(),
+        out: Some(out),
+        realtime: None,
+        set,
+        nodes_dir: None,
+        ship_from: Some(args.file.clone()),
+    });
+    if scenario.starts_with(std::env::temp_dir()) {
+        let _ = std::fs::remove_dir_all(scenario.parent().expect("a temporary directory"));
+    }
+    result
+}

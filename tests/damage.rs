@@ -1,0 +1,78 @@
+//! Property test (issue 6): lashsim's recording reader — the one `info`, `export`, `plot`
+//! and `replay` use — over random truncations and byte flips of a real recording. It may
+//! warn and it may read less, but it never panics, and what it does return decodes or is
+//! refused with an error.
+
+use std::ops::ControlFlow;
+use std::sync::OnceLock;
+
+use proptest::prelude::*;
+
+fn recording() -> &'static [u8] {
+    static BYTES: OnceLock<Vec<u8>> = OnceLock::new();
+    BYTES.get_or_init(|| {
+        let path = std::env::temp_dir().join(format!("lashsim-damage-{}.mcap", std::process::id()));
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_lashsim"))
+            .args(["simulate", "--duration", "3", "--out"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let b = std::fs::read(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        b
+    })
+}
+
+fn read_all(bytes: &[u8], tag: &str) -> (usize, usize) {
+    let path = std::env::temp_dir().join(format!("lashsim-damage-{}-{tag}.mcap", std::process::id()));
+    std::fs::write(&path, bytes).unwrap();
+    let (mut ok, mut refused) = (0, 0);
+    if let Ok(rec) = lashsim::read::Recording::open(&path) {
+        let _ = rec.indexed_channels();
+        let _ = lashsim::fields::Labels::new(rec.scenario_text(), rec.lashing_ids());
+        let _ = rec.for_each(0, u64::MAX, |m| {
+            match m.decode() {
+                Some(Ok(d)) => {
+                    let mut v = Vec::new();
+                    lashsim::fields::values(&d, &mut v);
+                    let _ = lashsim::fields::header(&d, &lashsim::fields::Labels::default());
+                    ok += 1;
+                }
+                Some(Err(_)) => refused += 1,
+                None => {}
+            }
+            Ok(ControlFlow::Continue(()))
+        });
+    }
+    let _ = std::fs::remove_file(&path);
+    (ok, refused)
+}
+
+#[test]
+fn the_whole_recording_reads_completely() {
+    let (ok, refused) = read_all(recording(), "whole");
+    assert_eq!((ok, refused), (4 * 301, 0));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn truncation_never_panics(cut in 0.0f64..1.0) {
+        let b = recording();
+        let n = (cut * b.len() as f64) as usize;
+        let (ok, _) = read_all(&b[..n], "cut");
+        prop_assert!(ok <= 4 * 301);
+    }
+
+    #[test]
+    fn byte_flips_never_panic(flips in proptest::collection::vec((0.0f64..1.0, 0u8..8), 1..8)) {
+        let mut b = recording().to_vec();
+        for (at, bit) in flips {
+            let i = ((at * b.len() as f64) as usize).min(b.len() - 1);
+            b[i] ^= 1 << bit;
+        }
+        let _ = read_all(&b, "flip");
+    }
+}

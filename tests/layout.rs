@@ -1,0 +1,108 @@
+//! The C header `schemas/lashsim_messages.h` against the Rust payload types (issue 6): a C
+//! program built with the system compiler prints every size, alignment and field offset,
+//! and each must equal Rust's. The Python ctypes mirrors are checked the same way.
+
+use std::collections::BTreeMap;
+use std::mem::{align_of, offset_of, size_of};
+
+use lashsim_messages::{LashingMsg, LashingsMsg, ShipMotionMsg, SupportMsg, SupportsMsg, TrailerStateMsg};
+
+/// (C type, field or "", size or offset, alignment), from the Rust side.
+fn rust_layout() -> BTreeMap<String, usize> {
+    let mut m = BTreeMap::new();
+    macro_rules! ty {
+        ($c:literal, $t:ty, [$($f:ident),*]) => {
+            m.insert(format!("{} size", $c), size_of::<$t>());
+            m.insert(format!("{} align", $c), align_of::<$t>());
+            $( m.insert(format!("{}.{}", $c, stringify!($f)), offset_of!($t, $f)); )*
+        };
+    }
+    ty!("lashsim_ShipMotion", ShipMotionMsg, [step, t, disp, vel, acc, wave_elevation]);
+    ty!("lashsim_TrailerState", TrailerStateMsg, [step, t, n_dof, n_anchors, q, v, anchors]);
+    ty!("lashsim_Lashing", LashingMsg, [tension, force, length, elongation, utilisation, moment, slack, reserved]);
+    ty!("lashsim_Lashings", LashingsMsg, [step, t, count, reserved, lashings]);
+    ty!(
+        "lashsim_Support",
+        SupportMsg,
+        [port_normal, port_friction, starboard_normal, starboard_friction, force, moment]
+    );
+    ty!("lashsim_Supports", SupportsMsg, [step, t, count, reserved, supports]);
+    m
+}
+
+fn c_program(layout: &BTreeMap<String, usize>) -> String {
+    let mut s = String::from("#include <stdio.h>\n#include <stddef.h>\n#include <stdalign.h>\n#include \"lashsim_messages.h\"\nint main(void) {\n");
+    for key in layout.keys() {
+        let expr = if let Some(t) = key.strip_suffix(" size") {
+            format!("sizeof({t})")
+        } else if let Some(t) = key.strip_suffix(" align") {
+            format!("alignof({t})")
+        } else {
+            let (t, f) = key.split_once('.').unwrap();
+            format!("offsetof({t}, {f})")
+        };
+        s.push_str(&format!("    printf(\"%s=%zu\\n\", \"{key}\", (size_t)({expr}));\n"));
+    }
+    s.push_str("    return 0;\n}\n");
+    s
+}
+
+fn parse(out: &[u8]) -> BTreeMap<String, usize> {
+    String::from_utf8_lossy(out)
+        .lines()
+        .filter_map(|l| l.split_once('='))
+        .map(|(k, v)| (k.to_string(), v.trim().parse().unwrap()))
+        .collect()
+}
+
+#[test]
+fn the_c_header_matches_the_rust_layouts() {
+    let rust = rust_layout();
+    let dir = std::env::temp_dir().join(format!("lashsim-layout-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = dir.join("layout.c");
+    std::fs::write(&src, c_program(&rust)).unwrap();
+    let exe = dir.join("layout");
+    let schemas = concat!(env!("CARGO_MANIFEST_DIR"), "/schemas");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let build = std::process::Command::new(&cc)
+        .args(["-std=c11", "-Wall", "-Werror", "-I", schemas, "-o"])
+        .arg(&exe)
+        .arg(&src)
+        .output()
+        .expect("a C compiler (cc)");
+    assert!(build.status.success(), "{}", String::from_utf8_lossy(&build.stderr));
+    let out = std::process::Command::new(&exe).output().unwrap();
+    let c = parse(&out.stdout);
+    assert_eq!(c.len(), rust.len());
+    for (k, v) in &rust {
+        assert_eq!(c.get(k), Some(v), "{k}: C says {:?}, Rust {v}", c.get(k));
+    }
+    println!("{} sizes, alignments and offsets agree between C and Rust", rust.len());
+}
+
+#[test]
+fn the_python_mirrors_match_the_rust_layouts() {
+    let Some(python) = std::env::var_os("LASHSIM_PYTHON") else {
+        panic!("LASHSIM_PYTHON is not set: run the tests through scripts/test.sh");
+    };
+    let rust = rust_layout();
+    let mut script = String::from("import ctypes, sys\nsys.path.insert(0, sys.argv[1])\nimport lashsim_messages as m\n");
+    for key in rust.keys() {
+        let expr = if let Some(t) = key.strip_suffix(" size") {
+            format!("ctypes.sizeof(m.{})", t.trim_start_matches("lashsim_"))
+        } else if let Some(t) = key.strip_suffix(" align") {
+            format!("ctypes.alignment(m.{})", t.trim_start_matches("lashsim_"))
+        } else {
+            let (t, f) = key.split_once('.').unwrap();
+            format!("m.{}.{f}.offset", t.trim_start_matches("lashsim_"))
+        };
+        script.push_str(&format!("print('{key}=' + str({expr}))\n"));
+    }
+    let out = std::process::Command::new(python)
+        .args(["-c", &script, concat!(env!("CARGO_MANIFEST_DIR"), "/schemas/python")])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(parse(&out.stdout), rust);
+}

@@ -1,0 +1,418 @@
+//! Replay and inspection (issue 6): recordings republished onto iceoryx2, re-simulated,
+//! described, exported and drawn; live monitors in Rust and Python; the C header's layouts.
+
+use std::collections::BTreeMap;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use iceoryx2::prelude::*;
+use lashsim_messages::{LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn lashsim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_lashsim"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lashsim-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn run_id(tag: &str) -> String {
+    format!("r{}-{tag}", std::process::id())
+}
+
+fn ok(c: &mut Command) -> std::process::Output {
+    let out = c.output().unwrap();
+    assert!(out.status.success(), "{c:?}\n{}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+/// A recording of the default scenario, `duration` s long, made in one process.
+fn record(name: &str, duration: &str) -> std::path::PathBuf {
+    let path = tmp(name);
+    if !path.exists() {
+        ok(lashsim().args(["simulate", "--duration", duration, "--run", "orig", "--out"]).arg(&path));
+    }
+    path
+}
+
+/// Every message per channel suffix, read with the mcap crate (not lashsim's reader).
+fn read(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
+    let bytes = std::fs::read(path).unwrap();
+    let mut out: BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let topic = m.channel.topic.splitn(3, '/').nth(2).unwrap().to_string();
+        out.entry(topic).or_default().push((m.sequence, m.log_time, m.data.to_vec()));
+    }
+    out
+}
+
+type Sub<T> = iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>;
+
+/// Reliable subscribers to all four services of a run, as a recorder would have.
+struct Subscribers {
+    _node: Node<ipc::Service>,
+    _services: (
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, ShipMotionMsg, ()>,
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, TrailerStateMsg, ()>,
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, LashingsMsg, ()>,
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, SupportsMsg, ()>,
+    ),
+    ship: Sub<ShipMotionMsg>,
+    state: Sub<TrailerStateMsg>,
+    lashings: Sub<LashingsMsg>,
+    supports: Sub<SupportsMsg>,
+}
+
+impl Subscribers {
+    fn new(run: &str) -> Self {
+        let node = lashsim::cosim::make_node::<ipc::Service>("replay-test").unwrap();
+        let s0 = lashsim::cosim::reliable::<ipc::Service, ShipMotionMsg>(&node, run).unwrap();
+        let s1 = lashsim::cosim::reliable::<ipc::Service, TrailerStateMsg>(&node, run).unwrap();
+        let s2 = lashsim::cosim::reliable::<ipc::Service, LashingsMsg>(&node, run).unwrap();
+        let s3 = lashsim::cosim::reliable::<ipc::Service, SupportsMsg>(&node, run).unwrap();
+        let b = lashsim::cosim::BUFFER;
+        let ship = s0.subscriber_builder().buffer_size(b).create().unwrap();
+        let state = s1.subscriber_builder().buffer_size(b).create().unwrap();
+        let lashings = s2.subscriber_builder().buffer_size(b).create().unwrap();
+        let supports = s3.subscriber_builder().buffer_size(b).create().unwrap();
+        lashsim::cosim::connect(&ship);
+        lashsim::cosim::connect(&state);
+        lashsim::cosim::connect(&lashings);
+        lashsim::cosim::connect(&supports);
+        Self { _node: node, _services: (s0, s1, s2, s3), ship, state, lashings, supports }
+    }
+}
+
+fn cdr<T: lashsim_messages::Schema>(m: &T) -> Vec<u8> {
+    m.to_cdr()
+}
+
+#[test]
+fn replay_at_max_speed_delivers_every_message_in_order() {
+    let _g = serial();
+    let file = record("max.mcap", "20");
+    let recorded = read(&file);
+    let run = run_id("max");
+    let subs = Subscribers::new(&run);
+    let replay = lashsim()
+        .args(["replay", "--max-speed", "--subscribers", "1", "--run", &run])
+        .arg(&file)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut got: BTreeMap<&str, Vec<Vec<u8>>> = BTreeMap::new();
+    let want = recorded["ship/motion"].len();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while got.values().map(Vec::len).sum::<usize>() < 4 * want && Instant::now() < deadline {
+        let mut any = false;
+        while let Some(s) = subs.ship.receive().unwrap() {
+            got.entry("ship/motion").or_default().push(cdr(&*s));
+            any = true;
+        }
+        while let Some(s) = subs.state.receive().unwrap() {
+            got.entry("trailer/state").or_default().push(cdr(&*s));
+            any = true;
+        }
+        while let Some(s) = subs.lashings.receive().unwrap() {
+            got.entry("trailer/lashings").or_default().push(cdr(&*s));
+            any = true;
+        }
+        while let Some(s) = subs.supports.receive().unwrap() {
+            got.entry("trailer/supports").or_default().push(cdr(&*s));
+            any = true;
+        }
+        if !any {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    }
+    drop(subs);
+    let out = replay.wait_with_output().unwrap();
+    assert!(out.status.success(), "replay failed: {}", String::from_utf8_lossy(&out.stderr));
+    for (topic, msgs) in &recorded {
+        let mine = &got[topic.as_str()];
+        assert_eq!(mine.len(), msgs.len(), "{topic}: every message arrives");
+        // In order and unchanged: what arrived, re-encoded, is what was recorded.
+        for (k, (a, b)) in mine.iter().zip(msgs).enumerate() {
+            assert_eq!(a, &b.2, "{topic}: message {k}");
+        }
+    }
+    println!("replay --max-speed: {} messages per channel, all in order and byte-identical", want);
+}
+
+#[test]
+fn replay_keeps_the_recorded_pacing_and_seeks() {
+    let _g = serial();
+    let file = record("pace.mcap", "4");
+    let run = run_id("pace");
+    let subs = Subscribers::new(&run);
+    let replay = lashsim()
+        .args(["replay", "--speed", "1", "--topics", "ship/motion", "--subscribers", "1", "--from", "1", "--to", "3.5"])
+        .args(["--run", &run])
+        .arg(&file)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut arrivals: Vec<(u64, f64, Instant)> = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while arrivals.len() < 251 && Instant::now() < deadline {
+        if let Some(s) = subs.ship.receive().unwrap() {
+            arrivals.push((s.step, s.t, Instant::now()));
+        } else {
+            std::hint::spin_loop();
+        }
+    }
+    drop(subs);
+    let out = replay.wait_with_output().unwrap();
+    assert!(out.status.success(), "replay failed: {}", String::from_utf8_lossy(&out.stderr));
+    // --from 1 --to 3.5 at a 0.01 s step: steps 100 to 350, nothing else.
+    assert_eq!(arrivals.first().unwrap().0, 100);
+    assert_eq!(arrivals.last().unwrap().0, 350);
+    assert_eq!(arrivals.len(), 251);
+    let mut errors: Vec<f64> = arrivals
+        .windows(2)
+        .map(|w| {
+            let recorded = w[1].1 - w[0].1;
+            let seen = w[1].2.duration_since(w[0].2).as_secs_f64();
+            (seen - recorded).abs()
+        })
+        .collect();
+    errors.sort_by(f64::total_cmp);
+    let median = errors[errors.len() / 2];
+    let span = arrivals.last().unwrap().2.duration_since(arrivals[0].2).as_secs_f64();
+    println!("replay --speed 1: median gap error {:.1} us, 2.5 s replayed in {span:.3} s", median * 1e6);
+    assert!(median < 1e-3, "median gap error {median} s");
+    assert!((span - 2.5).abs() < 0.05, "replayed span {span} s");
+}
+
+#[test]
+fn resimulation_is_byte_identical_and_follows_new_parameters() {
+    let _g = serial();
+    let file = tmp("orig-launch.mcap");
+    let run = run_id("orig");
+    ok(lashsim().args(["launch", "--run", &run, "--set", "solver.duration_s=20", "--out"]).arg(&file));
+    let same = tmp("resim-same.mcap");
+    ok(lashsim().args(["replay", "--resimulate", "--run", &run_id("same"), "--out"]).arg(&same).arg(&file));
+    let soft = tmp("resim-soft.mcap");
+    ok(lashsim()
+        .args(["replay", "--resimulate", "--run", &run_id("soft"), "--set", "lashings[0].stiffness_mn_per_m=4.0"])
+        .arg("--out")
+        .arg(&soft)
+        .arg(&file));
+    let (a, b, c) = (read(&file), read(&same), read(&soft));
+    for topic in ["ship/motion", "trailer/state", "trailer/lashings", "trailer/supports"] {
+        assert_eq!(a[topic].len(), 2001, "{topic}");
+        assert!(a[topic] == b[topic], "{topic}: the re-simulation with the recorded scenario is byte-identical");
+    }
+    assert!(a["ship/motion"] == c["ship/motion"], "the softer run is driven by the same ship motion");
+    let l1 = |m: &[(u32, u64, Vec<u8>)]| -> Vec<f64> {
+        m.iter()
+            .map(|(_, _, d)| {
+                use lashsim_messages::Schema;
+                LashingsMsg::read_cdr(d).unwrap().lashings[0].tension
+            })
+            .collect()
+    };
+    let (ta, tc) = (l1(&a["trailer/lashings"]), l1(&c["trailer/lashings"]));
+    assert_eq!(tc.len(), 2001, "the softer run completes");
+    let peak = |t: &[f64]| t.iter().copied().fold(0.0, f64::max);
+    println!("L1 peak: {:.1} N recorded, {:.1} N with half its stiffness", peak(&ta), peak(&tc));
+    assert!(ta.iter().zip(&tc).filter(|(x, y)| x != y).count() > 1000, "L1's forces differ");
+}
+
+#[test]
+fn info_export_and_plot_read_whole_truncated_and_foreign_files() {
+    let _g = serial();
+    let file = record("inspect.mcap", "10");
+    let info = ok(lashsim().arg("info").arg(&file));
+    let text = String::from_utf8(info.stdout).unwrap();
+    for want in ["orig/ship/motion", "orig/trailer/lashings", "1001", "0.000 s to 10.000 s", "L1", "98.1", "paper"] {
+        assert!(text.contains(want), "info lacks `{want}`:\n{text}");
+    }
+    // The CSV export against the in-process simulation of the same scenario.
+    let dir = tmp("csv");
+    ok(lashsim().arg("export").arg(&file).arg("--csv").arg(&dir));
+    let csv = std::fs::read_to_string(dir.join("trailer_lashings.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(&head[..4], &["step", "t_s", "L1_tension_N", "L1_force_x_N"]);
+    assert!(head.contains(&"R4_utilisation_1") && head.contains(&"L3_moment_z_Nm"), "{head:?}");
+    let built = lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["solver.duration_s=10".into()])
+        .unwrap()
+        .build("paper")
+        .unwrap();
+    let mut direct = Vec::new();
+    lashsim::run::run_until(&built, built.steps, |_, _, _, out| {
+        direct.push(out.lashings[3].tension);
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    let col = head.iter().position(|h| *h == "L4_tension_N").unwrap();
+    let exported: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
+    assert_eq!(exported, direct, "the exported L4 tension is the simulated one, bit for bit");
+    let figs = tmp("figs");
+    ok(lashsim().arg("plot").arg(&file).arg("--out").arg(&figs));
+    for f in ["ship-motion", "lashing-tensions", "support-forces", "peak-utilisation"] {
+        for ext in ["png", "svg"] {
+            let p = figs.join(format!("{f}.{ext}"));
+            let bytes = std::fs::read(&p).unwrap();
+            assert!(bytes.len() > 5000, "{}: {} bytes", p.display(), bytes.len());
+            if ext == "png" {
+                assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+            } else {
+                assert!(String::from_utf8_lossy(&bytes).contains("<svg"));
+            }
+        }
+    }
+
+    // Truncated in the middle: warnings, what can be read, and no panic.
+    let bytes = std::fs::read(&file).unwrap();
+    let cut = tmp("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    let info = lashsim().arg("info").arg(&cut).output().unwrap();
+    assert!(info.status.success());
+    let (out, err) = (String::from_utf8_lossy(&info.stdout), String::from_utf8_lossy(&info.stderr));
+    assert!(err.contains("warning") && err.contains("truncated"), "{err}");
+    assert!(out.contains("orig/trailer/lashings") && out.contains("not whole"), "{out}");
+    for cmd in [vec!["export", "--csv"], vec!["plot", "--out"]] {
+        let o = lashsim().arg(cmd[0]).arg(&cut).arg(cmd[1]).arg(tmp(&format!("cut-{}", cmd[0]))).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("warning"));
+    }
+
+    // Not MCAP: a clear error naming the file.
+    let foreign = tmp("scenario.mcap");
+    std::fs::write(&foreign, lashsim_scenario::PAPER_SCENARIO).unwrap();
+    for cmd in [vec!["info"], vec!["export", "--csv", "x"], vec!["plot", "--out", "x"], vec!["replay"]] {
+        let o = lashsim().arg(cmd[0]).arg(&foreign).args(&cmd[1..]).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains("scenario.mcap") && err.contains("not an MCAP"), "{cmd:?}: {err}");
+        assert!(!err.contains("panicked"));
+    }
+}
+
+/// Byte flips and truncations at random places: every command reads what it can, warns, and
+/// never panics.
+#[test]
+fn the_commands_survive_random_damage() {
+    let _g = serial();
+    let file = record("damage.mcap", "5");
+    let bytes = std::fs::read(&file).unwrap();
+    // A fixed-seed generator: the damaged files are the same on every run.
+    let mut x = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x
+    };
+    for case in 0..8 {
+        let mut b = bytes.clone();
+        if case % 2 == 0 {
+            b.truncate((next() as usize) % b.len());
+        } else {
+            for _ in 0..4 {
+                let i = (next() as usize) % b.len();
+                b[i] ^= 1 << (next() % 8);
+            }
+        }
+        let p = tmp(&format!("damaged-{case}.mcap"));
+        std::fs::write(&p, &b).unwrap();
+        for cmd in [vec!["info"], vec!["export", "--csv"], vec!["plot", "--out"]] {
+            let mut c = lashsim();
+            c.arg(cmd[0]).arg(&p);
+            if cmd.len() > 1 {
+                c.arg(cmd[1]).arg(tmp(&format!("damaged-{case}-{}", cmd[0])));
+            }
+            let o = c.output().unwrap();
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(!err.contains("panicked") && o.status.code().is_some_and(|c| c <= 1), "{cmd:?} case {case}: {err}");
+        }
+    }
+}
+
+fn spawn_launch(run: &str, realtime: &str, duration_s: &str) -> std::process::Child {
+    lashsim()
+        .args(["launch", "--run", run, "--realtime", realtime, "--set", &format!("solver.duration_s={duration_s}")])
+        .arg("--out")
+        .arg(tmp(&format!("{run}.mcap")))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+#[test]
+fn rust_monitors_receive_live_data() {
+    let _g = serial();
+    let run = run_id("live");
+    let mut launch = spawn_launch(&run, "4", "10");
+    let echo = lashsim().args(["echo", "trailer/lashings", "--run", &run, "-n", "20"]).output().unwrap();
+    assert!(echo.status.success(), "{}", String::from_utf8_lossy(&echo.stderr));
+    let text = String::from_utf8(echo.stdout).unwrap();
+    let steps: Vec<u64> = text
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap().strip_prefix("step=").unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(steps.len(), 20);
+    assert!(steps.windows(2).all(|w| w[1] > w[0]), "live steps increase: {steps:?}");
+    assert!(text.lines().all(|l| l.contains("lashing7_tension_N=")), "eight lashings per message");
+    let mon = lashsim().args(["monitor", "--run", &run, "--duration", "1.5", "--alarm", "0.05"]).output().unwrap();
+    assert!(mon.status.success(), "{}", String::from_utf8_lossy(&mon.stderr));
+    let m = String::from_utf8(mon.stdout).unwrap();
+    let last = m.rsplit("lashsim monitor").next().unwrap();
+    for want in [&format!("lashsim/{run}/live/trailer/lashings") as &str, "ship  t", "#8", "kN"] {
+        assert!(last.contains(want), "monitor lacks `{want}`:\n{last}");
+    }
+    // At 4x real time with a 0.01 s step, 400 messages a second.
+    let rate: f64 = last
+        .lines()
+        .find(|l| l.contains("/live/ship/motion"))
+        .and_then(|l| l.split_whitespace().nth(2))
+        .unwrap()
+        .parse()
+        .unwrap();
+    println!("monitor: ship motion at {rate} msgs/s");
+    assert!((300.0..500.0).contains(&rate), "{rate}");
+    assert!(launch.wait().unwrap().success());
+}
+
+#[test]
+fn the_python_monitor_receives_live_data() {
+    let _g = serial();
+    let Some(python) = std::env::var_os("LASHSIM_PYTHON") else {
+        // scripts/test.sh (and so CI) always sets it, with iceoryx2 installed.
+        panic!("LASHSIM_PYTHON is not set: run the tests through scripts/test.sh");
+    };
+    let run = run_id("py");
+    let mut launch = spawn_launch(&run, "4", "8");
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/python/monitor.py");
+    let out = Command::new(python).arg(script).args(["--run", &run, "--count", "10"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<Vec<f64>> =
+        text.lines().filter(|l| !l.starts_with('#')).map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 10, "{text}");
+    assert!(rows.iter().all(|r| r.len() == 2 + 8), "step, time and eight tensions: {text}");
+    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "steps increase");
+    assert!(rows.iter().all(|r| (r[1] - r[0] * 0.01).abs() < 1e-6), "t = 0.01 step");
+    assert!(launch.wait().unwrap().success());
+    // What the Python monitor printed is what the run recorded.
+    let rec = read(&tmp(&format!("{run}.mcap")));
+    for r in &rows {
+        use lashsim_messages::Schema;
+        let (_, _, d) = &rec["trailer/lashings"][r[0] as usize];
+        let m = LashingsMsg::read_cdr(d).unwrap();
+        for i in 0..8 {
+            assert!((m.lashings[i].tension - r[2 + i]).abs() < 1e-3, "step {}: lashing {i}", r[0]);
+        }
+    }
+}
