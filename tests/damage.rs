@@ -10,10 +10,14 @@ use proptest::prelude::*;
 
 fn recording() -> &'static [u8] {
     static BYTES: OnceLock<Vec<u8>> = OnceLock::new();
-    BYTES.get_or_init(|| {
-        let path = std::env::temp_dir().join(format!("lashsim-damage-{}.mcap", std::process::id()));
+    BYTES.get_or_init(|| simulate("3"))
+}
+
+fn simulate(duration: &str) -> Vec<u8> {
+    {
+        let path = std::env::temp_dir().join(format!("lashsim-damage-{}-{duration}.mcap", std::process::id()));
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_lashsim"))
-            .args(["simulate", "--duration", "3", "--out"])
+            .args(["simulate", "--duration", duration, "--out"])
             .arg(&path)
             .output()
             .unwrap();
@@ -21,7 +25,7 @@ fn recording() -> &'static [u8] {
         let b = std::fs::read(&path).unwrap();
         let _ = std::fs::remove_file(&path);
         b
-    })
+    }
 }
 
 fn read_all(bytes: &[u8], tag: &str) -> (usize, usize) {
@@ -75,4 +79,38 @@ proptest! {
         }
         let _ = read_all(&b, "flip");
     }
+}
+
+/// `--from` seeks with the chunk index: with the first chunks destroyed, a read that starts
+/// later never touches them (no warning), while a read from the start reports them.
+#[test]
+fn a_late_start_does_not_read_the_early_chunks() {
+    // 12 s: three chunks of 500 steps and a last one.
+    let mut b = simulate("12");
+    // Just after the header, metadata and attachment: inside the first chunk.
+    let first = lashsim_chunk_offset(&b);
+    for x in &mut b[first + 40..first + 240] {
+        *x = 0x5a;
+    }
+    let path = std::env::temp_dir().join(format!("lashsim-damage-{}-early.mcap", std::process::id()));
+    std::fs::write(&path, &b).unwrap();
+    let rec = lashsim::read::Recording::open(&path).unwrap();
+    assert!(rec.indexed(), "the summary is intact");
+    let mut late = 0;
+    let w = rec
+        .for_each(10_000_000_000, u64::MAX, |_| {
+            late += 1;
+            Ok(ControlFlow::Continue(()))
+        })
+        .unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    assert_eq!(late, 4 * 201, "steps 1000 to 1200");
+    let w = rec.for_each(0, u64::MAX, |_| Ok(ControlFlow::Continue(()))).unwrap();
+    assert!(w.iter().any(|w| w.contains("chunk at byte")), "{w:?}");
+    let _ = std::fs::remove_file(&path);
+}
+
+fn lashsim_chunk_offset(b: &[u8]) -> usize {
+    let s = mcap::Summary::read(b).unwrap().unwrap();
+    s.chunk_indexes.iter().map(|c| c.chunk_start_offset).min().unwrap() as usize
 }
