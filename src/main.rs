@@ -36,6 +36,8 @@ enum Command {
     Monitor(cmd::monitor::MonitorArgs),
     /// Print a live service's messages as they arrive.
     Echo(cmd::monitor::EchoArgs),
+    /// Run a sweep file's cases in parallel into one table of lashing loads and CSM verdicts.
+    Sweep(cmd::sweep::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -52,6 +54,7 @@ fn main() -> std::process::ExitCode {
         Command::Replay(a) => cmd::replay::run(a),
         Command::Monitor(a) => cmd::monitor::monitor(a),
         Command::Echo(a) => cmd::monitor::echo(a),
+        Command::Sweep(a) => cmd::sweep::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

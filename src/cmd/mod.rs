@@ -8,6 +8,7 @@ pub mod replay;
 pub mod motion;
 pub mod scenario;
 pub mod simulate;
+pub mod sweep;
 
 use std::path::Path;
 

@@ -1,0 +1,260 @@
+//! `lashsim sweep`: run a sweep file's cases in parallel, resumably, into one results table.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow, bail};
+use lashsim::sweep::{CaseResult, Sweep, sea_state_stats};
+use rayon::prelude::*;
+
+/// Arguments of `lashsim sweep`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The sweep file (TOML).
+    pub file: PathBuf,
+    /// Directory for the results (default: `sweep-results/<name>`).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Cases run at once (default: every core).
+    #[arg(long)]
+    pub workers: Option<usize>,
+    /// Draw each axis against the lashing loads (PNG and SVG in `<out>/plots`).
+    #[arg(long)]
+    pub plot: bool,
+    /// Run only the cases not finished before, and say which were skipped (the default);
+    /// `--fresh` runs every case again.
+    #[arg(long)]
+    pub fresh: bool,
+}
+
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, text).with_context(|| format!("{}: cannot write", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(())
+}
+
+/// Run.
+pub fn run(args: Args) -> Result<()> {
+    let sweep = Sweep::load(&args.file)?;
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("sweep-results").join(&sweep.name));
+    let cases_dir = out.join("cases");
+    std::fs::create_dir_all(&cases_dir).with_context(|| format!("{}: cannot create the directory", cases_dir.display()))?;
+    let workers = args.workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if workers == 0 {
+        bail!("--workers must be at least 1");
+    }
+    // Resume: a case whose result file holds this very case is done.
+    let mut results: Vec<Option<CaseResult>> = vec![None; sweep.cases.len()];
+    if !args.fresh {
+        for c in &sweep.cases {
+            let p = cases_dir.join(format!("{}.json", c.id));
+            if let Ok(text) = std::fs::read_to_string(&p) {
+                if let Ok(r) = serde_json::from_str::<CaseResult>(&text) {
+                    if r.case == *c {
+                        results[c.index] = Some(r);
+                    }
+                }
+            }
+        }
+    }
+    let done_before = results.iter().filter(|r| r.is_some()).count();
+    let todo: Vec<usize> = (0..sweep.cases.len()).filter(|&i| results[i].is_none()).collect();
+    eprintln!(
+        "sweep {}: {} cases, {} finished before, {} to run on {workers} worker(s); results in {}",
+        sweep.name,
+        sweep.cases.len(),
+        done_before,
+        todo.len(),
+        out.display()
+    );
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let s = stop.clone();
+        let _ = ctrlc::set_handler(move || s.store(true, Ordering::SeqCst));
+    }
+    let bar = indicatif::ProgressBar::new(todo.len() as u64);
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases  {msg}  eta {eta}").expect("template"));
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let started = Instant::now();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(workers).build().map_err(|e| anyhow!("thread pool: {e}"))?;
+    let fresh: Mutex<Vec<CaseResult>> = Mutex::new(Vec::new());
+    let rec_dir = out.join("recordings");
+    let outcome: Result<()> = pool.install(|| {
+        todo.par_iter().with_max_len(1).try_for_each(|&i| -> Result<()> {
+            if stop.load(Ordering::SeqCst) {
+                return Ok(());
+            }
+            let c = &sweep.cases[i];
+            let rec = sweep.record.then(|| rec_dir.join(format!("{}.mcap", c.id)));
+            let r = lashsim::sweep::run_case(&sweep, c, rec.as_deref())?;
+            let scenario = sweep.scenario(c)?;
+            write_atomic(&cases_dir.join(format!("{}.toml", c.id)), &scenario.to_toml())?;
+            write_atomic(&cases_dir.join(format!("{}.json", c.id)), &serde_json::to_string(&r)?)?;
+            bar.inc(1);
+            bar.set_message(c.describe());
+            fresh.lock().expect("no panics hold it").push(r);
+            Ok(())
+        })
+    });
+    bar.finish_and_clear();
+    outcome?;
+    for r in fresh.into_inner().expect("no panics hold it") {
+        let i = r.case.index;
+        results[i] = Some(r);
+    }
+    let ran = todo.len() - results.iter().filter(|r| r.is_none()).count();
+    let wall = started.elapsed().as_secs_f64();
+    eprintln!("sweep {}: ran {ran} case(s) in {wall:.2} s", sweep.name);
+    if results.iter().any(Option::is_none) {
+        bail!(
+            "interrupted: {} of {} cases are finished; run the sweep again to finish the rest",
+            results.iter().filter(|r| r.is_some()).count(),
+            sweep.cases.len()
+        );
+    }
+    let results: Vec<CaseResult> = results.into_iter().map(|r| r.expect("checked")).collect();
+    write_tables(&sweep, &results, &out)?;
+    if args.plot {
+        plot(&sweep, &results, &out.join("plots"))?;
+    }
+    Ok(())
+}
+
+/// results.csv and results.json (one row per case), and the sea-state statistics when an
+/// axis varies a seed.
+fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()> {
+    let mut csv = String::new();
+    let mut head: Vec<String> = vec!["case".into(), "id".into()];
+    head.extend(sweep.axis_names.iter().cloned());
+    if let Some(r) = results.first() {
+        for l in &r.lashings {
+            for f in ["peak_kN", "mean_kN", "utilisation"] {
+                head.push(format!("{}_{f}", l.id));
+            }
+        }
+    }
+    head.extend(
+        ["trestle_peak_kN", "suspension_peak_kN", "csm_method", "csm_pass", "csm_worst", "csm_worst_margin", "csm_unit"]
+            .map(String::from),
+    );
+    csv.push_str(&head.join(","));
+    csv.push('\n');
+    for r in results {
+        let mut row: Vec<String> = vec![r.case.index.to_string(), r.case.id.clone()];
+        row.extend(r.case.axes.iter().map(|a| a.label.clone()));
+        for l in &r.lashings {
+            row.push(format!("{}", l.peak_kn));
+            row.push(format!("{}", l.mean_kn));
+            row.push(format!("{}", l.utilisation));
+        }
+        row.push(format!("{}", r.trestle_peak_kn));
+        row.push(format!("{}", r.suspension_peak_kn));
+        row.push(r.csm.method.clone());
+        row.push(r.csm.pass.to_string());
+        row.push(format!("\"{}\"", r.csm.worst));
+        row.push(format!("{}", r.csm.worst_margin));
+        row.push(r.csm.worst_unit.clone());
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    write_atomic(&out.join("results.csv"), &csv)?;
+    write_atomic(&out.join("results.json"), &(serde_json::to_string_pretty(results)? + "\n"))?;
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "{}", out.join("results.csv").display())?;
+    writeln!(o, "{}", out.join("results.json").display())?;
+    if let Some(seed_axis) = sweep.axis_names.iter().find(|a| a.ends_with("seed")) {
+        let stats = sea_state_stats(results, seed_axis);
+        let mut s = String::from(
+            "group,seeds,duration_s,lashing,peaks,max_kN,mean_highest_third_kN,mean_highest_thousandth_kN,msl_kN,p_exceed_observed,p_exceed_rayleigh\n",
+        );
+        for g in &stats {
+            for l in &g.lashings {
+                s.push_str(&format!(
+                    "\"{}\",{},{},{},{},{},{},{},{},{},{}\n",
+                    g.group,
+                    g.seeds,
+                    g.duration_s,
+                    l.id,
+                    l.peaks,
+                    l.max_kn,
+                    l.mean_highest_third_kn,
+                    l.mean_highest_thousandth_kn,
+                    l.msl_kn,
+                    l.p_exceed_observed,
+                    l.p_exceed_rayleigh
+                ));
+            }
+        }
+        write_atomic(&out.join("statistics.csv"), &s)?;
+        write_atomic(&out.join("statistics.json"), &(serde_json::to_string_pretty(&stats)? + "\n"))?;
+        writeln!(o, "{}", out.join("statistics.csv").display())?;
+    }
+    Ok(())
+}
+
+/// Each axis against every lashing's peak (the largest over the other axes), port and
+/// starboard in two panels, like the paper's Figures 18-22.
+fn plot(sweep: &Sweep, results: &[CaseResult], dir: &Path) -> Result<()> {
+    use lashsim::plot::{Panel, Series};
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the directory", dir.display()))?;
+    let Some(first) = results.first() else { return Ok(()) };
+    for (a, axis) in sweep.axis_names.iter().enumerate() {
+        // x: the axis value (its label's number, else its position).
+        let mut labels: Vec<String> = Vec::new();
+        for r in results {
+            let l = &r.case.axes[a].label;
+            if !labels.contains(l) {
+                labels.push(l.clone());
+            }
+        }
+        let x_of = |label: &str| -> f64 {
+            let v = results.iter().find(|r| r.case.axes[a].label == label).and_then(|r| r.case.axes[a].number);
+            v.unwrap_or_else(|| labels.iter().position(|l| l == label).unwrap_or(0) as f64 + 1.0)
+        };
+        let series: Vec<(String, String, Vec<(f64, f64)>)> = first
+            .lashings
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                let pts = labels
+                    .iter()
+                    .map(|lab| {
+                        let peak = results
+                            .iter()
+                            .filter(|r| &r.case.axes[a].label == lab)
+                            .map(|r| r.lashings[i].peak_kn)
+                            .fold(0.0, f64::max);
+                        (x_of(lab), peak)
+                    })
+                    .collect();
+                (l.id.clone(), l.side.clone(), pts)
+            })
+            .collect();
+        let msl = first.lashings.first().map(|l| l.msl_kn);
+        let panel = |side: &str| Panel {
+            title: format!("Peak lashing tension against {axis} ({side})"),
+            x_label: axis.clone(),
+            y_label: "peak tension (kN)".into(),
+            series: series
+                .iter()
+                .filter(|s| s.1 == side)
+                .map(|s| Series { label: s.0.clone(), points: &s.2 })
+                .collect(),
+            hlines: msl.map(|m| vec![(m, format!("MSL {m:.1} kN"))]).unwrap_or_default(),
+        };
+        let slug: String = axis.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '-' }).collect();
+        for ext in ["png", "svg"] {
+            let p = dir.join(format!("{slug}.{ext}"));
+            lashsim::plot::line_panels(&p, &[panel("port"), panel("starboard")])?;
+            println!("{}", p.display());
+        }
+    }
+    Ok(())
+}

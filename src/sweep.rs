@@ -1,0 +1,558 @@
+//! Parameter sweeps: a base scenario, axes over any of its fields, one in-process run per case.
+//!
+//! A sweep file (`sweeps/*.toml`):
+//!
+//! ```toml
+//! name = "beam-period"
+//! base = "paper"                 # the embedded scenario, or a scenario file relative to this one
+//! set = ["motion.regular-wave.heading_deg=90", "solver.duration_s=300"]   # for every case
+//! record = false                 # also write each case's MCAP
+//! csm_method = "advanced"        # the prescriptive check run on each case
+//!
+//! [[axis]]                       # values of one field ...
+//! field = "motion.regular-wave.period_s"
+//! range = { from = 6.0, to = 16.0, step = 0.5 }   # or: values = [6.0, 6.5, ...]
+//!
+//! [[axis]]                       # ... or named cases that set several fields together
+//! name = "position"
+//! cases = [ { label = "1", set = { "placement.x_over_l" = 0.5 } }, ... ]
+//! ```
+//!
+//! Cases are the Cartesian product of the axes, in order (the last axis varies fastest).
+
+use std::collections::BTreeMap;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+use lashsim_scenario::{PAPER_SCENARIO, PAPER_SCENARIO_NAME, Scenario};
+use serde::{Deserialize, Serialize};
+
+/// The sweep file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Name (default: the file's stem).
+    pub name: Option<String>,
+    /// `paper`, or a scenario file relative to the sweep file.
+    #[serde(default = "paper")]
+    pub base: String,
+    /// Overrides applied to every case, before the axes'.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// Write each case's recording too.
+    #[serde(default)]
+    pub record: bool,
+    /// The prescriptive check's method for each case: advanced, alternative or paper.
+    #[serde(default = "advanced")]
+    pub csm_method: String,
+    /// The axes.
+    #[serde(default)]
+    pub axis: Vec<Axis>,
+}
+
+fn paper() -> String {
+    "paper".into()
+}
+fn advanced() -> String {
+    "advanced".into()
+}
+
+/// One axis.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    /// The scenario field (dotted path, as for `--set`).
+    pub field: Option<String>,
+    /// Its values.
+    pub values: Option<Vec<toml::Value>>,
+    /// Or a range of values.
+    pub range: Option<Range>,
+    /// Name of an axis of cases.
+    pub name: Option<String>,
+    /// Cases that set several fields together.
+    pub cases: Option<Vec<NamedCase>>,
+}
+
+/// `from`, `to` (inclusive) and `step`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Range {
+    /// First value.
+    pub from: f64,
+    /// Last value (included when the steps land on it).
+    pub to: f64,
+    /// Step.
+    pub step: f64,
+}
+
+/// One named case of an axis.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NamedCase {
+    /// Label.
+    pub label: String,
+    /// Fields it sets.
+    pub set: BTreeMap<String, toml::Value>,
+}
+
+/// One value along an axis: its label and the overrides it makes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisValue {
+    /// The axis name (its field, for a field axis).
+    pub axis: String,
+    /// The value as text.
+    pub label: String,
+    /// The value as a number, when it is one.
+    pub number: Option<f64>,
+    /// Overrides.
+    pub set: Vec<String>,
+}
+
+/// One case of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    /// Position in the sweep, from 0.
+    pub index: usize,
+    /// Stable id: index and a hash of the overrides.
+    pub id: String,
+    /// Its value on each axis.
+    pub axes: Vec<AxisValue>,
+    /// Every override, the sweep's then the axes'.
+    pub overrides: Vec<String>,
+}
+
+/// A sweep ready to run.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// Name.
+    pub name: String,
+    /// The file it came from.
+    pub file: PathBuf,
+    /// Base scenario text and its name for messages.
+    pub base_text: String,
+    /// Name of the base for messages.
+    pub base_name: String,
+    /// Directory of the base (for files it names).
+    pub base_dir: Option<PathBuf>,
+    /// Write recordings.
+    pub record: bool,
+    /// The check's method.
+    pub csm_method: lashsim_csm::Method,
+    /// The axes' names.
+    pub axis_names: Vec<String>,
+    /// Every case.
+    pub cases: Vec<Case>,
+}
+
+fn toml_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => format!("{s:?}"),
+        other => other.to_string(),
+    }
+}
+
+fn label(v: &toml::Value) -> (String, Option<f64>) {
+    match v {
+        toml::Value::String(s) => (s.clone(), None),
+        toml::Value::Integer(i) => (i.to_string(), Some(*i as f64)),
+        toml::Value::Float(f) => (format!("{f}"), Some(*f)),
+        other => (other.to_string(), None),
+    }
+}
+
+/// FNV-1a: a stable short hash of a case's overrides (for resuming).
+fn hash(parts: &[String]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in parts {
+        for b in p.bytes().chain([0u8]) {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("{:012x}", h & 0xffff_ffff_ffff)
+}
+
+impl Sweep {
+    /// Read a sweep file and check every case's scenario before anything runs.
+    pub fn load(path: &Path) -> Result<Self> {
+        let f = path.display().to_string();
+        let text = std::fs::read_to_string(path).with_context(|| format!("{f}: cannot read the sweep file"))?;
+        let file: SweepFile = toml::from_str(&text).map_err(|e| {
+            let at = e.span().map(|s| {
+                let line = text[..s.start].matches('\n').count() + 1;
+                format!(":{line}")
+            });
+            anyhow!("{f}{}: {}", at.unwrap_or_default(), e.message().trim())
+        })?;
+        let name = file.name.clone().unwrap_or_else(|| {
+            path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into())
+        });
+        let (base_text, base_name, base_dir) = if file.base == "paper" {
+            (PAPER_SCENARIO.to_string(), PAPER_SCENARIO_NAME.to_string(), None)
+        } else {
+            let p = path.parent().unwrap_or(Path::new(".")).join(&file.base);
+            let t = std::fs::read_to_string(&p).with_context(|| format!("{f}: base: cannot read {}", p.display()))?;
+            (t, p.display().to_string(), p.parent().map(Path::to_path_buf))
+        };
+        let csm_method = match file.csm_method.as_str() {
+            "advanced" => lashsim_csm::Method::Advanced,
+            "alternative" => lashsim_csm::Method::Alternative,
+            "paper" => lashsim_csm::Method::Paper,
+            other => bail!("{f}: csm_method: `{other}` is not one of advanced, alternative, paper"),
+        };
+        let mut axes: Vec<Vec<AxisValue>> = Vec::new();
+        let mut axis_names = Vec::new();
+        for (i, a) in file.axis.iter().enumerate() {
+            let here = format!("{f}: axis[{i}]");
+            let values: Vec<AxisValue> = match (&a.field, &a.values, &a.range, &a.name, &a.cases) {
+                (Some(field), Some(vs), None, None, None) => vs
+                    .iter()
+                    .map(|v| {
+                        let (l, n) = label(v);
+                        AxisValue { axis: field.clone(), label: l, number: n, set: vec![format!("{field}={}", toml_text(v))] }
+                    })
+                    .collect(),
+                (Some(field), None, Some(r), None, None) => {
+                    if !(r.step > 0.0 && r.step.is_finite() && r.from.is_finite() && r.to.is_finite()) {
+                        bail!("{here}.range: step must be positive and the ends finite");
+                    }
+                    let n = ((r.to - r.from) / r.step + 1e-9).floor();
+                    if n < 0.0 {
+                        bail!("{here}.range: `to` ({}) is below `from` ({}): the axis is empty", r.to, r.from);
+                    }
+                    (0..=n as usize)
+                        .map(|k| {
+                            // Rounded to 1e-9 so that 6 + 0.5·k prints as 6.5, not 6.499999.
+                            let v = ((r.from + k as f64 * r.step) * 1e9).round() / 1e9;
+                            AxisValue { axis: field.clone(), label: format!("{v}"), number: Some(v), set: vec![format!("{field}={v:?}")] }
+                        })
+                        .collect()
+                }
+                (None, None, None, Some(name), Some(cases)) => cases
+                    .iter()
+                    .map(|c| AxisValue {
+                        axis: name.clone(),
+                        label: c.label.clone(),
+                        number: c.label.parse().ok(),
+                        set: c.set.iter().map(|(k, v)| format!("{k}={}", toml_text(v))).collect(),
+                    })
+                    .collect(),
+                _ => bail!("{here}: give `field` with `values` or `range`, or `name` with `cases`"),
+            };
+            if values.is_empty() {
+                bail!("{here} ({}): the axis is empty", a.field.as_ref().or(a.name.as_ref()).map_or("?", |s| s.as_str()));
+            }
+            axis_names.push(values[0].axis.clone());
+            axes.push(values);
+        }
+        // The Cartesian product, last axis fastest.
+        let mut combos: Vec<Vec<AxisValue>> = vec![Vec::new()];
+        for values in &axes {
+            combos = combos
+                .into_iter()
+                .flat_map(|c| {
+                    values.iter().map(move |v| {
+                        let mut c = c.clone();
+                        c.push(v.clone());
+                        c
+                    })
+                })
+                .collect();
+        }
+        let mut cases = Vec::with_capacity(combos.len());
+        for (index, axes) in combos.into_iter().enumerate() {
+            let mut overrides = file.set.clone();
+            overrides.extend(axes.iter().flat_map(|a| a.set.iter().cloned()));
+            let id = format!("{index:04}-{}", hash(&overrides));
+            cases.push(Case { index, id, axes, overrides });
+        }
+        let sweep = Self { name, file: path.to_path_buf(), base_text, base_name, base_dir, record: file.record, csm_method, axis_names, cases };
+        // A value the scenario refuses is an error now, not in the middle of the sweep.
+        for c in &sweep.cases {
+            sweep.scenario(c).map_err(|e| anyhow!("{f}: case {} ({}): {e:#}", c.index, c.describe()))?;
+        }
+        Ok(sweep)
+    }
+
+    /// A case's scenario.
+    pub fn scenario(&self, case: &Case) -> Result<Scenario> {
+        let mut s = Scenario::parse(&self.base_text, &self.base_name, &case.overrides)?;
+        s.base_dir = self.base_dir.clone();
+        s.build(&self.base_name)?;
+        Ok(s)
+    }
+}
+
+impl Case {
+    /// `axis=value, ...`.
+    pub fn describe(&self) -> String {
+        self.axes.iter().map(|a| format!("{}={}", a.axis, a.label)).collect::<Vec<_>>().join(", ")
+    }
+}
+
+/// Per lashing, in a case's results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LashingResult {
+    /// Id.
+    pub id: String,
+    /// Side.
+    pub side: String,
+    /// Peak tension, kN.
+    pub peak_kn: f64,
+    /// Mean tension, kN.
+    pub mean_kn: f64,
+    /// Peak / MSL.
+    pub utilisation: f64,
+    /// MSL, kN.
+    pub msl_kn: f64,
+    /// The peaks: the largest tension between successive up-crossings of the mean, kN.
+    pub peaks_kn: Vec<f64>,
+}
+
+/// The prescriptive check's result for a case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CsmResult {
+    /// Method.
+    pub method: String,
+    /// Every balance holds.
+    pub pass: bool,
+    /// The balance with the smallest margin relative to its demand.
+    pub worst: String,
+    /// Its margin, in its unit.
+    pub worst_margin: f64,
+    /// kN or kN·m.
+    pub worst_unit: String,
+}
+
+/// One case's results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Per lashing.
+    pub lashings: Vec<LashingResult>,
+    /// Peak vertical reaction of the trestle (both sides together), kN.
+    pub trestle_peak_kn: f64,
+    /// Peak vertical reaction of the suspension, kN.
+    pub suspension_peak_kn: f64,
+    /// The prescriptive check.
+    pub csm: CsmResult,
+}
+
+/// Peaks of a series: the maximum between successive up-crossings of `mean` (the
+/// zero-up-crossing convention of wave statistics, on the tension less its mean).
+pub fn peaks(series: &[f64], mean: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    let mut current: Option<f64> = None;
+    for w in series.windows(2) {
+        if w[0] < mean && w[1] >= mean {
+            if let Some(p) = current.take() {
+                out.push(p);
+            }
+            current = Some(w[1]);
+        } else if let Some(p) = current.as_mut() {
+            *p = p.max(w[1]);
+        }
+    }
+    out
+}
+
+/// The mean of the highest `1/n` of `values` (at least one value).
+pub fn mean_of_highest(values: &[f64], n: usize) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(|a, b| b.total_cmp(a));
+    let k = (v.len() / n).max(1);
+    Some(v[..k].iter().sum::<f64>() / k as f64)
+}
+
+/// The prescriptive check of a case's scenario, as `lashsim csm` computes it.
+pub fn csm(scenario: &Scenario, name: &str, method: lashsim_csm::Method) -> Result<CsmResult> {
+    let unit = scenario.cargo_unit(name, None, method == lashsim_csm::Method::Paper)?;
+    let report = lashsim_csm::check(&unit, method).map_err(|e| anyhow!("{name}: {e}"))?;
+    let balances: Vec<&lashsim_csm::Check> = report.checks.iter().filter(|c| c.check != "rule of thumb").collect();
+    let worst = balances
+        .iter()
+        .min_by(|a, b| (a.margin / a.demand.abs().max(1e-9)).total_cmp(&(b.margin / b.demand.abs().max(1e-9))))
+        .ok_or_else(|| anyhow!("{name}: the check made no balances"))?;
+    Ok(CsmResult {
+        method: format!("{:?}", method).to_lowercase(),
+        pass: balances.iter().all(|c| c.ok),
+        worst: format!("{} ({})", worst.check, worst.side),
+        worst_margin: worst.margin,
+        worst_unit: worst.unit.to_string(),
+    })
+}
+
+/// Run one case in process; `record` names its MCAP file.
+pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<CaseResult> {
+    let scenario = sweep.scenario(case)?;
+    let built = scenario.build(&sweep.base_name)?;
+    let p = built.model.params().clone();
+    let n = p.lashings.len();
+    let mut series: Vec<Vec<f64>> = vec![Vec::with_capacity(built.steps as usize + 1); n];
+    let mut supports = vec![0.0f64; p.supports.len()];
+    let mut recorder = match record {
+        Some(path) => {
+            let info = crate::record::run_info(&built, &case.id, &scenario.name, &sweep.base_text, &case.overrides);
+            Some(crate::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(crate::record::create(path)?, &info)?))
+        }
+        None => None,
+    };
+    let mut failed = None;
+    let result = crate::run::run_until(&built, built.steps, |k, ship, sim, out| {
+        for (s, l) in series.iter_mut().zip(&out.lashings) {
+            s.push(l.tension);
+        }
+        for (i, s) in supports.iter_mut().enumerate() {
+            *s = s.max(out.support_reaction(i));
+        }
+        if let Some(r) = recorder.as_mut() {
+            if let Err(e) = r.push(k, ship, sim, out) {
+                failed = Some(e);
+                return ControlFlow::Break(());
+            }
+        }
+        ControlFlow::Continue(())
+    });
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    let completed = matches!(result, Ok((_, k)) if k == built.steps);
+    if let Some(r) = recorder {
+        r.finish(completed)?;
+    }
+    result.with_context(|| format!("case {} ({})", case.index, case.describe()))?;
+    let lashings = p
+        .lashings
+        .iter()
+        .zip(&series)
+        .map(|(l, s)| {
+            let mean = s.iter().sum::<f64>() / s.len().max(1) as f64;
+            let peak = s.iter().copied().fold(0.0, f64::max);
+            LashingResult {
+                id: l.id.clone(),
+                side: l.side.name().to_string(),
+                peak_kn: peak / 1e3,
+                mean_kn: mean / 1e3,
+                utilisation: peak / l.msl,
+                msl_kn: l.msl / 1e3,
+                peaks_kn: peaks(s, mean).into_iter().map(|x| x / 1e3).collect(),
+            }
+        })
+        .collect();
+    let peak_of = |kind: lashsim_model::SupportKind| {
+        p.supports.iter().zip(&supports).filter(|(s, _)| s.kind == kind).map(|(_, v)| *v / 1e3).fold(0.0, f64::max)
+    };
+    Ok(CaseResult {
+        case: case.clone(),
+        duration_s: built.steps as f64 * built.step,
+        lashings,
+        trestle_peak_kn: peak_of(lashsim_model::SupportKind::Trestle),
+        suspension_peak_kn: peak_of(lashsim_model::SupportKind::Suspension),
+        csm: csm(&scenario, &sweep.base_name, sweep.csm_method)?,
+    })
+}
+
+/// Statistics over cases that differ only in their seed (irregular seas): per lashing, the
+/// maximum, the means of the highest third and thousandth of all their peaks, and the
+/// probability of exceeding MSL within one case's duration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeaStateStats {
+    /// The other axes' values.
+    pub group: String,
+    /// Seeds pooled.
+    pub seeds: usize,
+    /// Duration of each, s.
+    pub duration_s: f64,
+    /// Per lashing.
+    pub lashings: Vec<LashingStats>,
+}
+
+/// One lashing's statistics over seeds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LashingStats {
+    /// Id.
+    pub id: String,
+    /// Peaks counted over all seeds.
+    pub peaks: usize,
+    /// Largest tension of any seed, kN.
+    pub max_kn: f64,
+    /// Mean of the highest third of the peaks, kN.
+    pub mean_highest_third_kn: f64,
+    /// Mean of the highest thousandth of the peaks (at least one), kN.
+    pub mean_highest_thousandth_kn: f64,
+    /// MSL, kN.
+    pub msl_kn: f64,
+    /// Fraction of the seeds whose run exceeded MSL.
+    pub p_exceed_observed: f64,
+    /// Probability of exceeding MSL in the duration, from Rayleigh-distributed peak
+    /// amplitudes above the mean fitted to the observed ones.
+    pub p_exceed_rayleigh: f64,
+}
+
+/// Pool cases by every axis but `seed_axis`.
+pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateStats> {
+    let mut groups: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
+    for r in results {
+        let key: Vec<String> =
+            r.case.axes.iter().filter(|a| a.axis != seed_axis).map(|a| format!("{}={}", a.axis, a.label)).collect();
+        groups.entry(key.join(", ")).or_default().push(r);
+    }
+    groups
+        .into_iter()
+        .map(|(group, rs)| {
+            let n_lash = rs[0].lashings.len();
+            let lashings = (0..n_lash)
+                .map(|i| {
+                    let all: Vec<f64> = rs.iter().flat_map(|r| r.lashings[i].peaks_kn.iter().copied()).collect();
+                    let msl = rs[0].lashings[i].msl_kn;
+                    let mean = rs.iter().map(|r| r.lashings[i].mean_kn).sum::<f64>() / rs.len() as f64;
+                    // Rayleigh: P(a > x) = exp(-x²/(2σ²)) with 2σ² = E[a²], a = peak - mean.
+                    let two_sigma2 = all.iter().map(|p| (p - mean).max(0.0).powi(2)).sum::<f64>() / all.len().max(1) as f64;
+                    let per_case = all.len() as f64 / rs.len() as f64;
+                    let x = (msl - mean).max(0.0);
+                    let p_one = if two_sigma2 > 0.0 { (-x * x / two_sigma2).exp() } else { 0.0 };
+                    LashingStats {
+                        id: rs[0].lashings[i].id.clone(),
+                        peaks: all.len(),
+                        max_kn: rs.iter().map(|r| r.lashings[i].peak_kn).fold(0.0, f64::max),
+                        mean_highest_third_kn: mean_of_highest(&all, 3).unwrap_or(0.0),
+                        mean_highest_thousandth_kn: mean_of_highest(&all, 1000).unwrap_or(0.0),
+                        msl_kn: msl,
+                        p_exceed_observed: rs.iter().filter(|r| r.lashings[i].peak_kn >= msl).count() as f64 / rs.len() as f64,
+                        p_exceed_rayleigh: 1.0 - (1.0 - p_one).powf(per_case),
+                    }
+                })
+                .collect();
+            SeaStateStats { group, seeds: rs.len(), duration_s: rs[0].duration_s, lashings }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peaks_of_a_sine_are_its_crests() {
+        let s: Vec<f64> = (0..10_000).map(|i| 5.0 + 2.0 * (i as f64 * 0.01).sin()).collect();
+        let p = peaks(&s, 5.0);
+        // 100 s of a 2π s period: 15 whole cycles between up-crossings.
+        assert_eq!(p.len(), 15);
+        assert!(p.iter().all(|x| (x - 7.0).abs() < 1e-3), "{p:?}");
+    }
+
+    #[test]
+    fn means_of_the_highest() {
+        let v: Vec<f64> = (1..=9).map(f64::from).collect();
+        assert_eq!(mean_of_highest(&v, 3), Some(8.0));
+        assert_eq!(mean_of_highest(&v, 1000), Some(9.0));
+        assert_eq!(mean_of_highest(&[], 3), None);
+    }
+}
