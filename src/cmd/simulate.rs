@@ -23,6 +23,10 @@ pub struct Args {
     /// Run id written into the recording's channel names.
     #[arg(long, default_value = "simulate")]
     pub run: String,
+    /// Leave the git revision out of the recording, so that the same scenario and lashsim
+    /// version make the same file byte for byte (the sample recording is made so).
+    #[arg(long)]
+    pub reproducible: bool,
 }
 
 /// Run and print the summary.
@@ -43,7 +47,10 @@ pub fn run(args: Args) -> Result<()> {
             lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
                 .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
             let w = lashsim::record::create(path)?;
-            let info = lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
+            let mut info = lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
+            if args.reproducible {
+                info.git_revision = "not recorded (--reproducible)".into();
+            }
             Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?))
         }
         None => None,

@@ -1,0 +1,252 @@
+//! Studies (issue 7): the paper's section 6 reproduced through `lashsim sweep`, the
+//! prescriptive check per case, resuming, bad sweep files, and the sample recording.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn lashsim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_lashsim"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lashsim-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// Run a sweep file of the repository; its results (one JSON value per case).
+fn sweep(file: &str) -> Vec<Value> {
+    let out = tmp(file.trim_end_matches(".toml"));
+    let o = lashsim().arg("sweep").arg(repo(&format!("sweeps/{file}"))).arg("--out").arg(&out).arg("--fresh").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    v.as_array().unwrap().clone()
+}
+
+fn axis(r: &Value) -> f64 {
+    r["case"]["axes"][0]["number"].as_f64().unwrap()
+}
+
+fn peak(r: &Value, id: &str) -> f64 {
+    r["lashings"].as_array().unwrap().iter().find(|l| l["id"] == id).unwrap()["peak_kn"].as_f64().unwrap()
+}
+
+/// The largest lashing load of a case.
+fn load(r: &Value) -> f64 {
+    r["lashings"].as_array().unwrap().iter().map(|l| l["peak_kn"].as_f64().unwrap()).fold(0.0, f64::max)
+}
+
+#[test]
+fn study_b_peaks_at_the_roll_resonance_period() {
+    let _g = serial();
+    let rows = sweep("beam-period.toml");
+    assert_eq!(rows.len(), 21);
+    let (t, l) = rows.iter().map(|r| (axis(r), load(r))).fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    for r in &rows {
+        println!("T = {:5.1} s  largest peak {:6.2} kN", axis(r), load(r));
+    }
+    // The ship's roll period is 10 s (Table 1's decay test); in beam seas encounter = wave period.
+    println!("largest load {l:.2} kN at T = {t} s; the roll resonance is at 10 s");
+    assert!((t - 10.0).abs() <= 0.5 + 1e-9, "peak at {t} s");
+    // Growing up to resonance and falling after it.
+    let at = |p: f64| rows.iter().find(|r| (axis(r) - p).abs() < 1e-9).map(load).unwrap();
+    assert!(at(7.0) < at(9.0) && at(9.0) < at(10.0), "grows towards resonance");
+    assert!(at(10.0) > at(12.0) && at(12.0) > at(14.0) && at(14.0) > at(16.0), "falls after it");
+}
+
+#[test]
+fn study_a_is_largest_in_beam_seas() {
+    let _g = serial();
+    let rows = sweep("heading.toml");
+    assert_eq!(rows.len(), 7);
+    for r in &rows {
+        println!("heading {:5.1} deg  largest peak {:6.2} kN", axis(r), load(r));
+    }
+    let (h, _) = rows.iter().map(|r| (axis(r), load(r))).fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    assert_eq!(h, 90.0, "beam seas give the largest load");
+}
+
+#[test]
+fn study_c_grows_from_position_1_to_4_and_the_findings_on_sides_hold() {
+    let _g = serial();
+    let rows = sweep("positions.toml");
+    assert_eq!(rows.len(), 4);
+    // The paper's Figure 22 shows lashing 4, left and right.
+    for id in ["L4", "R4"] {
+        let p: Vec<f64> = rows.iter().map(|r| peak(r, id)).collect();
+        println!("{id} peak at positions 1-4: {p:.2?} kN");
+        assert!(p.windows(2).all(|w| w[1] > w[0]), "{id}: {p:?}");
+    }
+    // Finding 4: lashing 1 left and right differ, the waves coming from port. Finding 5: the
+    // lashings of one side do not share the load equally, unlike the prescriptive check.
+    for r in &rows {
+        let (l1, r1) = (peak(r, "L1"), peak(r, "R1"));
+        assert!((l1 - r1).abs() > 0.1 * l1.max(r1), "L1 {l1} against R1 {r1}");
+        for side in ["L", "R"] {
+            let p: Vec<f64> = (1..=4).map(|i| peak(r, &format!("{side}{i}"))).collect();
+            let (lo, hi) = (p.iter().copied().fold(f64::MAX, f64::min), p.iter().copied().fold(0.0, f64::max));
+            assert!(hi > 1.5 * lo, "{side} lashings: {p:?}");
+        }
+    }
+}
+
+#[test]
+fn each_case_carries_the_lashsim_csm_result_for_that_case() {
+    let _g = serial();
+    let out = tmp("positions-csm");
+    let o = lashsim().arg("sweep").arg(repo("sweeps/positions.toml")).arg("--out").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Value> = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let mut verdicts = BTreeMap::new();
+    for r in &rows {
+        let id = r["case"]["id"].as_str().unwrap();
+        // The case's scenario, as the sweep wrote it, through `lashsim csm`.
+        let csm = lashsim().arg("csm").arg(out.join("cases").join(format!("{id}.toml"))).arg("--json").output().unwrap();
+        assert!(csm.status.success(), "{}", String::from_utf8_lossy(&csm.stderr));
+        let report: Value = serde_json::from_slice(&csm.stdout).unwrap();
+        let balances: Vec<&Value> =
+            report["checks"].as_array().unwrap().iter().filter(|c| c["check"] != "rule of thumb").collect();
+        let pass = balances.iter().all(|c| c["ok"].as_bool().unwrap());
+        let worst = balances
+            .iter()
+            .min_by(|a, b| {
+                let ra = a["margin"].as_f64().unwrap() / a["demand"].as_f64().unwrap().abs().max(1e-9);
+                let rb = b["margin"].as_f64().unwrap() / b["demand"].as_f64().unwrap().abs().max(1e-9);
+                ra.total_cmp(&rb)
+            })
+            .unwrap();
+        assert_eq!(r["csm"]["pass"].as_bool().unwrap(), pass, "case {id}");
+        assert_eq!(r["csm"]["worst_margin"].as_f64().unwrap(), worst["margin"].as_f64().unwrap(), "case {id}");
+        verdicts.insert(r["case"]["axes"][0]["label"].as_str().unwrap().to_string(), r["csm"]["worst_margin"].as_f64().unwrap());
+    }
+    println!("CSM worst margin by position: {verdicts:?}");
+    // The check depends on the stowage: positions 2 and 3 share a row of Table 6 and 0.9 L.
+    assert_eq!(verdicts["2"], verdicts["3"]);
+    assert_ne!(verdicts["1"], verdicts["2"]);
+    assert_ne!(verdicts["3"], verdicts["4"]);
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_and_ends_with_the_same_table() {
+    let _g = serial();
+    let file = tmp("resume.toml");
+    std::fs::write(
+        &file,
+        "name = \"resume\"\nset = [\"motion.regular-wave.heading_deg=90.0\", \"solver.duration_s=900\"]\n\
+         [[axis]]\nfield = \"motion.regular-wave.period_s\"\nvalues = [8.0, 9.0, 10.0, 11.0, 12.0, 13.0]\n",
+    )
+    .unwrap();
+    let (a, b) = (tmp("resume-a"), tmp("resume-b"));
+    let mut child = lashsim()
+        .arg("sweep")
+        .arg(&file)
+        .args(["--workers", "1", "--out"])
+        .arg(&a)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill it (SIGKILL: no chance to tidy up) once two cases are done.
+    let count = |d: &Path| {
+        std::fs::read_dir(d.join("cases"))
+            .map(|r| r.filter_map(|e| e.ok()).filter(|e| e.path().extension().is_some_and(|x| x == "json")).count())
+            .unwrap_or(0)
+    };
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while count(&a) < 2 && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let finished = count(&a);
+    assert!((2..6).contains(&finished), "{finished} cases finished before the kill");
+    let again = lashsim().arg("sweep").arg(&file).arg("--out").arg(&a).output().unwrap();
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let err = String::from_utf8_lossy(&again.stderr);
+    println!("{err}");
+    assert!(err.contains(&format!("{finished} finished before, {} to run", 6 - finished)), "{err}");
+    let whole = lashsim().arg("sweep").arg(&file).arg("--out").arg(&b).output().unwrap();
+    assert!(whole.status.success());
+    for t in ["results.csv", "results.json"] {
+        assert_eq!(std::fs::read(a.join(t)).unwrap(), std::fs::read(b.join(t)).unwrap(), "{t}");
+    }
+}
+
+#[test]
+fn bad_sweep_files_get_clear_errors() {
+    let _g = serial();
+    let cases = [
+        ("unknown.toml", "name = \"x\"\nbogus = 1\n", vec!["unknown.toml", "bogus"]),
+        (
+            "empty.toml",
+            "[[axis]]\nfield = \"motion.regular-wave.period_s\"\nvalues = []\n",
+            vec!["empty.toml", "axis[0]", "empty"],
+        ),
+        (
+            "range.toml",
+            "[[axis]]\nfield = \"motion.regular-wave.period_s\"\nrange = { from = 9.0, to = 6.0, step = 0.5 }\n",
+            vec!["range.toml", "axis[0]", "empty"],
+        ),
+        (
+            "refused.toml",
+            "[[axis]]\nfield = \"motion.regular-wave.period_s\"\nvalues = [10.0, -3.0]\n",
+            vec!["refused.toml", "case 1", "period_s=-3", "motion.regular-wave.period_s"],
+        ),
+        (
+            "nofield.toml",
+            "[[axis]]\nfield = \"lashings[0].colour\"\nvalues = [1]\n",
+            vec!["nofield.toml", "colour"],
+        ),
+    ];
+    for (name, text, wants) in cases {
+        let p = tmp(name);
+        std::fs::write(&p, text).unwrap();
+        let o = lashsim().arg("sweep").arg(&p).arg("--out").arg(tmp("bad-out")).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{name}");
+        for w in wants {
+            assert!(err.contains(w), "{name}: `{w}` missing from: {err}");
+        }
+        assert!(!err.contains("panicked"));
+    }
+}
+
+#[test]
+fn the_sample_recording_regenerates_byte_for_byte() {
+    let _g = serial();
+    let sample = repo("recordings/paper-sample.mcap");
+    let bytes = std::fs::read(&sample).unwrap();
+    assert!(bytes.len() <= 5_000_000, "{} bytes", bytes.len());
+    // The command recordings/README.md gives.
+    let readme = std::fs::read_to_string(repo("recordings/README.md")).unwrap();
+    let cmd = readme.lines().find(|l| l.contains("lashsim simulate") && l.contains("paper-sample.mcap")).unwrap();
+    let args: Vec<&str> = cmd.trim().split_whitespace().skip_while(|w| *w != "simulate").collect();
+    let out = tmp("paper-sample.mcap");
+    let args: Vec<String> =
+        args.iter().map(|a| if a.ends_with("paper-sample.mcap") { out.display().to_string() } else { a.to_string() }).collect();
+    let o = lashsim().args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read(&out).unwrap() == bytes, "regenerating {} with `{cmd}` changed it", sample.display());
+    // And the readers read it whole.
+    let info = lashsim().arg("info").arg(&sample).output().unwrap();
+    assert!(info.status.success() && info.stderr.is_empty(), "{}", String::from_utf8_lossy(&info.stderr));
+    assert!(String::from_utf8_lossy(&info.stdout).contains("4501"));
+    for (cmd, flag) in [("export", "--csv"), ("plot", "--out")] {
+        let o = lashsim().arg(cmd).arg(&sample).arg(flag).arg(tmp(&format!("sample-{cmd}"))).output().unwrap();
+        assert!(o.status.success() && o.stderr.is_empty(), "{cmd}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+}
