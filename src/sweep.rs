@@ -496,6 +496,24 @@ pub struct LashingStats {
     pub p_exceed_rayleigh: f64,
 }
 
+/// The probability that the largest of `n` peaks exceeds `threshold`, for peak amplitudes
+/// a above `mean` that are Rayleigh distributed, P(a > x) = exp(−x²/(2σ²)) (the narrow-band
+/// result for the maxima of a Gaussian process). σ is fitted to the upper tail, through the
+/// Rayleigh relation a₁/₃ = 2σ for the mean of the highest third: the many small peaks of
+/// the trailer's own higher-frequency oscillation would otherwise pull it down.
+pub fn rayleigh_exceedance(peaks: &[f64], mean: f64, threshold: f64, n: f64) -> f64 {
+    let amplitudes: Vec<f64> = peaks.iter().map(|p| (p - mean).max(0.0)).collect();
+    let Some(a_third) = mean_of_highest(&amplitudes, 3) else { return 0.0 };
+    let two_sigma2 = a_third * a_third / 2.0;
+    if two_sigma2 <= 0.0 {
+        return if threshold <= mean { 1.0 } else { 0.0 };
+    }
+    let x = (threshold - mean).max(0.0);
+    let p_one = (-x * x / two_sigma2).exp();
+    // 1 − (1 − p)ⁿ, without losing a small p to rounding.
+    -(n * (-p_one).ln_1p()).exp_m1()
+}
+
 /// Pool cases by every axis but `seed_axis`.
 pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateStats> {
     let mut groups: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
@@ -513,11 +531,7 @@ pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateS
                     let all: Vec<f64> = rs.iter().flat_map(|r| r.lashings[i].peaks_kn.iter().copied()).collect();
                     let msl = rs[0].lashings[i].msl_kn;
                     let mean = rs.iter().map(|r| r.lashings[i].mean_kn).sum::<f64>() / rs.len() as f64;
-                    // Rayleigh: P(a > x) = exp(-x²/(2σ²)) with 2σ² = E[a²], a = peak - mean.
-                    let two_sigma2 = all.iter().map(|p| (p - mean).max(0.0).powi(2)).sum::<f64>() / all.len().max(1) as f64;
                     let per_case = all.len() as f64 / rs.len() as f64;
-                    let x = (msl - mean).max(0.0);
-                    let p_one = if two_sigma2 > 0.0 { (-x * x / two_sigma2).exp() } else { 0.0 };
                     LashingStats {
                         id: rs[0].lashings[i].id.clone(),
                         peaks: all.len(),
@@ -526,7 +540,7 @@ pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateS
                         mean_highest_thousandth_kn: mean_of_highest(&all, 1000).unwrap_or(0.0),
                         msl_kn: msl,
                         p_exceed_observed: rs.iter().filter(|r| r.lashings[i].peak_kn >= msl).count() as f64 / rs.len() as f64,
-                        p_exceed_rayleigh: 1.0 - (1.0 - p_one).powf(per_case),
+                        p_exceed_rayleigh: rayleigh_exceedance(&all, mean, msl, per_case),
                     }
                 })
                 .collect();
@@ -543,9 +557,27 @@ mod tests {
     fn peaks_of_a_sine_are_its_crests() {
         let s: Vec<f64> = (0..10_000).map(|i| 5.0 + 2.0 * (i as f64 * 0.01).sin()).collect();
         let p = peaks(&s, 5.0);
-        // 100 s of a 2π s period: 15 whole cycles between up-crossings.
-        assert_eq!(p.len(), 15);
+        // 100 s of a 2π s period: up-crossings at 2π, 4π, ... 30π, so 14 whole cycles
+        // between them (the part before the first and after the last is not a cycle).
+        assert_eq!(p.len(), 14);
         assert!(p.iter().all(|x| (x - 7.0).abs() < 1e-3), "{p:?}");
+    }
+
+    #[test]
+    fn rayleigh_exceedance_recovers_a_known_distribution() {
+        // 10 000 peaks at the quantiles of a Rayleigh distribution with σ = 1 about 2.0.
+        let n = 10_000;
+        let peaks: Vec<f64> =
+            (0..n).map(|i| 2.0 + (-2.0 * (1.0 - (i as f64 + 0.5) / n as f64).ln()).sqrt()).collect();
+        // P(a > 4.5) = exp(−4.5²/2) for one peak; of 1000 peaks, 1 − (1 − p)¹⁰⁰⁰.
+        let p = (-4.5f64 * 4.5 / 2.0).exp();
+        let want = 1.0 - (1.0 - p).powi(1000);
+        let got = rayleigh_exceedance(&peaks, 2.0, 6.5, 1000.0);
+        // (a₁/₃ is 2.0025σ for a Rayleigh distribution, not quite 2σ.)
+        assert!((got / want - 1.0).abs() < 0.05, "{got} against {want}");
+        assert_eq!(rayleigh_exceedance(&peaks, 2.0, 2.0, 10.0), 1.0);
+        // Far out it stays positive rather than rounding to zero.
+        assert!(rayleigh_exceedance(&peaks, 2.0, 14.0, 1000.0) > 0.0);
     }
 
     #[test]

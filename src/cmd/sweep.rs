@@ -177,7 +177,7 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
         for g in &stats {
             for l in &g.lashings {
                 s.push_str(&format!(
-                    "\"{}\",{},{},{},{},{},{},{},{},{},{}\n",
+                    "\"{}\",{},{},{},{},{},{},{},{},{},{:e}\n",
                     g.group,
                     g.seeds,
                     g.duration_s,
@@ -238,9 +238,13 @@ fn plot(sweep: &Sweep, results: &[CaseResult], dir: &Path) -> Result<()> {
             })
             .collect();
         let msl = first.lashings.first().map(|l| l.msl_kn);
+        let unit = [("_s", " (s)"), ("_deg", " (deg)"), ("_m", " (m)"), ("_kn", " (kn)"), ("_l", " (L)")]
+            .iter()
+            .find(|(suffix, _)| axis.ends_with(suffix))
+            .map_or("", |(_, u)| u);
         let panel = |side: &str| Panel {
             title: format!("Peak lashing tension against {axis} ({side})"),
-            x_label: axis.clone(),
+            x_label: format!("{axis}{unit}"),
             y_label: "peak tension (kN)".into(),
             series: series
                 .iter()
