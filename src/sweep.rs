@@ -18,7 +18,9 @@
 //! cases = [ { label = "1", set = { "placement.x_over_l" = 0.5 } }, ... ]
 //! ```
 //!
-//! Cases are the Cartesian product of the axes, in order (the last axis varies fastest).
+//! Cases are the Cartesian product of the axes, in order (the last axis varies fastest). One
+//! field is the sweep's own: `lashings_per_side = N` keeps the first N lashings of each side,
+//! to vary their number.
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
@@ -27,6 +29,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, anyhow, bail};
 use lashsim_scenario::{PAPER_SCENARIO, PAPER_SCENARIO_NAME, Scenario};
 use serde::{Deserialize, Serialize};
+
+/// A field of a sweep (not of the scenario): keep the first N lashings of each side, in
+/// scenario order, to vary the number of lashings.
+pub const LASHINGS_PER_SIDE: &str = "lashings_per_side";
 
 /// The sweep file.
 #[derive(Debug, Clone, Deserialize)]
@@ -277,7 +283,22 @@ impl Sweep {
 
     /// A case's scenario.
     pub fn scenario(&self, case: &Case) -> Result<Scenario> {
-        let mut s = Scenario::parse(&self.base_text, &self.base_name, &case.overrides)?;
+        let (per_side, overrides): (Vec<&String>, Vec<&String>) =
+            case.overrides.iter().partition(|o| o.trim_start().starts_with(&format!("{LASHINGS_PER_SIDE}=")));
+        let overrides: Vec<String> = overrides.into_iter().cloned().collect();
+        let mut s = Scenario::parse(&self.base_text, &self.base_name, &overrides)?;
+        if let Some(o) = per_side.last() {
+            let raw = o.split_once('=').map_or("", |(_, v)| v.trim());
+            let n: usize = raw
+                .parse()
+                .map_err(|_| anyhow!("{LASHINGS_PER_SIDE}: `{raw}` is not a whole number of lashings"))?;
+            let mut kept = BTreeMap::new();
+            s.lashings.retain(|l| {
+                let k = kept.entry(l.side.name()).or_insert(0usize);
+                *k += 1;
+                *k <= n
+            });
+        }
         s.base_dir = self.base_dir.clone();
         s.build(&self.base_name)?;
         Ok(s)

@@ -250,3 +250,33 @@ fn the_sample_recording_regenerates_byte_for_byte() {
         assert!(o.status.success() && o.stderr.is_empty(), "{cmd}: {}", String::from_utf8_lossy(&o.stderr));
     }
 }
+
+#[test]
+fn the_number_of_lashings_and_their_stiffness_are_axes_and_cases_can_be_recorded() {
+    let _g = serial();
+    let file = tmp("lashings.toml");
+    std::fs::write(
+        &file,
+        "set = [\"motion.regular-wave.heading_deg=90.0\", \"motion.regular-wave.period_s=10.0\", \"solver.duration_s=200\"]\n\
+         record = true\n[[axis]]\nfield = \"lashings_per_side\"\nvalues = [2, 4]\n\
+         [[axis]]\nfield = \"lashings[1].stiffness_mn_per_m\"\nvalues = [4.0, 8.0]\n",
+    )
+    .unwrap();
+    let out = tmp("lashings-out");
+    let o = lashsim().arg("sweep").arg(&file).arg("--out").arg(&out).arg("--fresh").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Value> = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let n: Vec<usize> = rows.iter().map(|r| r["lashings"].as_array().unwrap().len()).collect();
+    assert_eq!(n, [4, 4, 8, 8]);
+    // Half the lashings carry more: L2's peak with two a side against four a side.
+    assert!(peak(&rows[1], "L2") > 1.5 * peak(&rows[3], "L2"), "{} vs {}", peak(&rows[1], "L2"), peak(&rows[3], "L2"));
+    // A stiffer lashing takes more of the load.
+    assert!(peak(&rows[3], "L2") > peak(&rows[2], "L2"));
+    for r in &rows {
+        let id = r["case"]["id"].as_str().unwrap();
+        let rec = out.join("recordings").join(format!("{id}.mcap"));
+        let info = lashsim().arg("info").arg(&rec).output().unwrap();
+        assert!(info.status.success());
+        assert!(String::from_utf8_lossy(&info.stdout).contains("20001"), "{}", String::from_utf8_lossy(&info.stdout));
+    }
+}

@@ -133,11 +133,18 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
     let mut csv = String::new();
     let mut head: Vec<String> = vec!["case".into(), "id".into()];
     head.extend(sweep.axis_names.iter().cloned());
-    if let Some(r) = results.first() {
+    // Every lashing of any case (cases may differ in their number of lashings).
+    let mut ids: Vec<String> = Vec::new();
+    for r in results {
         for l in &r.lashings {
-            for f in ["peak_kN", "mean_kN", "utilisation"] {
-                head.push(format!("{}_{f}", l.id));
+            if !ids.contains(&l.id) {
+                ids.push(l.id.clone());
             }
+        }
+    }
+    for id in &ids {
+        for f in ["peak_kN", "mean_kN", "utilisation"] {
+            head.push(format!("{id}_{f}"));
         }
     }
     head.extend(
@@ -149,10 +156,15 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
     for r in results {
         let mut row: Vec<String> = vec![r.case.index.to_string(), r.case.id.clone()];
         row.extend(r.case.axes.iter().map(|a| a.label.clone()));
-        for l in &r.lashings {
-            row.push(format!("{}", l.peak_kn));
-            row.push(format!("{}", l.mean_kn));
-            row.push(format!("{}", l.utilisation));
+        for id in &ids {
+            match r.lashings.iter().find(|l| &l.id == id) {
+                Some(l) => {
+                    row.push(format!("{}", l.peak_kn));
+                    row.push(format!("{}", l.mean_kn));
+                    row.push(format!("{}", l.utilisation));
+                }
+                None => row.extend([String::new(), String::new(), String::new()]),
+            }
         }
         row.push(format!("{}", r.trestle_peak_kn));
         row.push(format!("{}", r.suspension_peak_kn));
