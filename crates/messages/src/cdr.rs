@@ -60,9 +60,13 @@ impl CdrWriter {
         }
         // Aligned once, every further element is aligned too.
         self.align(8);
-        self.buf.reserve(8 * xs.len());
-        for &x in xs {
-            self.buf.extend_from_slice(&x.to_le_bytes());
+        if cfg!(target_endian = "little") {
+            // CDR_LE is the machine's own layout: one copy.
+            self.buf.extend_from_slice(bytemuck::cast_slice(xs));
+        } else {
+            for &x in xs {
+                self.buf.extend_from_slice(&x.to_le_bytes());
+            }
         }
     }
     /// `float64[]`.
