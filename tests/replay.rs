@@ -416,3 +416,40 @@ fn the_python_monitor_receives_live_data() {
         }
     }
 }
+
+/// `--loop` starts again at the end, and a live monitor reads a replay as it reads a run.
+#[test]
+fn a_looping_replay_feeds_a_live_monitor() {
+    let _g = serial();
+    let file = record("loop.mcap", "1");
+    let run = run_id("loop");
+    let mut replay = lashsim()
+        .args(["replay", "--loop", "--speed", "4", "--topics", "ship/motion", "--run", &run])
+        .arg(&file)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // 101 samples a pass at 4x: one pass every 0.25 s; 150 samples take a second pass.
+    let echo = lashsim().args(["echo", "ship/motion", "--run", &run, "-n", "150"]).output().unwrap();
+    assert!(echo.status.success(), "{}", String::from_utf8_lossy(&echo.stderr));
+    let steps: Vec<u64> = String::from_utf8(echo.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap().strip_prefix("step=").unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(steps.len(), 150);
+    let restarts = steps.windows(2).filter(|w| w[1] < w[0]).count();
+    assert!(restarts >= 1, "the replay went round again: {steps:?}");
+    assert!(steps.windows(2).all(|w| w[1] > w[0] || w[1] <= 5), "in order within a pass");
+    // Ctrl-C (SIGINT) ends it.
+    #[allow(unsafe_code)]
+    // SAFETY: kill(2) with a live child's pid.
+    unsafe {
+        libc::kill(replay.id() as i32, libc::SIGINT);
+    }
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while replay.try_wait().unwrap().is_none() {
+        assert!(Instant::now() < deadline, "replay --loop did not stop on SIGINT");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
