@@ -310,7 +310,11 @@ pub fn recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<Vec
     }
     for (k, m) in msgs.iter().enumerate() {
         if m.step != k as u64 {
-            bail!("{}: ship-motion sample {k} has step {}: the recording's samples are not contiguous", path.display(), m.step);
+            bail!(
+                "{}: ship-motion sample {k} has step {}: the recording's samples are not contiguous",
+                path.display(),
+                m.step
+            );
         }
     }
     if let [a, b, ..] = &msgs[..] {

@@ -6,8 +6,8 @@
 //! scenario file in `lashsim-scenario`.
 
 pub mod cosim;
-pub mod node_cli;
 pub mod fields;
+pub mod node_cli;
 pub mod plot;
 pub mod read;
 pub mod record;

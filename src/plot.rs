@@ -226,7 +226,10 @@ where
     for (v, label) in hlines {
         let c = RGBColor(90, 90, 90);
         chart
-            .draw_series(LineSeries::new([(SegmentValue::Exact(0), *v), (SegmentValue::Exact(n), *v)], c.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                [(SegmentValue::Exact(0), *v), (SegmentValue::Exact(n), *v)],
+                c.stroke_width(2),
+            ))
             .map_err(e)?
             .label(label.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));

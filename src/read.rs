@@ -21,7 +21,8 @@ pub fn map(path: &Path) -> Result<memmap2::Mmap> {
     // SAFETY: the map is read-only, and lashsim never writes a file it has mapped. Another
     // process truncating the file while it is mapped would make an access fault; recordings
     // are written once (a growing one is only appended to).
-    let m = unsafe { memmap2::Mmap::map(&f) }.with_context(|| format!("{}: cannot map the recording", path.display()))?;
+    let m =
+        unsafe { memmap2::Mmap::map(&f) }.with_context(|| format!("{}: cannot map the recording", path.display()))?;
     Ok(m)
 }
 
@@ -133,7 +134,8 @@ impl Recording {
                 }
             }
         } else {
-            let reader = mcap::read::LinearReader::new_with_options(&self.map, mcap::read::Options::IgnoreEndMagic.into());
+            let reader =
+                mcap::read::LinearReader::new_with_options(&self.map, mcap::read::Options::IgnoreEndMagic.into());
             match reader {
                 Ok(reader) => {
                     for rec in reader {
@@ -181,12 +183,18 @@ impl Recording {
 
     /// The `--set` overrides the recorded run applied to its scenario text.
     pub fn overrides(&self) -> Vec<String> {
-        self.meta.get("overrides").map(|s| s.lines().filter(|l| !l.is_empty()).map(String::from).collect()).unwrap_or_default()
+        self.meta
+            .get("overrides")
+            .map(|s| s.lines().filter(|l| !l.is_empty()).map(String::from).collect())
+            .unwrap_or_default()
     }
 
     /// Lashing ids, in order.
     pub fn lashing_ids(&self) -> Vec<String> {
-        self.meta.get("lashings").map(|s| s.split(',').filter(|x| !x.is_empty()).map(String::from).collect()).unwrap_or_default()
+        self.meta
+            .get("lashings")
+            .map(|s| s.split(',').filter(|x| !x.is_empty()).map(String::from).collect())
+            .unwrap_or_default()
     }
 
     /// Channels and counts from the summary (None without one).
@@ -250,13 +258,14 @@ impl Recording {
             }
             return Ok(warnings);
         }
-        let reader = match mcap::read::LinearReader::new_with_options(&self.map, mcap::read::Options::IgnoreEndMagic.into()) {
-            Ok(r) => r,
-            Err(e) => {
-                warnings.push(format!("cannot read the records: {e}"));
-                return Ok(warnings);
-            }
-        };
+        let reader =
+            match mcap::read::LinearReader::new_with_options(&self.map, mcap::read::Options::IgnoreEndMagic.into()) {
+                Ok(r) => r,
+                Err(e) => {
+                    warnings.push(format!("cannot read the records: {e}"));
+                    return Ok(warnings);
+                }
+            };
         for rec in reader {
             match rec {
                 Ok(mcap::records::Record::Chunk { header, data }) => {
@@ -318,7 +327,8 @@ fn chunk(
             }
         },
         other => {
-            warnings.push(format!("chunk at byte {at} uses compression `{other}`, which lashsim does not read: skipped"));
+            warnings
+                .push(format!("chunk at byte {at} uses compression `{other}`, which lashsim does not read: skipped"));
             return Ok(ControlFlow::Continue(()));
         }
     };
@@ -363,7 +373,8 @@ fn inner(
             topics.insert(c.id, c.topic);
         }
         mcap::records::Record::Message { header, data } if header.log_time >= from && header.log_time <= to => {
-            let topic = topics.get(&header.channel_id).cloned().unwrap_or_else(|| format!("channel {}", header.channel_id));
+            let topic =
+                topics.get(&header.channel_id).cloned().unwrap_or_else(|| format!("channel {}", header.channel_id));
             return f(Message {
                 index: topic_index(&topic),
                 topic,

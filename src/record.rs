@@ -19,7 +19,13 @@ pub fn version() -> (String, String) {
 }
 
 /// What a recording of `built` says about its run.
-pub fn run_info(built: &Built, run_id: &str, scenario_name: &str, scenario_text: &str, overrides: &[String]) -> RunInfo {
+pub fn run_info(
+    built: &Built,
+    run_id: &str,
+    scenario_name: &str,
+    scenario_text: &str,
+    overrides: &[String],
+) -> RunInfo {
     let (version, git_revision) = version();
     RunInfo {
         overrides: overrides.to_vec(),
@@ -113,7 +119,14 @@ impl BackgroundRecorder {
                 Ok(rec)
             })
             .expect("spawning the recorder thread");
-        Self { batch: Batch::default(), cdr: CdrWriter::new(), messages: None, full: Some(full), empty, thread: Some(thread) }
+        Self {
+            batch: Batch::default(),
+            cdr: CdrWriter::new(),
+            messages: None,
+            full: Some(full),
+            empty,
+            thread: Some(thread),
+        }
     }
 
     /// Queue step `k` of an in-process run.

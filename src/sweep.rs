@@ -216,7 +216,12 @@ impl Sweep {
                     .iter()
                     .map(|v| {
                         let (l, n) = label(v);
-                        AxisValue { axis: field.clone(), label: l, number: n, set: vec![format!("{field}={}", toml_text(v))] }
+                        AxisValue {
+                            axis: field.clone(),
+                            label: l,
+                            number: n,
+                            set: vec![format!("{field}={}", toml_text(v))],
+                        }
                     })
                     .collect(),
                 (Some(field), None, Some(r), None, None) => {
@@ -231,7 +236,12 @@ impl Sweep {
                         .map(|k| {
                             // Rounded to 1e-9 so that 6 + 0.5·k prints as 6.5, not 6.499999.
                             let v = ((r.from + k as f64 * r.step) * 1e9).round() / 1e9;
-                            AxisValue { axis: field.clone(), label: format!("{v}"), number: Some(v), set: vec![format!("{field}={v:?}")] }
+                            AxisValue {
+                                axis: field.clone(),
+                                label: format!("{v}"),
+                                number: Some(v),
+                                set: vec![format!("{field}={v:?}")],
+                            }
                         })
                         .collect()
                 }
@@ -247,7 +257,10 @@ impl Sweep {
                 _ => bail!("{here}: give `field` with `values` or `range`, or `name` with `cases`"),
             };
             if values.is_empty() {
-                bail!("{here} ({}): the axis is empty", a.field.as_ref().or(a.name.as_ref()).map_or("?", |s| s.as_str()));
+                bail!(
+                    "{here} ({}): the axis is empty",
+                    a.field.as_ref().or(a.name.as_ref()).map_or("?", |s| s.as_str())
+                );
             }
             axis_names.push(values[0].axis.clone());
             axes.push(values);
@@ -273,7 +286,17 @@ impl Sweep {
             let id = format!("{index:04}-{}", hash(&overrides));
             cases.push(Case { index, id, axes, overrides });
         }
-        let sweep = Self { name, file: path.to_path_buf(), base_text, base_name, base_dir, record: file.record, csm_method, axis_names, cases };
+        let sweep = Self {
+            name,
+            file: path.to_path_buf(),
+            base_text,
+            base_name,
+            base_dir,
+            record: file.record,
+            csm_method,
+            axis_names,
+            cases,
+        };
         // A value the scenario refuses is an error now, not in the middle of the sweep.
         for c in &sweep.cases {
             sweep.scenario(c).map_err(|e| anyhow!("{f}: case {} ({}): {e:#}", c.index, c.describe()))?;
@@ -289,9 +312,8 @@ impl Sweep {
         let mut s = Scenario::parse(&self.base_text, &self.base_name, &overrides)?;
         if let Some(o) = per_side.last() {
             let raw = o.split_once('=').map_or("", |(_, v)| v.trim());
-            let n: usize = raw
-                .parse()
-                .map_err(|_| anyhow!("{LASHINGS_PER_SIDE}: `{raw}` is not a whole number of lashings"))?;
+            let n: usize =
+                raw.parse().map_err(|_| anyhow!("{LASHINGS_PER_SIDE}: `{raw}` is not a whole number of lashings"))?;
             let mut kept = BTreeMap::new();
             s.lashings.retain(|l| {
                 let k = kept.entry(l.side.name()).or_insert(0usize);
@@ -421,7 +443,10 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<Cas
     let mut recorder = match record {
         Some(path) => {
             let info = crate::record::run_info(&built, &case.id, &scenario.name, &sweep.base_text, &case.overrides);
-            Some(crate::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(crate::record::create(path)?, &info)?))
+            Some(crate::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(
+                crate::record::create(path)?,
+                &info,
+            )?))
         }
         None => None,
     };
@@ -560,7 +585,8 @@ pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateS
                         mean_highest_third_kn: mean_of_highest(&all, 3).unwrap_or(0.0),
                         mean_highest_thousandth_kn: mean_of_highest(&all, 1000).unwrap_or(0.0),
                         msl_kn: msl,
-                        p_exceed_observed: rs.iter().filter(|r| r.lashings[i].peak_kn >= msl).count() as f64 / rs.len() as f64,
+                        p_exceed_observed: rs.iter().filter(|r| r.lashings[i].peak_kn >= msl).count() as f64
+                            / rs.len() as f64,
                         p_exceed_rayleigh: rayleigh_exceedance(&all, mean, msl, per_case),
                     }
                 })
@@ -588,8 +614,7 @@ mod tests {
     fn rayleigh_exceedance_recovers_a_known_distribution() {
         // 10 000 peaks at the quantiles of a Rayleigh distribution with σ = 1 about 2.0.
         let n = 10_000;
-        let peaks: Vec<f64> =
-            (0..n).map(|i| 2.0 + (-2.0 * (1.0 - (i as f64 + 0.5) / n as f64).ln()).sqrt()).collect();
+        let peaks: Vec<f64> = (0..n).map(|i| 2.0 + (-2.0 * (1.0 - (i as f64 + 0.5) / n as f64).ln()).sqrt()).collect();
         // P(a > 4.5) = exp(−4.5²/2) for one peak; of 1000 peaks, 1 − (1 − p)¹⁰⁰⁰.
         let p = (-4.5f64 * 4.5 / 2.0).exp();
         let want = 1.0 - (1.0 - p).powi(1000);

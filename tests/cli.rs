@@ -1,15 +1,11 @@
 //! The `lashsim` command line at the process boundary.
 
-use std::process::Command;
+mod common;
 
-fn lashsim() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_lashsim"))
-}
+use common::lashsim;
 
 fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("lashsim-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::tmp_in("cli", name)
 }
 
 #[test]

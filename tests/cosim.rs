@@ -1,26 +1,16 @@
 //! The co-simulation at the process boundary (issue 5): three real processes over iceoryx2
 //! shared memory, supervised by `lashsim launch`.
 
+mod common;
+
+use common::{lashsim, serial};
+
 use std::collections::BTreeMap;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// One co-simulation at a time: the tests time runs and kill processes, and a 2-core machine
-/// shared by parallel launches would make those figures noise.
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-fn lashsim() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_lashsim"))
-}
-
 fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("lashsim-cosim-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::tmp_in("cosim", name)
 }
 
 fn run_id(tag: &str) -> String {

@@ -31,7 +31,9 @@ fn rust_layout() -> BTreeMap<String, usize> {
 }
 
 fn c_program(layout: &BTreeMap<String, usize>) -> String {
-    let mut s = String::from("#include <stdio.h>\n#include <stddef.h>\n#include <stdalign.h>\n#include \"lashsim_messages.h\"\nint main(void) {\n");
+    let mut s = String::from(
+        "#include <stdio.h>\n#include <stddef.h>\n#include <stdalign.h>\n#include \"lashsim_messages.h\"\nint main(void) {\n",
+    );
     for key in layout.keys() {
         let expr = if let Some(t) = key.strip_suffix(" size") {
             format!("sizeof({t})")
@@ -87,7 +89,8 @@ fn the_python_mirrors_match_the_rust_layouts() {
         panic!("LASHSIM_PYTHON is not set: run the tests through scripts/test.sh");
     };
     let rust = rust_layout();
-    let mut script = String::from("import ctypes, sys\nsys.path.insert(0, sys.argv[1])\nimport lashsim_messages as m\n");
+    let mut script =
+        String::from("import ctypes, sys\nsys.path.insert(0, sys.argv[1])\nimport lashsim_messages as m\n");
     for key in rust.keys() {
         let expr = if let Some(t) = key.strip_suffix(" size") {
             format!("ctypes.sizeof(m.{})", t.trim_start_matches("lashsim_"))

@@ -1,6 +1,10 @@
 //! Replay and inspection (issue 6): recordings republished onto iceoryx2, re-simulated,
 //! described, exported and drawn; live monitors in Rust and Python; the C header's layouts.
 
+mod common;
+
+use common::{lashsim, serial};
+
 use std::collections::BTreeMap;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -8,20 +12,8 @@ use std::time::{Duration, Instant};
 use iceoryx2::prelude::*;
 use lashsim_messages::{LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-fn lashsim() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_lashsim"))
-}
-
 fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("lashsim-replay-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::tmp_in("replay", name)
 }
 
 fn run_id(tag: &str) -> String {
@@ -245,10 +237,11 @@ fn info_export_and_plot_read_whole_truncated_and_foreign_files() {
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(&head[..4], &["step", "t_s", "L1_tension_N", "L1_force_x_N"]);
     assert!(head.contains(&"R4_utilisation_1") && head.contains(&"L3_moment_z_Nm"), "{head:?}");
-    let built = lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["solver.duration_s=10".into()])
-        .unwrap()
-        .build("paper")
-        .unwrap();
+    let built =
+        lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["solver.duration_s=10".into()])
+            .unwrap()
+            .build("paper")
+            .unwrap();
     let mut direct = Vec::new();
     lashsim::run::run_until(&built, built.steps, |_, _, _, out| {
         direct.push(out.lashings[3].tension);
@@ -398,8 +391,11 @@ fn the_python_monitor_receives_live_data() {
     let out = Command::new(python).arg(script).args(["--run", &run, "--count", "10"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    let rows: Vec<Vec<f64>> =
-        text.lines().filter(|l| !l.starts_with('#')).map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect())
+        .collect();
     assert_eq!(rows.len(), 10, "{text}");
     assert!(rows.iter().all(|r| r.len() == 2 + 8), "step, time and eight tensions: {text}");
     assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "steps increase");

@@ -1,27 +1,19 @@
 //! Studies (issue 7): the paper's section 6 reproduced through `lashsim sweep`, the
 //! prescriptive check per case, resuming, bad sweep files, and the sample recording.
 
+mod common;
+
+use common::{lashsim, serial};
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-fn lashsim() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_lashsim"))
-}
-
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lashsim-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::tmp_in("sweep", name)
 }
 
 fn repo(p: &str) -> PathBuf {
@@ -31,7 +23,14 @@ fn repo(p: &str) -> PathBuf {
 /// Run a sweep file of the repository; its results (one JSON value per case).
 fn sweep(file: &str) -> Vec<Value> {
     let out = tmp(file.trim_end_matches(".toml"));
-    let o = lashsim().arg("sweep").arg(repo(&format!("sweeps/{file}"))).arg("--out").arg(&out).arg("--fresh").output().unwrap();
+    let o = lashsim()
+        .arg("sweep")
+        .arg(repo(&format!("sweeps/{file}")))
+        .arg("--out")
+        .arg(&out)
+        .arg("--fresh")
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
     v.as_array().unwrap().clone()
@@ -115,7 +114,8 @@ fn each_case_carries_the_lashsim_csm_result_for_that_case() {
     for r in &rows {
         let id = r["case"]["id"].as_str().unwrap();
         // The case's scenario, as the sweep wrote it, through `lashsim csm`.
-        let csm = lashsim().arg("csm").arg(out.join("cases").join(format!("{id}.toml"))).arg("--json").output().unwrap();
+        let csm =
+            lashsim().arg("csm").arg(out.join("cases").join(format!("{id}.toml"))).arg("--json").output().unwrap();
         assert!(csm.status.success(), "{}", String::from_utf8_lossy(&csm.stderr));
         let report: Value = serde_json::from_slice(&csm.stdout).unwrap();
         let balances: Vec<&Value> =
@@ -131,7 +131,10 @@ fn each_case_carries_the_lashsim_csm_result_for_that_case() {
             .unwrap();
         assert_eq!(r["csm"]["pass"].as_bool().unwrap(), pass, "case {id}");
         assert_eq!(r["csm"]["worst_margin"].as_f64().unwrap(), worst["margin"].as_f64().unwrap(), "case {id}");
-        verdicts.insert(r["case"]["axes"][0]["label"].as_str().unwrap().to_string(), r["csm"]["worst_margin"].as_f64().unwrap());
+        verdicts.insert(
+            r["case"]["axes"][0]["label"].as_str().unwrap().to_string(),
+            r["csm"]["worst_margin"].as_f64().unwrap(),
+        );
     }
     println!("CSM worst margin by position: {verdicts:?}");
     // The check depends on the stowage: positions 2 and 3 share a row of Table 6 and 0.9 L.
@@ -206,11 +209,7 @@ fn bad_sweep_files_get_clear_errors() {
             "[[axis]]\nfield = \"motion.regular-wave.period_s\"\nvalues = [10.0, -3.0]\n",
             vec!["refused.toml", "case 1", "period_s=-3", "motion.regular-wave.period_s"],
         ),
-        (
-            "nofield.toml",
-            "[[axis]]\nfield = \"lashings[0].colour\"\nvalues = [1]\n",
-            vec!["nofield.toml", "colour"],
-        ),
+        ("nofield.toml", "[[axis]]\nfield = \"lashings[0].colour\"\nvalues = [1]\n", vec!["nofield.toml", "colour"]),
     ];
     for (name, text, wants) in cases {
         let p = tmp(name);
@@ -236,8 +235,10 @@ fn the_sample_recording_regenerates_byte_for_byte() {
     let cmd = readme.lines().find(|l| l.contains("lashsim simulate") && l.contains("paper-sample.mcap")).unwrap();
     let args: Vec<&str> = cmd.trim().split_whitespace().skip_while(|w| *w != "simulate").collect();
     let out = tmp("paper-sample.mcap");
-    let args: Vec<String> =
-        args.iter().map(|a| if a.ends_with("paper-sample.mcap") { out.display().to_string() } else { a.to_string() }).collect();
+    let args: Vec<String> = args
+        .iter()
+        .map(|a| if a.ends_with("paper-sample.mcap") { out.display().to_string() } else { a.to_string() })
+        .collect();
     let o = lashsim().args(&args).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::read(&out).unwrap() == bytes, "regenerating {} with `{cmd}` changed it", sample.display());

@@ -69,7 +69,11 @@ fn lashings(rec: &Recording) -> Vec<LashingDesc> {
         Some(s) => s
             .lashings
             .iter()
-            .map(|l| LashingDesc { id: l.id.clone(), side: format!("{:?}", l.side).to_lowercase(), msl_n: Some(l.msl_kn * 1e3) })
+            .map(|l| LashingDesc {
+                id: l.id.clone(),
+                side: format!("{:?}", l.side).to_lowercase(),
+                msl_n: Some(l.msl_kn * 1e3),
+            })
             .collect(),
         None => ids.into_iter().map(|id| LashingDesc { id, side: "?".into(), msl_n: None }).collect(),
     }
@@ -149,19 +153,17 @@ pub fn info(args: InfoArgs) -> Result<()> {
             let span = s.counts.values().fold(None, |acc: Option<(f64, f64)>, c| {
                 Some(acc.map_or((c.1, c.2), |a| (a.0.min(c.1), a.1.max(c.2))))
             });
-            let schemas: BTreeMap<String, String> = rec
-                .indexed_channels()
-                .unwrap_or_default()
-                .into_iter()
-                .map(|c| (c.topic, c.schema))
-                .collect();
+            let schemas: BTreeMap<String, String> =
+                rec.indexed_channels().unwrap_or_default().into_iter().map(|c| (c.topic, c.schema)).collect();
             let ch = s
                 .counts
                 .iter()
                 .map(|(t, c)| {
                     let schema = schemas.get(t).cloned().unwrap_or_else(|| {
                         lashsim::read::topic_index(t)
-                            .map(|i| format!("lashsim/msg/{}", ["ShipMotion", "TrailerState", "Lashings", "Supports"][i]))
+                            .map(|i| {
+                                format!("lashsim/msg/{}", ["ShipMotion", "TrailerState", "Lashings", "Supports"][i])
+                            })
                             .unwrap_or_default()
                     });
                     (t.clone(), schema, "cdr".to_string(), c.0)
@@ -209,7 +211,8 @@ pub fn info(args: InfoArgs) -> Result<()> {
 /// `lashsim export --csv`.
 pub fn export(args: ExportArgs) -> Result<()> {
     let rec = open(&args.file)?;
-    std::fs::create_dir_all(&args.csv).with_context(|| format!("{}: cannot create the directory", args.csv.display()))?;
+    std::fs::create_dir_all(&args.csv)
+        .with_context(|| format!("{}: cannot create the directory", args.csv.display()))?;
     let labels = Labels::new(rec.scenario_text(), rec.lashing_ids());
     let mut files: [Option<(PathBuf, std::io::BufWriter<std::fs::File>)>; 4] = Default::default();
     let mut counts = [0u64; 4];
@@ -258,7 +261,8 @@ pub fn export(args: ExportArgs) -> Result<()> {
 pub fn plot(args: PlotArgs) -> Result<()> {
     use lashsim::plot::{Panel, Series, envelope};
     let rec = open(&args.file)?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("{}: cannot create the directory", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("{}: cannot create the directory", args.out.display()))?;
     let descs = lashings(&rec);
     let labels = Labels::new(rec.scenario_text(), rec.lashing_ids());
     let mut roll = Vec::new();
@@ -344,7 +348,10 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                     x_label: "time (s)".into(),
                     y_label: "tension (kN)".into(),
                     series: vec![Series { label: "tension".into(), points: t }],
-                    hlines: d.and_then(|d| d.msl_n).map(|m| vec![(m / 1e3, format!("MSL {:.1} kN", m / 1e3))]).unwrap_or_default(),
+                    hlines: d
+                        .and_then(|d| d.msl_n)
+                        .map(|m| vec![(m / 1e3, format!("MSL {:.1} kN", m / 1e3))])
+                        .unwrap_or_default(),
                 }
             })
             .collect();
@@ -360,7 +367,10 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                 title: format!("Support {}", labels.supports.get(i).cloned().unwrap_or_else(|| i.to_string())),
                 x_label: "time (s)".into(),
                 y_label: "vertical reaction (kN)".into(),
-                series: vec![Series { label: "port".into(), points: a }, Series { label: "starboard".into(), points: b }],
+                series: vec![
+                    Series { label: "port".into(), points: a },
+                    Series { label: "starboard".into(), points: b },
+                ],
                 hlines: vec![],
             })
             .collect();

@@ -202,7 +202,10 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
                 ));
             }
             if let Some(l) = lashings.latest {
-                o.push_str(&format!("\n{:<8} {:>9}  {:<30} {:>6}  {}\n", "lashing", "tension", "utilisation", "", "alarms"));
+                o.push_str(&format!(
+                    "\n{:<8} {:>9}  {:<30} {:>6}  {}\n",
+                    "lashing", "tension", "utilisation", "", "alarms"
+                ));
                 for (i, x) in l.used().iter().enumerate() {
                     let name = names.get(i).cloned().unwrap_or_else(|| format!("#{}", i + 1));
                     let u = x.utilisation.max(0.0);

@@ -47,7 +47,8 @@ pub fn run(args: Args) -> Result<()> {
             lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
                 .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
             let w = lashsim::record::create(path)?;
-            let mut info = lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
+            let mut info =
+                lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
             if args.reproducible {
                 info.git_revision = "not recorded (--reproducible)".into();
             }

@@ -42,7 +42,8 @@ pub fn run(args: Args) -> Result<()> {
     let sweep = Sweep::load(&args.file)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("sweep-results").join(&sweep.name));
     let cases_dir = out.join("cases");
-    std::fs::create_dir_all(&cases_dir).with_context(|| format!("{}: cannot create the directory", cases_dir.display()))?;
+    std::fs::create_dir_all(&cases_dir)
+        .with_context(|| format!("{}: cannot create the directory", cases_dir.display()))?;
     let workers = args.workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if workers == 0 {
         bail!("--workers must be at least 1");
@@ -78,7 +79,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
     if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases  {msg}  eta {eta}").expect("template"));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases  {msg}  eta {eta}").expect("template"),
+        );
     } else {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
@@ -148,8 +151,16 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
         }
     }
     head.extend(
-        ["trestle_peak_kN", "suspension_peak_kN", "csm_method", "csm_pass", "csm_worst", "csm_worst_margin", "csm_unit"]
-            .map(String::from),
+        [
+            "trestle_peak_kN",
+            "suspension_peak_kN",
+            "csm_method",
+            "csm_pass",
+            "csm_worst",
+            "csm_worst_margin",
+            "csm_unit",
+        ]
+        .map(String::from),
     );
     csv.push_str(&head.join(","));
     csv.push('\n');

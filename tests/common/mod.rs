@@ -40,3 +40,23 @@ pub fn advance(sim: &mut Simulator, source: &MotionSource, step: f64, substeps: 
     }
     prev
 }
+
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// One end-to-end test of a test binary at a time: they time runs, kill processes and share a
+/// 2-core machine, where parallel launches would make their figures noise.
+pub fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The `lashsim` binary under test.
+pub fn lashsim() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_lashsim"))
+}
+
+/// A path in this test process's own temporary directory for `group`.
+pub fn tmp_in(group: &str, name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lashsim-{group}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}

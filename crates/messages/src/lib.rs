@@ -284,8 +284,7 @@ pub struct LashingsMsg {
 impl LashingsMsg {
     /// From a step's outputs.
     pub fn new(step: u64, o: &Outputs) -> Self {
-        let mut m =
-            Self { step, t: o.t, count: 0, reserved: 0, lashings: [EMPTY_LASHING; MAX_LASHINGS] };
+        let mut m = Self { step, t: o.t, count: 0, reserved: 0, lashings: [EMPTY_LASHING; MAX_LASHINGS] };
         m.set(step, o);
         m
     }
@@ -403,8 +402,7 @@ pub struct SupportsMsg {
 impl SupportsMsg {
     /// From a step's outputs.
     pub fn new(step: u64, o: &Outputs) -> Self {
-        let mut m =
-            Self { step, t: o.t, count: 0, reserved: 0, supports: [EMPTY_SUPPORT; MAX_SUPPORTS] };
+        let mut m = Self { step, t: o.t, count: 0, reserved: 0, supports: [EMPTY_SUPPORT; MAX_SUPPORTS] };
         m.set(step, o);
         m
     }

@@ -29,7 +29,9 @@ fn main() -> std::process::ExitCode {
         let loaded = a.common.load()?;
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-ship-motion")?;
         let source = match &a.replay {
-            Some(path) => lashsim::cosim::ShipSource::Recorded(lashsim::cosim::recorded_ship_motion(path, &loaded.built)?),
+            Some(path) => {
+                lashsim::cosim::ShipSource::Recorded(lashsim::cosim::recorded_ship_motion(path, &loaded.built)?)
+            }
             None => lashsim::cosim::ShipSource::Scenario,
         };
         lashsim::cosim::ship_motion_node(&node, &a.common.run, &loaded.built, a.realtime, a.subscribers, source)
