@@ -297,14 +297,18 @@ impl Sweep {
             axis_names,
             cases,
         };
-        // A value the scenario refuses is an error now, not in the middle of the sweep.
+        // A value the scenario refuses, or a model it cannot build, is an error now, not in
+        // the middle of the sweep.
         for c in &sweep.cases {
-            sweep.scenario(c).map_err(|e| anyhow!("{f}: case {} ({}): {e:#}", c.index, c.describe()))?;
+            sweep
+                .scenario(c)
+                .and_then(|s| Ok(s.build(&sweep.base_name)?))
+                .map_err(|e| anyhow!("{f}: case {} ({}): {e:#}", c.index, c.describe()))?;
         }
         Ok(sweep)
     }
 
-    /// A case's scenario.
+    /// A case's scenario, parsed and validated (not built).
     pub fn scenario(&self, case: &Case) -> Result<Scenario> {
         let (per_side, overrides): (Vec<&String>, Vec<&String>) =
             case.overrides.iter().partition(|o| o.trim_start().starts_with(&format!("{LASHINGS_PER_SIDE}=")));
@@ -322,7 +326,6 @@ impl Sweep {
             });
         }
         s.base_dir = self.base_dir.clone();
-        s.build(&self.base_name)?;
         Ok(s)
     }
 }
@@ -432,8 +435,8 @@ pub fn csm(scenario: &Scenario, name: &str, method: lashsim_csm::Method) -> Resu
     })
 }
 
-/// Run one case in process; `record` names its MCAP file.
-pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<CaseResult> {
+/// Run one case in process; `record` names its MCAP file. Returns the case's scenario too.
+pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(CaseResult, Scenario)> {
     let scenario = sweep.scenario(case)?;
     let built = scenario.build(&sweep.base_name)?;
     let p = built.model.params().clone();
@@ -442,7 +445,9 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<Cas
     let mut supports = vec![0.0f64; p.supports.len()];
     let mut recorder = match record {
         Some(path) => {
-            let info = crate::record::run_info(&built, &case.id, &scenario.name, &sweep.base_text, &case.overrides);
+            // The case's own scenario: its overrides (one of them the sweep's own
+            // `lashings_per_side`) are already applied.
+            let info = crate::record::run_info(&built, &case.id, &scenario.name, &scenario.to_toml(), &[]);
             Some(crate::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(
                 crate::record::create(path)?,
                 &info,
@@ -458,11 +463,11 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<Cas
         for (i, s) in supports.iter_mut().enumerate() {
             *s = s.max(out.support_reaction(i));
         }
-        if let Some(r) = recorder.as_mut() {
-            if let Err(e) = r.push(k, ship, sim, out) {
-                failed = Some(e);
-                return ControlFlow::Break(());
-            }
+        if let Some(r) = recorder.as_mut()
+            && let Err(e) = r.push(k, ship, sim, out)
+        {
+            failed = Some(e);
+            return ControlFlow::Break(());
         }
         ControlFlow::Continue(())
     });
@@ -495,14 +500,16 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<Cas
     let peak_of = |kind: lashsim_model::SupportKind| {
         p.supports.iter().zip(&supports).filter(|(s, _)| s.kind == kind).map(|(_, v)| *v / 1e3).fold(0.0, f64::max)
     };
-    Ok(CaseResult {
+    let csm = csm(&scenario, &sweep.base_name, sweep.csm_method)?;
+    let result = CaseResult {
         case: case.clone(),
         duration_s: built.steps as f64 * built.step,
         lashings,
         trestle_peak_kn: peak_of(lashsim_model::SupportKind::Trestle),
         suspension_peak_kn: peak_of(lashsim_model::SupportKind::Suspension),
-        csm: csm(&scenario, &sweep.base_name, sweep.csm_method)?,
-    })
+        csm,
+    };
+    Ok((result, scenario))
 }
 
 /// Statistics over cases that differ only in their seed (irregular seas): per lashing, the

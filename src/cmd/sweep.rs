@@ -53,12 +53,11 @@ pub fn run(args: Args) -> Result<()> {
     if !args.fresh {
         for c in &sweep.cases {
             let p = cases_dir.join(format!("{}.json", c.id));
-            if let Ok(text) = std::fs::read_to_string(&p) {
-                if let Ok(r) = serde_json::from_str::<CaseResult>(&text) {
-                    if r.case == *c {
-                        results[c.index] = Some(r);
-                    }
-                }
+            if let Ok(text) = std::fs::read_to_string(&p)
+                && let Ok(r) = serde_json::from_str::<CaseResult>(&text)
+                && r.case == *c
+            {
+                results[c.index] = Some(r);
             }
         }
     }
@@ -96,8 +95,7 @@ pub fn run(args: Args) -> Result<()> {
             }
             let c = &sweep.cases[i];
             let rec = sweep.record.then(|| rec_dir.join(format!("{}.mcap", c.id)));
-            let r = lashsim::sweep::run_case(&sweep, c, rec.as_deref())?;
-            let scenario = sweep.scenario(c)?;
+            let (r, scenario) = lashsim::sweep::run_case(&sweep, c, rec.as_deref())?;
             write_atomic(&cases_dir.join(format!("{}.toml", c.id)), &scenario.to_toml())?;
             write_atomic(&cases_dir.join(format!("{}.json", c.id)), &serde_json::to_string(&r)?)?;
             bar.inc(1);
