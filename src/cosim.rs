@@ -139,7 +139,7 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
             })?;
         let live_service = live::<S, T>(node, run)?;
         let live = live_service.publisher_builder().create().map_err(|e| anyhow!("live publisher: {e:?}"))?;
-        Ok(Self { service, reliable, live, live_service: live_service, expected: 0 })
+        Ok(Self { service, reliable, live, live_service, expected: 0 })
     }
     /// Wait until `n` reliable subscribers are connected.
     ///
@@ -298,16 +298,48 @@ pub enum ShipSource {
 /// one per step from step 0, `step` apart.
 pub fn recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<Vec<ShipMotionMsg>> {
     let rec = crate::read::Recording::open(path)?;
+    let msgs = ship_samples(&rec, usize::MAX)?;
+    for w in &rec.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    check_ship_samples(path, built, &msgs, msgs.len() as u64)?;
+    Ok(msgs)
+}
+
+/// [`recorded_ship_motion`]'s checks, before any process starts, without reading the whole
+/// file when it has a summary: the count from its statistics, the spacing from its first two
+/// samples. (The ship-motion node then reads it whole and checks every sample.)
+pub fn check_recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<()> {
+    let rec = crate::read::Recording::open(path)?;
+    let count = rec
+        .indexed_channels()
+        .and_then(|ch| ch.into_iter().find(|c| crate::read::topic_index(&c.topic) == Some(0)).map(|c| c.count));
+    match count {
+        Some(n) => check_ship_samples(path, built, &ship_samples(&rec, 2)?, n),
+        None => recorded_ship_motion(path, built).map(drop),
+    }
+}
+
+/// Up to `most` of a recording's ship-motion samples, in order.
+fn ship_samples(rec: &crate::read::Recording, most: usize) -> Result<Vec<ShipMotionMsg>> {
     let mut msgs = Vec::new();
     let warnings = rec.for_each(0, u64::MAX, |m| {
         if m.index == Some(0) {
-            msgs.push(ShipMotionMsg::read_cdr(&m.data).with_context(|| format!("{}: ship motion", path.display()))?);
+            let msg =
+                ShipMotionMsg::read_cdr(&m.data).with_context(|| format!("{}: ship motion", rec.path.display()))?;
+            msgs.push(msg);
         }
-        Ok(std::ops::ControlFlow::Continue(()))
+        Ok(if msgs.len() >= most { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) })
     })?;
-    for w in warnings.iter().chain(&rec.warnings) {
-        eprintln!("warning: {}: {w}", path.display());
+    for w in &warnings {
+        eprintln!("warning: {}: {w}", rec.path.display());
     }
+    Ok(msgs)
+}
+
+/// Samples `msgs` (the first of `count`) can drive `built`: one per step from step 0, the
+/// scenario's step apart, at least as many as its run needs.
+fn check_ship_samples(path: &std::path::Path, built: &Built, msgs: &[ShipMotionMsg], count: u64) -> Result<()> {
     for (k, m) in msgs.iter().enumerate() {
         if m.step != k as u64 {
             bail!(
@@ -317,7 +349,7 @@ pub fn recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<Vec
             );
         }
     }
-    if let [a, b, ..] = &msgs[..] {
+    if let [a, b, ..] = msgs {
         let dt = b.t - a.t;
         if (dt - built.step).abs() > 1e-9 * built.step.max(1.0) {
             bail!(
@@ -327,16 +359,15 @@ pub fn recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<Vec
             );
         }
     }
-    if (msgs.len() as u64) < built.steps + 1 {
+    if count < built.steps + 1 {
         bail!(
-            "{}: the recording holds {} ship-motion samples; the scenario's run needs {} (set solver.duration_s to at most {} s)",
+            "{}: the recording holds {count} ship-motion samples; the scenario's run needs {} (set solver.duration_s to at most {} s)",
             path.display(),
-            msgs.len(),
             built.steps + 1,
-            msgs.len().saturating_sub(1) as f64 * built.step
+            count.saturating_sub(1) as f64 * built.step
         );
     }
-    Ok(msgs)
+    Ok(())
 }
 
 /// The ship-motion node: publish every sample of the scenario's motion (or the recorded

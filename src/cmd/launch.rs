@@ -129,8 +129,8 @@ pub fn run(args: Args) -> Result<()> {
         per_node[2].extend(["--realtime".into(), f.to_string()]);
     }
     if let Some(f) = &args.ship_from {
-        // Checked here, before any process starts, as the ship-motion node will check it.
-        lashsim::cosim::recorded_ship_motion(f, &built)?;
+        // Checked here, before any process starts; the ship-motion node checks every sample.
+        lashsim::cosim::check_recorded_ship_motion(f, &built)?;
         per_node[2].extend(["--replay".into(), f.display().to_string()]);
     }
 
@@ -265,20 +265,13 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
 
 /// Every lashing's peak tension against its MSL, from the recording's summary record.
 fn print_peaks(path: &Path, p: &lashsim_model::TrailerParams) -> Result<()> {
-    let bytes = lashsim::read::map(path)?;
-    let summary = mcap::Summary::read(&bytes)?.ok_or_else(|| anyhow!("{}: no summary section", path.display()))?;
-    let Some(meta) = summary
-        .metadata_indexes
-        .iter()
-        .filter_map(|i| mcap::read::metadata(&bytes, i).ok())
-        .find(|m| m.name == "lashsim.summary")
-    else {
+    let rec = lashsim::read::Recording::open(path)?;
+    let Some(meta) = rec.end_meta else {
         bail!("{}: no lashsim.summary record", path.display());
     };
     println!("{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util");
     for l in &p.lashings {
-        let peak: f64 =
-            meta.metadata.get(&format!("peak_tension_n.{}", l.id)).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
+        let peak: f64 = meta.get(&format!("peak_tension_n.{}", l.id)).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
         let util = peak / l.msl;
         println!(
             "{:<8} {:<10} {:>10.2} {:>8.1} {:>6.0}%{}",
