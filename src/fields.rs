@@ -10,6 +10,10 @@ use lashsim_model::TrailerModel;
 pub struct Labels {
     /// Lashing ids.
     pub lashings: Vec<String>,
+    /// Their sides (`port`, `starboard`), when the scenario is known.
+    pub lashing_sides: Vec<String>,
+    /// Their MSLs, N, when the scenario is known.
+    pub lashing_msl_n: Vec<f64>,
     /// Support names.
     pub supports: Vec<String>,
     /// Coordinate names with their units, e.g. `chassis_x_m`.
@@ -29,15 +33,17 @@ fn slug(s: &str) -> String {
 }
 
 impl Labels {
-    /// From a scenario's text (as recorded), falling back to `lashing_ids` and generic names.
-    pub fn new(scenario_text: Option<&str>, lashing_ids: Vec<String>) -> Self {
+    /// From the scenario a recording ran (see [`crate::read::Recording::scenario`]), falling
+    /// back to `lashing_ids` and generic names.
+    pub fn new(scenario: Option<&lashsim_scenario::Scenario>, lashing_ids: Vec<String>) -> Self {
         let mut labels = Self { lashings: lashing_ids, ..Self::default() };
-        let Some(text) = scenario_text else { return labels };
-        let Ok(scenario) = lashsim_scenario::Scenario::parse(text, "recorded scenario", &[]) else { return labels };
+        let Some(scenario) = scenario else { return labels };
         let params = scenario.trailer_params();
         if labels.lashings.is_empty() {
             labels.lashings = params.lashings.iter().map(|l| l.id.clone()).collect();
         }
+        labels.lashing_sides = params.lashings.iter().map(|l| l.side.name().to_string()).collect();
+        labels.lashing_msl_n = params.lashings.iter().map(|l| l.msl).collect();
         labels.supports = params.supports.iter().map(|s| slug(&s.name)).collect();
         if let Ok(model) = TrailerModel::new(params) {
             labels.dofs = (0..model.ndof())

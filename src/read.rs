@@ -15,7 +15,7 @@ use anyhow::{Context, Result, bail};
 use lashsim_messages::{AnyMsg, TOPICS};
 
 /// A recording mapped into memory.
-pub fn map(path: &Path) -> Result<memmap2::Mmap> {
+fn map(path: &Path) -> Result<memmap2::Mmap> {
     let f = std::fs::File::open(path).with_context(|| format!("{}: cannot open the recording", path.display()))?;
     #[allow(unsafe_code)]
     // SAFETY: the map is read-only, and lashsim never writes a file it has mapped. Another
@@ -179,6 +179,11 @@ impl Recording {
     /// The scenario text recorded in the metadata.
     pub fn scenario_text(&self) -> Option<&str> {
         self.meta.get("scenario").map(String::as_str)
+    }
+
+    /// The scenario the recorded run ran: its text with its overrides, if both parse.
+    pub fn scenario(&self) -> Option<lashsim_scenario::Scenario> {
+        lashsim_scenario::Scenario::parse(self.scenario_text()?, "recorded scenario", &self.overrides()).ok()
     }
 
     /// The `--set` overrides the recorded run applied to its scenario text.

@@ -34,7 +34,7 @@ fn read_all(bytes: &[u8], tag: &str) -> (usize, usize) {
     let (mut ok, mut refused) = (0, 0);
     if let Ok(rec) = lashsim::read::Recording::open(&path) {
         let _ = rec.indexed_channels();
-        let _ = lashsim::fields::Labels::new(rec.scenario_text(), rec.lashing_ids());
+        let _ = lashsim::fields::Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
         let _ = rec.for_each(0, u64::MAX, |m| {
             match m.decode() {
                 Some(Ok(d)) => {

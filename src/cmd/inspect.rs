@@ -54,31 +54,6 @@ fn warn(path: &Path, warnings: &[String]) {
     }
 }
 
-/// A lashing as the recorded scenario describes it.
-#[derive(Debug, Clone)]
-struct LashingDesc {
-    id: String,
-    side: String,
-    msl_n: Option<f64>,
-}
-
-fn lashings(rec: &Recording) -> Vec<LashingDesc> {
-    let parsed = rec.scenario_text().and_then(|t| lashsim_scenario::Scenario::parse(t, "recorded scenario", &[]).ok());
-    let ids = rec.lashing_ids();
-    match parsed {
-        Some(s) => s
-            .lashings
-            .iter()
-            .map(|l| LashingDesc {
-                id: l.id.clone(),
-                side: format!("{:?}", l.side).to_lowercase(),
-                msl_n: Some(l.msl_kn * 1e3),
-            })
-            .collect(),
-        None => ids.into_iter().map(|id| LashingDesc { id, side: "?".into(), msl_n: None }).collect(),
-    }
-}
-
 /// What a pass over the messages finds.
 #[derive(Debug, Default)]
 struct Scan {
@@ -182,17 +157,16 @@ pub fn info(args: InfoArgs) -> Result<()> {
     for (topic, schema, encoding, count) in &channels {
         writeln!(o, "{topic:<40} {:<44} {count:>10}", format!("{schema} / {encoding}"))?;
     }
-    let descs = lashings(&rec);
+    let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
     writeln!(o, "\n{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util")?;
     for (i, peak) in peaks.iter().enumerate() {
-        let d = descs.get(i);
-        let msl = d.and_then(|d| d.msl_n).or_else(|| implied_msl.get(i).copied().flatten());
+        let msl = labels.lashing_msl_n.get(i).copied().or_else(|| implied_msl.get(i).copied().flatten());
         let util = msl.map(|m| peak / m);
         writeln!(
             o,
             "{:<8} {:<10} {:>10.2} {:>8} {:>7}{}",
-            d.map_or(format!("#{i}"), |d| d.id.clone()),
-            d.map_or("?", |d| d.side.as_str()),
+            labels.lashings.get(i).cloned().unwrap_or_else(|| format!("#{i}")),
+            labels.lashing_sides.get(i).map_or("?", String::as_str),
             peak / 1e3,
             msl.map_or("?".into(), |m| format!("{:.1}", m / 1e3)),
             util.map_or("?".into(), |u| format!("{:.0}%", 100.0 * u)),
@@ -213,7 +187,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
     let rec = open(&args.file)?;
     std::fs::create_dir_all(&args.csv)
         .with_context(|| format!("{}: cannot create the directory", args.csv.display()))?;
-    let labels = Labels::new(rec.scenario_text(), rec.lashing_ids());
+    let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
     let mut files: [Option<(PathBuf, std::io::BufWriter<std::fs::File>)>; 4] = Default::default();
     let mut counts = [0u64; 4];
     let mut row = Vec::new();
@@ -263,8 +237,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
     let rec = open(&args.file)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create the directory", args.out.display()))?;
-    let descs = lashings(&rec);
-    let labels = Labels::new(rec.scenario_text(), rec.lashing_ids());
+    let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
     let mut roll = Vec::new();
     let mut pitch = Vec::new();
     let mut tension: Vec<Vec<(f64, f64)>> = Vec::new();
@@ -341,18 +314,16 @@ pub fn plot(args: PlotArgs) -> Result<()> {
         let panels: Vec<Panel<'_>> = tension
             .iter()
             .enumerate()
-            .map(|(i, t)| {
-                let d = descs.get(i);
-                Panel {
-                    title: format!("Lashing {} ({})", name(i), d.map_or("?", |d| d.side.as_str())),
-                    x_label: "time (s)".into(),
-                    y_label: "tension (kN)".into(),
-                    series: vec![Series { label: "tension".into(), points: t }],
-                    hlines: d
-                        .and_then(|d| d.msl_n)
-                        .map(|m| vec![(m / 1e3, format!("MSL {:.1} kN", m / 1e3))])
-                        .unwrap_or_default(),
-                }
+            .map(|(i, t)| Panel {
+                title: format!("Lashing {} ({})", name(i), labels.lashing_sides.get(i).map_or("?", String::as_str)),
+                x_label: "time (s)".into(),
+                y_label: "tension (kN)".into(),
+                series: vec![Series { label: "tension".into(), points: t }],
+                hlines: labels
+                    .lashing_msl_n
+                    .get(i)
+                    .map(|m| vec![(m / 1e3, format!("MSL {:.1} kN", m / 1e3))])
+                    .unwrap_or_default(),
             })
             .collect();
         lashsim::plot::line_panels(p, &panels)
