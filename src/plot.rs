@@ -17,6 +17,33 @@ fn register_font() {
     });
 }
 
+/// Draw into `path` with `draw(area, args...)`: SVG by the path's extension, else PNG.
+macro_rules! render {
+    ($path:expr, $size:expr, $draw:ident($($arg:expr),*)) => {{
+        register_font();
+        if $path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+            $draw(SVGBackend::new($path, $size).into_drawing_area(), $($arg),*)?;
+        } else {
+            $draw(BitMapBackend::new($path, $size).into_drawing_area(), $($arg),*)?;
+        }
+        // plotters reports some write failures only on drop; check the file is there.
+        std::fs::metadata($path).with_context(|| format!("{}: the figure was not written", $path.display()))?;
+        Ok(())
+    }};
+}
+
+/// The legend box every figure uses.
+fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+}
+
 /// One line of a panel.
 #[derive(Debug)]
 pub struct Series<'a> {
@@ -52,19 +79,7 @@ const COLOURS: [RGBColor; 6] = [
 
 /// Draw panels stacked vertically into `path` (PNG, or SVG by extension).
 pub fn line_panels(path: &Path, panels: &[Panel<'_>]) -> Result<()> {
-    register_font();
-    let height = 320 * panels.len() as u32 + 20;
-    let is_svg = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    if is_svg {
-        let root = SVGBackend::new(path, (1200, height)).into_drawing_area();
-        draw(root, panels)?;
-    } else {
-        let root = BitMapBackend::new(path, (1200, height)).into_drawing_area();
-        draw(root, panels)?;
-    }
-    // plotters reports some write failures only on drop; check the file is there.
-    std::fs::metadata(path).with_context(|| format!("{}: the figure was not written", path.display()))?;
-    Ok(())
+    render!(path, (1200, 320 * panels.len() as u32 + 20), draw(panels))
 }
 
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, panels: &[Panel<'_>]) -> Result<()>
@@ -127,13 +142,7 @@ where
                 .label(label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1)));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()
-            .map_err(e)?;
+        legend(&mut chart).map_err(e)?;
     }
     root.present().map_err(e)?;
     Ok(())
@@ -168,15 +177,7 @@ pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64)> {
 
 /// A bar chart: one bar per label, with horizontal reference lines (value, label).
 pub fn bars(path: &Path, title: &str, y_label: &str, bars: &[(String, f64)], hlines: &[(f64, String)]) -> Result<()> {
-    register_font();
-    let is_svg = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    if is_svg {
-        draw_bars(SVGBackend::new(path, (1000, 560)).into_drawing_area(), title, y_label, bars, hlines)?;
-    } else {
-        draw_bars(BitMapBackend::new(path, (1000, 560)).into_drawing_area(), title, y_label, bars, hlines)?;
-    }
-    std::fs::metadata(path).with_context(|| format!("{}: the figure was not written", path.display()))?;
-    Ok(())
+    render!(path, (1000, 560), draw_bars(title, y_label, bars, hlines))
 }
 
 fn draw_bars<DB: DrawingBackend>(
@@ -235,13 +236,7 @@ where
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
     if !hlines.is_empty() {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()
-            .map_err(e)?;
+        legend(&mut chart).map_err(e)?;
     }
     root.present().map_err(e)?;
     Ok(())
