@@ -55,12 +55,11 @@ pub fn live_runs() -> Vec<String> {
     let mut runs = Vec::new();
     let _ = ipc::Service::list(Config::global_config(), |s| {
         let name = s.static_details.name().to_string();
-        if let Some(rest) = name.strip_prefix("lashsim/") {
-            if let Some((run, topic)) = rest.split_once("/live/") {
-                if topic == ShipMotionMsg::TOPIC || topic == LashingsMsg::TOPIC {
-                    runs.push(run.to_string());
-                }
-            }
+        if let Some(rest) = name.strip_prefix("lashsim/")
+            && let Some((run, topic)) = rest.split_once("/live/")
+            && (topic == ShipMotionMsg::TOPIC || topic == LashingsMsg::TOPIC)
+        {
+            runs.push(run.to_string());
         }
         CallbackProgression::Continue
     });
@@ -88,7 +87,7 @@ fn choose_run(run: Option<String>, wait: f64) -> Result<String> {
 type Sub<T> = iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>;
 
 struct Live<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
-    _service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
+    service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
     sub: Sub<T>,
     latest: Option<T>,
     /// (wall, step) of the latest sample at the previous rate estimate.
@@ -101,7 +100,7 @@ impl<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
         let service = lashsim::cosim::live::<ipc::Service, T>(node, run)?;
         let sub = service.subscriber_builder().create().map_err(|e| anyhow!("subscribing to {}: {e:?}", T::TOPIC))?;
-        Ok(Self { _service: service, sub, latest: None, mark: None, rate: 0.0, speed: 0.0 })
+        Ok(Self { service, sub, latest: None, mark: None, rate: 0.0, speed: 0.0 })
     }
     /// Take everything waiting; the latest stays.
     fn drain(&mut self) -> Result<u64> {
@@ -128,7 +127,7 @@ impl<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Live<T> {
         }
     }
     fn publishers(&self) -> usize {
-        self._service.dynamic_config().number_of_publishers()
+        self.service.dynamic_config().number_of_publishers()
     }
 }
 
