@@ -55,6 +55,16 @@ pub struct RunInfo {
     pub git_revision: String,
 }
 
+/// The zstd level of the chunks: one of zstd's fast, negative levels. The payloads are
+/// mostly float64 samples that no level compresses much (level 1 gives 337 MB per simulated
+/// hour, this one about 7 % more), and this one costs the writer about 40 % less CPU than
+/// level 1, CPU that the run's own threads would otherwise share.
+///
+/// mcap 0.26 takes the level as a `u32` and hands it to zstd as `i32`; the `as` casts
+/// between the two keep the bits, so a negative level goes through unchanged. The test
+/// `chunks_use_the_fast_level` fails if it ever stops doing so.
+pub const ZSTD_LEVEL: i32 = -5;
+
 /// The four channels, in service order.
 pub const CHANNELS: [&str; 4] = [ShipMotionMsg::TOPIC, TrailerStateMsg::TOPIC, LashingsMsg::TOPIC, SupportsMsg::TOPIC];
 
@@ -87,7 +97,7 @@ impl<W: Write + Seek> Recorder<W> {
             .library(format!("lashsim {}", info.version))
             // Chunks close at our flush cadence, not by size.
             .chunk_size(None)
-            .compression_level(1)
+            .compression_level(ZSTD_LEVEL as u32)
             // A chunk (500 steps, about 0.7 MB) is too small for zstd's worker threads to
             // help; they only add locking. `BackgroundRecorder` gives the writer a thread.
             .compression_threads(0);
@@ -226,5 +236,71 @@ impl<W: Write + Seek> Recorder<W> {
         let mut w = self.writer.into_inner();
         w.flush()?;
         Ok(w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn info() -> RunInfo {
+        RunInfo {
+            run_id: "t".into(),
+            scenario_name: "t".into(),
+            scenario_text: String::new(),
+            lashing_ids: Vec::new(),
+            overrides: Vec::new(),
+            version: "0".into(),
+            git_revision: "0".into(),
+        }
+    }
+
+    /// The level reaches zstd as the negative level it is: each chunk of a recording is as
+    /// large as zstd makes it at [`ZSTD_LEVEL`], and clearly larger than at level 1. (A
+    /// level mangled on its way, to 0, a positive level or zstd's maximum, compresses at
+    /// least as well as level 1.)
+    #[test]
+    fn chunks_use_the_fast_level() {
+        let mut rec = Recorder::new(std::io::Cursor::new(Vec::new()), &info()).unwrap();
+        // Smooth motion with a little noise from a fixed generator, like a simulation's.
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for k in 0..4 * Recorder::<std::io::Cursor<Vec<u8>>>::FLUSH_EVERY_STEPS {
+            let t = k as f64 * 0.01;
+            let mut noise = || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 11) as f64 / (1u64 << 53) as f64 * 1e-3
+            };
+            let mut m = ShipMotionMsg { step: k, t, disp: [0.0; 6], vel: [0.0; 6], acc: [0.0; 6], wave_elevation: 0.0 };
+            for i in 0..6 {
+                m.disp[i] = (t * (0.3 + 0.1 * i as f64)).sin() + noise();
+                m.vel[i] = (t * (0.3 + 0.1 * i as f64)).cos() + noise();
+                m.acc[i] = -(t * (0.3 + 0.1 * i as f64)).sin() + noise();
+            }
+            rec.ship_motion(&m).unwrap();
+            rec.end_step(k).unwrap();
+        }
+        let file = rec.finish(true).unwrap().into_inner();
+        let mut chunks = 0;
+        for record in mcap::read::LinearReader::new(&file).unwrap() {
+            if let mcap::records::Record::Chunk { header, data } = record.unwrap() {
+                assert_eq!(header.compression, "zstd");
+                let raw = zstd::bulk::decompress(&data, header.uncompressed_size as usize).unwrap();
+                let fast = zstd::bulk::compress(&raw, ZSTD_LEVEL).unwrap().len() as f64;
+                let one = zstd::bulk::compress(&raw, 1).unwrap().len() as f64;
+                let got = data.len() as f64;
+                assert!(
+                    one < 0.95 * fast,
+                    "level 1 gives {one} bytes, level {ZSTD_LEVEL} {fast}: no difference to test"
+                );
+                assert!(
+                    (got - fast).abs() < 0.02 * fast,
+                    "chunk of {got} bytes: level {ZSTD_LEVEL} gives {fast}, level 1 {one}"
+                );
+                chunks += 1;
+            }
+        }
+        assert!(chunks >= 4, "{chunks} chunks");
     }
 }
