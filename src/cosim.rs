@@ -46,7 +46,13 @@ fn pause(node: &Node<impl Service>, d: Duration) -> bool {
 }
 
 /// Samples a reliable subscriber can hold: the slack between publisher and subscriber.
-pub const BUFFER: usize = 256;
+///
+/// About 11 ms of the trailer node's output at full speed. With that much slack a publisher
+/// whose buffer is full and a subscriber that finds it empty can both sleep for
+/// [`PAUSE_LONG`] instead of spinning and yielding: on a machine with fewer cores than busy
+/// threads, every yield hands the core to one of the other nodes and every spin takes it
+/// from them. (It costs shared memory: about 50 MB per run, most of it never touched.)
+pub const BUFFER: usize = 2048;
 /// How long a publisher waits for its subscribers to connect.
 pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(30);
 
@@ -98,16 +104,15 @@ pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
         .map_err(|e| anyhow!("service {n}: {e:?}"))
 }
 
-/// What a reliable publisher does while a subscriber's buffer is full: after a few quick
-/// retries, sleep (iceoryx2's own wait would yield in a loop and take a core from the very
-/// process it waits for); on a stop request, give up so that the node can end.
-fn backoff(info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::port::BackpressureAction {
+/// What a reliable publisher does while a subscriber's buffer is full: sleep for
+/// [`PAUSE_LONG`] at once, which lets the subscriber take a good part of its [`BUFFER`]
+/// (iceoryx2's own wait would yield in a loop and take a core from the very process it waits
+/// for); on a stop request, give up so that the node can end.
+fn backoff(_: &iceoryx2::port::BackpressureInfo) -> iceoryx2::port::BackpressureAction {
     if stopped() {
         return iceoryx2::port::BackpressureAction::DiscardDataAndFail;
     }
-    if info.retries > 8 {
-        std::thread::sleep(Duration::from_micros(200));
-    }
+    std::thread::sleep(PAUSE_LONG);
     iceoryx2::port::BackpressureAction::Retry
 }
 
@@ -204,13 +209,14 @@ pub fn connect<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
     let _ = sub.has_samples();
 }
 
-/// How long a waiting subscriber sleeps between looks, once its quick retries are spent.
-/// The trailer node waits for the ship with the short one (it sets the real-time latency);
-/// the recorder, with `BUFFER` samples of slack, with the long one, which costs fewer
-/// wake-ups.
+/// How long a waiting subscriber sleeps between looks. The trailer node waits for the ship
+/// with the short one, after spinning and yielding a while (it sets the real-time latency).
+/// The recorder waits with the long one, and sleeps at once: a run's speed is set by the
+/// trailer node, which has [`BUFFER`] samples of slack, and a recorder that spins or yields
+/// only takes a core from it.
 pub const PAUSE_SHORT: Duration = Duration::from_micros(50);
-/// See [`PAUSE_SHORT`].
-pub const PAUSE_LONG: Duration = Duration::from_micros(400);
+/// See [`PAUSE_SHORT`]; also how long a reliable publisher sleeps while a buffer is full.
+pub const PAUSE_LONG: Duration = Duration::from_millis(1);
 
 /// Receive the next sample, waiting (with a termination check) until one arrives, sleeping
 /// `idle` between looks. While it waits it calls `keep` so that the caller can keep its other
@@ -226,10 +232,11 @@ pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
         if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
             return Ok(Some(s));
         }
-        // Spin, then yield, then sleep; a short sleep keeps yielding between sleeps (it
-        // serves the real-time latency; a yield costs nothing when no one else is waiting).
+        // For a short pause: spin, then yield, then sleep, and keep yielding between sleeps
+        // (it serves the real-time latency; a yield costs nothing when no one else is
+        // waiting). For a long one: sleep at once.
         spins += 1;
-        let (spin, yields) = if idle <= PAUSE_SHORT { (64, 256) } else { (32, 48) };
+        let (spin, yields) = if idle <= PAUSE_SHORT { (64, 256) } else { (0, 0) };
         if spins < spin {
             std::hint::spin_loop();
         } else if spins < yields {
@@ -414,16 +421,149 @@ pub fn ship_motion_node<S: Service>(
     Ok(())
 }
 
+/// One step's outputs of the trailer node.
+type TrailerStep = (TrailerStateMsg, LashingsMsg, SupportsMsg);
+
+/// Steps the trailer node hands to its publishing thread at most at a time.
+const PUBLISH_BATCH: usize = 64;
+
+/// Steps on their way to the publishing thread: `items[..len]`, set in place (the slots are
+/// reused, batch after batch, so that a step costs one write of each message).
+#[derive(Debug)]
+struct StepBatch {
+    items: Vec<TrailerStep>,
+    len: usize,
+}
+
+/// The trailer node's publishers, on a thread of their own: iceoryx2's per-sample work
+/// (loaning, delivering, reclaiming returned samples) costs a third as much as the dynamics,
+/// and here it runs beside them instead of after each step. Batches go over a bounded
+/// channel, so a full buffer downstream stops the dynamics: backpressure, never loss.
+///
+/// A batch goes when it is full, or at once when the dynamics would wait for the ship (in
+/// real-time mode, every step), so that subscribers see each step as soon as it is computed.
+struct Publishing {
+    batch: Option<StepBatch>,
+    full: Option<std::sync::mpsc::SyncSender<StepBatch>>,
+    empty: std::sync::mpsc::Receiver<StepBatch>,
+    thread: Option<std::thread::JoinHandle<Result<()>>>,
+}
+
+impl Publishing {
+    /// Start the thread: it makes its own iceoryx2 node (`<node>-publish`) and the three
+    /// outlets (this returns once they exist), then waits for `subscribers` reliable
+    /// subscribers on each before it sends.
+    fn start<S: Service>(node: &Node<S>, run: &str, subscribers: usize, first: &TrailerStep) -> Result<Self> {
+        let label = format!("{}-publish", node.name().as_str());
+        let run = run.to_string();
+        let (full, batches) = std::sync::mpsc::sync_channel::<StepBatch>(4);
+        let (give_back, empty) = std::sync::mpsc::sync_channel::<StepBatch>(6);
+        let (ready_tx, ready) = std::sync::mpsc::sync_channel::<()>(1);
+        let thread = std::thread::Builder::new()
+            .name("publish".into())
+            .spawn(move || -> Result<()> {
+                let node = make_node::<S>(&label)?;
+                let mut state = Outlet::<S, TrailerStateMsg>::new(&node, &run)?;
+                let mut lashings = Outlet::<S, LashingsMsg>::new(&node, &run)?;
+                let mut supports = Outlet::<S, SupportsMsg>::new(&node, &run)?;
+                // The publishers exist (a run with this id is not live): the dynamics can
+                // subscribe to the ship while this waits for the recorder. Their first
+                // steps wait in the channel.
+                let _ = ready_tx.send(());
+                state.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+                lashings.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+                supports.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+                std::thread::sleep(SUBSCRIBER_GRACE);
+                for b in batches {
+                    for (st, la, su) in &b.items[..b.len] {
+                        state.send(st)?;
+                        lashings.send(la)?;
+                        supports.send(su)?;
+                    }
+                    let _ = give_back.try_send(b);
+                }
+                state.wait_until_drained(&node);
+                lashings.wait_until_drained(&node);
+                supports.wait_until_drained(&node);
+                Ok(())
+            })
+            .context("starting the trailer node's publishing thread")?;
+        let mut p = Self {
+            batch: Some(StepBatch { items: vec![*first; PUBLISH_BATCH], len: 0 }),
+            full: Some(full),
+            empty,
+            thread: Some(thread),
+        };
+        if ready.recv().is_err() {
+            // The thread ended before its subscribers came: its error says why.
+            p.full = None;
+            p.join()?;
+            bail!("the publishing thread stopped before its publishers existed");
+        }
+        Ok(p)
+    }
+
+    /// The next step's slot.
+    fn slot(&mut self) -> &mut TrailerStep {
+        let b = self.batch.as_mut().expect("a batch between sends");
+        &mut b.items[b.len]
+    }
+
+    /// The slot from [`Publishing::slot`] is set: queue it, and send the batch if it is full.
+    fn commit(&mut self) -> Result<()> {
+        let b = self.batch.as_mut().expect("a batch between sends");
+        b.len += 1;
+        if b.len == PUBLISH_BATCH { self.flush() } else { Ok(()) }
+    }
+
+    /// Send what is queued.
+    fn flush(&mut self) -> Result<()> {
+        if self.batch.as_ref().is_none_or(|b| b.len == 0) {
+            return Ok(());
+        }
+        let b = self.batch.take().expect("a batch between sends");
+        let next = match self.empty.try_recv() {
+            Ok(mut e) => {
+                e.len = 0;
+                e
+            }
+            Err(_) => StepBatch { items: b.items.clone(), len: 0 },
+        };
+        self.batch = Some(next);
+        let sent = self.full.as_ref().is_some_and(|tx| tx.send(b).is_ok());
+        if sent {
+            Ok(())
+        } else {
+            // The thread stopped: its error says why.
+            self.full = None;
+            self.join()?;
+            bail!("the publishing thread stopped")
+        }
+    }
+
+    fn join(&mut self) -> Result<()> {
+        match self.thread.take().map(|t| t.join()) {
+            Some(Ok(r)) => r,
+            Some(Err(_)) => Err(anyhow!("the publishing thread panicked")),
+            None => Ok(()),
+        }
+    }
+
+    /// Send what is queued, and wait until the subscribers have taken everything.
+    fn finish(mut self) -> Result<()> {
+        self.flush()?;
+        self.full = None;
+        self.join()
+    }
+}
+
 /// The trailer-dynamics node: integrate the trailer between consecutive ship samples and
-/// publish its state, lashings and supports every step.
+/// publish its state, lashings and supports every step (see [`Publishing`]).
 pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscribers: usize) -> Result<()> {
-    let mut state = Outlet::<S, TrailerStateMsg>::new(node, run)?;
-    let mut lashings = Outlet::<S, LashingsMsg>::new(node, run)?;
-    let mut supports = Outlet::<S, SupportsMsg>::new(node, run)?;
-    state.wait_for_subscribers_quietly(node, subscribers, "the recorder")?;
-    lashings.wait_for_subscribers_quietly(node, subscribers, "the recorder")?;
-    supports.wait_for_subscribers_quietly(node, subscribers, "the recorder")?;
-    std::thread::sleep(SUBSCRIBER_GRACE);
+    let mut sim = Simulator::new(built.model.clone());
+    let mut out = Outputs::new(&built.model);
+    let first = (TrailerStateMsg::new(0, sim.state()), LashingsMsg::new(0, &out), SupportsMsg::new(0, &out));
+    let mut publishing = Publishing::start(node, run, subscribers, &first)?;
     // Subscribe to the ship's motion only now, and poll at once: the ship-motion node waits
     // for this subscription, so nothing queues for a subscriber that is not yet connected.
     let ship = reliable::<S, ShipMotionMsg>(node, run)?;
@@ -433,14 +573,18 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
         .create()
         .map_err(|e| anyhow!("subscribing to ship motion: {e:?}"))?;
     connect(&sub);
-    let mut sim = Simulator::new(built.model.clone());
-    let mut out = Outputs::new(&built.model);
     let mut prev: Option<ShipMotionMsg> = None;
     let mut timing = Timing::new("TRAILER");
-    let (mut state_msg, mut lashings_msg, mut supports_msg) =
-        (TrailerStateMsg::new(0, sim.state()), LashingsMsg::new(0, &out), SupportsMsg::new(0, &out));
     for k in 0..=built.steps {
-        let Some(m) = receive(node, &sub, PAUSE_SHORT, &|| ())? else { bail!("interrupted at step {k}") };
+        let m = match sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
+            Some(m) => m,
+            None => {
+                // About to wait for the ship: let the subscribers have what is computed.
+                publishing.flush()?;
+                let Some(m) = receive(node, &sub, PAUSE_SHORT, &|| ())? else { bail!("interrupted at step {k}") };
+                m
+            }
+        };
         timing.mark(k);
         if m.step != k {
             bail!("ship-motion sample {} arrived where {k} was due", m.step);
@@ -451,19 +595,18 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
             sim.advance(&p.motion(), &next, built.substeps)?;
         }
         sim.outputs(&next, &mut out);
-        state_msg.set(k, sim.state());
-        lashings_msg.set(k, &out);
-        supports_msg.set(k, &out);
-        state.send(&state_msg)?;
-        lashings.send(&lashings_msg)?;
-        supports.send(&supports_msg)?;
+        let slot = publishing.slot();
+        slot.0.set(k, sim.state());
+        slot.1.set(k, &out);
+        slot.2.set(k, &out);
+        publishing.commit()?;
         prev = Some(m);
+        if stopped() {
+            bail!("interrupted at step {k}");
+        }
     }
     drop(sub);
-    state.wait_until_drained(node);
-    lashings.wait_until_drained(node);
-    supports.wait_until_drained(node);
-    Ok(())
+    publishing.finish()
 }
 
 /// The recorder node's loop: receive every channel's sample of each step in order and hand

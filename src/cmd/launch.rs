@@ -204,9 +204,9 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                 bar_err.suspend(|| eprintln!("[{name}] {line}"));
             }
         });
+        // No pause between starts: each publisher waits for its subscribers (the ship-motion
+        // node for the trailer node and the recorder, the trailer node for the recorder).
         children.push(child);
-        // The recorder and the trailer node subscribe before the ship-motion node publishes.
-        tokio::time::sleep(Duration::from_millis(20)).await;
     }
     let pids: Vec<u32> = children.iter().map(|c| c.id().unwrap_or(0)).collect();
     let mut done = [false; 3];

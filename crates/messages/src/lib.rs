@@ -199,8 +199,7 @@ impl Schema for TrailerStateMsg {
         let n = self.n_dof as usize;
         w.seq_f64(&self.q[..n]);
         w.seq_f64(&self.v[..n]);
-        let flat: Vec<f64> = self.anchors[..self.n_anchors as usize].iter().flatten().copied().collect();
-        w.seq_f64(&flat);
+        w.seq_f64(self.anchors[..self.n_anchors as usize].as_flattened());
     }
     fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
         let mut r = CdrReader::new(bytes)?;
