@@ -7,7 +7,8 @@
 //! - (b) `lashsim simulate --out`: one process, with recording;
 //! - (c) `lashsim simulate`: one process, no output;
 //!
-//! and reports the ratios a/b and b/c and the recording's size per simulated hour. Then, in
+//! in rounds, and reports each run's wall and CPU seconds, the medians of the rounds' ratios
+//! a/b and b/c, and the recording's size per simulated hour. Then, in
 //! real-time mode, the one-way latency from the ship-motion node's publish to the trailer
 //! node's receive (p50, p99), beside iceoryx2's own publish–subscribe latency between two
 //! processes of this machine (a busy-polling subscriber on the same payload), both timed on
@@ -22,11 +23,27 @@ fn exe() -> std::path::PathBuf {
     me.parent().unwrap().parent().unwrap().join("lashsim")
 }
 
-fn time(args: &[&str]) -> f64 {
+/// CPU seconds (user + system) of this process's children that have ended, their own
+/// children included (launch waits for its nodes).
+fn children_cpu() -> f64 {
+    // SAFETY: getrusage writes the struct it is given and nothing else.
+    #[allow(unsafe_code)]
+    let u = unsafe {
+        let mut u: libc::rusage = std::mem::zeroed();
+        libc::getrusage(libc::RUSAGE_CHILDREN, &mut u);
+        u
+    };
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(u.ru_utime) + s(u.ru_stime)
+}
+
+/// Wall and CPU seconds of one run of lashsim.
+fn time(args: &[&str]) -> (f64, f64) {
+    let cpu = children_cpu();
     let t = Instant::now();
     let out = Command::new(exe()).args(args).output().expect("run lashsim");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    t.elapsed().as_secs_f64()
+    (t.elapsed().as_secs_f64(), children_cpu() - cpu)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -79,20 +96,54 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     let (fa, fb) = (dir.join("a.mcap"), dir.join("b.mcap"));
     let hour = "solver.duration_s=3600";
-    let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
-    for i in 0..3 {
+    // Rounds of (a), (b), (c) back to back: the host's load drifts over minutes, so each
+    // round's ratios compare runs made under the same load, and their medians are given.
+    const ROUNDS: usize = 5;
+    let mut rounds = Vec::new();
+    for i in 0..ROUNDS {
         let run = format!("bench{}-{i}", std::process::id());
-        a.push(time(&["launch", "--run", &run, "--set", hour, "--out", fa.to_str().unwrap()]));
-        b.push(time(&["simulate", "--set", hour, "--out", fb.to_str().unwrap()]));
-        c.push(time(&["simulate", "--set", hour]));
+        let a = time(&["launch", "--run", &run, "--set", hour, "--out", fa.to_str().unwrap()]);
+        let b = time(&["simulate", "--set", hour, "--out", fb.to_str().unwrap()]);
+        let c = time(&["simulate", "--set", hour]);
+        rounds.push((a, b, c));
     }
-    let (a, b, c) = (median(a), median(b), median(c));
+    let col = |f: &dyn Fn(&((f64, f64), (f64, f64), (f64, f64))) -> f64| median(rounds.iter().map(f).collect());
     let size = std::fs::metadata(&fa).unwrap().len() as f64 / 1e6;
-    println!("one simulated hour of the default scenario (0.01 s step, 360 000 steps), median of 3:");
-    println!("  (a) launch, 3 processes over iceoryx2, recording   {a:7.2} s");
-    println!("  (b) simulate --out, one process, recording         {b:7.2} s");
-    println!("  (c) simulate, one process, no output               {c:7.2} s");
-    println!("  a/b = {:.2}   b/c = {:.2}", a / b, b / c);
+    println!("one simulated hour of the default scenario (0.01 s step, 360 000 steps), {ROUNDS} rounds:");
+    println!("  round    (a) wall  cpu     (b) wall  cpu     (c) wall  cpu     a/b    b/c");
+    for (i, (a, b, c)) in rounds.iter().enumerate() {
+        println!(
+            "  {i}       {:7.2} {:5.2}     {:7.2} {:5.2}     {:7.2} {:5.2}    {:5.2}  {:5.2}",
+            a.0,
+            a.1,
+            b.0,
+            b.1,
+            c.0,
+            c.1,
+            a.0 / b.0,
+            b.0 / c.0
+        );
+    }
+    println!(
+        "  (a) launch, 3 processes over iceoryx2, recording   {:7.2} s wall, {:5.2} s CPU",
+        col(&|r| r.0.0),
+        col(&|r| r.0.1)
+    );
+    println!(
+        "  (b) simulate --out, one process, recording         {:7.2} s wall, {:5.2} s CPU",
+        col(&|r| r.1.0),
+        col(&|r| r.1.1)
+    );
+    println!(
+        "  (c) simulate, one process, no output               {:7.2} s wall, {:5.2} s CPU",
+        col(&|r| r.2.0),
+        col(&|r| r.2.1)
+    );
+    println!(
+        "  median of the rounds' ratios: a/b = {:.2}   b/c = {:.2}   (goals 1.2 and 1.3)",
+        col(&|r| r.0.0 / r.1.0),
+        col(&|r| r.1.0 / r.2.0)
+    );
     println!("  recording: {size:.0} MB per simulated hour ({:.0} bytes per step, 4 channels)", size * 1e6 / 360_001.0);
 
     // Real-time latency of the co-simulation: 30 s at real time, 3001 samples.
