@@ -57,8 +57,9 @@ pub struct RunInfo {
 
 /// The zstd level of the chunks: one of zstd's fast, negative levels. The payloads are
 /// mostly float64 samples that no level compresses much (level 1 gives 337 MB per simulated
-/// hour, this one about 7 % more), and this one costs the writer about 40 % less CPU than
-/// level 1, CPU that the run's own threads would otherwise share.
+/// hour, this one 359 MB), and this one costs the writer about half the CPU of level 1
+/// (`cargo bench --bench recording`: 1.04 s against 1.95 s per simulated hour), CPU that the
+/// run's own threads would otherwise share.
 ///
 /// mcap 0.26 takes the level as a `u32` and hands it to zstd as `i32`; the `as` casts
 /// between the two keep the bits, so a negative level goes through unchanged. The test
@@ -91,13 +92,18 @@ impl<W: Write + Seek> Recorder<W> {
 
     /// Start a recording: header, metadata, the scenario attachment, schemas and channels.
     pub fn new(w: W, info: &RunInfo) -> Result<Self, RecordingError> {
+        Self::with_zstd_level(w, info, ZSTD_LEVEL)
+    }
+
+    /// [`Recorder::new`] with another zstd level (`benches/recording.rs` compares them).
+    pub fn with_zstd_level(w: W, info: &RunInfo, level: i32) -> Result<Self, RecordingError> {
         let options = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .profile("ros2")
             .library(format!("lashsim {}", info.version))
             // Chunks close at our flush cadence, not by size.
             .chunk_size(None)
-            .compression_level(ZSTD_LEVEL as u32)
+            .compression_level(level as u32)
             // A chunk (500 steps, about 0.7 MB) is too small for zstd's worker threads to
             // help; they only add locking. `BackgroundRecorder` gives the writer a thread.
             .compression_threads(0);

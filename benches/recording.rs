@@ -1,0 +1,90 @@
+//! Benchmark of the recording writer: prints its figures, the zstd levels side by side.
+//!
+//! `cargo bench --bench recording` writes one simulated hour of the default scenario (the
+//! payloads of `recordings/paper-sample.mcap`, 45 s, written 80 times over with their steps
+//! and times moved on) through [`lashsim_recording::Recorder`] to a file, at zstd level 1
+//! and at the fast levels, in alternated rounds. It prints the writer's CPU seconds (this
+//! thread's, from getrusage) and the file's size per simulated hour, for each level.
+
+use std::time::Instant;
+
+use lashsim_recording::{Recorder, RunInfo, ZSTD_LEVEL};
+
+/// CPU seconds (user + system) of the calling thread so far.
+fn thread_cpu() -> f64 {
+    // SAFETY: getrusage writes the struct it is given and nothing else.
+    #[allow(unsafe_code)]
+    let u = unsafe {
+        let mut u: libc::rusage = std::mem::zeroed();
+        libc::getrusage(libc::RUSAGE_THREAD, &mut u);
+        u
+    };
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(u.ru_utime) + s(u.ru_stime)
+}
+
+fn main() {
+    let sample = concat!(env!("CARGO_MANIFEST_DIR"), "/recordings/paper-sample.mcap");
+    let rec = lashsim::read::Recording::open(std::path::Path::new(sample)).expect("the sample recording");
+    let mut msgs: Vec<(usize, u64, f64, Vec<u8>)> = Vec::new();
+    rec.for_each(0, u64::MAX, |m| {
+        msgs.push((m.index.expect("lashsim's channels"), m.sequence as u64, m.log_time as f64 * 1e-9, m.data));
+        Ok(std::ops::ControlFlow::Continue(()))
+    })
+    .expect("reading the sample");
+    let steps_per_pass = msgs.len() as u64 / 4;
+    const PASSES: u64 = 80;
+    let info = RunInfo {
+        run_id: "bench".into(),
+        scenario_name: "paper".into(),
+        scenario_text: String::new(),
+        lashing_ids: Vec::new(),
+        overrides: Vec::new(),
+        version: "bench".into(),
+        git_revision: "bench".into(),
+    };
+    let path = std::env::temp_dir().join(format!("lashsim-bench-recording-{}.mcap", std::process::id()));
+    let levels = [1, ZSTD_LEVEL, -10];
+    let mut cpu = vec![Vec::new(); levels.len()];
+    let mut wall = vec![Vec::new(); levels.len()];
+    let mut size = vec![0.0; levels.len()];
+    for _round in 0..3 {
+        for (i, &level) in levels.iter().enumerate() {
+            let file = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(&path).unwrap());
+            let (c0, t0) = (thread_cpu(), Instant::now());
+            let mut r = Recorder::with_zstd_level(file, &info, level).unwrap();
+            for pass in 0..PASSES {
+                let (dk, dt) = (pass * steps_per_pass, pass as f64 * steps_per_pass as f64 * 0.01);
+                for (channel, step, t, data) in &msgs {
+                    r.write_encoded(*channel, step + dk, t + dt, data).unwrap();
+                    if *channel == 3 {
+                        r.end_step(step + dk).unwrap();
+                    }
+                }
+            }
+            drop(r.finish(true).unwrap());
+            cpu[i].push(thread_cpu() - c0);
+            wall[i].push(t0.elapsed().as_secs_f64());
+            let hours = (PASSES * steps_per_pass) as f64 * 0.01 / 3600.0;
+            size[i] = std::fs::metadata(&path).unwrap().len() as f64 / 1e6 / hours;
+        }
+    }
+    let _ = std::fs::remove_file(&path);
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    println!(
+        "recording writer, one simulated hour ({} messages), median of 3 alternated rounds:",
+        msgs.len() as u64 * PASSES
+    );
+    for (i, level) in levels.iter().enumerate() {
+        let mark = if *level == ZSTD_LEVEL { "  (lashsim's level)" } else { "" };
+        println!(
+            "  zstd level {level:>3}: {:5.2} s CPU, {:5.2} s wall, {:4.0} MB per simulated hour{mark}",
+            median(&mut cpu[i]),
+            median(&mut wall[i]),
+            size[i]
+        );
+    }
+}
