@@ -26,15 +26,7 @@ fn exe() -> std::path::PathBuf {
 /// CPU seconds (user + system) of this process's children that have ended, their own
 /// children included (launch waits for its nodes).
 fn children_cpu() -> f64 {
-    // SAFETY: getrusage writes the struct it is given and nothing else.
-    #[allow(unsafe_code)]
-    let u = unsafe {
-        let mut u: libc::rusage = std::mem::zeroed();
-        libc::getrusage(libc::RUSAGE_CHILDREN, &mut u);
-        u
-    };
-    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    s(u.ru_utime) + s(u.ru_stime)
+    lashsim::cosim::cpu_seconds(libc::RUSAGE_CHILDREN)
 }
 
 /// Wall and CPU seconds of one run of lashsim.

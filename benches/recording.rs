@@ -12,15 +12,7 @@ use lashsim_recording::{Recorder, RunInfo, ZSTD_LEVEL};
 
 /// CPU seconds (user + system) of the calling thread so far.
 fn thread_cpu() -> f64 {
-    // SAFETY: getrusage writes the struct it is given and nothing else.
-    #[allow(unsafe_code)]
-    let u = unsafe {
-        let mut u: libc::rusage = std::mem::zeroed();
-        libc::getrusage(libc::RUSAGE_THREAD, &mut u);
-        u
-    };
-    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    s(u.ru_utime) + s(u.ru_stime)
+    lashsim::cosim::cpu_seconds(libc::RUSAGE_THREAD)
 }
 
 fn main() {

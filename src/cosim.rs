@@ -281,6 +281,21 @@ impl Drop for Timing {
     }
 }
 
+/// CPU seconds (user + system) from getrusage: `libc::RUSAGE_THREAD` for the calling thread,
+/// `libc::RUSAGE_CHILDREN` for the ended children that were waited for (and theirs). For the
+/// benchmarks.
+pub fn cpu_seconds(who: libc::c_int) -> f64 {
+    #[allow(unsafe_code)]
+    // SAFETY: getrusage writes the struct it is given and nothing else.
+    let u = unsafe {
+        let mut u: libc::rusage = std::mem::zeroed();
+        libc::getrusage(who, &mut u);
+        u
+    };
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(u.ru_utime) + s(u.ru_stime)
+}
+
 /// CLOCK_MONOTONIC in ns: one clock for every process on the machine.
 pub fn monotonic_ns() -> u64 {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
