@@ -459,9 +459,7 @@ struct StepBatch {
 /// real-time mode, every step), so that subscribers see each step as soon as it is computed.
 struct Publishing {
     batch: Option<StepBatch>,
-    full: Option<std::sync::mpsc::SyncSender<StepBatch>>,
-    empty: std::sync::mpsc::Receiver<StepBatch>,
-    thread: Option<std::thread::JoinHandle<Result<()>>>,
+    thread: crate::handoff::Handoff<StepBatch, ()>,
 }
 
 impl Publishing {
@@ -471,51 +469,39 @@ impl Publishing {
     fn start<S: Service>(node: &Node<S>, run: &str, subscribers: usize, first: &TrailerStep) -> Result<Self> {
         let label = format!("{}-publish", node.name().as_str());
         let run = run.to_string();
-        let (full, batches) = std::sync::mpsc::sync_channel::<StepBatch>(4);
-        let (give_back, empty) = std::sync::mpsc::sync_channel::<StepBatch>(6);
         let (ready_tx, ready) = std::sync::mpsc::sync_channel::<()>(1);
-        let thread = std::thread::Builder::new()
-            .name("publish".into())
-            .spawn(move || -> Result<()> {
-                let node = make_node::<S>(&label)?;
-                let mut state = Outlet::<S, TrailerStateMsg>::new(&node, &run)?;
-                let mut lashings = Outlet::<S, LashingsMsg>::new(&node, &run)?;
-                let mut supports = Outlet::<S, SupportsMsg>::new(&node, &run)?;
-                // The publishers exist (a run with this id is not live): the dynamics can
-                // subscribe to the ship while this waits for the recorder. Their first
-                // steps wait in the channel.
-                let _ = ready_tx.send(());
-                state.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
-                lashings.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
-                supports.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
-                std::thread::sleep(SUBSCRIBER_GRACE);
-                for b in batches {
-                    for (st, la, su) in &b.items[..b.len] {
-                        state.send(st)?;
-                        lashings.send(la)?;
-                        supports.send(su)?;
-                    }
-                    let _ = give_back.try_send(b);
+        let thread = crate::handoff::Handoff::<StepBatch, ()>::spawn("publish", 4, move |batches, give_back| {
+            let node = make_node::<S>(&label)?;
+            let mut state = Outlet::<S, TrailerStateMsg>::new(&node, &run)?;
+            let mut lashings = Outlet::<S, LashingsMsg>::new(&node, &run)?;
+            let mut supports = Outlet::<S, SupportsMsg>::new(&node, &run)?;
+            // The publishers exist (a run with this id is not live): the dynamics can
+            // subscribe to the ship while this waits for the recorder. Their first steps wait
+            // in the channel.
+            let _ = ready_tx.send(());
+            state.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+            lashings.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+            supports.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+            std::thread::sleep(SUBSCRIBER_GRACE);
+            for b in batches {
+                for (st, la, su) in &b.items[..b.len] {
+                    state.send(st)?;
+                    lashings.send(la)?;
+                    supports.send(su)?;
                 }
-                state.wait_until_drained(&node);
-                lashings.wait_until_drained(&node);
-                supports.wait_until_drained(&node);
-                Ok(())
-            })
-            .context("starting the trailer node's publishing thread")?;
-        let mut p = Self {
-            batch: Some(StepBatch { items: vec![*first; PUBLISH_BATCH], len: 0 }),
-            full: Some(full),
-            empty,
-            thread: Some(thread),
-        };
+                let _ = give_back.try_send(b);
+            }
+            state.wait_until_drained(&node);
+            lashings.wait_until_drained(&node);
+            supports.wait_until_drained(&node);
+            Ok(())
+        })?;
         if ready.recv().is_err() {
-            // The thread ended before its subscribers came: its error says why.
-            p.full = None;
-            p.join()?;
+            // The thread ended before its publishers existed: its error says why.
+            thread.finish()?;
             bail!("the publishing thread stopped before its publishers existed");
         }
-        Ok(p)
+        Ok(Self { batch: Some(StepBatch { items: vec![*first; PUBLISH_BATCH], len: 0 }), thread })
     }
 
     /// The next step's slot.
@@ -537,38 +523,21 @@ impl Publishing {
             return Ok(());
         }
         let b = self.batch.take().expect("a batch between sends");
-        let next = match self.empty.try_recv() {
-            Ok(mut e) => {
+        let next = match self.thread.recycled() {
+            Some(mut e) => {
                 e.len = 0;
                 e
             }
-            Err(_) => StepBatch { items: b.items.clone(), len: 0 },
+            None => StepBatch { items: b.items.clone(), len: 0 },
         };
         self.batch = Some(next);
-        let sent = self.full.as_ref().is_some_and(|tx| tx.send(b).is_ok());
-        if sent {
-            Ok(())
-        } else {
-            // The thread stopped: its error says why.
-            self.full = None;
-            self.join()?;
-            bail!("the publishing thread stopped")
-        }
-    }
-
-    fn join(&mut self) -> Result<()> {
-        match self.thread.take().map(|t| t.join()) {
-            Some(Ok(r)) => r,
-            Some(Err(_)) => Err(anyhow!("the publishing thread panicked")),
-            None => Ok(()),
-        }
+        self.thread.send(b)
     }
 
     /// Send what is queued, and wait until the subscribers have taken everything.
     fn finish(mut self) -> Result<()> {
         self.flush()?;
-        self.full = None;
-        self.join()
+        self.thread.finish()
     }
 }
 

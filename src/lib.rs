@@ -7,6 +7,7 @@
 
 pub mod cosim;
 pub mod fields;
+mod handoff;
 pub mod node_cli;
 pub mod plot;
 pub mod read;

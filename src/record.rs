@@ -3,15 +3,15 @@
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
-use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
-use std::thread::JoinHandle;
 
 use anyhow::{Context, Result};
 use lashsim_messages::{CdrWriter, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
-use lashsim_recording::{Recorder, RecordingError, RunInfo};
+use lashsim_recording::{Recorder, RunInfo};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::ShipMotion;
+
+use crate::handoff::Handoff;
 
 /// lashsim's version and git revision, for recordings.
 pub fn version() -> (String, String) {
@@ -81,9 +81,7 @@ pub struct BackgroundRecorder {
     batch: Batch,
     cdr: CdrWriter,
     messages: Option<Box<(TrailerStateMsg, LashingsMsg, SupportsMsg)>>,
-    full: Option<SyncSender<Batch>>,
-    empty: Receiver<Batch>,
-    thread: Option<JoinHandle<Result<Recorder<BufWriter<File>>, RecordingError>>>,
+    writer: Handoff<Batch, Recorder<BufWriter<File>>>,
 }
 
 impl std::fmt::Debug for BackgroundRecorder {
@@ -94,39 +92,27 @@ impl std::fmt::Debug for BackgroundRecorder {
 
 impl BackgroundRecorder {
     /// Start the writer thread.
-    pub fn spawn(mut rec: Recorder<BufWriter<File>>) -> Self {
-        let (full, batches) = sync_channel::<Batch>(4);
-        let (give_back, empty) = sync_channel::<Batch>(6);
-        let thread = std::thread::Builder::new()
-            .name("recorder".into())
-            .spawn(move || {
-                lower_priority();
-                for mut batch in batches {
-                    let mut start = 0;
-                    for &(step, t, ends) in &batch.steps {
-                        for (channel, end) in ends.into_iter().enumerate() {
-                            rec.write_encoded(channel, step, t, &batch.bytes[start..end])?;
-                            start = end;
-                        }
-                        rec.end_step(step)?;
+    pub fn spawn(mut rec: Recorder<BufWriter<File>>) -> Result<Self> {
+        let writer = Handoff::<Batch, _>::spawn("recorder", 4, move |batches, give_back| {
+            lower_priority();
+            for mut batch in batches {
+                let mut start = 0;
+                for &(step, t, ends) in &batch.steps {
+                    for (channel, end) in ends.into_iter().enumerate() {
+                        rec.write_encoded(channel, step, t, &batch.bytes[start..end])?;
+                        start = end;
                     }
-                    rec.note_peaks(batch.peaks.iter().copied());
-                    batch.bytes.clear();
-                    batch.steps.clear();
-                    batch.peaks.clear();
-                    let _ = give_back.try_send(batch);
+                    rec.end_step(step)?;
                 }
-                Ok(rec)
-            })
-            .expect("spawning the recorder thread");
-        Self {
-            batch: Batch::default(),
-            cdr: CdrWriter::new(),
-            messages: None,
-            full: Some(full),
-            empty,
-            thread: Some(thread),
-        }
+                rec.note_peaks(batch.peaks.iter().copied());
+                batch.bytes.clear();
+                batch.steps.clear();
+                batch.peaks.clear();
+                let _ = give_back.try_send(batch);
+            }
+            Ok(rec)
+        })?;
+        Ok(Self { batch: Batch::default(), cdr: CdrWriter::new(), messages: None, writer })
     }
 
     /// Queue step `k` of an in-process run.
@@ -169,25 +155,9 @@ impl BackgroundRecorder {
     }
 
     fn send(&mut self) -> Result<()> {
-        let next = self.empty.try_recv().unwrap_or_default();
+        let next = self.writer.recycled().unwrap_or_default();
         let batch = std::mem::replace(&mut self.batch, next);
-        let sent = self.full.as_ref().is_some_and(|tx| tx.send(batch).is_ok());
-        if sent {
-            Ok(())
-        } else {
-            // The writer stopped: its error says why.
-            self.join().map(|_| ())
-        }
-    }
-
-    fn join(&mut self) -> Result<Recorder<BufWriter<File>>> {
-        self.full = None;
-        match self.thread.take().map(|t| t.join()) {
-            Some(Ok(Ok(rec))) => Ok(rec),
-            Some(Ok(Err(e))) => Err(e.into()),
-            Some(Err(_)) => Err(anyhow::anyhow!("the recorder thread panicked")),
-            None => Err(anyhow::anyhow!("the recorder already stopped")),
-        }
+        self.writer.send(batch)
     }
 
     /// Write what is queued, the summary and the MCAP summary section.
@@ -195,7 +165,7 @@ impl BackgroundRecorder {
         if !self.batch.steps.is_empty() {
             self.send()?;
         }
-        self.join()?.finish(completed)?;
+        self.writer.finish()?.finish(completed)?;
         Ok(())
     }
 }

@@ -451,7 +451,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
             Some(crate::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(
                 crate::record::create(path)?,
                 &info,
-            )?))
+            )?)?)
         }
         None => None,
     };

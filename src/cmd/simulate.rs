@@ -52,7 +52,7 @@ pub fn run(args: Args) -> Result<()> {
             if args.reproducible {
                 info.git_revision = "not recorded (--reproducible)".into();
             }
-            Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?))
+            Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?)?)
         }
         None => None,
     };

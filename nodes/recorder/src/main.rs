@@ -26,7 +26,7 @@ fn main() -> std::process::ExitCode {
         let w = lashsim::record::create(&a.out)?;
         let info =
             lashsim::record::run_info(&loaded.built, &a.common.run, &loaded.scenario.name, &loaded.text, &a.common.set);
-        let mut rec = lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?);
+        let mut rec = lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?)?;
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-recorder")?;
         let decimation = loaded.scenario.output.decimation as u64;
         let steps = loaded.built.steps;
