@@ -37,9 +37,7 @@ impl NodeArgs {
     pub fn load(&self) -> Result<Loaded> {
         let (scenario, file, text) = load_scenario(self.scenario.as_deref(), &self.set)?;
         let built = scenario.build(&file)?;
-        let p = built.model.params();
-        lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
-            .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        crate::record::check_capacity(&built).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         Ok(Loaded { scenario, file, text, built })
     }
 }

@@ -18,6 +18,14 @@ pub fn version() -> (String, String) {
     (env!("CARGO_PKG_VERSION").to_string(), env!("LASHSIM_GIT_REVISION").to_string())
 }
 
+/// Checks that `built` fits the messages' fixed capacities (lashings, supports, coordinates),
+/// which every recording and every co-simulation needs: the payloads would otherwise drop
+/// what does not fit.
+pub fn check_capacity(built: &Built) -> Result<(), String> {
+    let p = built.model.params();
+    lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
+}
+
 /// What a recording of `built` says about its run.
 pub fn run_info(
     built: &Built,

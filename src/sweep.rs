@@ -297,12 +297,16 @@ impl Sweep {
             axis_names,
             cases,
         };
-        // A value the scenario refuses, or a model it cannot build, is an error now, not in
-        // the middle of the sweep.
+        // A value the scenario refuses, a model it cannot build, or (when recording) a model
+        // the messages cannot carry, is an error now, not in the middle of the sweep.
         for c in &sweep.cases {
             sweep
                 .scenario(c)
                 .and_then(|s| Ok(s.build(&sweep.base_name)?))
+                .and_then(|b| match sweep.record {
+                    true => crate::record::check_capacity(&b).map_err(|e| anyhow!("record = true: {e}")),
+                    false => Ok(()),
+                })
                 .map_err(|e| anyhow!("{f}: case {} ({}): {e:#}", c.index, c.describe()))?;
         }
         Ok(sweep)
@@ -445,6 +449,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     let mut supports = vec![0.0f64; p.supports.len()];
     let mut recorder = match record {
         Some(path) => {
+            crate::record::check_capacity(&built).map_err(|e| anyhow!("case {}: {e}", case.id))?;
             // The case's own scenario: its overrides (one of them the sweep's own
             // `lashings_per_side`) are already applied.
             let info = crate::record::run_info(&built, &case.id, &scenario.name, &scenario.to_toml(), &[]);

@@ -281,3 +281,64 @@ fn the_number_of_lashings_and_their_stiffness_are_axes_and_cases_can_be_recorded
         assert!(String::from_utf8_lossy(&info.stdout).contains("20001"), "{}", String::from_utf8_lossy(&info.stdout));
     }
 }
+
+/// The paper's scenario with 26 more lashings (34 in all): more than the messages carry.
+fn too_many_lashings() -> PathBuf {
+    let text = lashsim_scenario::PAPER_SCENARIO;
+    let start = text.find("[[lashings]]").unwrap();
+    let end = text[start + 1..].find("[[lashings]]").unwrap() + start + 1;
+    let block = &text[start..end];
+    let mut big = text.to_string();
+    for i in 0..26 {
+        big += &format!("\n{}", block.replace("id = \"L1\"", &format!("id = \"X{i}\"")));
+    }
+    let p = tmp("big.toml");
+    std::fs::write(&p, big).unwrap();
+    p
+}
+
+#[test]
+fn a_model_the_messages_cannot_carry_is_refused_before_anything_runs_or_records() {
+    let _g = serial();
+    let big = too_many_lashings();
+    let sweep = |record: bool| {
+        let p = tmp(&format!("big-sweep-{record}.toml"));
+        let text = format!(
+            "base = \"big.toml\"\nrecord = {record}\nset = [\"solver.duration_s=0.5\"]\n\
+             [[axis]]\nfield = \"motion.regular-wave.period_s\"\nvalues = [10.0, 12.0]\n"
+        );
+        std::fs::write(&p, text).unwrap();
+        let out = tmp(&format!("big-sweep-{record}"));
+        let o = lashsim().arg("sweep").arg(&p).arg("--out").arg(&out).output().unwrap();
+        (p, out, o)
+    };
+    // Recorded: refused up front, naming the sweep file, the case, and the limit.
+    let (p, out, o) = sweep(true);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    for w in [p.to_str().unwrap(), "case 0", "record = true", "34 lashings", "at most 32"] {
+        assert!(err.contains(w), "`{w}` missing from: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    let cases = out.join("cases");
+    assert!(!cases.exists() || std::fs::read_dir(&cases).unwrap().next().is_none(), "no case may have run");
+    // Not recorded: the messages play no part, and both cases run.
+    let (_, out, o) = sweep(false);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let results: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let results = results.as_array().or_else(|| results["cases"].as_array()).expect("a list of cases");
+    assert_eq!(results.len(), 2);
+    assert_eq!(results[0]["lashings"].as_array().unwrap().len(), 34);
+    // The same model through `simulate --out` and `launch`: refused, naming the scenario file,
+    // and no recording is left behind.
+    for args in [vec!["simulate", "--out"], vec!["launch", "--out"]] {
+        let rec = tmp(&format!("big-{}.mcap", args[0]));
+        let o = lashsim().args(&args).arg(&rec).arg(&big).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?}: {err}");
+        for w in [big.to_str().unwrap(), "34 lashings", "at most 32"] {
+            assert!(err.contains(w), "{args:?}: `{w}` missing from: {err}");
+        }
+        assert!(!rec.exists(), "{args:?} wrote {}", rec.display());
+    }
+}

@@ -70,9 +70,7 @@ fn describe(status: std::process::ExitStatus) -> String {
 pub fn run(args: Args) -> Result<()> {
     let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &args.set)?;
     let built = scenario.build(&file)?;
-    let p = built.model.params();
-    lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
-        .map_err(|e| anyhow!("{file}: {e}"))?;
+    lashsim::record::check_capacity(&built).map_err(|e| anyhow!("{file}: {e}"))?;
     if let Some(f) = args.realtime {
         if !(f.is_finite() && f > 0.0) {
             bail!("--realtime takes a positive factor, got {f}");
@@ -145,7 +143,7 @@ pub fn run(args: Args) -> Result<()> {
                 steps as f64 * step,
                 out.display()
             );
-            print_peaks(&out, p)?;
+            print_peaks(&out, built.model.params())?;
             Ok(())
         }
         Err(e) => Err(e.context(format!("run `{run_id}`; whatever was recorded is in {}", out.display()))),

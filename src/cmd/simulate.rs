@@ -43,9 +43,7 @@ pub fn run(args: Args) -> Result<()> {
     let built = scenario.build(&file)?;
     let mut recorder = match &args.out {
         Some(path) => {
-            let p = built.model.params();
-            lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
-                .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+            lashsim::record::check_capacity(&built).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
             let w = lashsim::record::create(path)?;
             let mut info =
                 lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
