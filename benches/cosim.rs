@@ -99,7 +99,8 @@ fn main() {
         let c = time(&["simulate", "--set", hour]);
         rounds.push((a, b, c));
     }
-    let col = |f: &dyn Fn(&((f64, f64), (f64, f64), (f64, f64))) -> f64| median(rounds.iter().map(f).collect());
+    type Round = ((f64, f64), (f64, f64), (f64, f64));
+    let col = |f: &dyn Fn(&Round) -> f64| median(rounds.iter().map(f).collect());
     let size = std::fs::metadata(&fa).unwrap().len() as f64 / 1e6;
     println!("one simulated hour of the default scenario (0.01 s step, 360 000 steps), {ROUNDS} rounds:");
     println!("  round    (a) wall  cpu     (b) wall  cpu     (c) wall  cpu     a/b    b/c");

@@ -48,16 +48,12 @@ fn read(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
 }
 
 type Sub<T> = iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>;
+type Factory<T> = iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>;
 
 /// Reliable subscribers to all four services of a run, as a recorder would have.
 struct Subscribers {
     _node: Node<ipc::Service>,
-    _services: (
-        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, ShipMotionMsg, ()>,
-        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, TrailerStateMsg, ()>,
-        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, LashingsMsg, ()>,
-        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, SupportsMsg, ()>,
-    ),
+    _services: (Factory<ShipMotionMsg>, Factory<TrailerStateMsg>, Factory<LashingsMsg>, Factory<SupportsMsg>),
     ship: Sub<ShipMotionMsg>,
     state: Sub<TrailerStateMsg>,
     lashings: Sub<LashingsMsg>,

@@ -233,7 +233,7 @@ fn the_sample_recording_regenerates_byte_for_byte() {
     // The command recordings/README.md gives.
     let readme = std::fs::read_to_string(repo("recordings/README.md")).unwrap();
     let cmd = readme.lines().find(|l| l.contains("lashsim simulate") && l.contains("paper-sample.mcap")).unwrap();
-    let args: Vec<&str> = cmd.trim().split_whitespace().skip_while(|w| *w != "simulate").collect();
+    let args: Vec<&str> = cmd.split_whitespace().skip_while(|w| *w != "simulate").collect();
     let out = tmp("paper-sample.mcap");
     let args: Vec<String> = args
         .iter()

@@ -141,8 +141,8 @@ fn print_report(o: &mut impl Write, u: &CargoUnit, r: &Report) -> std::io::Resul
     writeln!(o)?;
     writeln!(
         o,
-        "{:<22} {:<10} {:>10} {:>10} {:>10} {:>10} {:>10}  {}",
-        "balance", "side", "demand", "friction", "lashings", "capacity", "margin", "verdict"
+        "{:<22} {:<10} {:>10} {:>10} {:>10} {:>10} {:>10}  verdict",
+        "balance", "side", "demand", "friction", "lashings", "capacity", "margin"
     )?;
     let row = |o: &mut dyn Write, c: &Check| -> std::io::Result<()> {
         writeln!(

@@ -71,10 +71,10 @@ pub fn run(args: Args) -> Result<()> {
     let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &args.set)?;
     let built = scenario.build(&file)?;
     lashsim::record::check_capacity(&built).map_err(|e| anyhow!("{file}: {e}"))?;
-    if let Some(f) = args.realtime {
-        if !(f.is_finite() && f > 0.0) {
-            bail!("--realtime takes a positive factor, got {f}");
-        }
+    if let Some(f) = args.realtime
+        && !(f.is_finite() && f > 0.0)
+    {
+        bail!("--realtime takes a positive factor, got {f}");
     }
     let run_id = args.run.clone().unwrap_or_else(|| {
         let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());

@@ -69,8 +69,8 @@ pub fn run(args: Args) -> Result<()> {
     let decimate = (steps / 4000).max(1);
     for k in 0..=steps {
         let m = generator.sample(k).map_err(|e| anyhow!("{file}: {e}"))?;
-        for i in 0..6 {
-            peaks[i] = peaks[i].max(m.disp[i].abs());
+        for (p, d) in peaks.iter_mut().zip(&m.disp) {
+            *p = p.max(d.abs());
         }
         if let Some(w) = csv.as_mut() {
             writeln!(w, "{}", csv_row(&m))?;

@@ -66,13 +66,12 @@ pub fn run(args: Args) -> Result<()> {
     let started = Instant::now();
     let result = run_until(&built, built.steps, |k, ship, sim, out| {
         stats.push(out);
-        if let Some(rec) = recorder.as_mut() {
-            if k % decimation == 0 {
-                if let Err(e) = rec.push(k, ship, sim, out) {
-                    record_error = Some(e);
-                    return ControlFlow::Break(());
-                }
-            }
+        if let Some(rec) = recorder.as_mut()
+            && k % decimation == 0
+            && let Err(e) = rec.push(k, ship, sim, out)
+        {
+            record_error = Some(e);
+            return ControlFlow::Break(());
         }
         if stop.load(std::sync::atomic::Ordering::SeqCst) { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
     });

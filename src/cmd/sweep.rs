@@ -239,7 +239,9 @@ fn plot(sweep: &Sweep, results: &[CaseResult], dir: &Path) -> Result<()> {
             let v = results.iter().find(|r| r.case.axes[a].label == label).and_then(|r| r.case.axes[a].number);
             v.unwrap_or_else(|| labels.iter().position(|l| l == label).unwrap_or(0) as f64 + 1.0)
         };
-        let series: Vec<(String, String, Vec<(f64, f64)>)> = first
+        // (id, side, points) per lashing.
+        type Peaks = (String, String, Vec<(f64, f64)>);
+        let series: Vec<Peaks> = first
             .lashings
             .iter()
             .enumerate()

@@ -122,8 +122,11 @@ pub(crate) fn interp(
     Ok(Interpolation { what: what.to_string(), at: x, between: [(x0, y0), (x1, y1)], value })
 }
 
+/// Accelerations `(a_x, a_y, a_z)`, m/s².
+pub type Accelerations = (f64, f64, f64);
+
 /// Basic accelerations at a level and position: `(a_x, a_y, a_z)` and the steps.
-pub fn basic_accelerations(level: Level, x_over_l: f64) -> Result<((f64, f64, f64), Vec<Interpolation>), CsmError> {
+pub fn basic_accelerations(level: Level, x_over_l: f64) -> Result<(Accelerations, Vec<Interpolation>), CsmError> {
     let ay =
         interp(&format!("Table 6 a_y, {}", level.name()), "x_over_l", &POSITIONS, &A_Y[level.row()], x_over_l, false)?;
     let az = interp("Table 6 a_z", "x_over_l", &POSITIONS, &A_Z, x_over_l, false)?;

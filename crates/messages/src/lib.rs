@@ -470,6 +470,9 @@ impl Schema for SupportsMsg {
 }
 
 /// Any of the four messages, as read from a recording.
+// The variants are the fixed-size payloads themselves, read and used one at a time; boxing
+// them would add an allocation per message read for no saving.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AnyMsg {
     /// `ship/motion`.

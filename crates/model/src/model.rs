@@ -789,6 +789,7 @@ impl TrailerModel {
         Ok(())
     }
 
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn forces_into(
         &self,
         q: &[f64],

@@ -126,7 +126,7 @@ impl Outputs {
 
     /// Side of contact `i`.
     pub fn contact_side(i: usize) -> Side {
-        if i % 2 == 0 { Side::Port } else { Side::Starboard }
+        if i.is_multiple_of(2) { Side::Port } else { Side::Starboard }
     }
 
     /// Vertical reaction of support `i`, both sides, N.

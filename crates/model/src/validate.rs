@@ -29,7 +29,8 @@ pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
     positive("spine height".into(), p.spine_height)?;
     non_negative("height of the masses above the spine".into(), p.cg_above_spine)?;
     for w in p.sections.windows(2) {
-        if !(w[1].station > w[0].station) {
+        // Not greater, NaN included.
+        if w[1].station.partial_cmp(&w[0].station) != Some(std::cmp::Ordering::Greater) {
             return Err(invalid(format!("section '{}' station", w[1].name), "stations must increase along the spine"));
         }
     }

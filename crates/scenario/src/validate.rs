@@ -265,10 +265,8 @@ pub(crate) fn check(s: &Scenario) -> Check {
             finite("motion.decay.pitch_deg", d.pitch_deg)?;
             finite("motion.decay.heave_m", d.heave_m)?;
         }
-        Motion::Csv(c) => {
-            if c.file.trim().is_empty() {
-                return fail("motion.csv.file", "must name a file");
-            }
+        Motion::Csv(c) if c.file.trim().is_empty() => {
+            return fail("motion.csv.file", "must name a file");
         }
         _ => {}
     }

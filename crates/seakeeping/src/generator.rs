@@ -62,7 +62,7 @@ impl Phasors {
     }
     fn advance(&mut self) {
         self.n += 1;
-        if self.n % 1024 == 0 {
+        if self.n.is_multiple_of(1024) {
             self.resync();
         } else {
             for (z, r) in self.z.iter_mut().zip(&self.rot) {

@@ -60,7 +60,8 @@ impl RaoTable {
             return Err(err(0, format!("ULEN must be positive, got {ulen}")));
         }
         // (period bits, heading bits) -> mode -> (value, line)
-        let mut cells: std::collections::BTreeMap<(u64, u64), [Option<(Complex<f64>, usize)>; 6]> = Default::default();
+        type Cell = Option<(Complex<f64>, usize)>;
+        let mut cells: std::collections::BTreeMap<(u64, u64), [Cell; 6]> = Default::default();
         let mut periods = Vec::new();
         let mut headings = Vec::new();
         for (n, raw) in text.lines().enumerate() {

@@ -196,10 +196,10 @@ impl Replay {
                     return Err(err(line, format!("`{}` is {field}: values must be finite", &header[c])));
                 }
                 if c == time_col {
-                    if let Some(&last) = t.last() {
-                        if v <= last {
-                            return Err(err(line, format!("time {v} s does not increase (previous {last} s)")));
-                        }
+                    if let Some(&last) = t.last()
+                        && v <= last
+                    {
+                        return Err(err(line, format!("time {v} s does not increase (previous {last} s)")));
                     }
                     t.push(v);
                 } else {
