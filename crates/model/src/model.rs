@@ -449,10 +449,13 @@ impl TrailerModel {
 
         // Per-section kinematics, once per evaluation and shared by every element on the
         // section. R = Rz(ψ)·Ry(α)·Rx(θ): the section rolls about the spine, which pitches and yaws.
+        // A rigid chassis's sections share one pitch (and often one yaw): each angle's sine
+        // and cosine are reused while it repeats, bit for bit, from one section to the next.
+        let mut angles = [SinCos::default(); 3];
         for (j, k) in kin.iter_mut().enumerate() {
             let s = &sec_q[SEC * j..SEC * (j + 1)];
             let d = &sec_v[SEC * j..SEC * (j + 1)];
-            let rot = SectionRotation::new(s[3], s[4], s[5]);
+            let rot = SectionRotation::from_sin_cos(angles[0].of(s[3]), angles[1].of(s[4]), angles[2].of(s[5]));
             *k = SectionKin {
                 rot,
                 omega: rot.e_roll * d[3] + rot.e_pitch * d[4] + z_axis * d[5],
@@ -885,12 +888,38 @@ struct SectionRotation {
     e_pitch: Vector3<f64>,
 }
 
+/// `sin_cos` of the last angle asked for, to reuse when the next one is the same number.
+#[derive(Clone, Copy, Debug)]
+struct SinCos {
+    angle: u64,
+    sin_cos: (f64, f64),
+}
+
+impl Default for SinCos {
+    fn default() -> Self {
+        Self { angle: f64::NAN.to_bits(), sin_cos: (f64::NAN, f64::NAN) }
+    }
+}
+
+impl SinCos {
+    /// `angle.sin_cos()`, exactly: computed unless `angle` has the last angle's bits.
+    #[inline]
+    fn of(&mut self, angle: f64) -> (f64, f64) {
+        if angle.to_bits() != self.angle {
+            *self = Self { angle: angle.to_bits(), sin_cos: angle.sin_cos() };
+        }
+        self.sin_cos
+    }
+}
+
 impl SectionRotation {
     #[inline]
     fn new(roll: f64, pitch: f64, yaw: f64) -> Self {
-        let (st, ct) = roll.sin_cos();
-        let (sa, ca) = pitch.sin_cos();
-        let (sp, cp) = yaw.sin_cos();
+        Self::from_sin_cos(roll.sin_cos(), pitch.sin_cos(), yaw.sin_cos())
+    }
+
+    #[inline]
+    fn from_sin_cos((st, ct): (f64, f64), (sa, ca): (f64, f64), (sp, cp): (f64, f64)) -> Self {
         Self {
             st,
             ct,
