@@ -11,8 +11,9 @@
 //! a/b and b/c, and the recording's size per simulated hour. Then, in
 //! real-time mode, the one-way latency from the ship-motion node's publish to the trailer
 //! node's receive (p50, p99), beside iceoryx2's own publish–subscribe latency between two
-//! processes of this machine (a busy-polling subscriber on the same payload), both timed on
-//! CLOCK_MONOTONIC.
+//! processes of this machine on the same payload: to a busy-polling subscriber, and to one
+//! blocked on an event the publisher signals (as the trailer node waits in real-time mode),
+//! all timed on CLOCK_MONOTONIC.
 
 use std::process::Command;
 use std::time::Instant;
@@ -61,27 +62,66 @@ fn read_marks(path: &std::path::Path) -> std::collections::BTreeMap<u64, u64> {
 
 const BASELINE_SAMPLES: u64 = 2000;
 
-/// The baseline's subscriber process: receive by busy polling, mark each arrival.
-fn baseline_subscriber(run: &str, out: &str) {
+/// The baseline's subscriber process: receive by busy polling, or (`event`) block on an
+/// iceoryx2 event listener until the publisher signals, as the trailer node does in
+/// real-time mode; mark each arrival.
+fn baseline_subscriber(run: &str, out: &str, event: bool) {
     use iceoryx2::prelude::*;
     let node = lashsim::cosim::make_node::<ipc::Service>("baseline-sub").unwrap();
     let service = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
+    let events = lashsim::cosim::ship_event::<ipc::Service>(&node, run).unwrap();
+    let listener = events.listener_builder().create().unwrap();
     let mut marks = String::new();
     let mut n = 0;
     while n < BASELINE_SAMPLES {
         if let Some(s) = sub.receive().unwrap() {
             marks += &format!("{} {}\n", s.step, lashsim::cosim::monotonic_ns());
             n += 1;
+        } else if event {
+            let _ = listener.timed_wait(|_| (), std::time::Duration::from_millis(100));
         }
     }
     std::fs::write(out, marks).unwrap();
 }
 
+/// iceoryx2's own one-way latency between two processes at 100 Hz: this binary as the
+/// subscriber process (busy polling, or blocked on an event the publisher signals after each
+/// sample), a publisher here. Returns p50 and p99, µs.
+fn baseline(dir: &std::path::Path, event: bool) -> (f64, f64) {
+    use iceoryx2::prelude::*;
+    let run = format!("benchbase{}{}", std::process::id(), if event { "e" } else { "p" });
+    let marks = dir.join("baseline.timing");
+    let mode = if event { "event" } else { "poll" };
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args(["--baseline-sub", &run, marks.to_str().unwrap(), mode])
+        .spawn()
+        .unwrap();
+    let node = lashsim::cosim::make_node::<ipc::Service>("baseline-pub").unwrap();
+    let mut outlet = lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run).unwrap();
+    let events = lashsim::cosim::ship_event::<ipc::Service>(&node, &run).unwrap();
+    let notifier = events.notifier_builder().create().unwrap();
+    outlet.wait_for_subscribers(&node, 1, "the baseline subscriber").unwrap();
+    let mut sent = std::collections::BTreeMap::new();
+    let mut msg = lashsim_messages::ShipMotionMsg::new(0, &lashsim_seakeeping::ShipMotion::still(0.0));
+    for k in 0..BASELINE_SAMPLES {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        msg.step = k;
+        sent.insert(k, lashsim::cosim::monotonic_ns());
+        outlet.send(&msg).unwrap();
+        if event {
+            notifier.notify().unwrap();
+        }
+    }
+    child.wait().unwrap();
+    let got = read_marks(&marks);
+    percentiles(sent.iter().filter_map(|(k, t)| got.get(k).map(|u| (*u as f64 - *t as f64) / 1e3)).collect())
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--baseline-sub") {
-        baseline_subscriber(&args[i + 1], &args[i + 2]);
+        baseline_subscriber(&args[i + 1], &args[i + 2], args[i + 3] == "event");
         return;
     }
     let dir = std::env::temp_dir().join(format!("lashsim-bench-{}", std::process::id()));
@@ -163,33 +203,15 @@ fn main() {
     let lat: Vec<f64> = p.iter().filter_map(|(k, t)| r.get(k).map(|u| (*u as f64 - *t as f64) / 1e3)).collect();
     let (p50, p99) = percentiles(lat);
 
-    // iceoryx2's own: this binary as the subscriber process, a publisher here at 100 Hz.
-    use iceoryx2::prelude::*;
-    let run = format!("benchbase{}", std::process::id());
-    let marks = dir.join("baseline.timing");
-    let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--baseline-sub", &run, marks.to_str().unwrap()])
-        .spawn()
-        .unwrap();
-    let node = lashsim::cosim::make_node::<ipc::Service>("baseline-pub").unwrap();
-    let mut outlet = lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run).unwrap();
-    outlet.wait_for_subscribers(&node, 1, "the baseline subscriber").unwrap();
-    let mut sent = std::collections::BTreeMap::new();
-    let mut msg = lashsim_messages::ShipMotionMsg::new(0, &lashsim_seakeeping::ShipMotion::still(0.0));
-    for k in 0..BASELINE_SAMPLES {
-        std::thread::sleep(std::time::Duration::from_millis(10));
-        msg.step = k;
-        sent.insert(k, lashsim::cosim::monotonic_ns());
-        outlet.send(&msg).unwrap();
-    }
-    child.wait().unwrap();
-    let got = read_marks(&marks);
-    let base: Vec<f64> = sent.iter().filter_map(|(k, t)| got.get(k).map(|u| (*u as f64 - *t as f64) / 1e3)).collect();
-    let (b50, b99) = percentiles(base);
+    let (b50, b99) = baseline(&dir, false);
+    let (e50, e99) = baseline(&dir, true);
     println!("real-time one-way latency, CLOCK_MONOTONIC across processes:");
     println!("  ship-motion publish -> trailer-dynamics receive (3001 samples)   p50 {p50:7.1} us   p99 {p99:7.1} us");
     println!(
         "  iceoryx2 publish -> busy-polling subscriber ({BASELINE_SAMPLES} samples)     p50 {b50:7.1} us   p99 {b99:7.1} us"
+    );
+    println!(
+        "  iceoryx2 publish + event -> blocked subscriber ({BASELINE_SAMPLES} samples)  p50 {e50:7.1} us   p99 {e99:7.1} us"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -61,6 +61,20 @@ pub fn service_name(run: &str, topic: &str) -> String {
     format!("lashsim/{run}/{topic}")
 }
 
+/// The event the ship-motion node signals after each sample in real-time mode.
+pub const SHIP_PACED: &str = "ship/motion/sent";
+
+/// The event service on which a paced ship-motion node signals each sample it has sent
+/// ([`SHIP_PACED`]), so that the trailer node can sleep until the sample is there instead of
+/// polling: in real-time mode it waits about a step for each sample.
+pub fn ship_event<S: Service>(
+    node: &Node<S>,
+    run: &str,
+) -> Result<iceoryx2::service::port_factory::event::PortFactory<S>> {
+    let n = service_name(run, SHIP_PACED);
+    node.service_builder(&name(&n)?).event().open_or_create().map_err(|e| anyhow!("service {n}: {e:?}"))
+}
+
 /// Live (lossy) copy of a topic.
 pub fn live_name(run: &str, topic: &str) -> String {
     format!("lashsim/{run}/live/{topic}")
@@ -209,13 +223,12 @@ pub fn connect<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
     let _ = sub.has_samples();
 }
 
-/// How long a waiting subscriber sleeps between looks. The trailer node waits for the ship
-/// with the short one, after spinning and yielding a while (it sets the real-time latency).
-/// The recorder waits with the long one, and sleeps at once: a run's speed is set by the
-/// trailer node, which has [`BUFFER`] samples of slack, and a recorder that spins or yields
-/// only takes a core from it.
+/// How long the trailer node sleeps between looks for an unpaced ship's next sample, after
+/// spinning and yielding a while ([`Arrivals`]). A paced ship signals each sample instead.
 pub const PAUSE_SHORT: Duration = Duration::from_micros(50);
-/// See [`PAUSE_SHORT`]; also how long a reliable publisher sleeps while a buffer is full.
+/// How long the recorder sleeps between looks, at once: a run's speed is set by the trailer
+/// node, which has [`BUFFER`] samples of slack, and a recorder that spins or yields only
+/// takes a core from it. Also how long a reliable publisher sleeps while a buffer is full.
 pub const PAUSE_LONG: Duration = Duration::from_millis(1);
 
 /// Receive the next sample, waiting (with a termination check) until one arrives, sleeping
@@ -227,26 +240,64 @@ pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
     idle: Duration,
     keep: &dyn Fn(),
 ) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
-    let mut spins = 0u32;
     loop {
         if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
             return Ok(Some(s));
         }
-        // For a short pause: spin, then yield, then sleep, and keep yielding between sleeps
-        // (it serves the real-time latency; a yield costs nothing when no one else is
-        // waiting). For a long one: sleep at once.
-        spins += 1;
-        let (spin, yields) = if idle <= PAUSE_SHORT { (64, 256) } else { (0, 0) };
-        if spins < spin {
-            std::hint::spin_loop();
-        } else if spins < yields {
-            std::thread::yield_now();
-        } else {
-            keep();
-            if !pause(node, idle) {
+        keep();
+        if !pause(node, idle) {
+            return Ok(None);
+        }
+    }
+}
+
+/// How the trailer node waits for the ship's next sample.
+struct Arrivals<S: Service> {
+    /// Hears the ship-motion node's [`SHIP_PACED`] signals.
+    listener: iceoryx2::port::listener::Listener<S>,
+    /// Whether the ship has signalled a sample yet: then it signals every one.
+    paced: bool,
+}
+
+impl<S: Service> Arrivals<S> {
+    /// The longest a paced wait blocks before it looks at the termination flag again.
+    const PACED_WAIT: Duration = Duration::from_millis(20);
+
+    /// Receive the next sample. A paced ship signals each one, so that the wait blocks until
+    /// the signal (a stale one from a sample taken without waiting only costs one more look).
+    /// Otherwise spin, yield, then sleep [`PAUSE_SHORT`] at a time, as [`receive`] does, but
+    /// sleeping on the listener so that the first signal ends the sleep and the pacing.
+    fn receive<T: std::fmt::Debug + ZeroCopySend + 'static>(
+        &mut self,
+        node: &Node<S>,
+        sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
+    ) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
+        let mut spins = 0u32;
+        loop {
+            if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
+                return Ok(Some(s));
+            }
+            if stopped() {
                 return Ok(None);
             }
-            spins = yields.saturating_sub(56).max(spin);
+            spins += 1;
+            if !self.paced && spins < 64 {
+                std::hint::spin_loop();
+            } else if !self.paced && spins < 256 {
+                std::thread::yield_now();
+            } else {
+                let wait = if self.paced { Self::PACED_WAIT } else { PAUSE_SHORT };
+                // An interrupted wait is a wait that ended: the loop looks again.
+                if let Ok(n) = self.listener.timed_wait(|_| (), wait) {
+                    self.paced |= n > 0;
+                }
+                if !self.paced {
+                    if node.wait(Duration::ZERO).is_err() {
+                        return Ok(None);
+                    }
+                    spins = 200;
+                }
+            }
         }
     }
 }
@@ -404,6 +455,15 @@ pub fn ship_motion_node<S: Service>(
     source: ShipSource,
 ) -> Result<()> {
     let mut out = Outlet::<S, ShipMotionMsg>::new(node, run)?;
+    // Paced, the trailer node waits about a step for each sample: tell it when one is there.
+    // (At full speed the trailer seldom waits, and a signal per sample would cost a syscall.)
+    let paced = match realtime {
+        Some(_) => {
+            let event = ship_event(node, run)?;
+            Some(event.notifier_builder().create().map_err(|e| anyhow!("notifier on {SHIP_PACED}: {e:?}"))?)
+        }
+        None => None,
+    };
     out.wait_for_subscribers(node, subscribers, "the trailer-dynamics node and the recorder")?;
     let mut motion = match source {
         ShipSource::Scenario => Some(built.motion.generator(built.step)?),
@@ -428,6 +488,9 @@ pub fn ship_motion_node<S: Service>(
         };
         timing.mark(k);
         out.send(&msg)?;
+        if let Some(n) = &paced {
+            n.notify().map_err(|e| anyhow!("signalling {SHIP_PACED}: {e:?}"))?;
+        }
         if stopped() {
             bail!("interrupted at step {k}");
         }
@@ -557,6 +620,11 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
         .create()
         .map_err(|e| anyhow!("subscribing to ship motion: {e:?}"))?;
     connect(&sub);
+    let event = ship_event(node, run)?;
+    let mut arrivals = Arrivals {
+        listener: event.listener_builder().create().map_err(|e| anyhow!("listener on {SHIP_PACED}: {e:?}"))?,
+        paced: false,
+    };
     let mut prev: Option<ShipMotionMsg> = None;
     let mut timing = Timing::new("TRAILER");
     for k in 0..=built.steps {
@@ -565,7 +633,7 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
             None => {
                 // About to wait for the ship: let the subscribers have what is computed.
                 publishing.flush()?;
-                let Some(m) = receive(node, &sub, PAUSE_SHORT, &|| ())? else { bail!("interrupted at step {k}") };
+                let Some(m) = arrivals.receive(node, &sub)? else { bail!("interrupted at step {k}") };
                 m
             }
         };
