@@ -265,11 +265,10 @@ impl<S: Service> Arrivals<S> {
 
     /// Receive the next sample. A paced ship signals each one, so that the wait blocks until
     /// the signal (a stale one from a sample taken without waiting only costs one more look).
-    /// Otherwise spin, yield, then sleep [`PAUSE_SHORT`] at a time, as [`receive`] does, but
-    /// sleeping on the listener so that the first signal ends the sleep and the pacing.
+    /// Otherwise spin, yield, then sleep [`PAUSE_SHORT`] at a time on the listener, so that
+    /// the first signal ends the sleep and the polling.
     fn receive<T: std::fmt::Debug + ZeroCopySend + 'static>(
         &mut self,
-        node: &Node<S>,
         sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
     ) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
         let mut spins = 0u32;
@@ -292,9 +291,6 @@ impl<S: Service> Arrivals<S> {
                     self.paced |= n > 0;
                 }
                 if !self.paced {
-                    if node.wait(Duration::ZERO).is_err() {
-                        return Ok(None);
-                    }
                     spins = 200;
                 }
             }
@@ -633,7 +629,7 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
             None => {
                 // About to wait for the ship: let the subscribers have what is computed.
                 publishing.flush()?;
-                let Some(m) = arrivals.receive(node, &sub)? else { bail!("interrupted at step {k}") };
+                let Some(m) = arrivals.receive(&sub)? else { bail!("interrupted at step {k}") };
                 m
             }
         };
