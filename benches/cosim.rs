@@ -137,14 +137,15 @@ fn main() {
         let a = time(&["launch", "--run", &run, "--set", hour, "--out", fa.to_str().unwrap()]);
         let b = time(&["simulate", "--set", hour, "--out", fb.to_str().unwrap()]);
         let c = time(&["simulate", "--set", hour]);
-        rounds.push((a, b, c));
+        rounds.push([a, b, c]);
     }
-    type Round = ((f64, f64), (f64, f64), (f64, f64));
+    // (wall, CPU) seconds of (a), (b) and (c) in a round.
+    type Round = [(f64, f64); 3];
     let col = |f: &dyn Fn(&Round) -> f64| median(rounds.iter().map(f).collect());
     let size = std::fs::metadata(&fa).unwrap().len() as f64 / 1e6;
     println!("one simulated hour of the default scenario (0.01 s step, 360 000 steps), {ROUNDS} rounds:");
     println!("  round    (a) wall  cpu     (b) wall  cpu     (c) wall  cpu     a/b    b/c");
-    for (i, (a, b, c)) in rounds.iter().enumerate() {
+    for (i, [a, b, c]) in rounds.iter().enumerate() {
         println!(
             "  {i}       {:7.2} {:5.2}     {:7.2} {:5.2}     {:7.2} {:5.2}    {:5.2}  {:5.2}",
             a.0,
@@ -157,25 +158,18 @@ fn main() {
             b.0 / c.0
         );
     }
-    println!(
-        "  (a) launch, 3 processes over iceoryx2, recording   {:7.2} s wall, {:5.2} s CPU",
-        col(&|r| r.0.0),
-        col(&|r| r.0.1)
-    );
-    println!(
-        "  (b) simulate --out, one process, recording         {:7.2} s wall, {:5.2} s CPU",
-        col(&|r| r.1.0),
-        col(&|r| r.1.1)
-    );
-    println!(
-        "  (c) simulate, one process, no output               {:7.2} s wall, {:5.2} s CPU",
-        col(&|r| r.2.0),
-        col(&|r| r.2.1)
-    );
+    let forms = [
+        "(a) launch, 3 processes over iceoryx2, recording",
+        "(b) simulate --out, one process, recording",
+        "(c) simulate, one process, no output",
+    ];
+    for (i, label) in forms.iter().enumerate() {
+        println!("  {label:<50} {:7.2} s wall, {:5.2} s CPU", col(&|r| r[i].0), col(&|r| r[i].1));
+    }
     println!(
         "  median of the rounds' ratios: a/b = {:.2}   b/c = {:.2}   (goals 1.2 and 1.3)",
-        col(&|r| r.0.0 / r.1.0),
-        col(&|r| r.1.0 / r.2.0)
+        col(&|r| r[0].0 / r[1].0),
+        col(&|r| r[1].0 / r[2].0)
     );
     println!("  recording: {size:.0} MB per simulated hour ({:.0} bytes per step, 4 channels)", size * 1e6 / 360_001.0);
 
