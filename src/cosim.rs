@@ -262,6 +262,12 @@ struct Arrivals<S: Service> {
 impl<S: Service> Arrivals<S> {
     /// The longest a paced wait blocks before it looks at the termination flag again.
     const PACED_WAIT: Duration = Duration::from_millis(20);
+    /// Unpaced, looks that spin before the first yield, and looks in all before the first
+    /// sleep.
+    const SPINS: u32 = 64;
+    const LOOKS_BEFORE_SLEEP: u32 = 256;
+    /// Unpaced, the yields between two sleeps.
+    const YIELDS_BETWEEN_SLEEPS: u32 = 56;
 
     /// Receive the next sample. A paced ship signals each one, so that the wait blocks until
     /// the signal (a stale one from a sample taken without waiting only costs one more look).
@@ -280,9 +286,9 @@ impl<S: Service> Arrivals<S> {
                 return Ok(None);
             }
             spins += 1;
-            if !self.paced && spins < 64 {
+            if !self.paced && spins < Self::SPINS {
                 std::hint::spin_loop();
-            } else if !self.paced && spins < 256 {
+            } else if !self.paced && spins < Self::LOOKS_BEFORE_SLEEP {
                 std::thread::yield_now();
             } else {
                 let wait = if self.paced { Self::PACED_WAIT } else { PAUSE_SHORT };
@@ -291,7 +297,7 @@ impl<S: Service> Arrivals<S> {
                     self.paced |= n > 0;
                 }
                 if !self.paced {
-                    spins = 200;
+                    spins = Self::LOOKS_BEFORE_SLEEP - Self::YIELDS_BETWEEN_SLEEPS;
                 }
             }
         }
