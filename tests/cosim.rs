@@ -124,6 +124,16 @@ fn wait_for_pid(pattern: &str) -> u32 {
     }
 }
 
+/// Wait until run `run` is live as `launch` sees it: its ship-motion publisher exists (the
+/// process appears a moment before it creates its publisher).
+fn wait_until_live(run: &str) {
+    let start = Instant::now();
+    while !lashsim::cosim::run_is_live(run).unwrap() {
+        assert!(start.elapsed() < Duration::from_secs(10), "run {run} never went live");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
 fn kill(pid: u32, sig: &str) {
     Command::new("kill").args([sig, &pid.to_string()]).status().unwrap();
 }
@@ -216,7 +226,7 @@ fn runs_are_separated_by_id() {
     let (r1, r2) = (run_id("one"), run_id("two"));
     let (p1, p2) = (tmp("one.mcap"), tmp("two.mcap"));
     let a = spawn_launch(&r1, "10", "20", &p1);
-    wait_for_pid(&format!("lashsim-ship-motion --run {r1}"));
+    wait_until_live(&r1);
     let same = launch(&["--run", &r1, "--set", "solver.duration_s=5", "--out", tmp("refused.mcap").to_str().unwrap()]);
     assert!(!same.status.success());
     assert!(String::from_utf8_lossy(&same.stderr).contains(&format!("a run with id `{r1}` is live")));
