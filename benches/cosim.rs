@@ -68,7 +68,7 @@ const BASELINE_SAMPLES: u64 = 2000;
 fn baseline_subscriber(run: &str, out: &str, event: bool) {
     use iceoryx2::prelude::*;
     let node = lashsim::cosim::make_node::<ipc::Service>("baseline-sub").unwrap();
-    let service = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run).unwrap();
+    let service = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run, 1).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
     let events = lashsim::cosim::ship_event::<ipc::Service>(&node, run).unwrap();
     let listener = events.listener_builder().create().unwrap();
@@ -98,7 +98,7 @@ fn baseline(dir: &std::path::Path, event: bool) -> (f64, f64) {
         .spawn()
         .unwrap();
     let node = lashsim::cosim::make_node::<ipc::Service>("baseline-pub").unwrap();
-    let mut outlet = lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run).unwrap();
+    let mut outlet = lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run, 1).unwrap();
     let events = lashsim::cosim::ship_event::<ipc::Service>(&node, &run).unwrap();
     let notifier = events.notifier_builder().create().unwrap();
     outlet.wait_for_subscribers(&node, 1, "the baseline subscriber").unwrap();

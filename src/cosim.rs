@@ -30,8 +30,95 @@ static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(
 
 /// Stop every node loop of this process on SIGINT, SIGTERM or SIGHUP. (iceoryx2's own signal
 /// handling is off: it notices SIGINT only while sleeping.)
+///
+/// A node started by `lashsim launch` (which sets [`PARENT_ENV`]) also asks the kernel for
+/// SIGTERM when the launcher dies, however it dies (SIGKILL included), so that no node is
+/// left behind and the recorder finishes its file; if the launcher is already gone, it stops
+/// at once.
 pub fn install_stop_handler() {
     let _ = ctrlc::set_handler(|| STOP.store(true, std::sync::atomic::Ordering::SeqCst));
+    if let Some(parent) = std::env::var(PARENT_ENV).ok().and_then(|p| p.parse::<i32>().ok()) {
+        #[allow(unsafe_code)]
+        // SAFETY: prctl(PR_SET_PDEATHSIG) and getppid take and return plain integers.
+        let now = unsafe {
+            libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM as libc::c_ulong, 0, 0, 0);
+            libc::getppid()
+        };
+        if now != parent {
+            request_stop();
+        }
+    }
+}
+
+/// The environment variable through which `lashsim launch` gives its nodes its pid: they
+/// stop when it dies, and they check that their peers on the run's reliable services are
+/// its children too.
+pub const PARENT_ENV: &str = "LASHSIM_PARENT_PID";
+
+/// The parent pid of process `pid`, from /proc.
+fn parent_of(pid: i32) -> Option<i32> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // pid (comm) state ppid ...: comm may hold spaces and parentheses; the last ')' ends it.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    rest.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// Under `lashsim launch`, every publisher and subscriber on a reliable `service` must
+/// belong to this process or to another child of the same launcher: a port of any other
+/// process is foreign, and the run stops naming it before it uses a sample.
+pub fn check_peers<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
+    service: &PortFactory<S, T, ()>,
+    topic: &str,
+) -> Result<()> {
+    let Some(parent) = std::env::var(PARENT_ENV).ok().and_then(|p| p.parse::<i32>().ok()) else {
+        return Ok(());
+    };
+    let me = std::process::id() as i32;
+    let mut foreign: Vec<String> = Vec::new();
+    let mut look = |kind: &str, id: &iceoryx2::identifiers::UniqueNodeId| {
+        let pid = id.pid::<S>().map(|p| p.value()).unwrap_or(-1);
+        if pid != me && parent_of(pid) != Some(parent) {
+            foreign.push(format!("a {kind} of process {pid}"));
+        }
+    };
+    service.dynamic_config().list_publishers(|d| {
+        look("publisher", &d.node_id);
+        CallbackProgression::Continue
+    });
+    service.dynamic_config().list_subscribers(|d| {
+        look("subscriber", &d.node_id);
+        CallbackProgression::Continue
+    });
+    if !foreign.is_empty() {
+        bail!(
+            "{topic}: {} is on this run's reliable service, and that process was not started by this run's launcher \
+             (pid {parent}): refusing its samples and stopping the run",
+            foreign.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// Check a ship-motion sample before the trailer integrates it: the step it is due at, the
+/// time that step has, and finite values throughout.
+pub fn check_ship_sample(m: &ShipMotionMsg, k: u64, step: f64) -> Result<()> {
+    if m.step != k {
+        bail!("ship-motion sample {} arrived where {k} was due", m.step);
+    }
+    let due = k as f64 * step;
+    if !((m.t - due).abs() <= 1e-9 * due.abs().max(1.0)) {
+        bail!("ship-motion sample {k} has time {} s where {} s was due", m.t, due);
+    }
+    let values = m.disp.iter().chain(&m.vel).chain(&m.acc).chain(std::iter::once(&m.wave_elevation));
+    if let Some((i, v)) = values.enumerate().find(|(_, v)| !v.is_finite()) {
+        bail!("ship-motion sample {k} has a non-finite value ({v}) in field {i} of its motion");
+    }
+    Ok(())
+}
+
+/// Ask every node loop of this process to stop, as a signal would.
+pub fn request_stop() {
+    STOP.store(true, std::sync::atomic::Ordering::SeqCst);
 }
 
 /// Whether a stop was requested.
@@ -72,7 +159,7 @@ pub fn ship_event<S: Service>(
     run: &str,
 ) -> Result<iceoryx2::service::port_factory::event::PortFactory<S>> {
     let n = service_name(run, SHIP_PACED);
-    node.service_builder(&name(&n)?).event().open_or_create().map_err(|e| anyhow!("service {n}: {e:?}"))
+    node.service_builder(&name(&n)?).event().open_or_create().map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
 }
 
 /// Live (lossy) copy of a topic.
@@ -81,13 +168,22 @@ pub fn live_name(run: &str, topic: &str) -> String {
 }
 
 fn name(s: &str) -> Result<ServiceName> {
-    s.try_into().map_err(|e| anyhow!("service name `{s}`: {e:?}"))
+    s.try_into().map_err(|e| anyhow!("service name `{s}`: {}", crate::bus_error::describe(&e)))
 }
 
-/// Open (or create) a reliable service.
+/// Reliable subscribers of `ship/motion` in a run: the trailer-dynamics node and the recorder.
+pub const SHIP_SUBSCRIBERS: usize = 2;
+/// Reliable subscribers of each trailer output in a run: the recorder.
+pub const TRAILER_SUBSCRIBERS: usize = 1;
+
+/// Open (or create) a reliable service that admits exactly one publisher and `subscribers`
+/// subscribers: a run's reliable ports are its own nodes' only, so a process the run did not
+/// start cannot add a publisher (and feed the trailer foreign samples) or a subscriber that
+/// never reads (and stall the run). Monitors use the live copies ([`live`]).
 pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
     node: &Node<S>,
     run: &str,
+    subscribers: usize,
 ) -> Result<PortFactory<S, T, ()>> {
     let n = service_name(run, T::TOPIC);
     node.service_builder(&name(&n)?)
@@ -96,9 +192,9 @@ pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static
         .subscriber_max_buffer_size(BUFFER)
         .history_size(0)
         .max_publishers(1)
-        .max_subscribers(4)
+        .max_subscribers(subscribers.max(1))
         .open_or_create()
-        .map_err(|e| anyhow!("service {n}: {e:?}"))
+        .map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
 }
 
 /// Open (or create) a live, lossy service.
@@ -115,19 +211,45 @@ pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
         .max_publishers(1)
         .max_subscribers(32)
         .open_or_create()
-        .map_err(|e| anyhow!("service {n}: {e:?}"))
+        .map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
 }
 
 /// What a reliable publisher does while a subscriber's buffer is full: sleep for
 /// [`PAUSE_LONG`] at once, which lets the subscriber take a good part of its [`BUFFER`]
 /// (iceoryx2's own wait would yield in a loop and take a core from the very process it waits
 /// for); on a stop request, give up so that the node can end.
-fn backoff(_: &iceoryx2::port::BackpressureInfo) -> iceoryx2::port::BackpressureAction {
+///
+/// A subscriber that takes nothing for [`STALL_TIMEOUT`] has stalled (its process is stopped,
+/// or it is a program that subscribed and never reads): the publisher then gives up, naming
+/// the service, instead of waiting silently for ever.
+fn backoff(service: &str, info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::port::BackpressureAction {
     if stopped() {
+        return iceoryx2::port::BackpressureAction::DiscardDataAndFail;
+    }
+    // `elapsed_time` runs from the first retry of this one delivery: a slow subscriber that
+    // takes samples restarts it with every sample; one that takes none lets it grow.
+    if info.elapsed_time > STALL_TIMEOUT {
+        let _ = writeln_err(&format!(
+            "{service}: a reliable subscriber has taken nothing for {} s (its process is stopped, or it is a \
+             program this run did not start that subscribed and never reads): stopping the run",
+            STALL_TIMEOUT.as_secs()
+        ));
+        request_stop();
         return iceoryx2::port::BackpressureAction::DiscardDataAndFail;
     }
     std::thread::sleep(PAUSE_LONG);
     iceoryx2::port::BackpressureAction::Retry
+}
+
+/// How long a reliable publisher waits for a subscriber that takes nothing before it names
+/// the stalled service and stops the run. A recorder on a healthy disk takes a buffer's worth
+/// ([`BUFFER`] samples) in milliseconds; 10 s is many thousand times that.
+pub const STALL_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// A line on stderr, whatever became of stderr.
+pub fn writeln_err(line: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    writeln!(std::io::stderr(), "{line}")
 }
 
 /// How long a publisher leaves its connected subscribers to look for samples once (see
@@ -146,18 +268,23 @@ pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy 
 
 impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Outlet<S, T> {
     /// Create both publishers.
-    pub fn new(node: &Node<S>, run: &str) -> Result<Self> {
-        let service = reliable::<S, T>(node, run)?;
+    pub fn new(node: &Node<S>, run: &str, subscribers: usize) -> Result<Self> {
+        let service = reliable::<S, T>(node, run, subscribers)?;
+        let topic = service_name(run, T::TOPIC);
         let reliable = service
             .publisher_builder()
             .backpressure_strategy(BackpressureStrategy::RetryUntilDelivered)
-            .set_backpressure_handler(backoff)
+            .set_backpressure_handler(move |info| backoff(&topic, info))
             .create()
             .map_err(|e| {
-                anyhow!("publisher on {}: {e:?} (is another run with this id live?)", service_name(run, T::TOPIC))
+                anyhow!(
+                    "publisher on {}: {} (another process already publishes there: a run with this id, or a program it did not start)",
+                    service_name(run, T::TOPIC),
+                    crate::bus_error::describe(&e)
+                )
             })?;
         let live_service = live::<S, T>(node, run)?;
-        let live = live_service.publisher_builder().create().map_err(|e| anyhow!("live publisher: {e:?}"))?;
+        let live = live_service.publisher_builder().create().map_err(|e| anyhow!("live publisher: {}", crate::bus_error::describe(&e)))?;
         Ok(Self { service, reliable, live, live_service, expected: 0 })
     }
     /// Wait until `n` reliable subscribers are connected.
@@ -198,7 +325,7 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
     /// Send to both; a sample that does not reach every expected reliable subscriber is an
     /// error, never a silent loss.
     pub fn send(&self, value: &T) -> Result<()> {
-        let delivered = self.reliable.send_copy(*value).map_err(|e| anyhow!("sending {}: {e:?}", T::TOPIC))?;
+        let delivered = self.reliable.send_copy(*value).map_err(|e| anyhow!("sending {}: {}", T::TOPIC, crate::bus_error::describe(&e)))?;
         if delivered < self.expected {
             bail!(
                 "{} step {} reached {delivered} of its {} subscribers: a subscriber has gone",
@@ -241,7 +368,7 @@ pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
     keep: &dyn Fn(),
 ) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
     loop {
-        if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
+        if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {}", crate::bus_error::describe(&e)))? {
             return Ok(Some(s));
         }
         keep();
@@ -279,7 +406,7 @@ impl<S: Service> Arrivals<S> {
     ) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
         let mut spins = 0u32;
         loop {
-            if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
+            if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {}", crate::bus_error::describe(&e)))? {
                 return Ok(Some(s));
             }
             if stopped() {
@@ -375,7 +502,7 @@ pub fn recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<Vec
     let rec = crate::read::Recording::open(path)?;
     let msgs = ship_samples(&rec, usize::MAX)?;
     for w in &rec.warnings {
-        eprintln!("warning: {}: {w}", path.display());
+        let _ = writeln_err(&format!("warning: {}: {w}", path.display()));
     }
     check_ship_samples(path, built, &msgs, msgs.len() as u64)?;
     Ok(msgs)
@@ -407,7 +534,7 @@ fn ship_samples(rec: &crate::read::Recording, most: usize) -> Result<Vec<ShipMot
         Ok(if msgs.len() >= most { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) })
     })?;
     for w in &warnings {
-        eprintln!("warning: {}: {w}", rec.path.display());
+        let _ = writeln_err(&format!("warning: {}: {w}", rec.path.display()));
     }
     Ok(msgs)
 }
@@ -456,17 +583,18 @@ pub fn ship_motion_node<S: Service>(
     subscribers: usize,
     source: ShipSource,
 ) -> Result<()> {
-    let mut out = Outlet::<S, ShipMotionMsg>::new(node, run)?;
+    let mut out = Outlet::<S, ShipMotionMsg>::new(node, run, subscribers)?;
     // Paced, the trailer node waits about a step for each sample: tell it when one is there.
     // (At full speed the trailer seldom waits, and a signal per sample would cost a syscall.)
     let paced = match realtime {
         Some(_) => {
             let event = ship_event(node, run)?;
-            Some(event.notifier_builder().create().map_err(|e| anyhow!("notifier on {SHIP_PACED}: {e:?}"))?)
+            Some(event.notifier_builder().create().map_err(|e| anyhow!("notifier on {SHIP_PACED}: {}", crate::bus_error::describe(&e)))?)
         }
         None => None,
     };
     out.wait_for_subscribers(node, subscribers, "the trailer-dynamics node and the recorder")?;
+    check_peers(&out.service, ShipMotionMsg::TOPIC)?;
     let mut motion = match source {
         ShipSource::Scenario => Some(built.motion.generator(built.step)?),
         ShipSource::Recorded(_) => None,
@@ -491,7 +619,7 @@ pub fn ship_motion_node<S: Service>(
         timing.mark(k);
         out.send(&msg)?;
         if let Some(n) = &paced {
-            n.notify().map_err(|e| anyhow!("signalling {SHIP_PACED}: {e:?}"))?;
+            n.notify().map_err(|e| anyhow!("signalling {SHIP_PACED}: {}", crate::bus_error::describe(&e)))?;
         }
         if stopped() {
             bail!("interrupted at step {k}");
@@ -537,9 +665,9 @@ impl Publishing {
         let (ready_tx, ready) = std::sync::mpsc::sync_channel::<()>(1);
         let thread = crate::handoff::Handoff::<StepBatch, ()>::spawn("publish", 4, move |batches, give_back| {
             let node = make_node::<S>(&label)?;
-            let mut state = Outlet::<S, TrailerStateMsg>::new(&node, &run)?;
-            let mut lashings = Outlet::<S, LashingsMsg>::new(&node, &run)?;
-            let mut supports = Outlet::<S, SupportsMsg>::new(&node, &run)?;
+            let mut state = Outlet::<S, TrailerStateMsg>::new(&node, &run, subscribers)?;
+            let mut lashings = Outlet::<S, LashingsMsg>::new(&node, &run, subscribers)?;
+            let mut supports = Outlet::<S, SupportsMsg>::new(&node, &run, subscribers)?;
             // The publishers exist (a run with this id is not live): the dynamics can
             // subscribe to the ship while this waits for the recorder. Their first steps wait
             // in the channel.
@@ -547,6 +675,9 @@ impl Publishing {
             state.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
             lashings.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
             supports.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+            check_peers(&state.service, TrailerStateMsg::TOPIC)?;
+            check_peers(&lashings.service, LashingsMsg::TOPIC)?;
+            check_peers(&supports.service, SupportsMsg::TOPIC)?;
             std::thread::sleep(SUBSCRIBER_GRACE);
             for b in batches {
                 for (st, la, su) in &b.items[..b.len] {
@@ -615,22 +746,22 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
     let mut publishing = Publishing::start(node, run, subscribers, &first)?;
     // Subscribe to the ship's motion only now, and poll at once: the ship-motion node waits
     // for this subscription, so nothing queues for a subscriber that is not yet connected.
-    let ship = reliable::<S, ShipMotionMsg>(node, run)?;
+    let ship = reliable::<S, ShipMotionMsg>(node, run, SHIP_SUBSCRIBERS)?;
     let sub = ship
         .subscriber_builder()
         .buffer_size(BUFFER)
         .create()
-        .map_err(|e| anyhow!("subscribing to ship motion: {e:?}"))?;
+        .map_err(|e| anyhow!("subscribing to ship motion: {}", crate::bus_error::describe(&e)))?;
     connect(&sub);
     let event = ship_event(node, run)?;
     let mut arrivals = Arrivals {
-        listener: event.listener_builder().create().map_err(|e| anyhow!("listener on {SHIP_PACED}: {e:?}"))?,
+        listener: event.listener_builder().create().map_err(|e| anyhow!("listener on {SHIP_PACED}: {}", crate::bus_error::describe(&e)))?,
         paced: false,
     };
     let mut prev: Option<ShipMotionMsg> = None;
     let mut timing = Timing::new("TRAILER");
     for k in 0..=built.steps {
-        let m = match sub.receive().map_err(|e| anyhow!("receiving: {e:?}"))? {
+        let m = match sub.receive().map_err(|e| anyhow!("receiving: {}", crate::bus_error::describe(&e)))? {
             Some(m) => m,
             None => {
                 // About to wait for the ship: let the subscribers have what is computed.
@@ -640,9 +771,11 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
             }
         };
         timing.mark(k);
-        if m.step != k {
-            bail!("ship-motion sample {} arrived where {k} was due", m.step);
+        if k == 0 {
+            // Before any sample is used: the one publisher must be this run's ship node.
+            check_peers(&ship, ShipMotionMsg::TOPIC)?;
         }
+        check_ship_sample(&m, k, built.step)?;
         let m = *m;
         let next = m.motion();
         if let Some(p) = prev {
@@ -673,11 +806,11 @@ pub fn recorder_node<S: Service>(
     mut write: impl FnMut(u64, &ShipMotionMsg, &TrailerStateMsg, &LashingsMsg, &SupportsMsg) -> Result<()>,
     mut progress: impl FnMut(u64),
 ) -> Result<(Option<u64>, bool)> {
-    let s0 = reliable::<S, ShipMotionMsg>(node, run)?;
-    let s1 = reliable::<S, TrailerStateMsg>(node, run)?;
-    let s2 = reliable::<S, LashingsMsg>(node, run)?;
-    let s3 = reliable::<S, SupportsMsg>(node, run)?;
-    let err = |e| anyhow!("subscribing: {e:?}");
+    let s0 = reliable::<S, ShipMotionMsg>(node, run, SHIP_SUBSCRIBERS)?;
+    let s1 = reliable::<S, TrailerStateMsg>(node, run, TRAILER_SUBSCRIBERS)?;
+    let s2 = reliable::<S, LashingsMsg>(node, run, TRAILER_SUBSCRIBERS)?;
+    let s3 = reliable::<S, SupportsMsg>(node, run, TRAILER_SUBSCRIBERS)?;
+    let err = |e| anyhow!("subscribing: {}", crate::bus_error::describe(&e));
     let r0 = s0.subscriber_builder().buffer_size(BUFFER).create().map_err(err)?;
     let r1 = s1.subscriber_builder().buffer_size(BUFFER).create().map_err(err)?;
     let r2 = s2.subscriber_builder().buffer_size(BUFFER).create().map_err(err)?;
@@ -702,6 +835,13 @@ pub fn recorder_node<S: Service>(
         ) else {
             return Ok((last, false));
         };
+        if k == 0 {
+            // Before anything is written: every publisher must be one of this run's nodes.
+            check_peers(&s0, ShipMotionMsg::TOPIC)?;
+            check_peers(&s1, TrailerStateMsg::TOPIC)?;
+            check_peers(&s2, LashingsMsg::TOPIC)?;
+            check_peers(&s3, SupportsMsg::TOPIC)?;
+        }
         for (name, step) in [
             ("ship/motion", a.step),
             ("trailer/state", b.step),
@@ -741,7 +881,7 @@ pub fn clean_dead_nodes() -> usize {
 pub fn run_is_live(run: &str) -> Result<bool> {
     let n = service_name(run, ShipMotionMsg::TOPIC);
     let exists = ipc::Service::does_exist(&name(&n)?, Config::global_config(), MessagingPattern::PublishSubscribe)
-        .map_err(|e| anyhow!("looking up {n}: {e:?}"))?;
+        .map_err(|e| anyhow!("looking up {n}: {}", crate::bus_error::describe(&e)))?;
     if !exists {
         return Ok(false);
     }
@@ -753,14 +893,93 @@ pub fn run_is_live(run: &str) -> Result<bool> {
     })
 }
 
+/// A run id names services and files: letters, digits, `-` and `_`, at most 64 characters.
+/// `launch`, `replay` and the monitors take the same ids.
+pub fn check_run_id(run: &str) -> Result<()> {
+    if run.is_empty() || run.len() > 64 || !run.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+        bail!("--run `{run}`: a run id is 1 to 64 letters, digits, '-' and '_'");
+    }
+    Ok(())
+}
+
+/// The range of real-time factors `--realtime` takes: from a thousandth of real time (a step
+/// of 0.01 s every 10 s) to ten thousand times it, beyond which pacing means nothing.
+pub const REALTIME_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e4;
+
+/// Check a `--realtime` factor.
+pub fn check_realtime(f: f64) -> Result<()> {
+    if !REALTIME_RANGE.contains(&f) {
+        bail!(
+            "--realtime takes a factor from {} to {} (times real time), got {}",
+            REALTIME_RANGE.start(),
+            REALTIME_RANGE.end(),
+            lashsim_scenario::num(f)
+        );
+    }
+    Ok(())
+}
+
+/// The one process that may start a run with a given id: an exclusive lock on
+/// `$TMPDIR/lashsim-<uid>/runs/<run>.lock`, taken atomically and held until the process ends
+/// (the kernel releases it when the process dies, SIGKILL included), so that of two launches
+/// with one id exactly one goes on and the other is refused before it touches anything.
+#[derive(Debug)]
+pub struct RunLock {
+    _file: std::fs::File,
+}
+
+impl RunLock {
+    /// Take the lock of `run`, or say that the run is live.
+    pub fn acquire(run: &str) -> Result<Self> {
+        #[allow(unsafe_code)]
+        // SAFETY: getuid has no arguments and cannot fail.
+        let uid = unsafe { libc::getuid() };
+        let dir = std::env::temp_dir().join(format!("lashsim-{uid}")).join("runs");
+        std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create the run-lock directory", dir.display()))?;
+        let path = dir.join(format!("{run}.lock"));
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .with_context(|| format!("{}: cannot open the run lock", path.display()))?;
+        match file.try_lock() {
+            Ok(()) => Ok(Self { _file: file }),
+            Err(std::fs::TryLockError::WouldBlock) => bail!(
+                "a run with id `{run}` is live (another lashsim process holds {}): choose another --run, or stop that run first",
+                path.display()
+            ),
+            Err(std::fs::TryLockError::Error(e)) => bail!("{}: cannot lock: {e}", path.display()),
+        }
+    }
+}
+
+/// Refuse to start run `run` while any of its reliable services exists: once the dead nodes
+/// are cleaned and no run with this id is live, a service that exists was made or is held by
+/// another process, with settings and ports that are not the run's.
+pub fn refuse_foreign_services(run: &str) -> Result<()> {
+    for topic in lashsim_messages::TOPICS {
+        let n = service_name(run, topic);
+        let exists = ipc::Service::does_exist(&name(&n)?, Config::global_config(), MessagingPattern::PublishSubscribe)
+            .map_err(|e| anyhow!("looking up {n}: {}", crate::bus_error::describe(&e)))?;
+        if exists {
+            bail!(
+                "service {n} already exists, made or held by a process this launch did not start; \
+                 stop that process or choose another --run"
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Create an iceoryx2 node with a name.
 pub fn make_node<S: Service>(label: &str) -> Result<Node<S>> {
     // iceoryx2 warns that it runs on its default configuration; lashsim means to.
     set_log_level_from_env_or(LogLevel::Error);
-    let n: NodeName = label.try_into().map_err(|e| anyhow!("node name `{label}`: {e:?}"))?;
+    let n: NodeName = label.try_into().map_err(|e| anyhow!("node name `{label}`: {}", crate::bus_error::describe(&e)))?;
     NodeBuilder::new()
         .name(&n)
         .signal_handling_mode(SignalHandlingMode::Disabled)
         .create::<S>()
-        .map_err(|e| anyhow!("creating the iceoryx2 node: {e:?}"))
+        .map_err(|e| anyhow!("creating the iceoryx2 node: {}", crate::bus_error::describe(&e)))
 }

@@ -69,3 +69,18 @@ impl<B: Send + 'static, R: Send + 'static> Handoff<B, R> {
         }
     }
 }
+
+impl<B, R> Drop for Handoff<B, R> {
+    /// Abandoned (an error on the producer's side): ask the worker to stop and wait for it, so
+    /// that it never outlives the process's exit holding shared memory (an iceoryx2 node that
+    /// is not dropped leaves its resources behind as a dead node).
+    fn drop(&mut self) {
+        if self.thread.is_some() {
+            crate::cosim::request_stop();
+            self.full = None;
+            if let Some(t) = self.thread.take() {
+                let _ = t.join();
+            }
+        }
+    }
+}

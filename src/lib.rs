@@ -5,10 +5,12 @@
 //! nodes share. The physics is in `lashsim-model`, ship motion in `lashsim-seakeeping`, the
 //! scenario file in `lashsim-scenario`.
 
+pub mod bus_error;
 pub mod cosim;
 pub mod fields;
 mod handoff;
 pub mod node_cli;
+pub mod output;
 pub mod plot;
 pub mod read;
 pub mod record;

@@ -1,5 +1,7 @@
 //! The `lashsim` command line.
 
+use std::io::Write as _;
+
 use clap::{Parser, Subcommand};
 
 mod cmd;
@@ -56,19 +58,30 @@ fn main() -> std::process::ExitCode {
         Command::Echo(a) => cmd::monitor::echo(a),
         Command::Sweep(a) => cmd::sweep::run(a),
     };
+    // Everything printed is in the pipe or the file before the exit status says so: a
+    // buffered write that fails at exit would otherwise fail silently.
+    let result = result.and_then(|()| std::io::Write::flush(&mut std::io::stdout()).map_err(anyhow::Error::from));
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
-        // A closed pipe (`lashsim csm | head`) is not a failure of the command.
-        Err(e)
-            if e.chain().any(|c| {
-                c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
-            }) =>
-        {
-            std::process::ExitCode::SUCCESS
-        }
+        // A closed pipe (`lashsim csm | head`) is not a failure of the command: exit quietly,
+        // as ripgrep and the other Unix tools do.
+        Err(e) if io_kind(&e) == Some(std::io::ErrorKind::BrokenPipe) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // stderr may be closed too; nothing is left to tell then.
+            // A bare I/O error, with no file named by any context, came from printing.
+            let what = if e.chain().count() == 1 && io_kind(&e).is_some() { "writing to standard output: " } else { "" };
+            let _ = writeln!(std::io::stderr(), "error: {what}{e:#}");
             std::process::ExitCode::FAILURE
         }
     }
+}
+
+/// The kind of the first I/O error in an error's chain, serde_json's and csv's wrapped ones
+/// included.
+fn io_kind(e: &anyhow::Error) -> Option<std::io::ErrorKind> {
+    e.chain().find_map(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .map(std::io::Error::kind)
+            .or_else(|| c.downcast_ref::<serde_json::Error>().and_then(serde_json::Error::io_error_kind))
+    })
 }

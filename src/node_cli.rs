@@ -68,7 +68,8 @@ pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCo
     match f() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("{label}: error: {e:#}");
+            // A closed stderr (the launcher has gone) must not turn an error into a panic.
+            let _ = crate::cosim::writeln_err(&format!("{label}: error: {e:#}"));
             std::process::ExitCode::FAILURE
         }
     }

@@ -90,23 +90,39 @@ where
     root.fill(&WHITE).map_err(e)?;
     let areas = root.margin(10, 10, 10, 10).split_evenly((panels.len(), 1));
     for (area, p) in areas.iter().zip(panels) {
+        let kept: Vec<Vec<(f64, f64)>> = p.series.iter().map(|s| plottable(s.points)).collect();
+        let left_out: usize = p.series.iter().zip(&kept).map(|(s, k)| s.points.len() - k.len()).sum();
+        if left_out > 0 {
+            let _ = crate::cosim::writeln_err(&format!(
+                "warning: figure `{}`: {left_out} point(s) that are not finite or lie beyond ±{PLOT_LIMIT:e} were left out",
+                p.title
+            ));
+        }
+        let hlines: Vec<&(f64, String)> = p.hlines.iter().filter(|(v, _)| v.is_finite() && v.abs() <= PLOT_LIMIT).collect();
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for s in &p.series {
-            for &(x, y) in s.points {
+        for points in &kept {
+            for &(x, y) in points {
                 x0 = x0.min(x);
                 x1 = x1.max(x);
                 y0 = y0.min(y);
                 y1 = y1.max(y);
             }
         }
-        for (v, _) in &p.hlines {
+        for (v, _) in &hlines {
             y0 = y0.min(*v);
             y1 = y1.max(*v);
         }
         if x0 > x1 {
-            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+            (x0, x1) = (0.0, 1.0);
         }
-        if y1 - y0 < 1e-12 {
+        if y0 > y1 {
+            (y0, y1) = (0.0, 1.0);
+        }
+        // A span too narrow for its magnitude has no ticks to draw: widen it.
+        if x1 - x0 <= 1e-9 * x0.abs().max(1.0) {
+            (x0, x1) = (x0 - 1.0, x1 + 1.0);
+        }
+        if y1 - y0 <= 1e-9 * y0.abs().max(1.0) {
             (y0, y1) = (y0 - 1.0, y1 + 1.0);
         }
         let pad = 0.05 * (y1 - y0);
@@ -126,15 +142,15 @@ where
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(e)?;
-        for (i, s) in p.series.iter().enumerate() {
+        for (i, (s, points)) in p.series.iter().zip(&kept).enumerate() {
             let c = COLOURS[i % COLOURS.len()];
             chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
+                .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2)))
                 .map_err(e)?
                 .label(s.label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         }
-        for (v, label) in &p.hlines {
+        for (v, label) in hlines {
             let c = RGBColor(90, 90, 90);
             chart
                 .draw_series(LineSeries::new([(x0, *v), (x1, *v)], c.stroke_width(1)))
@@ -146,6 +162,17 @@ where
     }
     root.present().map_err(e)?;
     Ok(())
+}
+
+/// The largest magnitude a figure draws, in its own units (kN, degrees, seconds): beyond it
+/// a value is a numerical blow-up, not a load, and plotters would spend for ever laying out
+/// an axis that wide.
+pub const PLOT_LIMIT: f64 = 1e9;
+
+/// The points of a series that a figure can draw: finite, within ±[`PLOT_LIMIT`].
+fn plottable(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let ok = |v: f64| v.is_finite() && v.abs() <= PLOT_LIMIT;
+    points.iter().copied().filter(|&(x, y)| ok(x) && ok(y)).collect()
 }
 
 /// Thin a long series for drawing: in each of `buckets` equal spans of the points, keep the
@@ -192,6 +219,15 @@ where
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the figure: {e}");
     root.fill(&WHITE).map_err(e)?;
+    let ok = |v: f64| v.is_finite() && v.abs() <= PLOT_LIMIT;
+    let left_out = bars.iter().filter(|b| !ok(b.1)).count();
+    if left_out > 0 {
+        let _ = crate::cosim::writeln_err(&format!(
+            "warning: figure `{title}`: {left_out} bar(s) that are not finite or lie beyond ±{PLOT_LIMIT:e} were left out"
+        ));
+    }
+    let bars: Vec<(String, f64)> = bars.iter().map(|b| (b.0.clone(), if ok(b.1) { b.1 } else { 0.0 })).collect();
+    let hlines: Vec<&(f64, String)> = hlines.iter().filter(|h| ok(h.0)).collect();
     let top = bars.iter().map(|b| b.1).chain(hlines.iter().map(|h| h.0)).fold(0.0f64, f64::max).max(1e-9) * 1.15;
     let n = bars.len().max(1);
     let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
@@ -224,7 +260,7 @@ where
             r
         }))
         .map_err(e)?;
-    for (v, label) in hlines {
+    for (v, label) in &hlines {
         let c = RGBColor(90, 90, 90);
         chart
             .draw_series(LineSeries::new(

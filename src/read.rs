@@ -1,6 +1,6 @@
 //! Reading recordings back, for `info`, `export`, `plot` and `replay`.
 //!
-//! The file is memory-mapped, so that only the pages a reader touches are read. A whole
+//! The file is read into memory (not mapped: see [`load`]). A whole
 //! recording is read through its summary: its chunk index lets a reader start at a time
 //! without decompressing what comes before. A recording without a readable summary
 //! (truncated, still being written, or damaged at its end) is read from the start, record
@@ -14,16 +14,22 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use lashsim_messages::{AnyMsg, TOPICS};
 
-/// A recording mapped into memory.
-fn map(path: &Path) -> Result<memmap2::Mmap> {
-    let f = std::fs::File::open(path).with_context(|| format!("{}: cannot open the recording", path.display()))?;
-    #[allow(unsafe_code)]
-    // SAFETY: the map is read-only, and lashsim never writes a file it has mapped. Another
-    // process truncating the file while it is mapped would make an access fault; recordings
-    // are written once (a growing one is only appended to).
-    let m =
-        unsafe { memmap2::Mmap::map(&f) }.with_context(|| format!("{}: cannot map the recording", path.display()))?;
-    Ok(m)
+/// A recording read into memory. It is read, not mapped: a file that another process
+/// truncates or rewrites while a mapping is in use makes the reader die of SIGBUS, where a
+/// read gives whatever the file held at that moment, and the checks below then report any
+/// damage as an error. (The price is memory equal to the file's size: 363 MB per simulated
+/// hour at the default step.)
+fn load(path: &Path) -> Result<Vec<u8>> {
+    use std::os::unix::fs::FileTypeExt;
+    let m = std::fs::metadata(path).with_context(|| format!("{}: cannot open the recording", path.display()))?;
+    let t = m.file_type();
+    if t.is_dir() {
+        bail!("{}: is a directory, not a recording", path.display());
+    }
+    if t.is_fifo() || t.is_socket() || t.is_char_device() || t.is_block_device() {
+        bail!("{}: is not a regular file (a FIFO, socket or device); a recording is a file", path.display());
+    }
+    std::fs::read(path).with_context(|| format!("{}: cannot read the recording", path.display()))
 }
 
 /// One message read back.
@@ -79,7 +85,7 @@ pub struct ChannelInfo {
 pub struct Recording {
     /// Where it is.
     pub path: PathBuf,
-    map: memmap2::Mmap,
+    map: Vec<u8>,
     summary: Option<mcap::Summary>,
     /// The `lashsim` metadata (run id, version, scenario).
     pub meta: BTreeMap<String, String>,
@@ -98,7 +104,7 @@ impl std::fmt::Debug for Recording {
 impl Recording {
     /// Open a recording: an error if it is not MCAP at all; warnings if it is not whole.
     pub fn open(path: &Path) -> Result<Self> {
-        let map = map(path)?;
+        let map = load(path)?;
         if map.len() < mcap::MAGIC.len() || &map[..mcap::MAGIC.len()] != mcap::MAGIC {
             bail!("{}: not an MCAP recording (it does not start with the MCAP magic bytes)", path.display());
         }

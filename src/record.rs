@@ -4,7 +4,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use lashsim_messages::{CdrWriter, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_recording::{Recorder, RunInfo};
@@ -46,13 +46,11 @@ pub fn run_info(
     }
 }
 
-/// Create the output file (and its directory), failing early with the path named.
-pub fn create(path: &Path) -> Result<BufWriter<File>> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the directory", dir.display()))?;
-    }
-    let f = File::create(path).with_context(|| format!("{}: cannot write the recording", path.display()))?;
-    Ok(BufWriter::with_capacity(1 << 20, f))
+/// Create the recording `path` (and its directory) by the rules of [`crate::output`]: an
+/// existing recording is replaced only with `overwrite`, never one of `inputs`, never one
+/// that another lashsim process is writing; the file stays locked while it is written.
+pub fn create(path: &Path, overwrite: bool, inputs: &[&Path]) -> Result<BufWriter<File>> {
+    crate::output::create_buffered(path, "recording", overwrite, inputs)
 }
 
 /// Let the thread that runs the dynamics go first: the writer has its queue as slack, and
@@ -99,18 +97,25 @@ impl std::fmt::Debug for BackgroundRecorder {
 }
 
 impl BackgroundRecorder {
-    /// Start the writer thread.
-    pub fn spawn(mut rec: Recorder<BufWriter<File>>) -> Result<Self> {
+    /// Start the writer thread for the recording at `path` (named in its errors).
+    pub fn spawn(mut rec: Recorder<BufWriter<File>>, path: &Path) -> Result<Self> {
+        let path = path.to_path_buf();
         let writer = Handoff::<Batch, _>::spawn("recorder", 4, move |batches, give_back| {
             lower_priority();
+            let failed = |e: anyhow::Error, step: u64| {
+                e.context(format!(
+                    "{}: writing the recording at step {step}; the file is readable up to its last complete chunk",
+                    path.display()
+                ))
+            };
             for mut batch in batches {
                 let mut start = 0;
                 for &(step, t, ends) in &batch.steps {
                     for (channel, end) in ends.into_iter().enumerate() {
-                        rec.write_encoded(channel, step, t, &batch.bytes[start..end])?;
+                        rec.write_encoded(channel, step, t, &batch.bytes[start..end]).map_err(|e| failed(e.into(), step))?;
                         start = end;
                     }
-                    rec.end_step(step)?;
+                    rec.end_step(step).map_err(|e| failed(e.into(), step))?;
                 }
                 rec.note_peaks(batch.peaks.iter().copied());
                 batch.bytes.clear();

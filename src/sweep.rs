@@ -34,6 +34,10 @@ use serde::{Deserialize, Serialize};
 /// scenario order, to vary the number of lashings.
 pub const LASHINGS_PER_SIDE: &str = "lashings_per_side";
 
+/// The most cases one sweep file may make. A sweep beyond this is a campaign for a cluster,
+/// split over several files; the bound keeps a typo (a step of 1e-300) from exhausting memory.
+pub const MAX_CASES: usize = 100_000;
+
 /// The sweep file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -194,6 +198,8 @@ impl Sweep {
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into())
         });
+        // The name becomes the results directory's: it must not lead out of it.
+        lashsim_scenario::check_file_name("name", &name).map_err(|e| anyhow!("{f}: {e}"))?;
         let (base_text, base_name, base_dir) = if file.base == "paper" {
             (PAPER_SCENARIO.to_string(), PAPER_SCENARIO_NAME.to_string(), None)
         } else {
@@ -232,6 +238,16 @@ impl Sweep {
                     if n < 0.0 {
                         bail!("{here}.range: `to` ({}) is below `from` ({}): the axis is empty", r.to, r.from);
                     }
+                    // Counted before anything is allocated: a tiny step must not exhaust memory.
+                    if !(n < MAX_CASES as f64) {
+                        bail!(
+                            "{here}.range: from {} to {} in steps of {} makes {:.3e} values; a sweep has at most {MAX_CASES} cases",
+                            r.from,
+                            r.to,
+                            r.step,
+                            n + 1.0
+                        );
+                    }
                     (0..=n as usize)
                         .map(|k| {
                             // Rounded to 1e-9 so that 6 + 0.5·k prints as 6.5, not 6.499999.
@@ -265,7 +281,15 @@ impl Sweep {
             axis_names.push(values[0].axis.clone());
             axes.push(values);
         }
-        // The Cartesian product, last axis fastest.
+        // The Cartesian product, last axis fastest; its size is checked before it is made.
+        let total = axes.iter().try_fold(1usize, |acc, v| acc.checked_mul(v.len()).filter(|&n| n <= MAX_CASES));
+        if total.is_none() {
+            let sizes: Vec<String> = axes.iter().map(|v| v.len().to_string()).collect();
+            bail!(
+                "{f}: the axes ({} values) make more than {MAX_CASES} cases; split the sweep into several files",
+                sizes.join(" × ")
+            );
+        }
         let mut combos: Vec<Vec<AxisValue>> = vec![Vec::new()];
         for values in &axes {
             combos = combos
@@ -453,10 +477,12 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
             // The case's own scenario: its overrides (one of them the sweep's own
             // `lashings_per_side`) are already applied.
             let info = crate::record::run_info(&built, &case.id, &scenario.name, &scenario.to_toml(), &[]);
-            Some(crate::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(
-                crate::record::create(path)?,
-                &info,
-            )?)?)
+            // The case file is the sweep's own state: a case run again (`--fresh`, or one that
+            // did not finish) replaces its own earlier recording.
+            Some(crate::record::BackgroundRecorder::spawn(
+                lashsim_recording::Recorder::new(crate::record::create(path, true, &[sweep.file.as_path()])?, &info)?,
+                path,
+            )?)
         }
         None => None,
     };

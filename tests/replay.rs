@@ -63,10 +63,10 @@ struct Subscribers {
 impl Subscribers {
     fn new(run: &str) -> Self {
         let node = lashsim::cosim::make_node::<ipc::Service>("replay-test").unwrap();
-        let s0 = lashsim::cosim::reliable::<ipc::Service, ShipMotionMsg>(&node, run).unwrap();
-        let s1 = lashsim::cosim::reliable::<ipc::Service, TrailerStateMsg>(&node, run).unwrap();
-        let s2 = lashsim::cosim::reliable::<ipc::Service, LashingsMsg>(&node, run).unwrap();
-        let s3 = lashsim::cosim::reliable::<ipc::Service, SupportsMsg>(&node, run).unwrap();
+        let s0 = lashsim::cosim::reliable::<ipc::Service, ShipMotionMsg>(&node, run, 1).unwrap();
+        let s1 = lashsim::cosim::reliable::<ipc::Service, TrailerStateMsg>(&node, run, 1).unwrap();
+        let s2 = lashsim::cosim::reliable::<ipc::Service, LashingsMsg>(&node, run, 1).unwrap();
+        let s3 = lashsim::cosim::reliable::<ipc::Service, SupportsMsg>(&node, run, 1).unwrap();
         let b = lashsim::cosim::BUFFER;
         let ship = s0.subscriber_builder().buffer_size(b).create().unwrap();
         let state = s1.subscriber_builder().buffer_size(b).create().unwrap();

@@ -185,15 +185,24 @@ pub fn info(args: InfoArgs) -> Result<()> {
 /// `lashsim export --csv`.
 pub fn export(args: ExportArgs) -> Result<()> {
     let rec = open(&args.file)?;
+    let csv_path = |i: usize| args.csv.join(format!("{}.csv", TOPICS[i].replace('/', "_")));
+    // Checked before the directory or any file is made: no CSV may replace the recording.
+    for i in 0..TOPICS.len() {
+        lashsim::output::check(&csv_path(i), "CSV", true, &[&args.file])?;
+    }
     std::fs::create_dir_all(&args.csv)
         .with_context(|| format!("{}: cannot create the directory", args.csv.display()))?;
     let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
     let mut files: [Option<(PathBuf, std::io::BufWriter<std::fs::File>)>; 4] = Default::default();
     let mut counts = [0u64; 4];
+    let mut foreign: std::collections::BTreeMap<String, u64> = Default::default();
     let mut row = Vec::new();
     let mut line = String::new();
     let warnings = rec.for_each(0, u64::MAX, |m| {
-        let Some(decoded) = m.decode() else { return Ok(ControlFlow::Continue(())) };
+        let Some(decoded) = m.decode() else {
+            *foreign.entry(m.topic.clone()).or_default() += 1;
+            return Ok(ControlFlow::Continue(()));
+        };
         let d = match decoded {
             Ok(d) => d,
             Err(e) => {
@@ -203,7 +212,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
         };
         let i = d.index();
         if files[i].is_none() {
-            let path = args.csv.join(format!("{}.csv", TOPICS[i].replace('/', "_")));
+            let path = csv_path(i);
             let f = std::fs::File::create(&path).with_context(|| format!("{}: cannot write", path.display()))?;
             let mut w = std::io::BufWriter::new(f);
             writeln!(w, "{}", header(&d, &labels).join(","))?;
@@ -222,10 +231,17 @@ pub fn export(args: ExportArgs) -> Result<()> {
         Ok(ControlFlow::Continue(()))
     })?;
     warn(&args.file, &warnings);
+    for (topic, n) in &foreign {
+        let _ = lashsim::cosim::writeln_err(&format!(
+            "warning: {}: {n} message(s) on channel `{topic}`, which is not one of lashsim's ({}), were not exported",
+            args.file.display(),
+            TOPICS.join(", ")
+        ));
+    }
     for (i, f) in files.iter_mut().enumerate() {
         if let Some((path, w)) = f {
             w.flush().with_context(|| format!("{}: cannot write", path.display()))?;
-            println!("{:>10} rows  {}", counts[i], path.display());
+            writeln!(std::io::stdout(), "{:>10} rows  {}", counts[i], path.display())?;
         }
     }
     Ok(())
@@ -351,8 +367,9 @@ pub fn plot(args: PlotArgs) -> Result<()> {
     emit("peak-utilisation", &|p| {
         lashsim::plot::bars(p, "Peak utilisation per lashing", "peak tension / MSL", &bars, &[(1.0, "MSL".into())])
     })?;
+    let mut o = std::io::stdout().lock();
     for p in &written {
-        println!("{}", p.display());
+        writeln!(o, "{}", p.display())?;
     }
     Ok(())
 }

@@ -22,6 +22,9 @@ pub struct Args {
     /// The recording (default: `<output.directory>/<scenario>-<run>.mcap`).
     #[arg(long, value_name = "FILE.mcap")]
     pub out: Option<PathBuf>,
+    /// Replace the recording if it exists (never one that another lashsim process is writing).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Pace the ship-motion node by the wall clock, FACTOR times real time (default 1).
     #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1")]
     pub realtime: Option<f64>,
@@ -37,6 +40,12 @@ pub struct Args {
 }
 
 const NODES: [&str; 3] = ["recorder", "trailer-dynamics", "ship-motion"];
+
+/// A line on stderr; a closed stderr is no reason to stop supervising the nodes.
+fn say(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
 
 /// Send a signal to a process.
 #[allow(unsafe_code)]
@@ -68,27 +77,24 @@ fn describe(status: std::process::ExitStatus) -> String {
 
 /// Run.
 pub fn run(args: Args) -> Result<()> {
+    // Every check comes before anything is created, truncated or started.
+    if let Some(f) = args.realtime {
+        lashsim::cosim::check_realtime(f)?;
+    }
     let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &args.set)?;
     let built = scenario.build(&file)?;
     lashsim::record::check_capacity(&built).map_err(|e| anyhow!("{file}: {e}"))?;
-    if let Some(f) = args.realtime
-        && !(f.is_finite() && f > 0.0)
-    {
-        bail!("--realtime takes a positive factor, got {f}");
-    }
     let run_id = args.run.clone().unwrap_or_else(|| {
         let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
         format!("run-{t}-{}", std::process::id())
     });
-    if run_id.is_empty() || !run_id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
-        bail!("--run `{run_id}`: use letters, digits, '-' and '_'");
-    }
+    lashsim::cosim::check_run_id(&run_id)?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(&scenario.output.directory).join(format!("{}-{run_id}.mcap", scenario.name)));
-    // Refuse an unwritable output before any process starts.
-    drop(lashsim::record::create(&out)?);
+    let inputs: Vec<&Path> = args.scenario.iter().chain(args.ship_from.iter()).map(PathBuf::as_path).collect();
+    lashsim::output::check(&out, "recording", args.overwrite, &inputs)?;
     let dir = match &args.nodes_dir {
         Some(d) => d.clone(),
         None => std::env::current_exe()?
@@ -102,7 +108,14 @@ pub fn run(args: Args) -> Result<()> {
             bail!("node binary {} not found: build it with `cargo build --release`", b.display());
         }
     }
+    if let Some(f) = &args.ship_from {
+        // Checked here, before any process starts; the ship-motion node checks every sample.
+        lashsim::cosim::check_recorded_ship_motion(f, &built)?;
+    }
     iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
+    // One launch per run id: the lock is taken atomically, so of two launches started
+    // together exactly one goes on; it is held until this process ends (or dies).
+    let _lock = lashsim::cosim::RunLock::acquire(&run_id)?;
     // A run killed with SIGKILL leaves shared memory behind: clean it before starting.
     let cleaned = lashsim::cosim::clean_dead_nodes();
     if cleaned > 0 {
@@ -111,6 +124,9 @@ pub fn run(args: Args) -> Result<()> {
     if lashsim::cosim::run_is_live(&run_id)? {
         bail!("a run with id `{run_id}` is live: choose another --run, or stop that run first");
     }
+    // The run's reliable services are its own: one that already exists was made by another
+    // process, and its settings (or its ports) are not the run's.
+    lashsim::cosim::refuse_foreign_services(&run_id)?;
 
     let mut common: Vec<String> = vec!["--run".into(), run_id.clone()];
     if let Some(s) = &args.scenario {
@@ -123,13 +139,15 @@ pub fn run(args: Args) -> Result<()> {
     }
     let mut per_node: Vec<Vec<String>> = vec![common.clone(); 3];
     per_node[0].extend(["--out".into(), out.display().to_string()]);
+    if args.overwrite {
+        per_node[0].push("--overwrite".into());
+    }
     if let Some(f) = args.realtime {
         per_node[2].extend(["--realtime".into(), f.to_string()]);
     }
     if let Some(f) = &args.ship_from {
-        // Checked here, before any process starts; the ship-motion node checks every sample.
-        lashsim::cosim::check_recorded_ship_motion(f, &built)?;
         per_node[2].extend(["--replay".into(), f.display().to_string()]);
+        per_node[0].extend(["--input".into(), f.display().to_string()]);
     }
 
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
@@ -161,6 +179,10 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let mut children: Vec<Child> = Vec::new();
+    let mut readers = Vec::new();
+    // SIGTERM and SIGHUP stop the run as Ctrl-C does.
+    let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
+    let mut hup = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::hangup())?;
     for (i, (b, a)) in binaries.iter().zip(args).enumerate() {
         let mut child = Command::new(b)
             .args(a)
@@ -168,6 +190,9 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .kill_on_drop(true)
+            // The node stops (SIGTERM, so the recorder finishes its file) if this process
+            // dies without stopping it first: SIGKILL, a crash.
+            .env(lashsim::cosim::PARENT_ENV, std::process::id().to_string())
             // Their own process group: a Ctrl-C at the terminal reaches launch alone, which
             // stops the nodes in order and lets the recorder finish.
             .process_group(0)
@@ -177,7 +202,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
         let out = child.stdout.take().expect("piped");
         let err = child.stderr.take().expect("piped");
         let bar_out = bar.clone();
-        tokio::spawn(async move {
+        readers.push(tokio::spawn(async move {
             let mut lines = BufReader::new(out).lines();
             while let Ok(Some(line)) = lines.next_line().await {
                 if let Some(rest) = line.strip_prefix("progress ") {
@@ -191,17 +216,17 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                         ));
                     }
                 } else {
-                    bar_out.suspend(|| eprintln!("[{name}] {line}"));
+                    bar_out.suspend(|| say(&format!("[{name}] {line}")));
                 }
             }
-        });
+        }));
         let bar_err = bar.clone();
-        tokio::spawn(async move {
+        readers.push(tokio::spawn(async move {
             let mut lines = BufReader::new(err).lines();
             while let Ok(Some(line)) = lines.next_line().await {
-                bar_err.suspend(|| eprintln!("[{name}] {line}"));
+                bar_err.suspend(|| say(&format!("[{name}] {line}")));
             }
-        });
+        }));
         // No pause between starts: each publisher waits for its subscribers (the ship-motion
         // node for the trailer node and the recorder, the trailer node for the recorder).
         children.push(child);
@@ -209,7 +234,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
     let pids: Vec<u32> = children.iter().map(|c| c.id().unwrap_or(0)).collect();
     let mut done = [false; 3];
     let mut failure: Option<String> = None;
-    let mut interrupted = false;
+    let mut interrupted: Option<&str> = None;
     let mut deadline: Option<tokio::time::Instant> = None;
     while done.iter().any(|d| !d) {
         let (mut a, mut b, mut c) = (None, None, None);
@@ -219,9 +244,15 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                 s = c0.wait(), if !done[0] => a = Some(s),
                 s = c1.wait(), if !done[1] => b = Some(s),
                 s = c2.wait(), if !done[2] => c = Some(s),
-                _ = tokio::signal::ctrl_c(), if !interrupted => {
-                    interrupted = true;
-                    bar.suspend(|| eprintln!("launch: interrupted: stopping every node"));
+                sig = async {
+                    tokio::select! {
+                        _ = tokio::signal::ctrl_c() => "SIGINT",
+                        _ = term.recv() => "SIGTERM",
+                        _ = hup.recv() => "SIGHUP",
+                    }
+                }, if interrupted.is_none() => {
+                    interrupted = Some(sig);
+                    bar.suspend(|| say(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
                     for (i, pid) in pids.iter().enumerate() {
                         if !done[i] { signal(*pid, libc::SIGTERM); }
                     }
@@ -239,7 +270,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
             let Some(s) = s else { continue };
             done[i] = true;
             let status = s?;
-            if !status.success() && failure.is_none() && !interrupted {
+            if !status.success() && failure.is_none() && interrupted.is_none() {
                 failure = Some(format!("the {} node failed with {}", NODES[i], describe(status)));
                 // Stop the others; SIGTERM lets the recorder finish its file.
                 for (j, pid) in pids.iter().enumerate() {
@@ -251,12 +282,16 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
             }
         }
     }
+    // Every node has ended: let their last lines through before saying how it ended.
+    for r in readers {
+        let _ = tokio::time::timeout(Duration::from_secs(2), r).await;
+    }
     bar.finish_and_clear();
     if let Some(f) = failure {
         bail!("{f}");
     }
-    if interrupted {
-        bail!("interrupted");
+    if let Some(sig) = interrupted {
+        bail!("interrupted by {sig}");
     }
     Ok(started.elapsed().as_secs_f64())
 }
@@ -267,11 +302,14 @@ fn print_peaks(path: &Path, p: &lashsim_model::TrailerParams) -> Result<()> {
     let Some(meta) = rec.end_meta else {
         bail!("{}: no lashsim.summary record", path.display());
     };
-    println!("{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util");
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util")?;
     for l in &p.lashings {
         let peak: f64 = meta.get(&format!("peak_tension_n.{}", l.id)).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
         let util = peak / l.msl;
-        println!(
+        writeln!(
+            o,
             "{:<8} {:<10} {:>10.2} {:>8.1} {:>6.0}%{}",
             l.id,
             l.side.name(),
@@ -279,7 +317,7 @@ fn print_peaks(path: &Path, p: &lashsim_model::TrailerParams) -> Result<()> {
             l.msl / 1e3,
             100.0 * util,
             if util > 1.0 { "  over MSL" } else { "" }
-        );
+        )?;
     }
     Ok(())
 }

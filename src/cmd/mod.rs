@@ -31,6 +31,11 @@ pub struct ScenarioArgs {
 impl ScenarioArgs {
     /// Load it: (scenario, name for messages, text).
     pub fn load(&self) -> Result<(Scenario, String, String)> {
+        if let Some(d) = self.duration
+            && !(d.is_finite() && d > 0.0)
+        {
+            anyhow::bail!("--duration takes a positive number of seconds, got {}", lashsim_scenario::num(d));
+        }
         load_scenario(self.scenario.as_deref(), &self.overrides())
     }
     /// The overrides, `--duration` included.

@@ -68,18 +68,37 @@ pub fn live_runs() -> Vec<String> {
     runs
 }
 
+/// The longest `--wait`, s: a day.
+const MAX_WAIT_S: f64 = 86_400.0;
+
+/// The run to watch: the one named (once it has a publisher), or the one live run; waiting up
+/// to `wait` seconds for it to appear.
 fn choose_run(run: Option<String>, wait: f64) -> Result<String> {
-    if let Some(r) = run {
-        return Ok(r);
+    if !(wait.is_finite() && (0.0..=MAX_WAIT_S).contains(&wait)) {
+        bail!("--wait takes 0 to {MAX_WAIT_S} seconds, got {}", lashsim_scenario::num(wait));
     }
-    let until = Instant::now() + Duration::from_secs_f64(wait.max(0.0));
+    if let Some(r) = &run {
+        lashsim::cosim::check_run_id(r)?;
+    }
+    let until = Instant::now() + Duration::from_secs_f64(wait);
     loop {
         let runs = live_runs();
-        match runs.len() {
-            1 => return Ok(runs[0].clone()),
-            0 if Instant::now() < until && !lashsim::cosim::stopped() => std::thread::sleep(Duration::from_millis(50)),
-            0 => bail!("no live run found (no lashsim/<run>/live/ services); start one with `lashsim launch`"),
-            _ => bail!("several runs are live ({}): choose one with --run", runs.join(", ")),
+        let waiting = Instant::now() < until && !lashsim::cosim::stopped();
+        match &run {
+            Some(r) if runs.contains(r) && lashsim::cosim::run_is_live(r).unwrap_or(false) => return Ok(r.clone()),
+            Some(_) if waiting => std::thread::sleep(Duration::from_millis(50)),
+            Some(r) => bail!(
+                "no run `{r}` is live (waited {wait} s){}; start one with `lashsim launch --run {r}`",
+                if runs.is_empty() { String::new() } else { format!("; live runs: {}", runs.join(", ")) }
+            ),
+            None => match runs.len() {
+                1 => return Ok(runs[0].clone()),
+                0 if waiting => std::thread::sleep(Duration::from_millis(50)),
+                0 => bail!(
+                    "no live run found (waited {wait} s for lashsim/<run>/live/ services); start one with `lashsim launch`"
+                ),
+                _ => bail!("several runs are live ({}): choose one with --run", runs.join(", ")),
+            },
         }
     }
 }
@@ -99,13 +118,13 @@ struct Live<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
 impl<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
         let service = lashsim::cosim::live::<ipc::Service, T>(node, run)?;
-        let sub = service.subscriber_builder().create().map_err(|e| anyhow!("subscribing to {}: {e:?}", T::TOPIC))?;
+        let sub = service.subscriber_builder().create().map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?;
         Ok(Self { service, sub, latest: None, mark: None, rate: 0.0, speed: 0.0 })
     }
     /// Take everything waiting; the latest stays.
     fn drain(&mut self) -> Result<u64> {
         let mut n = 0;
-        while let Some(s) = self.sub.receive().map_err(|e| anyhow!("receiving {}: {e:?}", T::TOPIC))? {
+        while let Some(s) = self.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))? {
             self.latest = Some(*s);
             n += 1;
         }
@@ -276,7 +295,7 @@ fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static>(
     let mut out = std::io::stdout().lock();
     loop {
         let mut got = false;
-        while let Some(s) = live.sub.receive().map_err(|e| anyhow!("receiving {}: {e:?}", T::TOPIC))? {
+        while let Some(s) = live.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))? {
             got = true;
             let m = wrap(*s);
             let h = names.get_or_insert_with(|| header(&m, &labels));

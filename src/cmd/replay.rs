@@ -52,6 +52,9 @@ pub struct Args {
     /// The new recording (with `--resimulate`).
     #[arg(long, value_name = "NEW.mcap", requires = "resimulate")]
     pub out: Option<PathBuf>,
+    /// Replace the new recording if it exists (with `--resimulate`).
+    #[arg(long, requires = "resimulate")]
+    pub overwrite: bool,
     /// Override a field of the scenario (with `--resimulate`).
     #[arg(long = "set", value_name = "FIELD=VALUE", requires = "resimulate")]
     pub set: Vec<String>,
@@ -62,14 +65,20 @@ pub fn run(args: Args) -> Result<()> {
     if args.resimulate.is_some() {
         return resimulate(args);
     }
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        bail!("--speed takes a positive factor, got {}", args.speed);
+    if !SPEED_RANGE.contains(&args.speed) {
+        bail!(
+            "--speed takes a factor from {} to {} (times the recorded pacing), got {}",
+            SPEED_RANGE.start(),
+            SPEED_RANGE.end(),
+            lashsim_scenario::num(args.speed)
+        );
     }
     let rec = Recording::open(&args.file)?;
     for w in &rec.warnings {
         eprintln!("warning: {}: {w}", args.file.display());
     }
     let run = args.run.clone().or_else(|| rec.run_id().map(String::from)).unwrap_or_else(|| "replay".into());
+    lashsim::cosim::check_run_id(&run)?;
     let mut selected = [true; 4];
     if !args.topics.is_empty() {
         selected = [false; 4];
@@ -83,8 +92,8 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     let to_ns = |t: f64, what: &str| -> Result<u64> {
-        if !(t.is_finite() && t >= 0.0) {
-            bail!("{what} takes a time in seconds, at least 0; got {t}");
+        if !(t.is_finite() && (0.0..=1e9).contains(&t)) {
+            bail!("{what} takes a time in seconds, 0 to 10⁹; got {}", lashsim_scenario::num(t));
         }
         Ok((t * 1e9).round() as u64)
     };
@@ -96,11 +105,14 @@ pub fn run(args: Args) -> Result<()> {
 
     lashsim::cosim::install_stop_handler();
     let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-replay")?;
+    // A replay publishes as a run would: one process per run id.
+    let _lock = lashsim::cosim::RunLock::acquire(&run)
+        .map_err(|e| anyhow!("{e}; replay under another id with --run"))?;
     lashsim::cosim::clean_dead_nodes();
     if lashsim::cosim::run_is_live(&run)? {
         bail!("a run with id `{run}` is live: replay under another id with --run");
     }
-    let mut outlets = Outlets::new(&node, &run, selected)?;
+    let mut outlets = Outlets::new(&node, &run, selected, args.subscribers)?;
     outlets.wait(&node, args.subscribers)?;
     eprintln!("replay: publishing {} under lashsim/{run}/", args.file.display());
 
@@ -115,8 +127,12 @@ pub fn run(args: Args) -> Result<()> {
             }
             if !args.max_speed {
                 let base = *t0.get_or_insert(m.log_time);
-                let due = Duration::from_secs_f64((m.log_time - base) as f64 * 1e-9 / args.speed);
-                wait_until(started + due);
+                // A recorded gap of any length, at any speed, is waited out in slices that
+                // look at the stop flag: Ctrl-C ends it at once.
+                let due = (m.log_time.saturating_sub(base)) as f64 * 1e-9 / args.speed;
+                if !wait_until(started, due) {
+                    return Ok(ControlFlow::Break(()));
+                }
             }
             let d = m.decode().expect("a lashsim topic")?;
             outlets.send(&d)?;
@@ -138,19 +154,28 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// Sleep until `t`, the last fraction of a millisecond by spinning: the pacing is then
-/// within tens of microseconds.
-fn wait_until(t: Instant) {
-    let now = Instant::now();
-    if t <= now {
-        return;
-    }
-    let left = t - now;
-    if left > Duration::from_micros(300) {
-        std::thread::sleep(left - Duration::from_micros(200));
-    }
-    while Instant::now() < t {
-        std::hint::spin_loop();
+/// The range of `--speed` factors: from a millionth of the recorded pacing to a million
+/// times it (`--max-speed` goes as fast as the subscribers take it).
+const SPEED_RANGE: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
+
+/// Sleep until `due` seconds after `started`, in slices of at most 50 ms that look at the
+/// stop flag, the last fraction of a millisecond by spinning (the pacing is then within tens
+/// of microseconds). False if a stop was requested.
+fn wait_until(started: Instant, due: f64) -> bool {
+    const SLICE: Duration = Duration::from_millis(50);
+    loop {
+        if lashsim::cosim::stopped() {
+            return false;
+        }
+        let left = due - started.elapsed().as_secs_f64();
+        if left <= 0.0 {
+            return true;
+        }
+        if left > 300e-6 {
+            std::thread::sleep(if left - 200e-6 >= SLICE.as_secs_f64() { SLICE } else { Duration::from_secs_f64(left - 200e-6) });
+        } else {
+            std::hint::spin_loop();
+        }
     }
 }
 
@@ -163,12 +188,12 @@ struct Outlets {
 }
 
 impl Outlets {
-    fn new(node: &Node<ipc::Service>, run: &str, selected: [bool; 4]) -> Result<Self> {
+    fn new(node: &Node<ipc::Service>, run: &str, selected: [bool; 4], subscribers: usize) -> Result<Self> {
         Ok(Self {
-            ship: selected[0].then(|| Outlet::new(node, run)).transpose()?,
-            state: selected[1].then(|| Outlet::new(node, run)).transpose()?,
-            lashings: selected[2].then(|| Outlet::new(node, run)).transpose()?,
-            supports: selected[3].then(|| Outlet::new(node, run)).transpose()?,
+            ship: selected[0].then(|| Outlet::new(node, run, subscribers)).transpose()?,
+            state: selected[1].then(|| Outlet::new(node, run, subscribers)).transpose()?,
+            lashings: selected[2].then(|| Outlet::new(node, run, subscribers)).transpose()?,
+            supports: selected[3].then(|| Outlet::new(node, run, subscribers)).transpose()?,
         })
     }
     fn wait(&mut self, node: &Node<ipc::Service>, n: usize) -> Result<()> {
@@ -222,6 +247,10 @@ fn resimulate(args: Args) -> Result<()> {
         eprintln!("warning: {}: {w}", args.file.display());
     }
     let Some(out) = args.out.clone() else { bail!("--resimulate needs --out NEW.mcap") };
+    // Before anything is written (the recorded scenario's temporary copy included).
+    let given_scenario = args.resimulate.as_deref().filter(|p| p.as_os_str() != RECORDED);
+    let inputs: Vec<&std::path::Path> = std::iter::once(args.file.as_path()).chain(given_scenario).collect();
+    lashsim::output::check(&out, "recording", args.overwrite, &inputs)?;
     let given = args.resimulate.clone().filter(|p| p.as_os_str() != RECORDED);
     // The recorded scenario is re-run as it ran: its text with the recorded overrides, then
     // the user's.
@@ -245,6 +274,7 @@ fn resimulate(args: Args) -> Result<()> {
         run: args.run.clone(),
         out: Some(out),
         realtime: None,
+        overwrite: args.overwrite,
         set,
         nodes_dir: None,
         ship_from: Some(args.file.clone()),

@@ -8,6 +8,7 @@ pub struct Args {}
 
 /// Print the embedded scenario exactly as shipped (with its comments).
 pub fn run(_: Args) -> Result<()> {
-    print!("{}", lashsim_scenario::PAPER_SCENARIO);
+    use std::io::Write;
+    std::io::stdout().write_all(lashsim_scenario::PAPER_SCENARIO.as_bytes())?;
     Ok(())
 }

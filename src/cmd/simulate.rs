@@ -20,6 +20,9 @@ pub struct Args {
     /// Record every channel to this MCAP file, as `lashsim launch` does.
     #[arg(long, value_name = "FILE.mcap")]
     pub out: Option<PathBuf>,
+    /// Replace the recording if it exists.
+    #[arg(long)]
+    pub overwrite: bool,
     /// Run id written into the recording's channel names.
     #[arg(long, default_value = "simulate")]
     pub run: String,
@@ -31,26 +34,37 @@ pub struct Args {
 
 /// Run and print the summary.
 pub fn run(args: Args) -> Result<()> {
+    lashsim::cosim::check_run_id(&args.run)?;
     let (scenario, file, text) = args.scenario.load()?;
-    if let Some(path) = &args.summary_json {
-        // Fail before the run, not after it, if the summary cannot be written.
-        std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .with_context(|| format!("{}: cannot write the summary", path.display()))?;
-    }
     let built = scenario.build(&file)?;
+    // Every check on the outputs before anything is written: neither may replace an input
+    // or the other, the recording replaces an existing one only with --overwrite.
+    let scenario_inputs = scenario.input_files();
+    let mut inputs: Vec<&std::path::Path> = scenario_inputs.iter().map(PathBuf::as_path).collect();
+    if let Some(s) = &args.scenario.scenario {
+        inputs.push(s);
+    }
+    if let Some(path) = &args.summary_json {
+        lashsim::output::check(path, "summary", true, &inputs)?;
+    }
+    if let (Some(out), Some(json)) = (&args.out, &args.summary_json)
+        && lashsim::output::same_file(out, json)
+    {
+        anyhow::bail!("{}: --out and --summary-json name the same file", out.display());
+    }
+    if let Some(path) = &args.out {
+        lashsim::record::check_capacity(&built).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        lashsim::output::check(path, "recording", args.overwrite, &inputs)?;
+    }
     let mut recorder = match &args.out {
         Some(path) => {
-            lashsim::record::check_capacity(&built).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
-            let w = lashsim::record::create(path)?;
+            let w = lashsim::record::create(path, args.overwrite, &inputs)?;
             let mut info =
                 lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
             if args.reproducible {
                 info.git_revision = "not recorded (--reproducible)".into();
             }
-            Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?)?)
+            Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?, path)?)
         }
         None => None,
     };
@@ -77,6 +91,10 @@ pub fn run(args: Args) -> Result<()> {
     });
     let wall = started.elapsed().as_secs_f64();
     if let Some(e) = record_error {
+        // The writer failed (a full disk): finish what can be finished, and say where.
+        if let Some(rec) = recorder.take() {
+            let _ = rec.finish(false);
+        }
         return Err(e);
     }
     let completed = matches!(result, Ok((_, k)) if k == built.steps);
@@ -143,7 +161,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(path) = &args.summary_json {
         let json = serde_json::to_string_pretty(&summary)?;
-        std::fs::write(path, json + "\n").with_context(|| format!("{}: cannot write the summary", path.display()))?;
+        lashsim::output::write_atomic(path, (json + "\n").as_bytes(), &inputs)?;
         writeln!(o, "\nsummary written to {}", path.display())?;
     }
     Ok(())

@@ -31,23 +31,24 @@ pub struct Args {
 }
 
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, text).with_context(|| format!("{}: cannot write", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
+    lashsim::output::write_atomic(path, text.as_bytes(), &[])
 }
 
 /// Run.
 pub fn run(args: Args) -> Result<()> {
     let sweep = Sweep::load(&args.file)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("sweep-results").join(&sweep.name));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let workers = args.workers.unwrap_or(cores);
+    // A case is one core's work: more workers than a few per core only add threads.
+    let most = 4 * cores;
+    if !(1..=most).contains(&workers) {
+        bail!("--workers takes 1 to {most} (four per core on this machine's {cores}), got {workers}");
+    }
     let cases_dir = out.join("cases");
     std::fs::create_dir_all(&cases_dir)
         .with_context(|| format!("{}: cannot create the directory", cases_dir.display()))?;
-    let workers = args.workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if workers == 0 {
-        bail!("--workers must be at least 1");
-    }
+
     // Resume: a case whose result file holds this very case is done.
     let mut results: Vec<Option<CaseResult>> = vec![None; sweep.cases.len()];
     if !args.fresh {
@@ -280,7 +281,7 @@ fn plot(sweep: &Sweep, results: &[CaseResult], dir: &Path) -> Result<()> {
         for ext in ["png", "svg"] {
             let p = dir.join(format!("{slug}.{ext}"));
             lashsim::plot::line_panels(&p, &[panel("port"), panel("starboard")])?;
-            println!("{}", p.display());
+            writeln!(std::io::stdout(), "{}", p.display())?;
         }
     }
     Ok(())

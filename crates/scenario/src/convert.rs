@@ -137,6 +137,17 @@ impl Scenario {
         }
     }
 
+    /// The files the scenario reads (a motion CSV, a WAMIT `.4` table), resolved: a command
+    /// must never write its output over one of them.
+    pub fn input_files(&self) -> Vec<std::path::PathBuf> {
+        match &self.motion {
+            Motion::Csv(c) => vec![self.resolve(&c.file)],
+            Motion::RegularWave(w) => w.rao.iter().map(|r| self.resolve(&r.file)).collect(),
+            Motion::IrregularSea(w) => w.rao.iter().map(|r| self.resolve(&r.file)).collect(),
+            _ => Vec::new(),
+        }
+    }
+
     fn resolve(&self, file: &str) -> std::path::PathBuf {
         let p = std::path::Path::new(file);
         match &self.base_dir {
@@ -262,6 +273,20 @@ impl Scenario {
         // Keep a 10 % margin below the stability limit: damping and the nonlinear springs
         // move the eigenvalues a little from the undamped linearisation.
         let limit = 0.9 * stability.max_step;
+        if !(limit > 0.0 && limit.is_finite()) || self.solver.step_s / limit > crate::validate::MAX_SUBSTEPS as f64 {
+            return Err(err(
+                "trailer",
+                format!(
+                    "the stiffest spring, {} (ω = {} rad/s), needs an integration step below {} s, more than {} \
+                     substeps of solver.step_s {} s: make it softer or the step smaller",
+                    stability.stiffest,
+                    crate::num(stability.omega_max),
+                    crate::num(limit),
+                    crate::validate::MAX_SUBSTEPS,
+                    self.solver.step_s
+                ),
+            ));
+        }
         if h > limit {
             let need = (self.solver.step_s / limit).ceil() as usize;
             return Err(err(

@@ -13,6 +13,7 @@ mod locate;
 mod overrides;
 mod schema;
 mod validate;
+pub use validate::{DECK_POINT_MAX_HEIGHT_M, LASHING_MAX_LENGTH_M, MAX_SUBSTEPS, MAX_TOTAL_SUBSTEPS};
 
 pub use convert::Built;
 pub use schema::*;
@@ -73,9 +74,17 @@ impl Scenario {
                     .map_err(|reason| err(None, None, format!("--set {o}: {reason}")))?;
                 overridden.push(path);
             }
-            scenario = toml::Value::Table(table)
-                .try_into()
-                .map_err(|e: toml::de::Error| err(None, None, format!("after --set: {}", e.message().trim())))?;
+            scenario = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+                // Name the override that broke it: the first that, applied alone, does.
+                let culprit = overrides.iter().zip(&overridden).find(|(o, _)| {
+                    let Ok(mut t) = toml::from_str::<toml::Table>(text) else { return false };
+                    overrides::apply(&mut t, o).is_ok() && toml::Value::Table(t).try_into::<Scenario>().is_err()
+                });
+                match culprit {
+                    Some((o, path)) => err(None, Some(path.clone()), format!("--set {o}: {}", e.message().trim())),
+                    None => err(None, None, format!("after --set: {}", e.message().trim())),
+                }
+            })?;
         }
         if let Err(v) = validate::check(&scenario) {
             let from_set = overridden.iter().any(|p| v.path.starts_with(p.as_str()) || p.starts_with(v.path.as_str()));
@@ -104,4 +113,31 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario always serialises")
     }
+}
+
+/// A number for a message: the shortest text that reads back as the same `f64`, in
+/// scientific notation when it is very large or very small (`1e300`, not 301 digits).
+pub fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
+}
+
+/// A name that becomes part of a file name (a scenario's, a sweep's): letters, digits, `.`,
+/// `-` and `_`, not starting with `.`, at most 100 characters, so that no name can lead out
+/// of the directory its files go to (`../../etc` is refused).
+pub fn check_file_name(field: &str, name: &str) -> Result<(), String> {
+    if name.is_empty() {
+        return Err(format!("{field}: must not be empty"));
+    }
+    if name.len() > 100 {
+        return Err(format!("{field}: is {} characters long; at most 100", name.len()));
+    }
+    if name.starts_with('.') {
+        return Err(format!("{field}: `{name}` starts with `.`; names become file names and must not"));
+    }
+    if let Some(c) = name.chars().find(|c| !(c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_'))) {
+        return Err(format!(
+            "{field}: `{name}` has the character {c:?}; names become file names: use letters, digits, '.', '-' and '_'"
+        ));
+    }
+    Ok(())
 }

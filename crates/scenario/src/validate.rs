@@ -3,6 +3,12 @@
 use std::collections::HashSet;
 
 use crate::schema::*;
+use crate::{check_file_name, num};
+
+/// Shortest and longest period of a ship's motion, or of a wave that drives it, s: roll
+/// periods run from about 4 s (a stiff barge) to about 40 s, waves from about 1 s to 30 s.
+const PERIOD_MIN_S: f64 = 0.5;
+const PERIOD_MAX_S: f64 = 100.0;
 
 pub(crate) struct Violation {
     pub path: String,
@@ -16,18 +22,42 @@ fn fail(path: impl Into<String>, reason: impl Into<String>) -> Check {
 }
 
 fn finite(path: &str, x: f64) -> Check {
-    if x.is_finite() { Ok(()) } else { fail(path, format!("must be a finite number, got {x}")) }
+    if x.is_finite() { Ok(()) } else { fail(path, format!("must be a finite number, got {}", num(x))) }
 }
 
 fn positive(path: &str, x: f64) -> Check {
     finite(path, x)?;
-    if x > 0.0 { Ok(()) } else { fail(path, format!("must be positive, got {x}")) }
+    if x > 0.0 { Ok(()) } else { fail(path, format!("must be positive, got {}", num(x))) }
 }
 
 fn non_negative(path: &str, x: f64) -> Check {
     finite(path, x)?;
-    if x >= 0.0 { Ok(()) } else { fail(path, format!("must not be negative, got {x}")) }
+    if x >= 0.0 { Ok(()) } else { fail(path, format!("must not be negative, got {}", num(x))) }
 }
+
+/// `x` within `lo..=hi`, the range a real ship, trailer or sea can have (the table in
+/// `docs/scenario.md`, "Ranges", gives each with its reason). A value outside it is refused:
+/// accepted, it would compute effectively forever or mean nothing physical.
+fn within(path: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Check {
+    finite(path, x)?;
+    if (lo..=hi).contains(&x) {
+        Ok(())
+    } else {
+        fail(path, format!("{} {unit} is outside the plausible range {}..{} {unit}", num(x), num(lo), num(hi)))
+    }
+}
+
+/// Greatest deck-point height above (or below) the deck, m: a deck fitting (D-ring, cloverleaf
+/// socket, Elephant foot) stands at most a few tenths of a metre proud of the deck.
+pub const DECK_POINT_MAX_HEIGHT_M: f64 = 0.3;
+/// Greatest lashing length, m: a chain or web lashing between a deck fitting and a trailer's
+/// lashing point is a few metres long (CSS Code Annex 13 §5: lashings from the deck to the
+/// unit); more than this is a typing error, not a lashing.
+pub const LASHING_MAX_LENGTH_M: f64 = 15.0;
+/// Most RK4 substeps per exchange step.
+pub const MAX_SUBSTEPS: usize = 10_000;
+/// Most RK4 substeps in a whole run (steps × substeps): about three hours of one core.
+pub const MAX_TOTAL_SUBSTEPS: f64 = 1e10;
 
 fn name_unique<'a>(seen: &mut HashSet<&'a str>, path: &str, name: &'a str) -> Check {
     if name.trim().is_empty() {
@@ -41,27 +71,31 @@ fn name_unique<'a>(seen: &mut HashSet<&'a str>, path: &str, name: &'a str) -> Ch
 
 pub(crate) fn check(s: &Scenario) -> Check {
     let sh = &s.ship;
-    for (f, v) in [
-        ("length_bp_m", sh.length_bp_m),
-        ("breadth_m", sh.breadth_m),
-        ("draught_m", sh.draught_m),
-        ("depth_m", sh.depth_m),
-        ("gm_m", sh.gm_m),
-        ("displacement_t", sh.displacement_t),
-        ("gravity_m_per_s2", sh.gravity_m_per_s2),
-    ] {
-        positive(&format!("ship.{f}"), v)?;
+    if let Err(e) = check_file_name("name", &s.name) {
+        return fail("name", e.trim_start_matches("name: ").to_string());
     }
-    non_negative("ship.speed_kn", sh.speed_kn)?;
-    finite("ship.motion_reference_from_ap_m", sh.motion_reference_from_ap_m)?;
-    finite("ship.motion_reference_above_keel_m", sh.motion_reference_above_keel_m)?;
+    for (f, v, lo, hi, unit) in [
+        ("length_bp_m", sh.length_bp_m, 10.0, 500.0, "m"),
+        ("breadth_m", sh.breadth_m, 2.0, 80.0, "m"),
+        ("draught_m", sh.draught_m, 0.3, 30.0, "m"),
+        ("depth_m", sh.depth_m, 0.5, 60.0, "m"),
+        ("gm_m", sh.gm_m, 0.01, 30.0, "m"),
+        ("displacement_t", sh.displacement_t, 1.0, 1e6, "t"),
+        // g over the earth's surface is 9.78 to 9.83 m/s².
+        ("gravity_m_per_s2", sh.gravity_m_per_s2, 9.7, 9.9, "m/s²"),
+    ] {
+        within(&format!("ship.{f}"), v, lo, hi, unit)?;
+    }
+    within("ship.speed_kn", sh.speed_kn, 0.0, 50.0, "kn")?;
+    within("ship.motion_reference_from_ap_m", sh.motion_reference_from_ap_m, -sh.length_bp_m, 2.0 * sh.length_bp_m, "m")?;
+    within("ship.motion_reference_above_keel_m", sh.motion_reference_above_keel_m, -60.0, 100.0, "m")?;
     if sh.decks.is_empty() {
         return fail("ship.decks", "list at least one deck");
     }
     let mut decks = HashSet::new();
     for (i, d) in sh.decks.iter().enumerate() {
         name_unique(&mut decks, &format!("ship.decks[{i}].name"), &d.name)?;
-        finite(&format!("ship.decks[{i}].height_above_keel_m"), d.height_above_keel_m)?;
+        within(&format!("ship.decks[{i}].height_above_keel_m"), d.height_above_keel_m, 0.0, 100.0, "m")?;
     }
 
     let p = &s.placement;
@@ -79,15 +113,15 @@ pub(crate) fn check(s: &Scenario) -> Check {
             format!("puts the trailer outside the ship's breadth of {} m", sh.breadth_m),
         );
     }
-    finite("placement.yaw_deg", p.yaw_deg)?;
+    within("placement.yaw_deg", p.yaw_deg, -360.0, 360.0, "°")?;
     if !decks.contains(p.deck.as_str()) {
         let names: Vec<_> = sh.decks.iter().map(|d| d.name.as_str()).collect();
         return fail("placement.deck", format!("no deck named `{}`; the ship has {}", p.deck, names.join(", ")));
     }
 
     let t = &s.trailer;
-    positive("trailer.spine_height_m", t.spine_height_m)?;
-    non_negative("trailer.cg_above_spine_m", t.cg_above_spine_m)?;
+    within("trailer.spine_height_m", t.spine_height_m, 0.1, 6.0, "m")?;
+    within("trailer.cg_above_spine_m", t.cg_above_spine_m, 0.0, 6.0, "m")?;
     if t.sections.len() < 2 {
         return fail("trailer.sections", "the trailer needs at least two sections");
     }
@@ -95,18 +129,19 @@ pub(crate) fn check(s: &Scenario) -> Check {
     for (i, sec) in t.sections.iter().enumerate() {
         let f = |n: &str| format!("trailer.sections[{i}].{n}");
         name_unique(&mut sections, &f("name"), &sec.name)?;
-        finite(&f("station_m"), sec.station_m)?;
+        within(&f("station_m"), sec.station_m, -50.0, 50.0, "m")?;
         if i > 0 && sec.station_m <= t.sections[i - 1].station_m {
             return fail(f("station_m"), "stations must increase along the spine");
         }
-        positive(&f("mass_t"), sec.mass_t)?;
-        positive(&f("roll_inertia_t_m2"), sec.roll_inertia_t_m2)?;
-        positive(&f("pitch_inertia_t_m2"), sec.pitch_inertia_t_m2)?;
+        within(&f("mass_t"), sec.mass_t, 1e-3, 500.0, "t")?;
+        within(&f("roll_inertia_t_m2"), sec.roll_inertia_t_m2, 1e-6, 1e5, "t·m²")?;
+        within(&f("pitch_inertia_t_m2"), sec.pitch_inertia_t_m2, 1e-6, 1e5, "t·m²")?;
     }
-    positive("trailer.spine.torsional_stiffness_mn_m_per_rad", t.spine.torsional_stiffness_mn_m_per_rad)?;
-    positive("trailer.spine.bending_stiffness_mn_m2", t.spine.bending_stiffness_mn_m2)?;
-    positive("trailer.spine.axial_stiffness_mn", t.spine.axial_stiffness_mn)?;
-    non_negative("trailer.spine.damping_ratio", t.spine.damping_ratio)?;
+    let sp = &t.spine;
+    within("trailer.spine.torsional_stiffness_mn_m_per_rad", sp.torsional_stiffness_mn_m_per_rad, 1e-3, 1e6, "MN·m/rad")?;
+    within("trailer.spine.bending_stiffness_mn_m2", sp.bending_stiffness_mn_m2, 1e-2, 1e7, "MN·m²")?;
+    within("trailer.spine.axial_stiffness_mn", sp.axial_stiffness_mn, 1.0, 1e7, "MN")?;
+    within("trailer.spine.damping_ratio", sp.damping_ratio, 0.0, 1.0, "")?;
     if t.supports.is_empty() {
         return fail("trailer.supports", "the trailer needs a trestle or suspension to stand on");
     }
@@ -115,7 +150,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
         let f = |n: &str| format!("trailer.supports[{i}].{n}");
         name_unique(&mut supports, &f("name"), &sup.name)?;
         section_ref(&sections, &f("section"), &sup.section)?;
-        non_negative(&f("half_width_m"), sup.half_width_m)?;
+        within(&f("half_width_m"), sup.half_width_m, 0.0, 5.0, "m")?;
         finite(&f("below_spine_m"), sup.below_spine_m)?;
         if sup.below_spine_m >= t.spine_height_m {
             return fail(
@@ -123,14 +158,15 @@ pub(crate) fn check(s: &Scenario) -> Check {
                 format!("puts the contact at or below the deck (the spine is {} m up)", t.spine_height_m),
             );
         }
-        positive(&f("stiffness_mn_per_m"), sup.stiffness_mn_per_m)?;
-        non_negative(&f("damping_kn_s_per_m"), sup.damping_kn_s_per_m)?;
-        non_negative(&f("tangential_damping_kn_s_per_m"), sup.tangential_damping_kn_s_per_m)?;
-        non_negative(&f("friction_coefficient"), sup.friction_coefficient)?;
+        within(&f("stiffness_mn_per_m"), sup.stiffness_mn_per_m, 1e-3, 1e5, "MN/m")?;
+        within(&f("damping_kn_s_per_m"), sup.damping_kn_s_per_m, 0.0, 1e5, "kN·s/m")?;
+        within(&f("tangential_damping_kn_s_per_m"), sup.tangential_damping_kn_s_per_m, 0.0, 1e5, "kN·s/m")?;
+        // Steel on steel is about 0.1 to 0.3, rubber on steel up to about 1 (CSS Code Annex 13 Table 2).
+        within(&f("friction_coefficient"), sup.friction_coefficient, 0.0, 2.0, "")?;
         if sup.friction_coefficient > 0.0 {
-            positive(&f("tangential_stiffness_mn_per_m"), sup.tangential_stiffness_mn_per_m)?;
+            within(&f("tangential_stiffness_mn_per_m"), sup.tangential_stiffness_mn_per_m, 1e-3, 1e5, "MN/m")?;
         } else {
-            non_negative(&f("tangential_stiffness_mn_per_m"), sup.tangential_stiffness_mn_per_m)?;
+            within(&f("tangential_stiffness_mn_per_m"), sup.tangential_stiffness_mn_per_m, 0.0, 1e5, "MN/m")?;
         }
     }
 
@@ -139,14 +175,24 @@ pub(crate) fn check(s: &Scenario) -> Check {
         let f = |n: &str| format!("lashings[{i}].{n}");
         name_unique(&mut ids, &f("id"), &l.id)?;
         section_ref(&sections, &f("section"), &l.section)?;
-        non_negative(&f("spar_half_width_m"), l.spar_half_width_m)?;
+        within(&f("spar_half_width_m"), l.spar_half_width_m, 0.0, 5.0, "m")?;
         finite(&f("spar_below_spine_m"), l.spar_below_spine_m)?;
         for (k, x) in l.deck_point_m.iter().enumerate() {
             finite(&format!("lashings[{i}].deck_point_m[{k}]"), *x)?;
         }
-        positive(&f("stiffness_mn_per_m"), l.stiffness_mn_per_m)?;
-        non_negative(&f("damping_kn_s_per_m"), l.damping_kn_s_per_m)?;
-        positive(&f("msl_kn"), l.msl_kn)?;
+        // The deck point is a fitting on the deck (z = 0 in the trailer frame).
+        if l.deck_point_m[2].abs() > DECK_POINT_MAX_HEIGHT_M {
+            return fail(
+                format!("lashings[{i}].deck_point_m[2]"),
+                format!(
+                    "puts the deck fitting {} m from the deck; a deck fitting stands within ±{DECK_POINT_MAX_HEIGHT_M} m of it",
+                    num(l.deck_point_m[2])
+                ),
+            );
+        }
+        within(&f("stiffness_mn_per_m"), l.stiffness_mn_per_m, 1e-4, 1e4, "MN/m")?;
+        within(&f("damping_kn_s_per_m"), l.damping_kn_s_per_m, 0.0, 1e4, "kN·s/m")?;
+        within(&f("msl_kn"), l.msl_kn, 0.1, 1e4, "kN")?;
         non_negative(&f("pretension_kn"), l.pretension_kn)?;
         // Geometry: the spar end must be above the deck and clear of the deck point.
         let sec = t.sections.iter().find(|x| x.name == l.section).expect("checked above");
@@ -158,6 +204,15 @@ pub(crate) fn check(s: &Scenario) -> Check {
             );
         }
         let d = (0..3).map(|k| (l.deck_point_m[k] - spar[k]).powi(2)).sum::<f64>().sqrt();
+        if d > LASHING_MAX_LENGTH_M {
+            return fail(
+                f("deck_point_m"),
+                format!(
+                    "is {} m from the spar end {spar:?}: a lashing is at most {LASHING_MAX_LENGTH_M} m long",
+                    num(d)
+                ),
+            );
+        }
         if d < 0.05 {
             return fail(
                 f("deck_point_m"),
@@ -184,15 +239,15 @@ pub(crate) fn check(s: &Scenario) -> Check {
                     );
                 }
             }
-            non_negative("motion.static.ramp_s", m.ramp_s)?;
+            within("motion.static.ramp_s", m.ramp_s, 0.0, 3600.0, "s")?;
         }
         Motion::Harmonic(h) => {
-            non_negative("motion.harmonic.ramp_s", h.ramp_s)?;
+            within("motion.harmonic.ramp_s", h.ramp_s, 0.0, 3600.0, "s")?;
             for (name, d) in [("surge", h.surge), ("sway", h.sway), ("heave", h.heave)] {
                 if let Some(d) = d {
                     let f = |n: &str| format!("motion.harmonic.{name}.{n}");
-                    non_negative(&f("amplitude_m"), d.amplitude_m)?;
-                    positive(&f("period_s"), d.period_s)?;
+                    within(&f("amplitude_m"), d.amplitude_m, 0.0, 30.0, "m")?;
+                    within(&f("period_s"), d.period_s, PERIOD_MIN_S, PERIOD_MAX_S, "s")?;
                     finite(&f("phase_deg"), d.phase_deg)?;
                 }
             }
@@ -203,7 +258,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
                     if d.amplitude_deg >= 60.0 {
                         return fail(f("amplitude_deg"), "must be below 60°");
                     }
-                    positive(&f("period_s"), d.period_s)?;
+                    within(&f("period_s"), d.period_s, PERIOD_MIN_S, PERIOD_MAX_S, "s")?;
                     finite(&f("phase_deg"), d.phase_deg)?;
                 }
             }
@@ -213,7 +268,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
 
     for (name, o) in [("roll", sh.motions.roll), ("pitch", sh.motions.pitch), ("heave", sh.motions.heave)] {
         let f = |n: &str| format!("ship.motions.{name}.{n}");
-        positive(&f("period_s"), o.period_s)?;
+        within(&f("period_s"), o.period_s, PERIOD_MIN_S, PERIOD_MAX_S, "s")?;
         non_negative(&f("damping_ratio"), o.damping_ratio)?;
         if o.damping_ratio >= 1.0 {
             return fail(f("damping_ratio"), "must be below 1 (an oscillator, not overdamped)");
@@ -232,28 +287,29 @@ pub(crate) fn check(s: &Scenario) -> Check {
     match &s.motion {
         Motion::RegularWave(w) => {
             let p = "motion.regular-wave";
-            positive(&format!("{p}.height_m"), w.height_m)?;
-            positive(&format!("{p}.period_s"), w.period_s)?;
-            finite(&format!("{p}.heading_deg"), w.heading_deg)?;
+            // The highest wave measured is about 30 m; ocean waves have periods of about 1 to 30 s.
+            within(&format!("{p}.height_m"), w.height_m, 1e-3, 35.0, "m")?;
+            within(&format!("{p}.period_s"), w.period_s, 1.0, 40.0, "s")?;
+            within(&format!("{p}.heading_deg"), w.heading_deg, -360.0, 360.0, "°")?;
             finite(&format!("{p}.phase_deg"), w.phase_deg)?;
-            non_negative(&format!("{p}.ramp_s"), w.ramp_s)?;
+            within(&format!("{p}.ramp_s"), w.ramp_s, 0.0, 3600.0, "s")?;
             if let Some(v) = w.speed_kn {
-                non_negative(&format!("{p}.speed_kn"), v)?;
+                within(&format!("{p}.speed_kn"), v, 0.0, 50.0, "kn")?;
             }
             rao(p, &w.rao)?;
         }
         Motion::IrregularSea(w) => {
             let p = "motion.irregular-sea";
-            positive(&format!("{p}.hs_m"), w.hs_m)?;
-            positive(&format!("{p}.tp_s"), w.tp_s)?;
+            within(&format!("{p}.hs_m"), w.hs_m, 1e-3, 25.0, "m")?;
+            within(&format!("{p}.tp_s"), w.tp_s, 1.0, 40.0, "s")?;
             finite(&format!("{p}.gamma"), w.gamma)?;
             if w.gamma < 1.0 {
                 return fail(format!("{p}.gamma"), format!("must be at least 1, got {}", w.gamma));
             }
-            finite(&format!("{p}.heading_deg"), w.heading_deg)?;
-            non_negative(&format!("{p}.ramp_s"), w.ramp_s)?;
+            within(&format!("{p}.heading_deg"), w.heading_deg, -360.0, 360.0, "°")?;
+            within(&format!("{p}.ramp_s"), w.ramp_s, 0.0, 3600.0, "s")?;
             if let Some(v) = w.speed_kn {
-                non_negative(&format!("{p}.speed_kn"), v)?;
+                within(&format!("{p}.speed_kn"), v, 0.0, 50.0, "kn")?;
             }
             if !(1..=100_000).contains(&w.components) {
                 return fail(format!("{p}.components"), format!("must be 1..100000, got {}", w.components));
@@ -261,9 +317,9 @@ pub(crate) fn check(s: &Scenario) -> Check {
             rao(p, &w.rao)?;
         }
         Motion::Decay(d) => {
-            finite("motion.decay.roll_deg", d.roll_deg)?;
-            finite("motion.decay.pitch_deg", d.pitch_deg)?;
-            finite("motion.decay.heave_m", d.heave_m)?;
+            within("motion.decay.roll_deg", d.roll_deg, -45.0, 45.0, "°")?;
+            within("motion.decay.pitch_deg", d.pitch_deg, -20.0, 20.0, "°")?;
+            within("motion.decay.heave_m", d.heave_m, -10.0, 10.0, "m")?;
         }
         Motion::Csv(c) if c.file.trim().is_empty() => {
             return fail("motion.csv.file", "must name a file");
@@ -271,20 +327,49 @@ pub(crate) fn check(s: &Scenario) -> Check {
         _ => {}
     }
 
-    positive("solver.step_s", s.solver.step_s)?;
-    if s.solver.substeps == 0 {
-        return fail("solver.substeps", "must be at least 1");
+    // `[csm]`: checked here so that a refusal names the scenario's own fields.
+    if let Some(c) = &s.csm {
+        if let Some(m) = c.friction_coefficient {
+            within("csm.friction_coefficient", m, 0.0, 1.0, "")?;
+        }
+        if let Some(b) = c.tipping_lever_m {
+            within("csm.tipping_lever_m", b, 0.0, 10.0, "m")?;
+        }
+        for (f, v) in [("length_m", c.length_m), ("breadth_m", c.breadth_m), ("height_m", c.height_m)] {
+            if let Some(v) = v {
+                within(&format!("csm.{f}"), v, 0.1, 50.0, "m")?;
+            }
+        }
+        if let Some([a, b]) = c.paper_angles_deg {
+            within("csm.paper_angles_deg[0]", a, 0.0, 90.0, "°")?;
+            within("csm.paper_angles_deg[1]", b, 0.0, 90.0, "°")?;
+        }
+    }
+    within("solver.step_s", s.solver.step_s, 1e-5, 1.0, "s")?;
+    if !(1..=MAX_SUBSTEPS).contains(&s.solver.substeps) {
+        return fail("solver.substeps", format!("must be 1..{MAX_SUBSTEPS}, got {}", s.solver.substeps));
     }
     positive("solver.duration_s", s.solver.duration_s)?;
     if s.solver.duration_s < s.solver.step_s {
         return fail("solver.duration_s", "is shorter than one step");
     }
-    if s.solver.duration_s / s.solver.step_s > 1e10 {
-        return fail("solver.duration_s", "needs more than 10¹⁰ steps");
+    let work = s.solver.duration_s / s.solver.step_s * s.solver.substeps as f64;
+    if work > MAX_TOTAL_SUBSTEPS {
+        return fail(
+            "solver.duration_s",
+            format!(
+                "needs {} RK4 substeps in all ({} s / {} s × {} substeps); at most {} (about three hours of one core)",
+                num(work),
+                num(s.solver.duration_s),
+                num(s.solver.step_s),
+                s.solver.substeps,
+                num(MAX_TOTAL_SUBSTEPS)
+            ),
+        );
     }
-    positive("solver.runaway_limit", s.solver.runaway_limit)?;
-    if s.output.decimation == 0 {
-        return fail("output.decimation", "must be at least 1");
+    within("solver.runaway_limit", s.solver.runaway_limit, 1e-3, 1e3, "")?;
+    if !(1..=1_000_000_000).contains(&s.output.decimation) {
+        return fail("output.decimation", format!("must be 1..10⁹, got {}", s.output.decimation));
     }
     Ok(())
 }

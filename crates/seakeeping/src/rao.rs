@@ -31,7 +31,7 @@ use nalgebra::Complex;
 
 /// A refused RAO file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}: {reason}")]
+#[error("{file}{}: {reason}", if *line > 0 { format!(":{line}") } else { String::new() })]
 pub struct RaoError {
     /// File name.
     pub file: String,
@@ -82,7 +82,10 @@ impl RaoTable {
             if per <= 0.0 {
                 continue;
             }
-            let beta = num(1, "BETA")?.rem_euclid(360.0);
+            // In 0..360, with −0° the same heading as 0° (and a −1e-20° that rem_euclid rounds
+            // up to 360° the same as 0° too).
+            let beta = num(1, "BETA")?.rem_euclid(360.0) + 0.0;
+            let beta = if beta >= 360.0 { 0.0 } else { beta };
             let mode: usize = f[2].parse().map_err(|_| err(line, format!("mode `{}` is not an integer 1..6", f[2])))?;
             if !(1..=6).contains(&mode) {
                 return Err(err(line, format!("mode {mode} is not 1..6")));

@@ -3,6 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use anyhow::Context as _;
 use clap::Parser;
 use iceoryx2::prelude::*;
 use lashsim::node_cli::NodeArgs;
@@ -16,6 +17,12 @@ struct Args {
     /// The recording.
     #[arg(long, value_name = "FILE.mcap")]
     out: PathBuf,
+    /// Replace the recording if it exists.
+    #[arg(long)]
+    overwrite: bool,
+    /// An input of the run (a recording it replays), which the recording must not replace.
+    #[arg(long, value_name = "FILE")]
+    input: Vec<PathBuf>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -23,10 +30,15 @@ fn main() -> std::process::ExitCode {
         let a = Args::parse();
         lashsim::cosim::install_stop_handler();
         let loaded = a.common.load()?;
-        let w = lashsim::record::create(&a.out)?;
+        let mut inputs: Vec<&std::path::Path> = a.input.iter().map(PathBuf::as_path).collect();
+        if let Some(s) = &a.common.scenario {
+            inputs.push(s);
+        }
+        let w = lashsim::record::create(&a.out, a.overwrite, &inputs)?;
         let info =
             lashsim::record::run_info(&loaded.built, &a.common.run, &loaded.scenario.name, &loaded.text, &a.common.set);
-        let mut rec = lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?)?;
+        let mut rec =
+            lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?, &a.out)?;
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-recorder")?;
         let decimation = loaded.scenario.output.decimation as u64;
         let steps = loaded.built.steps;
@@ -40,17 +52,21 @@ fn main() -> std::process::ExitCode {
                 }
                 Ok(())
             },
-            // Progress for `lashsim launch`, on stdout: "progress <step> <steps>".
+            // Progress for `lashsim launch`, on stdout: "progress <step> <steps>". A launcher
+            // that has gone (a closed pipe) is no reason to stop recording: the parent-death
+            // signal stops the run, and the file is then finished.
             |k| {
-                println!("progress {k} {steps}");
-                let _ = std::io::stdout().flush();
+                let mut o = std::io::stdout();
+                let _ = writeln!(o, "progress {k} {steps}").and_then(|()| o.flush());
             },
         );
-        // Whatever happened, finish the file so that everything recorded stays readable.
+        // Whatever happened, finish the file so that everything recorded stays readable. The
+        // run's own error, if it had one, is the one to report: it says why the file ends.
         let completed = matches!(result, Ok((_, true)));
-        rec.finish(completed)?;
-        let (last, _) = result?;
-        println!("progress {} {steps}", last.unwrap_or(0));
+        let finished = rec.finish(completed);
+        let (last, _) = result.with_context(|| format!("{}: recording", a.out.display()))?;
+        finished.with_context(|| format!("{}: finishing the recording", a.out.display()))?;
+        let _ = writeln!(std::io::stdout(), "progress {} {steps}", last.unwrap_or(0));
         if !completed {
             anyhow::bail!(
                 "stopped before the end of the run; the recording holds steps up to {}",
