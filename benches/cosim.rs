@@ -98,7 +98,8 @@ fn baseline(dir: &std::path::Path, event: bool) -> (f64, f64) {
         .spawn()
         .unwrap();
     let node = lashsim::cosim::make_node::<ipc::Service>("baseline-pub").unwrap();
-    let mut outlet = lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run, 1).unwrap();
+    let mut outlet =
+        lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run, 1).unwrap();
     let events = lashsim::cosim::ship_event::<ipc::Service>(&node, &run).unwrap();
     let notifier = events.notifier_builder().create().unwrap();
     outlet.wait_for_subscribers(&node, 1, "the baseline subscriber").unwrap();

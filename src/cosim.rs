@@ -159,7 +159,10 @@ pub fn ship_event<S: Service>(
     run: &str,
 ) -> Result<iceoryx2::service::port_factory::event::PortFactory<S>> {
     let n = service_name(run, SHIP_PACED);
-    node.service_builder(&name(&n)?).event().open_or_create().map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
+    node.service_builder(&name(&n)?)
+        .event()
+        .open_or_create()
+        .map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
 }
 
 /// Live (lossy) copy of a topic.
@@ -284,7 +287,10 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
                 )
             })?;
         let live_service = live::<S, T>(node, run)?;
-        let live = live_service.publisher_builder().create().map_err(|e| anyhow!("live publisher: {}", crate::bus_error::describe(&e)))?;
+        let live = live_service
+            .publisher_builder()
+            .create()
+            .map_err(|e| anyhow!("live publisher: {}", crate::bus_error::describe(&e)))?;
         Ok(Self { service, reliable, live, live_service, expected: 0 })
     }
     /// Wait until `n` reliable subscribers are connected.
@@ -325,7 +331,10 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Ou
     /// Send to both; a sample that does not reach every expected reliable subscriber is an
     /// error, never a silent loss.
     pub fn send(&self, value: &T) -> Result<()> {
-        let delivered = self.reliable.send_copy(*value).map_err(|e| anyhow!("sending {}: {}", T::TOPIC, crate::bus_error::describe(&e)))?;
+        let delivered = self
+            .reliable
+            .send_copy(*value)
+            .map_err(|e| anyhow!("sending {}: {}", T::TOPIC, crate::bus_error::describe(&e)))?;
         if delivered < self.expected {
             bail!(
                 "{} step {} reached {delivered} of its {} subscribers: a subscriber has gone",
@@ -589,7 +598,12 @@ pub fn ship_motion_node<S: Service>(
     let paced = match realtime {
         Some(_) => {
             let event = ship_event(node, run)?;
-            Some(event.notifier_builder().create().map_err(|e| anyhow!("notifier on {SHIP_PACED}: {}", crate::bus_error::describe(&e)))?)
+            Some(
+                event
+                    .notifier_builder()
+                    .create()
+                    .map_err(|e| anyhow!("notifier on {SHIP_PACED}: {}", crate::bus_error::describe(&e)))?,
+            )
         }
         None => None,
     };
@@ -755,7 +769,10 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
     connect(&sub);
     let event = ship_event(node, run)?;
     let mut arrivals = Arrivals {
-        listener: event.listener_builder().create().map_err(|e| anyhow!("listener on {SHIP_PACED}: {}", crate::bus_error::describe(&e)))?,
+        listener: event
+            .listener_builder()
+            .create()
+            .map_err(|e| anyhow!("listener on {SHIP_PACED}: {}", crate::bus_error::describe(&e)))?,
         paced: false,
     };
     let mut prev: Option<ShipMotionMsg> = None;
@@ -852,7 +869,7 @@ pub fn recorder_node<S: Service>(
                 bail!("{name} sample {step} arrived where {k} was due");
             }
         }
-        write(k, &a, &b, &c, &d).context("recording")?;
+        write(k, &a, &b, &c, &d)?;
         last = Some(k);
         if k % 1000 == 0 {
             progress(k);
@@ -935,7 +952,8 @@ impl RunLock {
         // SAFETY: getuid has no arguments and cannot fail.
         let uid = unsafe { libc::getuid() };
         let dir = std::env::temp_dir().join(format!("lashsim-{uid}")).join("runs");
-        std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create the run-lock directory", dir.display()))?;
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("{}: cannot create the run-lock directory", dir.display()))?;
         let path = dir.join(format!("{run}.lock"));
         let file = std::fs::OpenOptions::new()
             .create(true)
@@ -976,7 +994,8 @@ pub fn refuse_foreign_services(run: &str) -> Result<()> {
 pub fn make_node<S: Service>(label: &str) -> Result<Node<S>> {
     // iceoryx2 warns that it runs on its default configuration; lashsim means to.
     set_log_level_from_env_or(LogLevel::Error);
-    let n: NodeName = label.try_into().map_err(|e| anyhow!("node name `{label}`: {}", crate::bus_error::describe(&e)))?;
+    let n: NodeName =
+        label.try_into().map_err(|e| anyhow!("node name `{label}`: {}", crate::bus_error::describe(&e)))?;
     NodeBuilder::new()
         .name(&n)
         .signal_handling_mode(SignalHandlingMode::Disabled)

@@ -69,8 +69,9 @@ fn main() -> std::process::ExitCode {
         Err(e) => {
             // stderr may be closed too; nothing is left to tell then.
             // A bare I/O error, with no file named by any context, came from printing.
-            let what = if e.chain().count() == 1 && io_kind(&e).is_some() { "writing to standard output: " } else { "" };
-            let _ = writeln!(std::io::stderr(), "error: {what}{e:#}");
+            let what =
+                if e.chain().count() == 1 && io_kind(&e).is_some() { "writing to standard output: " } else { "" };
+            let _ = writeln!(std::io::stderr(), "error: {what}{}", lashsim::node_cli::chain(&e));
             std::process::ExitCode::FAILURE
         }
     }

@@ -63,13 +63,33 @@ pub fn load_scenario(path: Option<&std::path::Path>, overrides: &[String]) -> Re
     }
 }
 
+/// An error and its causes on one line, `a: b: c`, each said once: libraries that wrap an
+/// error in one that prints the same text (zstd's inside mcap's) would otherwise repeat it.
+pub fn chain(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for c in e.chain() {
+        let t = c.to_string();
+        // A context that already ends with its cause's text (`{0}` wrappers) says it twice.
+        if let Some(last) = parts.last_mut()
+            && let Some(head) = last.strip_suffix(&t)
+        {
+            *last = head.trim_end_matches([':', ' ']).to_string();
+        }
+        if !parts.contains(&t) {
+            parts.push(t);
+        }
+    }
+    parts.retain(|p| !p.is_empty());
+    parts.join(": ")
+}
+
 /// Run a node's main, printing the error chain and exiting non-zero on failure.
 pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCode {
     match f() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             // A closed stderr (the launcher has gone) must not turn an error into a panic.
-            let _ = crate::cosim::writeln_err(&format!("{label}: error: {e:#}"));
+            let _ = crate::cosim::writeln_err(&format!("{label}: error: {}", chain(&e)));
             std::process::ExitCode::FAILURE
         }
     }

@@ -98,7 +98,8 @@ where
                 p.title
             ));
         }
-        let hlines: Vec<&(f64, String)> = p.hlines.iter().filter(|(v, _)| v.is_finite() && v.abs() <= PLOT_LIMIT).collect();
+        let hlines: Vec<&(f64, String)> =
+            p.hlines.iter().filter(|(v, _)| v.is_finite() && v.abs() <= PLOT_LIMIT).collect();
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for points in &kept {
             for &(x, y) in points {

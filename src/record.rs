@@ -53,6 +53,16 @@ pub fn create(path: &Path, overwrite: bool, inputs: &[&Path]) -> Result<BufWrite
     crate::output::create_buffered(path, "recording", overwrite, inputs)
 }
 
+/// Create the recording `path` as [`create`] does, write its header (`info`), and start its
+/// writer thread: the one way every command and node starts a recording. Every error names
+/// the file.
+pub fn start(path: &Path, overwrite: bool, inputs: &[&Path], info: &RunInfo) -> Result<BackgroundRecorder> {
+    let w = create(path, overwrite, inputs)?;
+    let rec = Recorder::new(w, info)
+        .map_err(|e| anyhow::Error::from(e).context(format!("{}: writing the recording's header", path.display())))?;
+    BackgroundRecorder::spawn(rec, path)
+}
+
 /// Let the thread that runs the dynamics go first: the writer has its queue as slack, and
 /// on a machine with fewer free cores than busy threads it should be the one to wait.
 fn lower_priority() {
@@ -112,7 +122,8 @@ impl BackgroundRecorder {
                 let mut start = 0;
                 for &(step, t, ends) in &batch.steps {
                     for (channel, end) in ends.into_iter().enumerate() {
-                        rec.write_encoded(channel, step, t, &batch.bytes[start..end]).map_err(|e| failed(e.into(), step))?;
+                        rec.write_encoded(channel, step, t, &batch.bytes[start..end])
+                            .map_err(|e| failed(e.into(), step))?;
                         start = end;
                     }
                     rec.end_step(step).map_err(|e| failed(e.into(), step))?;

@@ -479,10 +479,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
             let info = crate::record::run_info(&built, &case.id, &scenario.name, &scenario.to_toml(), &[]);
             // The case file is the sweep's own state: a case run again (`--fresh`, or one that
             // did not finish) replaces its own earlier recording.
-            Some(crate::record::BackgroundRecorder::spawn(
-                lashsim_recording::Recorder::new(crate::record::create(path, true, &[sweep.file.as_path()])?, &info)?,
-                path,
-            )?)
+            Some(crate::record::start(path, true, &[sweep.file.as_path()], &info)?)
         }
         None => None,
     };

@@ -211,7 +211,7 @@ fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
     }
     let _ = child.wait();
     none_left(&run);
-    let out = launch(&["--run", &run, "--set", "solver.duration_s=5", "--out", path.to_str().unwrap()]);
+    let out = launch(&["--run", &run, "--set", "solver.duration_s=5", "--overwrite", "--out", path.to_str().unwrap()]);
     // It starts and completes on the same run id. (Which launch removes the dead nodes'
     // shared memory depends on the tests running beside this one; every launch cleans first.)
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

@@ -122,7 +122,10 @@ pub fn run(args: Args) -> Result<()> {
         eprintln!("launch: removed the shared memory of {cleaned} dead node(s)");
     }
     if lashsim::cosim::run_is_live(&run_id)? {
-        bail!("a run with id `{run_id}` is live: choose another --run, or stop that run first");
+        bail!(
+            "a run with id `{run_id}` is live (service lashsim/{run_id}/ship/motion has a publisher): choose another \
+             --run, or stop that run first"
+        );
     }
     // The run's reliable services are its own: one that already exists was made by another
     // process, and its settings (or its ports) are not the run's.
@@ -180,6 +183,8 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
     }
     let mut children: Vec<Child> = Vec::new();
     let mut readers = Vec::new();
+    // Each node's last error line, to say why a failed node failed.
+    let last_error: std::sync::Arc<std::sync::Mutex<[Option<String>; 3]>> = Default::default();
     // SIGTERM and SIGHUP stop the run as Ctrl-C does.
     let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
     let mut hup = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::hangup())?;
@@ -221,9 +226,13 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
             }
         }));
         let bar_err = bar.clone();
+        let errors = last_error.clone();
         readers.push(tokio::spawn(async move {
             let mut lines = BufReader::new(err).lines();
             while let Ok(Some(line)) = lines.next_line().await {
+                if let Some((_, why)) = line.split_once(": error: ") {
+                    errors.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(why.to_string());
+                }
                 bar_err.suspend(|| say(&format!("[{name}] {line}")));
             }
         }));
@@ -234,6 +243,8 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
     let pids: Vec<u32> = children.iter().map(|c| c.id().unwrap_or(0)).collect();
     let mut done = [false; 3];
     let mut failure: Option<String> = None;
+    // Nodes that failed, in the order they ended.
+    let mut failed: Vec<(usize, String)> = Vec::new();
     let mut interrupted: Option<&str> = None;
     let mut deadline: Option<tokio::time::Instant> = None;
     while done.iter().any(|d| !d) {
@@ -270,6 +281,9 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
             let Some(s) = s else { continue };
             done[i] = true;
             let status = s?;
+            if !status.success() && interrupted.is_none() {
+                failed.push((i, describe(status)));
+            }
             if !status.success() && failure.is_none() && interrupted.is_none() {
                 failure = Some(format!("the {} node failed with {}", NODES[i], describe(status)));
                 // Stop the others; SIGTERM lets the recorder finish its file.
@@ -287,8 +301,21 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
         let _ = tokio::time::timeout(Duration::from_secs(2), r).await;
     }
     bar.finish_and_clear();
-    if let Some(f) = failure {
-        bail!("{f}");
+    if failure.is_some() {
+        // Blame the node whose error is a cause, not a consequence of another node's end
+        // (a peer that has gone, a stop it was asked for), and say why it failed.
+        let errors = last_error.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        let consequence = |i: usize| {
+            errors[i].as_deref().is_none_or(|e| {
+                e.contains("has gone") || e.contains("interrupted") || e.contains("stopped before the end")
+            })
+        };
+        let (i, how) = failed.iter().find(|(i, _)| !consequence(*i)).or(failed.first()).cloned().expect("a failure");
+        let why = errors[i].as_deref().map_or(String::new(), |e| format!(": {e}"));
+        let others: Vec<&str> = failed.iter().filter(|(j, _)| *j != i).map(|(j, _)| NODES[*j]).collect();
+        let also =
+            if others.is_empty() { String::new() } else { format!(" (then the {} stopped)", others.join(" and the ")) };
+        bail!("the {} node failed with {how}{why}{also}", NODES[i]);
     }
     if let Some(sig) = interrupted {
         bail!("interrupted by {sig}");

@@ -118,13 +118,18 @@ struct Live<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
 impl<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
         let service = lashsim::cosim::live::<ipc::Service, T>(node, run)?;
-        let sub = service.subscriber_builder().create().map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?;
+        let sub = service
+            .subscriber_builder()
+            .create()
+            .map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?;
         Ok(Self { service, sub, latest: None, mark: None, rate: 0.0, speed: 0.0 })
     }
     /// Take everything waiting; the latest stays.
     fn drain(&mut self) -> Result<u64> {
         let mut n = 0;
-        while let Some(s) = self.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))? {
+        while let Some(s) =
+            self.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?
+        {
             self.latest = Some(*s);
             n += 1;
         }
@@ -295,7 +300,9 @@ fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static>(
     let mut out = std::io::stdout().lock();
     loop {
         let mut got = false;
-        while let Some(s) = live.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))? {
+        while let Some(s) =
+            live.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?
+        {
             got = true;
             let m = wrap(*s);
             let h = names.get_or_insert_with(|| header(&m, &labels));

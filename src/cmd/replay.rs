@@ -106,8 +106,8 @@ pub fn run(args: Args) -> Result<()> {
     lashsim::cosim::install_stop_handler();
     let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-replay")?;
     // A replay publishes as a run would: one process per run id.
-    let _lock = lashsim::cosim::RunLock::acquire(&run)
-        .map_err(|e| anyhow!("{e}; replay under another id with --run"))?;
+    let _lock =
+        lashsim::cosim::RunLock::acquire(&run).map_err(|e| anyhow!("{e}; replay under another id with --run"))?;
     lashsim::cosim::clean_dead_nodes();
     if lashsim::cosim::run_is_live(&run)? {
         bail!("a run with id `{run}` is live: replay under another id with --run");
@@ -172,7 +172,11 @@ fn wait_until(started: Instant, due: f64) -> bool {
             return true;
         }
         if left > 300e-6 {
-            std::thread::sleep(if left - 200e-6 >= SLICE.as_secs_f64() { SLICE } else { Duration::from_secs_f64(left - 200e-6) });
+            std::thread::sleep(if left - 200e-6 >= SLICE.as_secs_f64() {
+                SLICE
+            } else {
+                Duration::from_secs_f64(left - 200e-6)
+            });
         } else {
             std::hint::spin_loop();
         }

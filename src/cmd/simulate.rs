@@ -58,13 +58,12 @@ pub fn run(args: Args) -> Result<()> {
     }
     let mut recorder = match &args.out {
         Some(path) => {
-            let w = lashsim::record::create(path, args.overwrite, &inputs)?;
             let mut info =
                 lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
             if args.reproducible {
                 info.git_revision = "not recorded (--reproducible)".into();
             }
-            Some(lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?, path)?)
+            Some(lashsim::record::start(path, args.overwrite, &inputs, &info)?)
         }
         None => None,
     };

@@ -60,3 +60,74 @@ pub fn tmp_in(group: &str, name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
+
+/// The first pid whose command line matches `pattern` (pgrep -f).
+pub fn pid_of(pattern: &str) -> Option<u32> {
+    let out = std::process::Command::new("pgrep").args(["-f", pattern]).output().ok()?;
+    String::from_utf8_lossy(&out.stdout).lines().next()?.trim().parse().ok()
+}
+
+/// Wait (up to `within`) until no process's command line matches `pattern`; false if one is
+/// still there then.
+pub fn gone_within(pattern: &str, within: std::time::Duration) -> bool {
+    let start = std::time::Instant::now();
+    while pid_of(pattern).is_some() {
+        if start.elapsed() > within {
+            return false;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    true
+}
+
+/// Wait until run `run` is live as `launch` sees it: its ship-motion publisher exists.
+pub fn wait_until_live(run: &str) {
+    let start = std::time::Instant::now();
+    while !lashsim::cosim::run_is_live(run).unwrap() {
+        assert!(start.elapsed() < std::time::Duration::from_secs(20), "run {run} never went live");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// Send signal `sig` (`-KILL`, `-TERM`, ...) to `pid`.
+pub fn kill(pid: u32, sig: &str) {
+    std::process::Command::new("kill").args([sig, &pid.to_string()]).status().unwrap();
+}
+
+/// The Python with the third-party MCAP readers (`scripts/test.sh` makes it).
+pub fn python() -> String {
+    if let Ok(p) = std::env::var("LASHSIM_PYTHON") {
+        return p;
+    }
+    let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python");
+    assert!(
+        std::path::Path::new(venv).exists(),
+        "no Python with the mcap readers: run scripts/test.sh, which makes .venv (or set LASHSIM_PYTHON)"
+    );
+    venv.to_string()
+}
+
+/// Decode a whole recording with the third-party `mcap` and `mcap-ros2-support` readers
+/// (tests/python/decode_recording.py); panics if they cannot.
+pub fn decode_with_python(path: &std::path::Path) -> serde_json::Value {
+    let out = std::process::Command::new(python())
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/decode_recording.py"))
+        .arg(path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Every message payload of a recording, per channel suffix (after `lashsim/<run>/`), read
+/// with the mcap crate's own reader.
+pub fn payloads(path: &std::path::Path) -> std::collections::BTreeMap<String, Vec<Vec<u8>>> {
+    let bytes = std::fs::read(path).unwrap();
+    let mut out: std::collections::BTreeMap<String, Vec<Vec<u8>>> = Default::default();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let Ok(m) = m else { break };
+        let topic = m.channel.topic.splitn(3, '/').nth(2).unwrap().to_string();
+        out.entry(topic).or_default().push(m.data.to_vec());
+    }
+    out
+}

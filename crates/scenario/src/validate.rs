@@ -42,6 +42,8 @@ fn within(path: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Check {
     finite(path, x)?;
     if (lo..=hi).contains(&x) {
         Ok(())
+    } else if x <= 0.0 && lo > 0.0 {
+        fail(path, format!("must be positive, got {} (the plausible range is {}..{} {unit})", num(x), num(lo), num(hi)))
     } else {
         fail(path, format!("{} {unit} is outside the plausible range {}..{} {unit}", num(x), num(lo), num(hi)))
     }
@@ -87,7 +89,13 @@ pub(crate) fn check(s: &Scenario) -> Check {
         within(&format!("ship.{f}"), v, lo, hi, unit)?;
     }
     within("ship.speed_kn", sh.speed_kn, 0.0, 50.0, "kn")?;
-    within("ship.motion_reference_from_ap_m", sh.motion_reference_from_ap_m, -sh.length_bp_m, 2.0 * sh.length_bp_m, "m")?;
+    within(
+        "ship.motion_reference_from_ap_m",
+        sh.motion_reference_from_ap_m,
+        -sh.length_bp_m,
+        2.0 * sh.length_bp_m,
+        "m",
+    )?;
     within("ship.motion_reference_above_keel_m", sh.motion_reference_above_keel_m, -60.0, 100.0, "m")?;
     if sh.decks.is_empty() {
         return fail("ship.decks", "list at least one deck");
@@ -138,7 +146,13 @@ pub(crate) fn check(s: &Scenario) -> Check {
         within(&f("pitch_inertia_t_m2"), sec.pitch_inertia_t_m2, 1e-6, 1e5, "t·m²")?;
     }
     let sp = &t.spine;
-    within("trailer.spine.torsional_stiffness_mn_m_per_rad", sp.torsional_stiffness_mn_m_per_rad, 1e-3, 1e6, "MN·m/rad")?;
+    within(
+        "trailer.spine.torsional_stiffness_mn_m_per_rad",
+        sp.torsional_stiffness_mn_m_per_rad,
+        1e-3,
+        1e6,
+        "MN·m/rad",
+    )?;
     within("trailer.spine.bending_stiffness_mn_m2", sp.bending_stiffness_mn_m2, 1e-2, 1e7, "MN·m²")?;
     within("trailer.spine.axial_stiffness_mn", sp.axial_stiffness_mn, 1.0, 1e7, "MN")?;
     within("trailer.spine.damping_ratio", sp.damping_ratio, 0.0, 1.0, "")?;

@@ -103,10 +103,20 @@ fn non_finite_numbers_are_refused() {
 
 #[test]
 fn a_lashing_that_cannot_be_built_is_refused() {
-    // Deck point on the spar end.
-    let e = refused(&edited("deck_point_m = [1.5, 1.5, 0.0]", "deck_point_m = [1.0, 0.9, 0.85]"));
+    // Deck point on the spar end (a spar end low enough, 0.2 m up, for a deck fitting to
+    // reach: a deck point 0.85 m up is no deck point at all, refused below).
+    let text = edited("deck_point_m = [1.5, 1.5, 0.0]", "deck_point_m = [1.0, 0.9, 0.2]").replacen(
+        "spar_below_spine_m = 0.15",
+        "spar_below_spine_m = 0.8",
+        1,
+    );
+    let e = refused(&text);
     assert_eq!(e.field.as_deref(), Some("lashings[0].deck_point_m"));
     assert!(e.reason.contains("cannot be built"), "{e}");
+    // A deck point off the deck: the fittings stand within 0.3 m of it (issue 13).
+    let e = refused(&edited("deck_point_m = [1.5, 1.5, 0.0]", "deck_point_m = [1.0, 0.9, 0.85]"));
+    assert_eq!(e.field.as_deref(), Some("lashings[0].deck_point_m[2]"));
+    assert!(e.reason.contains("deck fitting"), "{e}");
     // Spar end below the deck.
     let e = refused(&edited("spar_below_spine_m = 0.15", "spar_below_spine_m = 1.5"));
     assert_eq!(e.field.as_deref(), Some("lashings[0].spar_below_spine_m"));

@@ -140,9 +140,11 @@ impl Replay {
                 return Err(err(1, format!("column `{name}`: time must be `time_s` (seconds)")));
             }
             // A degree of freedom's name is a whole word of the column's: `surge_m`, not `surgeon`.
-            let Some((dofi, rest)) = dof::NAMES.iter().enumerate().find_map(|(i, d)| {
-                name.strip_prefix(d).filter(|r| r.is_empty() || r.starts_with('_')).map(|r| (i, r))
-            }) else {
+            let Some((dofi, rest)) = dof::NAMES
+                .iter()
+                .enumerate()
+                .find_map(|(i, d)| name.strip_prefix(d).filter(|r| r.is_empty() || r.starts_with('_')).map(|r| (i, r)))
+            else {
                 return Err(err(
                     1,
                     format!("column `{name}` is not time_s or one of {}, with a unit", dof::NAMES.join(", ")),

@@ -34,11 +34,9 @@ fn main() -> std::process::ExitCode {
         if let Some(s) = &a.common.scenario {
             inputs.push(s);
         }
-        let w = lashsim::record::create(&a.out, a.overwrite, &inputs)?;
         let info =
             lashsim::record::run_info(&loaded.built, &a.common.run, &loaded.scenario.name, &loaded.text, &a.common.set);
-        let mut rec =
-            lashsim::record::BackgroundRecorder::spawn(lashsim_recording::Recorder::new(w, &info)?, &a.out)?;
+        let mut rec = lashsim::record::start(&a.out, a.overwrite, &inputs, &info)?;
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-recorder")?;
         let decimation = loaded.scenario.output.decimation as u64;
         let steps = loaded.built.steps;
@@ -64,7 +62,7 @@ fn main() -> std::process::ExitCode {
         // run's own error, if it had one, is the one to report: it says why the file ends.
         let completed = matches!(result, Ok((_, true)));
         let finished = rec.finish(completed);
-        let (last, _) = result.with_context(|| format!("{}: recording", a.out.display()))?;
+        let (last, _) = result?;
         finished.with_context(|| format!("{}: finishing the recording", a.out.display()))?;
         let _ = writeln!(std::io::stdout(), "progress {} {steps}", last.unwrap_or(0));
         if !completed {

@@ -1,0 +1,778 @@
+//! lashsim tried as a careless or hostile user would (issue 13): nothing recorded is lost,
+//! nothing foreign gets into a run, and no input crashes or hangs it. Every test here failed
+//! on the code before issue 13 (the old behaviour is named in each).
+
+mod common;
+
+use common::{gone_within, kill, lashsim, pid_of, serial, wait_until_live};
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn tmp(name: &str) -> PathBuf {
+    common::tmp_in("hostile", name)
+}
+
+fn run_id(tag: &str) -> String {
+    format!("h{}-{tag}", std::process::id())
+}
+
+fn run(args: &[&str]) -> Output {
+    lashsim().args(args).output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Refused cleanly: exit status 1 (not 101, a panic; not a signal) with a one-line reason
+/// that contains `want`.
+fn refused(o: &Output, want: &str) {
+    use std::os::unix::process::ExitStatusExt;
+    let e = stderr(o);
+    assert_eq!(o.status.signal(), None, "killed by a signal: {e}");
+    assert_eq!(o.status.code(), Some(1), "exit status {:?}: {e}", o.status.code());
+    assert!(!e.contains("panicked"), "{e}");
+    assert!(e.contains(want), "`{want}` not in: {e}");
+}
+
+fn launch_bg(run: &str, realtime: &str, duration: &str, out: &Path, extra: &[&str]) -> std::process::Child {
+    lashsim()
+        .args(["launch", "--run", run, "--realtime", realtime, "--set", &format!("solver.duration_s={duration}")])
+        .args(extra)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+fn wait_output(child: std::process::Child) -> Output {
+    child.wait_with_output().unwrap()
+}
+
+// ---------------------------------------------------------------- data loss
+
+/// D1: a launch refused because its run id is live used to truncate the live run's file to
+/// 0 bytes (the writability probe ran before the liveness check), and the live run then ended
+/// with a file that was not MCAP. Now the refused launch touches nothing, with or without
+/// --overwrite, and the first file decodes completely with the third-party reader.
+#[test]
+fn a_refused_launch_leaves_the_live_runs_recording_whole() {
+    let _s = serial();
+    let run = run_id("d1");
+    let path = tmp("d1.mcap");
+    let _ = std::fs::remove_file(&path);
+    let first = launch_bg(&run, "4", "12", &path, &[]);
+    wait_until_live(&run);
+    let before = std::fs::metadata(&path).unwrap().len();
+    for extra in [&[][..], &["--overwrite"][..]] {
+        let o = lashsim()
+            .args(["launch", "--run", &run, "--set", "solver.duration_s=2", "--out"])
+            .arg(&path)
+            .args(extra)
+            .output()
+            .unwrap();
+        refused(&o, "");
+        let e = stderr(&o);
+        assert!(e.contains("live") || e.contains("being written") || e.contains("exists; nothing was written"), "{e}");
+        assert!(std::fs::metadata(&path).unwrap().len() >= before, "the live run's file shrank");
+    }
+    // Another run id, the same file: the file is locked by its writer.
+    let o = lashsim()
+        .args(["launch", "--run", &run_id("d1b"), "--set", "solver.duration_s=2", "--overwrite", "--out"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    refused(&o, "is being written by another lashsim process");
+    let o = wait_output(first);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = common::decode_with_python(&path);
+    assert_eq!(v["messages"][format!("lashsim/{run}/trailer/lashings")].as_array().unwrap().len(), 1201);
+    assert_eq!(v["metadata"]["lashsim.summary"]["completed"], "true");
+}
+
+/// The rule: no command overwrites an existing recording unless given --overwrite, and none
+/// writes its output over one of its inputs (D2: `replay X --resimulate --out X` used to
+/// wipe X).
+#[test]
+fn no_command_overwrites_a_recording_or_its_own_input() {
+    let _s = serial();
+    let path = tmp("keep.mcap");
+    let _ = std::fs::remove_file(&path);
+    let o = run(&["simulate", "--duration", "1", "--out", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let original = std::fs::read(&path).unwrap();
+    let p = path.to_str().unwrap();
+    for args in
+        [vec!["simulate", "--duration", "1", "--out", p], vec!["launch", "--set", "solver.duration_s=1", "--out", p]]
+    {
+        refused(&run(&args), "exists; nothing was written. Give --overwrite");
+        assert_eq!(std::fs::read(&path).unwrap(), original, "{args:?} changed the file");
+    }
+    for args in
+        [vec!["replay", p, "--resimulate", "--out", p], vec!["replay", p, "--resimulate", "--out", p, "--overwrite"]]
+    {
+        refused(&run(&args), "an input of this command");
+        assert_eq!(std::fs::read(&path).unwrap(), original, "{args:?} changed its input");
+    }
+    // A scenario's own input (its motion CSV) is not an output either.
+    let csv = tmp("motion.csv");
+    let motion = "time_s,roll_deg\n0,0\n1,1\n2,0\n3,1\n4,0\n";
+    std::fs::write(&csv, motion).unwrap();
+    let set = format!("motion={{ csv = {{ file = \"{}\" }} }}", csv.display());
+    let o = run(&["simulate", "--duration", "1", "--set", &set, "--out", csv.to_str().unwrap(), "--overwrite"]);
+    refused(&o, "an input of this command");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), motion);
+    // With --overwrite the recording is replaced, and is whole.
+    let o = run(&["simulate", "--duration", "2", "--out", p, "--overwrite"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read(&path).unwrap().len() > original.len());
+}
+
+/// D3: two launches with one run id started together both used to fail with nothing
+/// recorded. Exactly one records now, the other is refused without touching anything, and no
+/// shared memory is left once both have ended.
+#[test]
+fn of_two_racing_launches_exactly_one_records() {
+    let _s = serial();
+    for round in 0..3 {
+        let run = run_id(&format!("race{round}"));
+        let a = tmp(&format!("race{round}-a.mcap"));
+        let b = tmp(&format!("race{round}-b.mcap"));
+        let _ = std::fs::remove_file(&a);
+        let _ = std::fs::remove_file(&b);
+        let ca = launch_bg(&run, "10", "3", &a, &[]);
+        let cb = launch_bg(&run, "10", "3", &b, &[]);
+        let (oa, ob) = (wait_output(ca), wait_output(cb));
+        let wins = [&oa, &ob].iter().filter(|o| o.status.success()).count();
+        assert_eq!(wins, 1, "round {round}: a: {} b: {}", stderr(&oa), stderr(&ob));
+        let (winner, loser, loser_file) = if oa.status.success() { (&a, &ob, &b) } else { (&b, &oa, &a) };
+        refused(loser, "is live");
+        assert!(!loser_file.exists(), "the refused launch made {}", loser_file.display());
+        assert_eq!(common::payloads(winner)["trailer/lashings"].len(), 301);
+        assert!(no_shared_memory_of(&run), "round {round}: shared memory of {run} is left");
+    }
+}
+
+/// Whether no iceoryx2 service of `run` exists and no node is dead.
+fn no_shared_memory_of(run: &str) -> bool {
+    use iceoryx2::prelude::*;
+    let mut left = Vec::new();
+    let _ = ipc::Service::list(Config::global_config(), |s| {
+        let n = s.static_details.name().to_string();
+        if n.starts_with(&format!("lashsim/{run}/")) {
+            left.push(n);
+        }
+        CallbackProgression::Continue
+    });
+    let mut dead = 0;
+    let _ = Node::<ipc::Service>::list(Config::global_config(), |n| {
+        if let NodeState::Dead(_) = n {
+            dead += 1;
+        }
+        CallbackProgression::Continue
+    });
+    if !left.is_empty() || dead > 0 {
+        eprintln!("left: {left:?}, dead nodes: {dead}");
+    }
+    left.is_empty() && dead == 0
+}
+
+/// C6 and C7: killing the launcher used to make the recorder panic on a broken pipe (losing
+/// up to 500 steps and the summary) and, in half the tries, leave the trailer node running
+/// for ever. Now every node stops within 2 s (parent-death signal), and the recorder finishes
+/// its file: the third-party reader decodes it whole, summary included.
+#[test]
+fn killing_the_launcher_leaves_no_node_and_a_finished_recording() {
+    let _s = serial();
+    for (round, sig, realtime) in [(0, "-KILL", "5"), (1, "-KILL", "1000"), (2, "-TERM", "5")] {
+        let run = run_id(&format!("kill{round}"));
+        let path = tmp(&format!("kill{round}.mcap"));
+        let _ = std::fs::remove_file(&path);
+        let child = launch_bg(&run, realtime, "3000", &path, &[]);
+        wait_until_live(&run);
+        std::thread::sleep(Duration::from_millis(800));
+        let pid = child.id();
+        kill(pid, sig);
+        let o = wait_output(child);
+        assert!(gone_within(&format!("--run {run}"), Duration::from_secs(2)), "round {round}: nodes of {run} left");
+        let v = common::decode_with_python(&path);
+        let lashings = v["messages"][format!("lashsim/{run}/trailer/lashings")].as_array().unwrap().len();
+        assert!(lashings > 10, "round {round}: {lashings} lashing messages");
+        assert_eq!(v["metadata"]["lashsim.summary"]["completed"], "false", "round {round}");
+        if sig == "-TERM" {
+            // SIGTERM used to end the launcher with status 143 and no word.
+            let e = stderr(&o);
+            assert!(e.contains("SIGTERM") && e.contains("interrupted"), "{e}");
+            assert_eq!(o.status.code(), Some(1), "{e}");
+        }
+    }
+}
+
+/// A graceful stop (SIGINT to the launcher) used to leave a dead node's shared memory in
+/// 10-25 % of stops: the trailer node's publishing thread was not joined.
+#[test]
+fn a_graceful_stop_leaves_no_dead_node() {
+    let _s = serial();
+    lashsim::cosim::clean_dead_nodes();
+    for round in 0..6 {
+        let run = run_id(&format!("int{round}"));
+        let path = tmp(&format!("int{round}.mcap"));
+        let _ = std::fs::remove_file(&path);
+        let child = launch_bg(&run, "50", "3000", &path, &[]);
+        wait_until_live(&run);
+        std::thread::sleep(Duration::from_millis(100 + 97 * round));
+        kill(child.id(), "-INT");
+        let o = wait_output(child);
+        assert!(stderr(&o).contains("SIGINT"), "{}", stderr(&o));
+        assert!(no_shared_memory_of(&run), "round {round}");
+    }
+}
+
+// ---------------------------------------------------------------- integrity
+
+/// S2 and S3: a process of the same user could pre-create a run's `ship/motion` service with
+/// more publisher slots, and its bogus sample was integrated by the trailer node; or open a
+/// reliable subscriber that never reads and stall the run for ever. Now a reliable service
+/// that exists before the run makes launch refuse and name it, and once the run has made its
+/// services no foreign publisher or subscriber is admitted. The run's recording is then
+/// byte-identical to `simulate --out`'s: not one foreign sample reached the trailer.
+#[test]
+fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
+    use iceoryx2::prelude::*;
+    use lashsim_messages::ShipMotionMsg;
+    let _s = serial();
+    let run = run_id("foreign");
+    let path = tmp("foreign.mcap");
+    let _ = std::fs::remove_file(&path);
+    let node = lashsim::cosim::make_node::<ipc::Service>("foreign-test").unwrap();
+    let name: ServiceName = format!("lashsim/{run}/ship/motion").as_str().try_into().unwrap();
+    {
+        // Before: a service with room for two publishers, and a publisher on it.
+        let service = node
+            .service_builder(&name)
+            .publish_subscribe::<ShipMotionMsg>()
+            .max_publishers(2)
+            .max_subscribers(8)
+            .create()
+            .unwrap();
+        let publisher = service.publisher_builder().create().unwrap();
+        let o = run_cmd_launch(&run, &path, "2");
+        refused(&o, &format!("service lashsim/{run}/ship/motion has a publisher"));
+        assert!(!path.exists(), "the refused launch made a file");
+        drop(publisher);
+        // The service alone, with no port on it, held by another process's node.
+        let o = run_cmd_launch(&run, &path, "2");
+        refused(&o, &format!("service lashsim/{run}/ship/motion already exists"));
+        assert!(!path.exists(), "the refused launch made a file");
+    }
+    // After: the run has made its services; a foreign publisher or subscriber is refused.
+    let child = launch_bg(&run, "5", "6", &path, &[]);
+    wait_until_live(&run);
+    let service = node.service_builder(&name).publish_subscribe::<ShipMotionMsg>().open();
+    if let Ok(service) = &service {
+        assert!(service.publisher_builder().create().is_err(), "a foreign publisher was admitted");
+        let sub = service.subscriber_builder().create();
+        assert!(sub.is_err(), "a foreign reliable subscriber was admitted");
+    }
+    let o = wait_output(child);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The same scenario in one process: the recording's payloads must be the same bytes.
+    let reference = tmp("foreign-simulate.mcap");
+    let _ = std::fs::remove_file(&reference);
+    let s = lashsim().args(["simulate", "--duration", "6", "--out"]).arg(&reference).output().unwrap();
+    assert!(s.status.success(), "{}", stderr(&s));
+    let (got, want) = (common::payloads(&path), common::payloads(&reference));
+    for topic in ["ship/motion", "trailer/lashings", "trailer/state"] {
+        assert_eq!(got[topic].len(), 601, "{topic}");
+        assert!(got[topic] == want[topic], "{topic}: the run's payloads differ from simulate's");
+    }
+}
+
+fn run_cmd_launch(run: &str, out: &Path, duration: &str) -> Output {
+    lashsim()
+        .args(["launch", "--run", run, "--set", &format!("solver.duration_s={duration}"), "--out"])
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+/// S3's other half: a subscriber that stops taking samples (here the run's own recorder,
+/// stopped with SIGSTOP) used to stall the run silently for ever. Now the publisher names
+/// the stalled service after 10 s and the run stops.
+#[test]
+fn a_stalled_subscriber_is_named_and_the_run_stops() {
+    let _s = serial();
+    let run = run_id("stall");
+    let path = tmp("stall.mcap");
+    let _ = std::fs::remove_file(&path);
+    let child = launch_bg(&run, "1000", "100000", &path, &[]);
+    wait_until_live(&run);
+    let recorder = pid_of(&format!("lashsim-recorder --run {run}")).expect("the recorder");
+    kill(recorder, "-STOP");
+    let started = Instant::now();
+    let o = wait_output(child);
+    kill(recorder, "-CONT");
+    let e = stderr(&o);
+    assert!(!o.status.success());
+    assert!(e.contains("has taken nothing for 10 s") && e.contains(&format!("lashsim/{run}/")), "{e}");
+    assert!(started.elapsed() < Duration::from_secs(40), "took {:?}", started.elapsed());
+    assert!(gone_within(&format!("--run {run}"), Duration::from_secs(5)));
+}
+
+/// S1: a scenario or sweep name such as `../../..` used to write files outside the output
+/// directory. Names that become file names are now letters, digits, '.', '-' and '_'.
+#[test]
+fn names_cannot_lead_out_of_the_output_directory() {
+    for name in ["../../escape", "a/b", ".hidden", "x y", ""] {
+        let o = run(&["simulate", "--duration", "1", "--set", &format!("name=\"{name}\"")]);
+        refused(&o, "`name`");
+    }
+    let sweep = tmp("evil-sweep.toml");
+    std::fs::write(&sweep, "name = \"../../evil\"\n[[axis]]\nfield = \"placement.x_over_l\"\nvalues = [0.5]\n")
+        .unwrap();
+    let out = tmp("evil-out");
+    let o = run(&["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    refused(&o, "name");
+    assert!(!out.exists());
+}
+
+/// S4: another Unix user could not use lashsim at all and got "InternalError" or
+/// "InsufficientPermissions". Now the message says what was refused and why. (Needs root, to
+/// run the command as `nobody`; said and skipped otherwise.)
+#[test]
+fn another_user_is_told_why_the_bus_refuses_them() {
+    #[allow(unsafe_code)]
+    // SAFETY: getuid takes nothing and cannot fail.
+    if unsafe { libc::getuid() } != 0 {
+        eprintln!("skipped: needs root to run lashsim as another user");
+        return;
+    }
+    let _s = serial();
+    // Root's bus exists (this machine's tests have used it); make sure of it.
+    let _n = lashsim::cosim::make_node::<iceoryx2::prelude::ipc::Service>("s4-owner").unwrap();
+    let dir = tmp("s4");
+    std::fs::create_dir_all(&dir).unwrap();
+    Command::new("chmod").arg("777").arg(&dir).status().unwrap();
+    let mut p = dir.clone();
+    while let Some(parent) = p.parent() {
+        Command::new("chmod").arg("o+x").arg(parent).status().unwrap();
+        p = parent.to_path_buf();
+    }
+    let o = Command::new("setpriv")
+        .args(["--reuid=65534", "--regid=65534", "--clear-groups", env!("CARGO_BIN_EXE_lashsim")])
+        .args(["launch", "--run", &run_id("s4"), "--set", "solver.duration_s=1", "--out"])
+        .arg(dir.join("s4.mcap"))
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    refused(&o, "permission denied");
+    let e = stderr(&o);
+    assert!(e.contains("another") && e.contains("Unix user"), "{e}");
+    for internal in ["InternalError", "InsufficientPermissions"] {
+        assert!(!e.contains(internal), "{e}");
+    }
+}
+
+// ---------------------------------------------------------------- panics and hangs
+
+/// Each used to panic (exit 101) or abort; each is now a one-line refusal naming the flag.
+#[test]
+fn absurd_flags_are_refused_not_panicked_on() {
+    let _s = serial();
+    let rec = tmp("flags.mcap");
+    if !rec.exists() {
+        assert!(run(&["simulate", "--duration", "1", "--out", rec.to_str().unwrap()]).status.success());
+    }
+    let r = rec.to_str().unwrap();
+    for (args, want) in [
+        (vec!["replay", r, "--speed", "1e-300"], "--speed"),
+        (vec!["replay", r, "--speed", "inf"], "--speed"),
+        (vec!["replay", r, "--run", "a b"], "run id"),
+        (vec!["launch", "--realtime", "1e-300", "--set", "solver.duration_s=1"], "--realtime"),
+        (vec!["launch", "--realtime", "1e300", "--set", "solver.duration_s=1"], "--realtime"),
+        (vec!["echo", "ship/motion", "--wait", "1e300"], "--wait"),
+        (vec!["echo", "ship/motion", "--wait", "inf"], "--wait"),
+        (vec!["monitor", "--wait", "1e300"], "--wait"),
+        (vec!["monitor", "--wait", "nan"], "--wait"),
+        (vec!["simulate", "--duration", "nan"], "--duration"),
+    ] {
+        let o = run(&args);
+        refused(&o, want);
+        assert!(!stderr(&o).contains("--set"), "{args:?}: {}", stderr(&o));
+    }
+}
+
+/// A sweep range step of 1e-300 used to die of "capacity overflow", a huge product of axes
+/// of an allocation failure, and `--workers 100000` spawned threads without limit. The case
+/// count and the workers are bounded, and said so.
+#[test]
+fn sweeps_are_bounded_before_anything_runs() {
+    let f = tmp("huge.toml");
+    std::fs::write(&f, "[[axis]]\nfield = \"placement.x_over_l\"\nrange = { from = 0.1, to = 0.9, step = 1e-300 }\n")
+        .unwrap();
+    refused(&run(&["sweep", f.to_str().unwrap(), "--out", tmp("huge-out").to_str().unwrap()]), "at most 100000 cases");
+    let mut text = String::new();
+    for field in ["placement.x_over_l", "ship.speed_kn", "ship.gm_m", "placement.yaw_deg"] {
+        text += &format!("[[axis]]\nfield = \"{field}\"\nrange = {{ from = 0.0, to = 0.99, step = 0.01 }}\n");
+    }
+    let g = tmp("product.toml");
+    std::fs::write(&g, text).unwrap();
+    refused(&run(&["sweep", g.to_str().unwrap(), "--out", tmp("product-out").to_str().unwrap()]), "more than 100000");
+    let ok = tmp("one.toml");
+    std::fs::write(&ok, "[[axis]]\nfield = \"placement.x_over_l\"\nvalues = [0.5]\n").unwrap();
+    let out = tmp("workers-out");
+    refused(&run(&["sweep", ok.to_str().unwrap(), "--workers", "100000", "--out", out.to_str().unwrap()]), "--workers");
+    assert!(!out.exists(), "the refused sweep made its directory");
+}
+
+/// C5: `export` and `plot` died of SIGBUS when the file they had mapped was truncated under
+/// them (6 crashes in 10 tries). A recording is now read, not mapped: a file that changes
+/// gives an error or warnings, never a signal.
+#[test]
+fn a_recording_rewritten_while_it_is_read_gives_no_signal() {
+    use std::os::unix::process::ExitStatusExt;
+    let _s = serial();
+    let path = tmp("rewritten.mcap");
+    let p = path.to_str().unwrap();
+    assert!(run(&["simulate", "--duration", "30", "--out", p, "--overwrite"]).status.success());
+    for round in 0..8 {
+        let writer = lashsim()
+            .args(["simulate", "--duration", "30", "--out", p, "--overwrite"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(5 * round));
+        let cmd = if round % 2 == 0 { "export" } else { "info" };
+        let o = if cmd == "export" {
+            run(&["export", p, "--csv", tmp(&format!("rw-csv{round}")).to_str().unwrap()])
+        } else {
+            run(&["info", p])
+        };
+        assert_eq!(o.status.signal(), None, "round {round}: {cmd} died of a signal: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+        let _ = wait_output(writer);
+    }
+}
+
+/// Every subcommand with its stdout closed (a pipe whose reader has gone, as with `| head`)
+/// and again with stdout on /dev/full: `scenario | head`, `export | head` and `plot | head`
+/// panicked with exit 101, and `> /dev/full` gave a backtrace. None panics now; a closed pipe
+/// exits quietly, a full device says so in one line.
+#[test]
+fn no_command_panics_on_a_closed_or_full_stdout() {
+    use std::os::unix::process::ExitStatusExt;
+    let _s = serial();
+    let rec = tmp("pipes.mcap");
+    let r = rec.to_str().unwrap().to_string();
+    assert!(run(&["simulate", "--duration", "2", "--out", &r, "--overwrite"]).status.success());
+    let sweep = tmp("pipes-sweep.toml");
+    std::fs::write(&sweep, "name = \"pipes\"\n[[axis]]\nfield = \"placement.x_over_l\"\nvalues = [0.5]\n").unwrap();
+    let csv_dir = tmp("pipes-csv");
+    let plot_dir = tmp("pipes-plot");
+    let sweep_dir = tmp("pipes-sweep");
+    let commands: Vec<Vec<String>> = vec![
+        vec!["scenario".into()],
+        vec!["simulate".into(), "--duration".into(), "1".into()],
+        vec!["csm".into()],
+        vec!["csm".into(), "--json".into()],
+        vec!["motion".into(), "--csv".into(), "-".into(), "--duration".into(), "2".into()],
+        vec!["info".into(), r.clone()],
+        vec!["info".into(), r.clone(), "--scenario".into()],
+        vec!["export".into(), r.clone(), "--csv".into(), csv_dir.display().to_string()],
+        vec!["plot".into(), r.clone(), "--out".into(), plot_dir.display().to_string()],
+        vec!["sweep".into(), sweep.display().to_string(), "--out".into(), sweep_dir.display().to_string()],
+        vec![
+            "launch".into(),
+            "--set".into(),
+            "solver.duration_s=1".into(),
+            "--out".into(),
+            tmp("pipes-l.mcap").display().to_string(),
+            "--overwrite".into(),
+        ],
+        vec!["--help".into()],
+    ];
+    for c in &commands {
+        for mode in ["closed", "full"] {
+            let stdout = match mode {
+                "full" => Stdio::from(std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap()),
+                _ => Stdio::piped(),
+            };
+            let mut child = lashsim().args(c).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
+            // The reader of the pipe goes away before the command writes anything.
+            drop(child.stdout.take());
+            let o = child.wait_with_output().unwrap();
+            let e = stderr(&o);
+            assert_eq!(o.status.signal(), None, "{c:?} [{mode}]: killed by a signal: {e}");
+            assert_ne!(o.status.code(), Some(101), "{c:?} [{mode}] panicked: {e}");
+            assert!(!e.contains("panicked"), "{c:?} [{mode}]: {e}");
+            if mode == "closed" {
+                assert_eq!(o.status.code(), Some(0), "{c:?} [closed]: {e}");
+            } else if o.status.code() != Some(0) {
+                assert!(e.contains("No space left on device"), "{c:?} [full]: {e}");
+                assert_eq!(e.lines().filter(|l| l.starts_with("error")).count(), 1, "{c:?} [full]: {e}");
+            }
+        }
+    }
+}
+
+/// C8: `plot` looped for ever inside plotters on inf, NaN or values near f64::MAX, including
+/// a recording lashsim writes itself when a motion CSV has a 1e307 rad spike. Such values are
+/// now left out with a warning, and the axes are bounded.
+#[test]
+fn plot_finishes_on_a_recording_with_absurd_values() {
+    let _s = serial();
+    let csv = tmp("spike.csv");
+    let mut text = String::from("time_s,roll_rad\n");
+    for k in 0..=300 {
+        let t = k as f64 * 0.01;
+        let v = if k == 150 { 1e307 } else { 0.02 * (t * 0.7).sin() };
+        text += &format!("{t},{v:e}\n");
+    }
+    std::fs::write(&csv, text).unwrap();
+    let rec = tmp("spike.mcap");
+    let _ = std::fs::remove_file(&rec);
+    let set = format!("motion={{ csv = {{ file = \"{}\" }} }}", csv.display());
+    let o = run(&["simulate", "--duration", "3", "--set", &set, "--out", rec.to_str().unwrap()]);
+    assert!(rec.exists(), "{}", stderr(&o));
+    let out = tmp("spike-plots");
+    let mut child = lashsim()
+        .args(["plot", rec.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("plot still running after 60 s");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("were left out"), "{}", stderr(&o));
+    assert!(out.join("ship-motion.png").exists());
+}
+
+/// C9: `replay` ignored SIGINT while it slept through a long recorded gap (over 30 s at
+/// `--speed 0.0001`). It now stops within a fraction of a second.
+#[test]
+fn replay_stops_at_once_on_sigint_during_a_long_gap() {
+    let _s = serial();
+    let rec = tmp("gap.mcap");
+    if !rec.exists() {
+        assert!(run(&["simulate", "--duration", "1", "--out", rec.to_str().unwrap()]).status.success());
+    }
+    let child = lashsim()
+        .args(["replay", rec.to_str().unwrap(), "--speed", "0.0001", "--run", &run_id("gap")])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let sent = Instant::now();
+    kill(child.id(), "-INT");
+    let o = wait_output(child);
+    assert!(sent.elapsed() < Duration::from_secs(2), "took {:?} to stop", sent.elapsed());
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+}
+
+/// C10: values accepted but meaning effectively infinite work (a wave period of 1e-300, a
+/// speed of 1e300, 10⁹ substeps) computed for ever with no output. Each physical field has a
+/// range a real ship and trailer can have; each is refused at once, naming the field.
+#[test]
+fn absurd_scenario_values_are_refused_at_once_with_their_field() {
+    for (set, field) in [
+        ("motion.regular-wave.period_s=1e-6", "motion.regular-wave.period_s"),
+        ("motion.regular-wave.period_s=1e-300", "motion.regular-wave.period_s"),
+        ("ship.motions.roll.period_s=1e-300", "ship.motions.roll.period_s"),
+        (
+            "motion={ irregular-sea = { spectrum = \"jonswap\", hs_m = 3.0, tp_s = 1e-6, heading_deg = 90.0 } }",
+            "motion.irregular-sea.tp_s",
+        ),
+        ("ship.speed_kn=1e300", "ship.speed_kn"),
+        ("motion.regular-wave.speed_kn=1e300", "motion.regular-wave.speed_kn"),
+        ("solver.substeps=1000000000", "solver.substeps"),
+        ("solver.duration_s=1e12", "solver.duration_s"),
+        ("trailer.spine.axial_stiffness_mn=1e300", "trailer.spine.axial_stiffness_mn"),
+        ("ship.gm_m=-1e300", "ship.gm_m"),
+        ("lashings[0].deck_point_m=[1.5, 1.5, 5.0]", "lashings[0].deck_point_m[2]"),
+        ("lashings[0].deck_point_m=[1000.0, 1.5, 0.0]", "lashings[0].deck_point_m"),
+    ] {
+        let start = Instant::now();
+        // (`--duration` would override the duration under test.)
+        let duration = if set.starts_with("solver.duration_s") { "1e12" } else { "1" };
+        let o = run(&["simulate", "--set", set, "--duration", duration]);
+        refused(&o, &format!("`{field}`"));
+        assert!(start.elapsed() < Duration::from_secs(5), "{set}: {:?}", start.elapsed());
+        let e = stderr(&o);
+        // No 150-300-digit numbers: shortest or scientific formatting.
+        assert!(!e.chars().collect::<Vec<_>>().windows(20).any(|w| w.iter().all(char::is_ascii_digit)), "{e}");
+        assert!(!e.contains("18446744073709551615"), "{e}");
+        assert!(!e.contains("friction") || set.contains("friction"), "{set}: {e}");
+    }
+}
+
+/// C11: `echo` and `monitor --run ID` waited for ever for a run that does not exist,
+/// ignoring `--wait`.
+#[test]
+fn echo_and_monitor_give_up_on_a_run_that_does_not_exist() {
+    for args in [
+        vec!["echo", "ship/motion", "--run", "nosuchrun", "--wait", "1"],
+        vec!["monitor", "--run", "nosuchrun", "--wait", "1"],
+    ] {
+        let start = Instant::now();
+        let o = run(&args);
+        refused(&o, "no run `nosuchrun` is live");
+        assert!(start.elapsed() < Duration::from_secs(10), "{args:?}: {:?}", start.elapsed());
+    }
+}
+
+// ---------------------------------------------------------------- messages
+
+/// A full disk: `simulate` reported ENOSPC without naming the file, and under `launch` the
+/// recorder said only "the recorder thread already stopped" while launch blamed another node.
+/// Both now name the file, the cause and (under launch) the recorder.
+#[test]
+fn a_full_disk_is_named_with_its_file_and_node() {
+    let _s = serial();
+    let o = run(&["simulate", "--duration", "30", "--out", "/dev/full"]);
+    refused(&o, "/dev/full");
+    assert!(stderr(&o).contains("No space left on device"), "{}", stderr(&o));
+    let o = run(&["launch", "--run", &run_id("full"), "--set", "solver.duration_s=30", "--out", "/dev/full"]);
+    refused(&o, "the recorder node failed");
+    let e = stderr(&o);
+    assert!(e.contains("/dev/full") && e.contains("No space left on device"), "{e}");
+    assert!(!e.contains("already stopped"), "{e}");
+    // A disk that fills mid-run: a 3 MB tmpfs (root may mount one; said and skipped if not).
+    let small = tmp("small-disk");
+    std::fs::create_dir_all(&small).unwrap();
+    let mounted = Command::new("mount").args(["-t", "tmpfs", "-o", "size=3m", "tmpfs"]).arg(&small).status();
+    if !mounted.is_ok_and(|s| s.success()) {
+        eprintln!("skipped the mid-run part: cannot mount a tmpfs here");
+        return;
+    }
+    let file = small.join("full.mcap");
+    let o = lashsim()
+        .args(["launch", "--run", &run_id("fullmid"), "--set", "solver.duration_s=300", "--out"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    let last = e.lines().last().unwrap_or_default().to_string();
+    let partial = common::payloads(&file);
+    let _ = Command::new("umount").arg(&small).status();
+    assert!(!o.status.success(), "{e}");
+    assert!(last.contains("the recorder node failed"), "{last}");
+    assert!(last.contains(&file.display().to_string()) && last.contains("No space left on device"), "{last}");
+    assert!(last.contains("readable up to its last complete chunk"), "{last}");
+    assert!(partial["trailer/lashings"].len() >= 500, "{} steps readable", partial["trailer/lashings"].len());
+}
+
+/// `--set` type errors did not name the field; `csm` named internal `cargo.*` fields for a
+/// scenario's `csm.*` ones.
+#[test]
+fn refusals_name_the_field_the_user_wrote() {
+    refused(&run(&["simulate", "--set", "ship.gm_m=abc"]), "`ship.gm_m`: --set ship.gm_m=abc");
+    refused(&run(&["simulate", "--set", "solver.substeps=1.5"]), "`solver.substeps`");
+    let o = run(&["simulate", "--set", "csm.friction_coefficient=7.0"]);
+    refused(&o, "`csm.friction_coefficient`");
+    assert!(!stderr(&o).contains("cargo."), "{}", stderr(&o));
+}
+
+/// The motion CSV and RAO readers: an unknown column `surgeon` was told to write
+/// `surgeon_m_m`; a heading of −0.0 was a heading of its own beside 0.0; a file-wide error
+/// showed line 0.
+#[test]
+fn the_motion_readers_say_sensible_things() {
+    let csv = tmp("surgeon.csv");
+    std::fs::write(&csv, "time_s,surgeon_m\n0,0\n1,0\n").unwrap();
+    let set = format!("motion={{ csv = {{ file = \"{}\" }} }}", csv.display());
+    let o = run(&["simulate", "--duration", "1", "--set", &set]);
+    refused(&o, "column `surgeon_m` is not time_s or one of");
+    assert!(!stderr(&o).contains("surgeon_m_m"), "{}", stderr(&o));
+
+    let mut rao = String::new();
+    for per in [5.0, 10.0, 20.0] {
+        for beta in ["-0.0", "90.0", "180.0", "270.0"] {
+            for mode in 1..=6 {
+                rao += &format!("{per} {beta} {mode} 0.5 0.0 0.5 0.0\n");
+            }
+        }
+    }
+    let table = lashsim_seakeeping::RaoTable::parse(&rao, "neg.4", 1.0).expect("−0.0 is 0.0");
+    assert_eq!(table.headings, vec![0.0, 90.0, 180.0, 270.0]);
+    assert!(table.headings[0].is_sign_positive());
+    let e = lashsim_seakeeping::RaoTable::parse("# nothing\n", "empty.4", 1.0).unwrap_err().to_string();
+    assert!(!e.contains(":0:"), "{e}");
+    assert!(e.starts_with("empty.4: "), "{e}");
+}
+
+/// A directory or a FIFO given as a recording said "No such device".
+#[test]
+fn a_directory_or_fifo_is_not_a_recording() {
+    let dir = tmp("a-dir.mcap");
+    std::fs::create_dir_all(&dir).unwrap();
+    refused(&run(&["info", dir.to_str().unwrap()]), "is a directory, not a recording");
+    let fifo = tmp("a-fifo.mcap");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    refused(&run(&["info", fifo.to_str().unwrap()]), "is not a regular file");
+}
+
+/// Messages on a channel that is not lashsim's were dropped by `export` without a word.
+#[test]
+fn export_warns_of_channels_it_does_not_know() {
+    let path = tmp("foreign-channel.mcap");
+    {
+        let f = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
+        let mut w = mcap::Writer::new(f).unwrap();
+        let ch = w.add_channel(0, "someone/else", "json", &Default::default()).unwrap();
+        for k in 0..3u64 {
+            w.write_to_known_channel(
+                &mcap::records::MessageHeader { channel_id: ch, sequence: k as u32, log_time: k, publish_time: k },
+                b"{}",
+            )
+            .unwrap();
+        }
+        w.finish().unwrap();
+    }
+    let o = run(&["export", path.to_str().unwrap(), "--csv", tmp("foreign-csv").to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("3 message(s) on channel `someone/else`"), "{}", stderr(&o));
+}
+
+/// `launch` sometimes dropped a node's last log line: its reader tasks were not awaited. A
+/// node that fails at run time (here the trailer, driven by a motion with a 1e307 rad
+/// spike) now always has its error line in launch's output.
+#[test]
+fn launch_keeps_a_failing_nodes_last_line() {
+    let _s = serial();
+    let csv = tmp("spike-launch.csv");
+    let mut text = String::from("time_s,roll_rad\n");
+    for k in 0..=300 {
+        let v = if k == 150 { 1e307 } else { 0.0 };
+        text += &format!("{},{v:e}\n", k as f64 * 0.01);
+    }
+    std::fs::write(&csv, text).unwrap();
+    let set = format!("motion={{ csv = {{ file = \"{}\" }} }}", csv.display());
+    for round in 0..4 {
+        let path = tmp(&format!("lastline{round}.mcap"));
+        let _ = std::fs::remove_file(&path);
+        let o = lashsim()
+            .args(["launch", "--run", &run_id(&format!("last{round}")), "--set", "solver.duration_s=3", "--set", &set])
+            .arg("--out")
+            .arg(&path)
+            .output()
+            .unwrap();
+        let e = stderr(&o);
+        assert!(!o.status.success(), "{e}");
+        assert!(e.contains("[trailer-dynamics] trailer-dynamics: error:"), "round {round}: {e}");
+    }
+}
