@@ -880,10 +880,47 @@ pub fn recorder_node<S: Service>(
 
 /// Remove the shared-memory resources of nodes that died without cleaning up (SIGKILL).
 /// Returns how many dead nodes were cleaned.
+///
+/// A process killed while it was dropping its own node leaves a remnant that iceoryx2 0.10
+/// cannot clean: the node's details are gone, but the tag of a service that no longer exists
+/// is still in the node's directory, so the directory cannot be removed. For such a node
+/// (dead, no details) the tags of services that no longer exist are removed, and iceoryx2's
+/// cleanup is tried again.
 pub fn clean_dead_nodes() -> usize {
+    use iceoryx2::node::NodeView as _;
     let mut cleaned = 0;
+    let mut remnants = Vec::new();
+    let _ = Node::<ipc::Service>::list(Config::global_config(), |state| {
+        if let NodeState::<ipc::Service>::Dead(view) = state {
+            let id = view.id().value();
+            let detailed = view.details().is_some();
+            match view.try_remove_stale_resources() {
+                Ok(()) => cleaned += 1,
+                Err(_) if !detailed => remnants.push(id),
+                Err(_) => {}
+            }
+        }
+        CallbackProgression::Continue
+    });
+    if remnants.is_empty() {
+        return cleaned;
+    }
+    let root = std::path::Path::new(crate::bus_error::BUS_ROOT);
+    for id in &remnants {
+        let dir = root.join("nodes").join(id.to_string());
+        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if let Some(hash) = name.strip_suffix(".service_tag")
+                && !root.join("services").join(format!("{hash}.service")).exists()
+            {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
     let _ = Node::<ipc::Service>::list(Config::global_config(), |state| {
         if let NodeState::<ipc::Service>::Dead(view) = state
+            && remnants.contains(&view.id().value())
             && view.try_remove_stale_resources().is_ok()
         {
             cleaned += 1;

@@ -8,6 +8,7 @@
 pub mod bus_error;
 pub mod cosim;
 pub mod fields;
+pub mod fuzzing;
 mod handoff;
 pub mod node_cli;
 pub mod output;

@@ -35,6 +35,7 @@ pub struct Loaded {
 impl NodeArgs {
     /// Load and build the scenario.
     pub fn load(&self) -> Result<Loaded> {
+        crate::cosim::check_run_id(&self.run)?;
         let (scenario, file, text) = load_scenario(self.scenario.as_deref(), &self.set)?;
         let built = scenario.build(&file)?;
         crate::record::check_capacity(&built).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;

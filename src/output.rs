@@ -181,15 +181,13 @@ pub fn create_buffered(path: &Path, what: &str, overwrite: bool, inputs: &[&Path
 }
 
 /// Write `text` to `path` all at once: into a temporary file beside it, renamed over it when
-/// complete, so that a failure leaves the old file (or none) and never half a file.
+/// complete, so that a failure leaves the old file (or none) and never half a file. The
+/// directory must exist.
 pub fn write_atomic(path: &Path, text: &[u8], inputs: &[&Path]) -> Result<()> {
     for input in inputs {
         if same_file(path, input) {
             bail!("{}: would be written over an input of this command; choose another file", path.display());
         }
-    }
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the directory", dir.display()))?;
     }
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(format!(".partial-{}", std::process::id()));

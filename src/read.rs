@@ -104,7 +104,11 @@ impl std::fmt::Debug for Recording {
 impl Recording {
     /// Open a recording: an error if it is not MCAP at all; warnings if it is not whole.
     pub fn open(path: &Path) -> Result<Self> {
-        let map = load(path)?;
+        Self::from_bytes(load(path)?, path)
+    }
+
+    /// A recording's bytes, read from `path` (named in its messages).
+    pub fn from_bytes(map: Vec<u8>, path: &Path) -> Result<Self> {
         if map.len() < mcap::MAGIC.len() || &map[..mcap::MAGIC.len()] != mcap::MAGIC {
             bail!("{}: not an MCAP recording (it does not start with the MCAP magic bytes)", path.display());
         }

@@ -188,6 +188,14 @@ impl Sweep {
     pub fn load(path: &Path) -> Result<Self> {
         let f = path.display().to_string();
         let text = std::fs::read_to_string(path).with_context(|| format!("{f}: cannot read the sweep file"))?;
+        Self::parse(&text, path, usize::MAX)
+    }
+
+    /// Parse the text of the sweep file at `path` (its base scenario is read relative to
+    /// it), and check the scenarios of its first `check` cases (all of them for `load`).
+    pub fn parse(text: &str, path: &Path, check: usize) -> Result<Self> {
+        let f = path.display().to_string();
+        let text = text.to_string();
         let file: SweepFile = toml::from_str(&text).map_err(|e| {
             let at = e.span().map(|s| {
                 let line = text[..s.start].matches('\n').count() + 1;
@@ -323,7 +331,7 @@ impl Sweep {
         };
         // A value the scenario refuses, a model it cannot build, or (when recording) a model
         // the messages cannot carry, is an error now, not in the middle of the sweep.
-        for c in &sweep.cases {
+        for c in sweep.cases.iter().take(check) {
             sweep
                 .scenario(c)
                 .and_then(|s| Ok(s.build(&sweep.base_name)?))

@@ -49,6 +49,27 @@ fn launch_bg(run: &str, realtime: &str, duration: &str, out: &Path, extra: &[&st
         .unwrap()
 }
 
+/// Wait until run `run` is running: live, with every reliable subscriber connected (the
+/// trailer node and the recorder on `ship/motion`, the recorder on `trailer/supports`).
+fn wait_until_connected(run: &str) {
+    use iceoryx2::prelude::*;
+    wait_until_live(run);
+    let node = lashsim::cosim::make_node::<ipc::Service>("hostile-watch").unwrap();
+    // Opening, with a requirement of one subscriber, an existing service: never creating one.
+    let ship = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run, 1).unwrap();
+    let supports = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::SupportsMsg>(&node, run, 1);
+    let start = Instant::now();
+    loop {
+        let s = ship.dynamic_config().number_of_subscribers();
+        let t = supports.as_ref().map_or(0, |x| x.dynamic_config().number_of_subscribers());
+        if s == 2 && t == 1 {
+            return;
+        }
+        assert!(start.elapsed() < Duration::from_secs(20), "run {run}: {s} ship and {t} supports subscribers");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 fn wait_output(child: std::process::Child) -> Output {
     child.wait_with_output().unwrap()
 }
@@ -170,8 +191,11 @@ fn no_shared_memory_of(run: &str) -> bool {
     });
     let mut dead = 0;
     let _ = Node::<ipc::Service>::list(Config::global_config(), |n| {
-        if let NodeState::Dead(_) = n {
+        if let NodeState::Dead(view) = n {
             dead += 1;
+            use iceoryx2::node::NodeView as _;
+            let name = view.details().as_ref().map(|d| d.name().to_string());
+            eprintln!("dead node {name:?}, pid {:?}", view.id().pid::<ipc::Service>().map(|p| p.value()));
         }
         CallbackProgression::Continue
     });
@@ -271,12 +295,14 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
     }
     // After: the run has made its services; a foreign publisher or subscriber is refused.
     let child = launch_bg(&run, "5", "6", &path, &[]);
-    wait_until_live(&run);
-    let service = node.service_builder(&name).publish_subscribe::<ShipMotionMsg>().open();
-    if let Ok(service) = &service {
-        assert!(service.publisher_builder().create().is_err(), "a foreign publisher was admitted");
-        let sub = service.subscriber_builder().create();
-        assert!(sub.is_err(), "a foreign reliable subscriber was admitted");
+    wait_until_connected(&run);
+    // Opened as compatibly as possible (a default open asks for more ports than it has).
+    let service = lashsim::cosim::reliable::<ipc::Service, ShipMotionMsg>(&node, &run, 1).unwrap();
+    assert!(service.publisher_builder().create().is_err(), "a foreign publisher was admitted");
+    assert!(service.subscriber_builder().create().is_err(), "a foreign reliable subscriber was admitted");
+    let default_open = node.service_builder(&name).publish_subscribe::<ShipMotionMsg>().open();
+    if let Ok(s) = &default_open {
+        assert!(s.publisher_builder().create().is_err(), "a foreign publisher was admitted");
     }
     let o = wait_output(child);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -310,7 +336,7 @@ fn a_stalled_subscriber_is_named_and_the_run_stops() {
     let path = tmp("stall.mcap");
     let _ = std::fs::remove_file(&path);
     let child = launch_bg(&run, "1000", "100000", &path, &[]);
-    wait_until_live(&run);
+    wait_until_connected(&run);
     let recorder = pid_of(&format!("lashsim-recorder --run {run}")).expect("the recorder");
     kill(recorder, "-STOP");
     let started = Instant::now();

@@ -251,6 +251,11 @@ pub fn export(args: ExportArgs) -> Result<()> {
 pub fn plot(args: PlotArgs) -> Result<()> {
     use lashsim::plot::{Panel, Series, envelope};
     let rec = open(&args.file)?;
+    for name in ["ship-motion", "lashing-tensions", "support-forces", "peak-utilisation"] {
+        for ext in ["png", "svg"] {
+            lashsim::output::check(&args.out.join(format!("{name}.{ext}")), "figure", true, &[&args.file])?;
+        }
+    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create the directory", args.out.display()))?;
     let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());

@@ -158,6 +158,11 @@ impl<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Live<T> {
 /// `lashsim monitor`.
 pub fn monitor(args: MonitorArgs) -> Result<()> {
     lashsim::cosim::install_stop_handler();
+    if let Some(d) = args.duration
+        && !(d.is_finite() && d >= 0.0)
+    {
+        bail!("--duration takes a number of seconds, 0 or more, got {}", lashsim_scenario::num(d));
+    }
     let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-monitor")?;
     let run = choose_run(args.run.clone(), args.wait)?;
     let names: Vec<String> = match &args.scenario {

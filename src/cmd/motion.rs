@@ -55,6 +55,17 @@ pub fn run(args: Args) -> Result<()> {
     let step = scenario.solver.step_s;
     let steps = scenario.steps();
     let mut generator = source.generator(step).map_err(|e| anyhow!("{file}: {e}"))?;
+    // Neither output may replace an input (the motion CSV the scenario replays, say).
+    let scenario_inputs = scenario.input_files();
+    let mut inputs: Vec<&std::path::Path> = scenario_inputs.iter().map(PathBuf::as_path).collect();
+    if let Some(s) = &args.scenario.scenario {
+        inputs.push(s);
+    }
+    for (p, what) in [(&args.csv, "CSV"), (&args.plot, "figure")] {
+        if let Some(p) = p {
+            lashsim::output::check(p, what, true, &inputs)?;
+        }
+    }
     let mut csv = match &args.csv {
         Some(p) => Some(std::io::BufWriter::new(
             std::fs::File::create(p).with_context(|| format!("{}: cannot write the CSV", p.display()))?,

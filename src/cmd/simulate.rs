@@ -46,6 +46,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(path) = &args.summary_json {
         lashsim::output::check(path, "summary", true, &inputs)?;
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {
+            anyhow::bail!("{}: cannot write the summary: {} is not a directory", path.display(), dir.display());
+        }
     }
     if let (Some(out), Some(json)) = (&args.out, &args.summary_json)
         && lashsim::output::same_file(out, json)

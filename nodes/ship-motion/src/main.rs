@@ -26,6 +26,9 @@ fn main() -> std::process::ExitCode {
     lashsim::node_cli::main("ship-motion", || {
         let a = Args::parse();
         lashsim::cosim::install_stop_handler();
+        if let Some(f) = a.realtime {
+            lashsim::cosim::check_realtime(f)?;
+        }
         let loaded = a.common.load()?;
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-ship-motion")?;
         let source = match &a.replay {
