@@ -19,10 +19,10 @@ launch=$!
 cycles=0
 received=0
 while kill -0 "$launch" 2>/dev/null; do
-    # A monitor that joins, reads 200 messages (or what it gets in 2 s), and leaves.
-    n=$("$bin" echo trailer/lashings --run "$run" -n 200 --wait 2 2>/dev/null | wc -l || true)
+    # A monitor that joins, reads 100 messages (or what it gets in 2 s), and leaves.
+    n=$("$bin" echo trailer/lashings --run "$run" -n 100 --wait 2 2>/dev/null | wc -l || true)
     received=$((received + n))
-    "$bin" monitor --run "$run" --duration 0.3 --wait 2 >/dev/null 2>&1 || true
+    "$bin" monitor --run "$run" --duration 0.1 --wait 2 >/dev/null 2>&1 || true
     cycles=$((cycles + 1))
 done
 wait "$launch" || { cat "$dir/launch.err"; exit 1; }
