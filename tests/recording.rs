@@ -26,26 +26,8 @@ fn record(duration: &str, path: &std::path::Path, extra: &[&str]) {
 }
 
 /// The Python interpreter with `mcap` and `mcap-ros2-support` (scripts/test.sh makes it).
-fn python() -> String {
-    if let Ok(p) = std::env::var("LASHSIM_PYTHON") {
-        return p;
-    }
-    let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python");
-    assert!(
-        std::path::Path::new(venv).exists(),
-        "no Python with the mcap readers: run scripts/test.sh, which makes .venv"
-    );
-    venv.to_string()
-}
-
 fn decode(path: &std::path::Path) -> Value {
-    let out = Command::new(python())
-        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/decode_recording.py"))
-        .arg(path)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
+    common::decode_with_python(path)
 }
 
 fn f64s(v: &Value) -> Vec<f64> {
