@@ -138,9 +138,13 @@ fn kill(pid: u32, sig: &str) {
     Command::new("kill").args([sig, &pid.to_string()]).status().unwrap();
 }
 
+/// No process of run `run` is left: a deadline on the observable condition (the nodes take a
+/// moment to exit after launch has reported), not a fixed wait.
 fn none_left(run: &str) {
-    std::thread::sleep(Duration::from_millis(200));
-    assert_eq!(pid_of(&format!("--run {run}")), None, "processes of run {run} are still running");
+    assert!(
+        common::gone_within(&format!("--run {run}"), Duration::from_secs(5)),
+        "processes of run {run} are still running"
+    );
 }
 
 /// Acceptance 5a: killing the trailer node mid-run makes `launch` exit non-zero naming it;
@@ -152,7 +156,8 @@ fn a_killed_trailer_node_is_named_and_the_recording_survives() {
     let path = tmp("killtrailer.mcap");
     let child = spawn_launch(&run, "5", "60", &path);
     let pid = wait_for_pid(&format!("lashsim-trailer-dynamics --run {run}"));
-    std::thread::sleep(Duration::from_millis(1500));
+    // Mid-run: once the trailer has published step 700 (past the first chunks, well before the end).
+    common::wait_for_step(&run, 700);
     kill(pid, "-KILL");
     let out = child.wait_with_output().unwrap();
     assert!(!out.status.success());
@@ -176,7 +181,8 @@ fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
     let path = tmp("killrec.mcap");
     let child = spawn_launch(&run, "5", "60", &path);
     let pid = wait_for_pid(&format!("lashsim-recorder --run {run}"));
-    std::thread::sleep(Duration::from_millis(2500));
+    // Once step 1250 is out, the recorder has flushed at least two chunks of 500 steps.
+    common::wait_for_step(&run, 1250);
     kill(pid, "-KILL");
     let out = child.wait_with_output().unwrap();
     assert!(!out.status.success());
@@ -184,7 +190,8 @@ fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
     none_left(&run);
     let r = read(&path);
     let n = r.get("ship/motion").map_or(0, |v| v.len());
-    // At 5x real time for 2.5 s: about 1250 steps, at least two flushed chunks of 500.
+    // Killed after step 1250 was published: at least two flushed chunks of 500 steps. (The
+    // recorder may lag the trailer by its buffer, so one chunk is the bound the test holds.)
     assert!(n >= 500, "{n} messages readable");
     for (k, (seq, _, _)) in r["ship/motion"].iter().enumerate() {
         assert_eq!(*seq as usize, k);
@@ -203,7 +210,7 @@ fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
         .iter()
         .map(|n| wait_for_pid(&format!("lashsim-{n} --run {run}")))
         .collect();
-    std::thread::sleep(Duration::from_millis(300));
+    common::wait_for_step(&run, 100);
     let mut child = child;
     child.kill().unwrap();
     for p in pids {
@@ -272,10 +279,10 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
     use iceoryx2::prelude::*;
     let run = run_id("monitor");
     let path = tmp("monitor.mcap");
-    let started = Instant::now();
     let child = spawn_launch(&run, "4", "16", &path);
     wait_for_pid(&format!("lashsim-ship-motion --run {run}"));
-    std::thread::sleep(Duration::from_millis(1000));
+    // Mid-run: after step 300.
+    common::wait_for_step(&run, 300);
     let node = lashsim::cosim::make_node::<ipc::Service>("test-monitor").unwrap();
     let service = lashsim::cosim::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, &run).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
@@ -290,14 +297,12 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
     }
     drop(sub);
     let out = child.wait_with_output().unwrap();
-    let wall = started.elapsed().as_secs_f64();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(steps.len() >= 10, "the monitor received {} samples", steps.len());
     assert!(steps.windows(2).all(|w| w[1] > w[0]), "live samples arrive in order");
     assert!(steps[0] > 200, "it joined mid-run (first step {})", steps[0]);
-    // 16 s at 4x real time is 4 s; the monitor did not stretch it (allowing for start-up
-    // on a loaded machine).
-    assert!(wall < 7.0, "the run took {wall:.2} s");
+    // That it does not slow the run is a speed, measured by `cargo bench --bench cosim`, not
+    // asserted here; what a test can hold is that it took nothing from the recorder.
     let r = read(&path);
     for (topic, msgs) in &r {
         assert_eq!(msgs.len(), 1601, "{topic}");

@@ -217,8 +217,8 @@ fn killing_the_launcher_leaves_no_node_and_a_finished_recording() {
         let path = tmp(&format!("kill{round}.mcap"));
         let _ = std::fs::remove_file(&path);
         let child = launch_bg(&run, realtime, "3000", &path, &[]);
-        wait_until_live(&run);
-        std::thread::sleep(Duration::from_millis(800));
+        // Mid-run: once step 400 is out.
+        common::wait_for_step(&run, 400);
         let pid = child.id();
         kill(pid, sig);
         let o = wait_output(child);
@@ -595,13 +595,16 @@ fn replay_stops_at_once_on_sigint_during_a_long_gap() {
     if !rec.exists() {
         assert!(run(&["simulate", "--duration", "1", "--out", rec.to_str().unwrap()]).status.success());
     }
+    let run = run_id("gap");
     let child = lashsim()
-        .args(["replay", rec.to_str().unwrap(), "--speed", "0.0001", "--run", &run_id("gap")])
+        .args(["replay", rec.to_str().unwrap(), "--speed", "0.0001", "--run", &run])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
+    // The replay publishes (its first sample goes at once, the next 100 s later): it is in
+    // the gap, with its stop handler installed.
+    wait_until_live(&run);
     let sent = Instant::now();
     kill(child.id(), "-INT");
     let o = wait_output(child);

@@ -2,6 +2,8 @@
 //! program built with the system compiler prints every size, alignment and field offset,
 //! and each must equal Rust's. The Python ctypes mirrors are checked the same way.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::mem::{align_of, offset_of, size_of};
 
@@ -85,9 +87,7 @@ fn the_c_header_matches_the_rust_layouts() {
 
 #[test]
 fn the_python_mirrors_match_the_rust_layouts() {
-    let Some(python) = std::env::var_os("LASHSIM_PYTHON") else {
-        panic!("LASHSIM_PYTHON is not set: run the tests through scripts/test.sh");
-    };
+    let python = common::python();
     let rust = rust_layout();
     let mut script =
         String::from("import ctypes, sys\nsys.path.insert(0, sys.argv[1])\nimport lashsim_messages as m\n");

@@ -377,10 +377,7 @@ fn rust_monitors_receive_live_data() {
 #[test]
 fn the_python_monitor_receives_live_data() {
     let _g = serial();
-    let Some(python) = std::env::var_os("LASHSIM_PYTHON") else {
-        // scripts/test.sh (and so CI) always sets it, with iceoryx2 installed.
-        panic!("LASHSIM_PYTHON is not set: run the tests through scripts/test.sh");
-    };
+    let python = common::python();
     let run = run_id("py");
     let mut launch = spawn_launch(&run, "4", "8");
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/python/monitor.py");

@@ -94,18 +94,23 @@ pub fn kill(pid: u32, sig: &str) {
     std::process::Command::new("kill").args([sig, &pid.to_string()]).status().unwrap();
 }
 
-/// The Python with the third-party MCAP readers (`scripts/test.sh` makes it).
+/// The Python with the third-party readers the interoperability tests use (`mcap`,
+/// `mcap-ros2-support`, `iceoryx2`): `LASHSIM_PYTHON`, else the `.venv` that
+/// `scripts/test.sh` makes. Without either, the test fails saying exactly what to run.
 pub fn python() -> String {
     if let Ok(p) = std::env::var("LASHSIM_PYTHON") {
         return p;
     }
     let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python");
-    assert!(
-        std::path::Path::new(venv).exists(),
-        "no Python with the mcap readers: run scripts/test.sh, which makes .venv (or set LASHSIM_PYTHON)"
-    );
+    assert!(std::path::Path::new(venv).exists(), "{}", PYTHON_MISSING);
     venv.to_string()
 }
+
+/// What to run when the tests' Python is missing.
+pub const PYTHON_MISSING: &str = "this test needs Python with the third-party readers, and there is none: run \
+    `bash scripts/test.sh` (it makes .venv and sets LASHSIM_PYTHON), or make it yourself with \
+    `python3 -m venv .venv && .venv/bin/pip install 'mcap>=1.2,<2' 'mcap-ros2-support>=0.5,<1' 'iceoryx2==0.10.*'` \
+    and run cargo test again";
 
 /// Decode a whole recording with the third-party `mcap` and `mcap-ros2-support` readers
 /// (tests/python/decode_recording.py); panics if they cannot.
@@ -130,4 +135,24 @@ pub fn payloads(path: &std::path::Path) -> std::collections::BTreeMap<String, Ve
         out.entry(topic).or_default().push(m.data.to_vec());
     }
     out
+}
+
+/// Wait (up to 30 s) until run `run` has published step `k` or a later one, as a lossy
+/// monitor on its live lashings sees it: the observable condition a test acts on, instead of
+/// a fixed sleep that a loaded machine can outrun.
+pub fn wait_for_step(run: &str, k: u64) {
+    use iceoryx2::prelude::*;
+    let node = lashsim::cosim::make_node::<ipc::Service>("test-wait-step").unwrap();
+    let service = lashsim::cosim::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, run).unwrap();
+    let sub = service.subscriber_builder().create().unwrap();
+    let start = std::time::Instant::now();
+    loop {
+        while let Some(s) = sub.receive().unwrap() {
+            if s.step >= k {
+                return;
+            }
+        }
+        assert!(start.elapsed() < std::time::Duration::from_secs(30), "run {run} never reached step {k}");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
 }
