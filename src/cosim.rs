@@ -134,7 +134,8 @@ fn pause(node: &Node<impl Service>, d: Duration) -> bool {
 
 /// Samples a reliable subscriber can hold: the slack between publisher and subscriber.
 ///
-/// About 11 ms of the trailer node's output at full speed. With that much slack a publisher
+/// About 25 ms of the trailer node's output at full speed on the current host (a step takes
+/// about 12 µs at 830× real time; `docs/performance.md`). With that much slack a publisher
 /// whose buffer is full and a subscriber that finds it empty can both sleep for
 /// [`PAUSE_LONG`] instead of spinning and yielding: on a machine with fewer cores than busy
 /// threads, every yield hands the core to one of the other nodes and every spin takes it

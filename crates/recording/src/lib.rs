@@ -57,9 +57,10 @@ pub struct RunInfo {
 
 /// The zstd level of the chunks: one of zstd's fast, negative levels. The payloads are
 /// mostly float64 samples that no level compresses much (level 1 gives 337 MB per simulated
-/// hour, this one 359 MB), and this one costs the writer a third to a half less CPU than
-/// level 1 (`cargo bench --bench recording`, three runs: 1.04, 1.58 and 1.38 s per simulated
-/// hour against 1.95, 2.00 and 2.22 s), CPU that the run's own threads would otherwise share.
+/// hour, this one 359 MB), and this one costs the writer about 45 % less CPU than level 1
+/// (`cargo bench --bench recording` on the current host, medians of three alternated rounds:
+/// 2.1 s per simulated hour against 3.8 s; `docs/performance.md`), CPU that the run's own
+/// threads would otherwise share.
 ///
 /// mcap 0.26 takes the level as a `u32` and hands it to zstd as `i32`; the `as` casts
 /// between the two keep the bits, so a negative level goes through unchanged. The test
