@@ -121,16 +121,24 @@ fn each_case_carries_the_lashsim_csm_result_for_that_case() {
         let balances: Vec<&Value> =
             report["checks"].as_array().unwrap().iter().filter(|c| c["check"] != "rule of thumb").collect();
         let pass = balances.iter().all(|c| c["ok"].as_bool().unwrap());
-        let worst = balances
-            .iter()
-            .min_by(|a, b| {
-                let ra = a["margin"].as_f64().unwrap() / a["demand"].as_f64().unwrap().abs().max(1e-9);
-                let rb = b["margin"].as_f64().unwrap() / b["demand"].as_f64().unwrap().abs().max(1e-9);
-                ra.total_cmp(&rb)
-            })
-            .unwrap();
+        // What is held is the property, not a copy of the rule: the worst balance the sweep
+        // reports is one of the report's own balances (its margin, exactly), and no other
+        // balance has less margin relative to its demand (the definition in the sweep's docs).
+        // Any implementation of "the least relative margin" passes; one that picks another
+        // balance, or computes a margin of its own, fails.
+        let relative = |c: &Value| c["margin"].as_f64().unwrap() / c["demand"].as_f64().unwrap().abs().max(1e-9);
+        let reported = r["csm"]["worst_margin"].as_f64().unwrap();
+        let named: Vec<&&Value> = balances.iter().filter(|c| c["margin"].as_f64().unwrap() == reported).collect();
+        assert!(!named.is_empty(), "case {id}: worst margin {reported} is none of the report's balances");
+        let worst_relative = named.iter().map(|c| relative(c)).fold(f64::INFINITY, f64::min);
+        for c in &balances {
+            assert!(
+                relative(c) >= worst_relative,
+                "case {id}: {} has less relative margin than the reported worst",
+                c["check"]
+            );
+        }
         assert_eq!(r["csm"]["pass"].as_bool().unwrap(), pass, "case {id}");
-        assert_eq!(r["csm"]["worst_margin"].as_f64().unwrap(), worst["margin"].as_f64().unwrap(), "case {id}");
         verdicts.insert(
             r["case"]["axes"][0]["label"].as_str().unwrap().to_string(),
             r["csm"]["worst_margin"].as_f64().unwrap(),
