@@ -70,12 +70,18 @@ fn paper_method_reproduces_tables_2_to_4() {
             );
             assert_eq!(l.ok, ok4, "{deck} Table 4 balance");
         }
+        // The lashing term against the paper's convention written out by hand (45° and 45°,
+        // μ = 0.3, CS = MSL/1.5): 4 × (98.1/1.5) × (0.3·sin 45° + cos 45°)·cos 45° = 170.04 kN.
+        // Table 2 prints 170.1 here, but its own total, 258.3 = 88.3 + 170.0, agrees with this
+        // (checked above, to the printed digit): the 170.1 is the table's misprint.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        // The paper's method rounds each total to the printed decimal, as the paper does.
+        let hand: f64 = 4.0 * (98.1 / 1.5) * (0.3 * h + h) * h;
+        close(s.lashing_total, (hand * 10.0).round() / 10.0, "Table 2 lashing term");
         // The two sides are symmetric.
         assert_eq!(find(&r, "transverse sliding", "starboard").capacity, s.capacity);
         assert_eq!(find(&r, "transverse tipping", "starboard").capacity, t.capacity);
     }
-    // Table 2's misprint: its printed lashing term does not add up to its printed total.
-    assert!(((88.3f64 + 170.1) - 258.3).abs() > 0.05);
 }
 
 fn unit() -> CargoUnit {
