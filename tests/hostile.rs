@@ -521,6 +521,10 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
             "--overwrite".into(),
         ],
         vec!["--help".into()],
+        vec!["replay".into(), r.clone(), "--max-speed".into(), "--run".into(), run_id("pipes-replay")],
+        vec!["echo".into(), "ship/motion".into(), "--wait".into(), "0".into()],
+        vec!["monitor".into(), "--wait".into(), "0".into()],
+        vec!["help".into(), "launch".into()],
     ];
     for c in &commands {
         for mode in ["closed", "full"] {
@@ -536,7 +540,10 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
             assert_eq!(o.status.signal(), None, "{c:?} [{mode}]: killed by a signal: {e}");
             assert_ne!(o.status.code(), Some(101), "{c:?} [{mode}] panicked: {e}");
             assert!(!e.contains("panicked"), "{c:?} [{mode}]: {e}");
-            if mode == "closed" {
+            let no_run = (c[0] == "echo" || c[0] == "monitor") && e.contains("no live run");
+            if no_run {
+                assert_eq!(o.status.code(), Some(1), "{c:?} [{mode}]: {e}");
+            } else if mode == "closed" {
                 assert_eq!(o.status.code(), Some(0), "{c:?} [closed]: {e}");
             } else if o.status.code() != Some(0) {
                 assert!(e.contains("No space left on device"), "{c:?} [full]: {e}");
@@ -544,6 +551,44 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
             }
         }
     }
+}
+
+/// The live views on a closed or full stdout, while a run is live: `echo` and `monitor`
+/// write all the time, and end quietly (a closed pipe) or with one line (a full device).
+#[test]
+fn live_views_end_quietly_on_a_closed_or_full_stdout() {
+    use std::os::unix::process::ExitStatusExt;
+    let _s = serial();
+    let run = run_id("pipes-live");
+    let path = tmp("pipes-live.mcap");
+    let _ = std::fs::remove_file(&path);
+    let launch = launch_bg(&run, "2", "30", &path, &[]);
+    wait_until_connected(&run);
+    for args in [
+        vec!["echo", "trailer/lashings", "--run", &run, "-n", "500"],
+        vec!["monitor", "--run", &run, "--duration", "2"],
+    ] {
+        for mode in ["closed", "full"] {
+            let stdout = match mode {
+                "full" => Stdio::from(std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap()),
+                _ => Stdio::piped(),
+            };
+            let mut child = lashsim().args(&args).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
+            drop(child.stdout.take());
+            let o = child.wait_with_output().unwrap();
+            let e = stderr(&o);
+            assert_eq!(o.status.signal(), None, "{args:?} [{mode}]: {e}");
+            assert!(!e.contains("panicked"), "{args:?} [{mode}]: {e}");
+            match mode {
+                "closed" => assert_eq!(o.status.code(), Some(0), "{args:?} [closed]: {e}"),
+                _ => {
+                    assert!(o.status.code() == Some(1) && e.contains("No space left on device"), "{args:?} [full]: {e}")
+                }
+            }
+        }
+    }
+    kill(launch.id(), "-INT");
+    let _ = wait_output(launch);
 }
 
 /// C8: `plot` looped for ever inside plotters on inf, NaN or values near f64::MAX, including
