@@ -173,15 +173,17 @@ fn alternative_method_matches_a_hand_calculation() {
     close(aft.capacity, 0.3 * (weight - fz) + cs_p * fx(30.0, 20.0) + cs_s * fx(40.0, 30.0), "aft sliding");
 }
 
-/// The advanced method on the paper's case (for the README): every demand is larger than the
-/// paper's, since it applies the length–speed factor and adds wind and sloshing.
+/// The advanced method on the paper's case (for the README): its transverse demand is larger
+/// than the paper's, since it applies Table 7's length–speed factor (1.227 for 111.8 m at
+/// 24 kn) that the paper leaves out. On the enclosed main deck (no wind, no sloshing) both
+/// hold transverse sliding; `wind_and_sloshing_follow_the_deck` shows the exposed case.
 #[test]
 fn advanced_method_on_the_papers_case_is_stricter_than_the_papers() {
     let s = Scenario::paper();
     let adv = check(&s.cargo_unit("paper", Some("main"), false).unwrap(), Method::Advanced).unwrap();
     let pap = paper("main");
-    assert!(adv.forces_kn.y > pap.forces_kn.y + 100.0, "{} vs {}", adv.forces_kn.y, pap.forces_kn.y);
-    assert!(!find(&adv, "transverse sliding", "port").ok);
+    assert!(adv.forces_kn.y > 1.2 * pap.forces_kn.y, "{} vs {}", adv.forces_kn.y, pap.forces_kn.y);
+    assert!(find(&adv, "transverse sliding", "port").ok);
     assert!(find(&pap, "transverse sliding", "port").ok);
 }
 
@@ -248,4 +250,40 @@ fn arguments_outside_the_tables_are_errors_unless_extrapolation_is_asked_for() {
     // At 150 m: 24 kn gives (1.07 + 0.98)/2 = 1.025, 21 kn (0.98 + 0.90)/2 = 0.94; at 27 kn
     // 1.025 + (1.025 − 0.94) = 1.11.
     close(r.loads.length_speed_factor.unwrap(), 1.11, "extrapolated Table 7");
+}
+
+/// Issue 14: wind and sea sloshing follow the deck. The paper's trailer stands on the main
+/// deck of a Ro/Ro ferry, an enclosed vehicle deck: no wind, no sloshing, and its transverse
+/// sliding holds with 30.8 kN to spare. The same trailer, exposed, carries the Code's two
+/// pressures on top (Annex 13 §7.1: wind 1 kN/m² on the side, sea sloshing 1 kN/m² on the side
+/// up to 2 m above the deck), by hand on the trailer's 12.5 m × 4 m side:
+/// 1 × 12.5 × 4 + 1 × 12.5 × 2 = 50 + 25 = 75 kN more demand.
+#[test]
+fn wind_and_sloshing_follow_the_deck() {
+    let advanced = |overrides: &[&str], deck: &str| {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        let s = Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &o).unwrap();
+        check(&s.cargo_unit("paper", Some(deck), false).unwrap(), Method::Advanced).unwrap()
+    };
+    let enclosed = advanced(&[], "main");
+    let sliding = find(&enclosed, "transverse sliding", "port");
+    assert!(sliding.ok, "{sliding:?}");
+    assert!((sliding.margin - 30.8).abs() < 0.05, "margin {}", sliding.margin);
+    let exposed = advanced(&["csm.weather_exposed=true"], "main");
+    let e = find(&exposed, "transverse sliding", "port");
+    let hand = 1.0 * 12.5 * 4.0 + 1.0 * 12.5 * 2.0;
+    assert!((e.demand - sliding.demand - hand).abs() < 1e-9, "{} − {} vs {hand}", e.demand, sliding.demand);
+    assert!(!e.ok);
+    // The upper deck is open: the check there adds them without being told.
+    // (wind_kn is (x, y): 1 kN/m² on the 12.5 m × 4 m side transversely.)
+    let upper = advanced(&[], "upper");
+    assert_eq!(upper.loads.wind_kn[1], 1.0 * 12.5 * 4.0);
+    assert_eq!(enclosed.loads.wind_kn[1], 0.0);
+    // A deck that does not say is refused, naming the field.
+    let s = Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["ship.decks[0].weather_exposed=nothing".into()]);
+    assert!(s.is_err());
+    let text = lashsim_scenario::PAPER_SCENARIO.replace("weather_exposed = false\n", "");
+    let s = Scenario::parse(&text, "paper", &[]).unwrap();
+    let err = s.cargo_unit("paper", Some("main"), false).unwrap_err();
+    assert_eq!(err.field.as_deref(), Some("ship.decks[0].weather_exposed"), "{err}");
 }

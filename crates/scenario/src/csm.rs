@@ -47,7 +47,22 @@ impl Scenario {
             .friction_coefficient
             .unwrap_or_else(|| t.supports.iter().map(|s| s.friction_coefficient).fold(f64::INFINITY, f64::min));
         let b = csm.tipping_lever_m.unwrap_or_else(|| t.supports.iter().map(|s| s.half_width_m).fold(0.0, f64::max));
-        let weather_exposed = csm.weather_exposed.unwrap_or(level.on_deck());
+        // Wind and sloshing follow the deck (or the trailer's own `csm.weather_exposed`):
+        // whether a deck is open is a fact of the ship the scenario must state, not a guess
+        // from its stowage level (the paper's "main deck" is an enclosed vehicle deck, on the
+        // on-deck-low row of Table 6 all the same).
+        let weather_exposed = match (csm.weather_exposed, d.weather_exposed) {
+            (Some(w), _) | (None, Some(w)) => w,
+            (None, None) => {
+                return Err(err(
+                    &format!("ship.decks[{di}].weather_exposed"),
+                    format!(
+                        "needed for the prescriptive check: say whether deck `{deck_name}` is open to the weather \
+                         (true adds wind and sea sloshing, CSS Code Annex 13 §7.1; an enclosed vehicle deck is false)"
+                    ),
+                ));
+            }
+        };
         let areas = match (csm.length_m, csm.breadth_m, csm.height_m) {
             (Some(l), Some(w), Some(h)) => Areas::of_box(l, w, h),
             _ if weather_exposed => {

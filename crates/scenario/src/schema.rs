@@ -110,6 +110,12 @@ pub struct Deck {
     pub height_above_keel_m: f64,
     /// Stowage level for the prescriptive check (Annex 13 Table 1's rows).
     pub stowage_level: Option<lashsim_csm::Level>,
+    /// Whether the deck is open to the weather, so that the prescriptive check adds wind and
+    /// sea sloshing (CSS Code Annex 13 §7.1): an open upper deck is; an enclosed vehicle deck
+    /// is not. The check needs it stated for the deck it checks (`csm.weather_exposed`
+    /// overrides it for one trailer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weather_exposed: Option<bool>,
 }
 
 /// Position of the trailer on the ship.
