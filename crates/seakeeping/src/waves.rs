@@ -124,8 +124,9 @@ impl Spectrum {
         16.0 * sum * h / 3.0
     }
 
-    /// The band the discretisation covers: 0.5·ω_p to 4·ω_p, which holds all but about
-    /// 0.1 % of the energy of a JONSWAP or Pierson–Moskowitz spectrum.
+    /// The band the discretisation covers: 0.5·ω_p to 4·ω_p, which holds all but 0.49 % of a
+    /// Pierson–Moskowitz spectrum's energy (closed form: 1 − (e^(−1.25/4⁴) − e^(−1.25·2⁴)))
+    /// and all but 0.32 % of a JONSWAP spectrum's with γ = 3.3 (numerical quadrature).
     pub fn band(&self) -> (f64, f64) {
         let wp = self.peak_frequency();
         (0.5 * wp, 4.0 * wp)
