@@ -21,7 +21,9 @@ pub enum Level {
 }
 
 impl Level {
-    /// Whether cargo here is on deck, exposed to wind and sea sloshing (Annex 13 §6).
+    /// Whether this stowage level is on deck (Table 6's on-deck rows). Whether wind and sea
+    /// sloshing act (Annex 13 §7.1) is a fact of the deck, not of the level: a scenario's deck
+    /// states it (`weather_exposed`); a cargo-unit file without it falls back to this.
     pub fn on_deck(self) -> bool {
         matches!(self, Level::OnDeckHigh | Level::OnDeckLow)
     }
