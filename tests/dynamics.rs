@@ -464,3 +464,29 @@ fn roll_and_pitch_loads_match_the_papers_equations() {
     let b = kin.specific_force_at(&(model.origin_in_trailer() + p));
     assert!((a - b).norm() < 1e-9 * b.norm());
 }
+
+/// Issue 14: `ship.drive` chooses which of the ship's motions drive the trailer. Checked
+/// against a second formulation of the same run: the ship heaving, rolling and pitching with
+/// heave (and surge, sway, yaw) not driving the trailer must give, bit for bit, the run of a
+/// ship that only rolls and pitches. And heave, driving, must change the loads.
+#[test]
+fn motions_that_do_not_drive_the_trailer_are_as_if_the_ship_did_not_make_them() {
+    let roll_pitch = "roll = { amplitude_deg = 8.0, period_s = 10.0 }, pitch = { amplitude_deg = 2.0, period_s = 8.5 }";
+    let heave = "heave = { amplitude_m = 1.5, period_s = 9.0 }, sway = { amplitude_m = 0.8, period_s = 11.0 }";
+    let with_heave = format!("motion={{ harmonic = {{ ramp_s = 5.0, {roll_pitch}, {heave} }} }}");
+    let without = format!("motion={{ harmonic = {{ ramp_s = 5.0, {roll_pitch} }} }}");
+    let run = |overrides: &[&str]| {
+        let built = common::paper(overrides);
+        let (_, outs) = common::run_collect(&built, &built.motion, 3000);
+        outs.iter().map(|o| o.lashings.iter().map(|l| l.tension.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>()
+    };
+    let masked = run(&[&with_heave, "ship.drive=[\"roll\", \"pitch\"]"]);
+    let plain = run(&[&without]);
+    assert!(masked == plain, "the masked run differs from the run without heave and sway");
+    let driven = run(&[&with_heave]);
+    assert!(driven != plain, "heave and sway, driving, changed nothing");
+    // A motion listed twice is refused, naming it.
+    let e = lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "p", &["ship.drive=[\"roll\", \"roll\"]".into()])
+        .unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("ship.drive[1]"), "{e}");
+}

@@ -301,8 +301,20 @@ impl TrailerModel {
     }
 
     /// The ship's loading for a motion sample.
+    ///
+    /// The motions that do not drive the trailer (`TrailerParams::drive`) are zero here, the
+    /// one place where the ship's motion enters the model.
     pub fn frame_load_of(&self, m: &ShipMotion) -> FrameLoad {
-        self.frame_load(&ShipKinematics::from_motion(m, self.params.gravity))
+        if self.params.drive == [true; 6] {
+            return self.frame_load(&ShipKinematics::from_motion(m, self.params.gravity));
+        }
+        let mut d = *m;
+        for (i, on) in self.params.drive.iter().enumerate() {
+            if !on {
+                (d.disp[i], d.vel[i], d.acc[i]) = (0.0, 0.0, 0.0);
+            }
+        }
+        self.frame_load(&ShipKinematics::from_motion(&d, self.params.gravity))
     }
 
     /// Section coordinates (x, y, z, θ, α and the derived yaw ψ per section) from

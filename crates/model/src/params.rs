@@ -169,6 +169,16 @@ pub struct TrailerParams {
     pub gravity: f64,
     /// A displacement (m) or rotation (rad) beyond which the run is stopped as a runaway.
     pub runaway_displacement: f64,
+    /// Which of the ship's six motions (surge, sway, heave, roll, pitch, yaw, in that order)
+    /// drive the trailer. A motion that does not drive it is taken as zero, with its rate and
+    /// acceleration, where the ship's motion enters the model; the recorded ship motion is
+    /// the ship's whole motion all the same.
+    #[serde(default = "all_six")]
+    pub drive: [bool; 6],
+}
+
+fn all_six() -> [bool; 6] {
+    [true; 6]
 }
 
 impl TrailerParams {

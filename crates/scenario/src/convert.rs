@@ -116,6 +116,13 @@ impl Scenario {
             },
             gravity: self.ship.gravity_m_per_s2,
             runaway_displacement: self.solver.runaway_limit,
+            drive: {
+                let mut d = [false; 6];
+                for m in &self.ship.drive {
+                    d[m.index()] = true;
+                }
+                d
+            },
         }
     }
 

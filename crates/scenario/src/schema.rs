@@ -94,6 +94,42 @@ pub struct Ship {
     /// The built-in response model (roll, pitch, heave oscillators).
     #[serde(default)]
     pub motions: ShipMotions,
+    /// Which of the ship's motions drive the trailer (default all six). The paper drives its
+    /// trailer with roll and pitch only (`drive = ["roll", "pitch"]`); lashsim's default takes
+    /// every motion its source gives, heave included, since a real deck moves in all of them
+    /// (`docs/model.md`, Departures).
+    #[serde(default = "all_motions", skip_serializing_if = "is_all_motions")]
+    pub drive: Vec<ShipDof>,
+}
+
+/// One of the ship's six motions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[allow(missing_docs)]
+pub enum ShipDof {
+    Surge,
+    Sway,
+    Heave,
+    Roll,
+    Pitch,
+    Yaw,
+}
+
+impl ShipDof {
+    /// All six, in the ship motion's order.
+    pub const ALL: [ShipDof; 6] = [Self::Surge, Self::Sway, Self::Heave, Self::Roll, Self::Pitch, Self::Yaw];
+    /// Its index in a ship-motion sample.
+    pub fn index(self) -> usize {
+        Self::ALL.iter().position(|d| *d == self).expect("one of six")
+    }
+}
+
+fn all_motions() -> Vec<ShipDof> {
+    ShipDof::ALL.to_vec()
+}
+
+fn is_all_motions(v: &[ShipDof]) -> bool {
+    ShipDof::ALL.iter().all(|d| v.contains(d))
 }
 
 fn default_gravity() -> f64 {

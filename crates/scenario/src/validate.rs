@@ -97,6 +97,11 @@ pub(crate) fn check(s: &Scenario) -> Check {
         "m",
     )?;
     within("ship.motion_reference_above_keel_m", sh.motion_reference_above_keel_m, -60.0, 100.0, "m")?;
+    for (i, d) in sh.drive.iter().enumerate() {
+        if sh.drive[..i].contains(d) {
+            return fail(format!("ship.drive[{i}]"), format!("{d:?} is listed twice").to_lowercase());
+        }
+    }
     if sh.decks.is_empty() {
         return fail("ship.decks", "list at least one deck");
     }
