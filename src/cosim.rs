@@ -201,6 +201,28 @@ pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static
         .map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
 }
 
+/// Publishers on the live copies of run `run`'s services (0 if none exists): whether
+/// anything, a run or a replay, is publishing under that id. Opens the services that exist,
+/// and creates none.
+pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
+    fn one<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(node: &Node<S>, run: &str) -> usize {
+        let Ok(n) = name(&live_name(run, T::TOPIC)) else { return 0 };
+        node.service_builder(&n)
+            .publish_subscribe::<T>()
+            .enable_safe_overflow(true)
+            .subscriber_max_buffer_size(16)
+            .history_size(1)
+            .max_publishers(1)
+            .max_subscribers(1)
+            .open()
+            .map_or(0, |s| s.dynamic_config().number_of_publishers())
+    }
+    one::<S, ShipMotionMsg>(node, run)
+        + one::<S, TrailerStateMsg>(node, run)
+        + one::<S, LashingsMsg>(node, run)
+        + one::<S, SupportsMsg>(node, run)
+}
+
 /// Open (or create) a live, lossy service.
 pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
     node: &Node<S>,

@@ -280,7 +280,8 @@ fn wind_and_sloshing_follow_the_deck() {
     assert_eq!(upper.loads.wind_kn[1], 1.0 * 12.5 * 4.0);
     assert_eq!(enclosed.loads.wind_kn[1], 0.0);
     // A deck that does not say is refused, naming the field.
-    let s = Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["ship.decks[0].weather_exposed=nothing".into()]);
+    let s =
+        Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["ship.decks[0].weather_exposed=nothing".into()]);
     assert!(s.is_err());
     let text = lashsim_scenario::PAPER_SCENARIO.replace("weather_exposed = false\n", "");
     let s = Scenario::parse(&text, "paper", &[]).unwrap();

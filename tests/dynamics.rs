@@ -486,7 +486,11 @@ fn motions_that_do_not_drive_the_trailer_are_as_if_the_ship_did_not_make_them() 
     let driven = run(&[&with_heave]);
     assert!(driven != plain, "heave and sway, driving, changed nothing");
     // A motion listed twice is refused, naming it.
-    let e = lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "p", &["ship.drive=[\"roll\", \"roll\"]".into()])
-        .unwrap_err();
+    let e = lashsim_scenario::Scenario::parse(
+        lashsim_scenario::PAPER_SCENARIO,
+        "p",
+        &["ship.drive=[\"roll\", \"roll\"]".into()],
+    )
+    .unwrap_err();
     assert_eq!(e.field.as_deref(), Some("ship.drive[1]"), "{e}");
 }

@@ -706,6 +706,24 @@ fn echo_and_monitor_give_up_on_a_run_that_does_not_exist() {
         refused(&o, "no run `nosuchrun` is live");
         assert!(start.elapsed() < Duration::from_secs(10), "{args:?}: {:?}", start.elapsed());
     }
+    // A run id something publishes under is found, even when it publishes only some topics
+    // (a replay of the lashings alone has no ship-motion publisher).
+    let _s = serial();
+    let rec = tmp("some-topics.mcap");
+    let _ = std::fs::remove_file(&rec);
+    assert!(run(&["simulate", "--duration", "20", "--out", rec.to_str().unwrap()]).status.success());
+    let id = run_id("some-topics");
+    let mut replay = lashsim()
+        .args(["replay", rec.to_str().unwrap(), "--topics", "trailer/lashings", "--loop", "--run", &id])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let o = run(&["echo", "trailer/lashings", "--run", &id, "-n", "3", "--wait", "10"]);
+    kill(replay.id(), "-INT");
+    let _ = replay.wait();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 3);
 }
 
 // ---------------------------------------------------------------- messages

@@ -81,11 +81,13 @@ fn choose_run(run: Option<String>, wait: f64) -> Result<String> {
         lashsim::cosim::check_run_id(r)?;
     }
     let until = Instant::now() + Duration::from_secs_f64(wait);
+    let probe = lashsim::cosim::make_node::<ipc::Service>("lashsim-probe")?;
     loop {
         let runs = live_runs();
         let waiting = Instant::now() < until && !lashsim::cosim::stopped();
         match &run {
-            Some(r) if runs.contains(r) && lashsim::cosim::run_is_live(r).unwrap_or(false) => return Ok(r.clone()),
+            // Named: something publishes under it (a run, or a replay of some of its topics).
+            Some(r) if lashsim::cosim::live_publishers(&probe, r) > 0 => return Ok(r.clone()),
             Some(_) if waiting => std::thread::sleep(Duration::from_millis(50)),
             Some(r) => bail!(
                 "no run `{r}` is live (waited {wait} s){}; start one with `lashsim launch --run {r}`",
