@@ -106,7 +106,8 @@ pub fn check_ship_sample(m: &ShipMotionMsg, k: u64, step: f64) -> Result<()> {
         bail!("ship-motion sample {} arrived where {k} was due", m.step);
     }
     let due = k as f64 * step;
-    if !((m.t - due).abs() <= 1e-9 * due.abs().max(1.0)) {
+    let off = (m.t - due).abs();
+    if off.is_nan() || off > 1e-9 * due.abs().max(1.0) {
         bail!("ship-motion sample {k} has time {} s where {} s was due", m.t, due);
     }
     let values = m.disp.iter().chain(&m.vel).chain(&m.acc).chain(std::iter::once(&m.wave_elevation));

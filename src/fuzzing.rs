@@ -8,8 +8,11 @@
 use std::ops::ControlFlow;
 use std::path::Path;
 
+/// A fuzz target: arbitrary bytes in, nothing out.
+pub type Target = fn(&[u8]);
+
 /// The targets by name, as `fuzz/fuzz_targets/<name>.rs` and `fuzz/corpus/<name>/` call them.
-pub const TARGETS: [(&str, fn(&[u8])); 7] = [
+pub const TARGETS: [(&str, Target); 7] = [
     ("scenario", scenario),
     ("cargo_unit", cargo_unit),
     ("sweep", sweep),

@@ -247,7 +247,7 @@ impl Sweep {
                         bail!("{here}.range: `to` ({}) is below `from` ({}): the axis is empty", r.to, r.from);
                     }
                     // Counted before anything is allocated: a tiny step must not exhaust memory.
-                    if !(n < MAX_CASES as f64) {
+                    if n.is_nan() || n >= MAX_CASES as f64 {
                         bail!(
                             "{here}.range: from {} to {} in steps of {} makes {:.3e} values; a sweep has at most {MAX_CASES} cases",
                             r.from,
