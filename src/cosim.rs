@@ -1013,7 +1013,9 @@ impl RunLock {
         // SAFETY: getuid has no arguments and cannot fail.
         let uid = unsafe { libc::getuid() };
         let dir = std::env::temp_dir().join(format!("lashsim-{uid}")).join("runs");
-        std::fs::create_dir_all(&dir)
+        // Private to the user, as the user's runs are (0700).
+        std::os::unix::fs::DirBuilderExt::mode(std::fs::DirBuilder::new().recursive(true), 0o700)
+            .create(&dir)
             .with_context(|| format!("{}: cannot create the run-lock directory", dir.display()))?;
         let path = dir.join(format!("{run}.lock"));
         let file = std::fs::OpenOptions::new()

@@ -290,6 +290,15 @@ fn small_roll_response_is_linear() {
 
 /// Acceptance 5b: free-vibration frequencies in the simulation match the eigenvalues of the
 /// linearised model.
+///
+/// What this is independent of, and what not (issue 16): the linearisation is a central
+/// finite difference of the same generalised forces the simulation integrates, so the test
+/// does not check the force laws themselves. It checks the integrator (RK4 and its
+/// substepping), the mass matrix, and the mode extraction (a symmetric eigenproblem) against
+/// each other: free vibration measured in the time domain must agree with modes computed
+/// with no time stepping at all. The force laws are checked against independent references
+/// elsewhere: energy conservation, the paper's scalar equations below, and the static
+/// equilibria's hand calculations.
 #[test]
 fn free_vibration_matches_linearised_eigenvalues() {
     for (chassis, substeps) in [("rigid", 10usize), ("flexible", 80)] {
@@ -400,6 +409,13 @@ fn runs_are_bit_identical() {
 
 /// Acceptance 8: for roll (or pitch) alone the load on a mass is the paper's eqs 25–30
 /// (31–36), corrected as docs/model.md derives them.
+///
+/// What this is independent of, and what not (issue 16): the model computes the load in
+/// vector form, from the ship's kinematics (`−ω̇×r`, `−ω×(ω×r)`, gravity rotated into the deck
+/// frame); the test writes out the paper's scalar equations per component (T = m·r₁·φ̈,
+/// C = m·r₁·φ̇², with their angles β), so it is a second formulation of the same physics.
+/// It is not independent of the corrections in docs/model.md's Departures table (eq 28's
+/// φ̈, the signs of T and C): those are taken as derived there, not from the printed text.
 #[test]
 fn roll_and_pitch_loads_match_the_papers_equations() {
     let built = paper(&[]);
