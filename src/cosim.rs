@@ -37,7 +37,7 @@ static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(
 /// at once.
 pub fn install_stop_handler() {
     let _ = ctrlc::set_handler(|| STOP.store(true, std::sync::atomic::Ordering::SeqCst));
-    if let Some(parent) = std::env::var(PARENT_ENV).ok().and_then(|p| p.parse::<i32>().ok()) {
+    if let Some(parent) = launcher_pid() {
         #[allow(unsafe_code)]
         // SAFETY: prctl(PR_SET_PDEATHSIG) and getppid take and return plain integers.
         let now = unsafe {
@@ -55,6 +55,11 @@ pub fn install_stop_handler() {
 /// its children too.
 pub const PARENT_ENV: &str = "LASHSIM_PARENT_PID";
 
+/// The pid of the `lashsim launch` that started this node ([`PARENT_ENV`]), if one did.
+fn launcher_pid() -> Option<i32> {
+    std::env::var(PARENT_ENV).ok()?.parse().ok()
+}
+
 /// The parent pid of process `pid`, from /proc.
 fn parent_of(pid: i32) -> Option<i32> {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
@@ -70,9 +75,7 @@ pub fn check_peers<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
     service: &PortFactory<S, T, ()>,
     topic: &str,
 ) -> Result<()> {
-    let Some(parent) = std::env::var(PARENT_ENV).ok().and_then(|p| p.parse::<i32>().ok()) else {
-        return Ok(());
-    };
+    let Some(parent) = launcher_pid() else { return Ok(()) };
     let me = std::process::id() as i32;
     let mut foreign: Vec<String> = Vec::new();
     let mut look = |kind: &str, id: &iceoryx2::identifiers::UniqueNodeId| {
@@ -208,12 +211,8 @@ pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static
 pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
     fn one<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(node: &Node<S>, run: &str) -> usize {
         let Ok(n) = name(&live_name(run, T::TOPIC)) else { return 0 };
-        node.service_builder(&n)
-            .publish_subscribe::<T>()
-            .enable_safe_overflow(true)
-            .subscriber_max_buffer_size(16)
-            .history_size(1)
-            .max_publishers(1)
+        // Asking for one subscriber opens the service whatever its count; `live` makes it.
+        live_settings(node.service_builder(&n).publish_subscribe::<T>())
             .max_subscribers(1)
             .open()
             .map_or(0, |s| s.dynamic_config().number_of_publishers())
@@ -224,18 +223,21 @@ pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
         + one::<S, SupportsMsg>(node, run)
 }
 
+/// The settings of every live, lossy service, but its subscriber count: safe overflow, a
+/// short buffer, the latest sample for a monitor that joins, and the run's one publisher.
+fn live_settings<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
+    b: iceoryx2::service::builder::publish_subscribe::Builder<T, (), S>,
+) -> iceoryx2::service::builder::publish_subscribe::Builder<T, (), S> {
+    b.enable_safe_overflow(true).subscriber_max_buffer_size(16).history_size(1).max_publishers(1)
+}
+
 /// Open (or create) a live, lossy service.
 pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
     node: &Node<S>,
     run: &str,
 ) -> Result<PortFactory<S, T, ()>> {
     let n = live_name(run, T::TOPIC);
-    node.service_builder(&name(&n)?)
-        .publish_subscribe::<T>()
-        .enable_safe_overflow(true)
-        .subscriber_max_buffer_size(16)
-        .history_size(1)
-        .max_publishers(1)
+    live_settings(node.service_builder(&name(&n)?).publish_subscribe::<T>())
         .max_subscribers(32)
         .open_or_create()
         .map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
@@ -256,7 +258,7 @@ fn backoff(service: &str, info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::
     // `elapsed_time` runs from the first retry of this one delivery: a slow subscriber that
     // takes samples restarts it with every sample; one that takes none lets it grow.
     if info.elapsed_time > STALL_TIMEOUT {
-        let _ = writeln_err(&format!(
+        writeln_err(&format!(
             "{service}: a reliable subscriber has taken nothing for {} s (its process is stopped, or it is a \
              program this run did not start that subscribed and never reads): stopping the run",
             STALL_TIMEOUT.as_secs()
@@ -273,10 +275,11 @@ fn backoff(service: &str, info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::
 /// ([`BUFFER`] samples) in milliseconds; 10 s is many thousand times that.
 pub const STALL_TIMEOUT: Duration = Duration::from_secs(10);
 
-/// A line on stderr, whatever became of stderr.
-pub fn writeln_err(line: &str) -> std::io::Result<()> {
+/// A line on stderr. A closed or full stderr (a launcher that has gone) is no reason to
+/// stop, and nothing is left to tell then: the line is dropped, never a panic.
+pub fn writeln_err(line: &str) {
     use std::io::Write;
-    writeln!(std::io::stderr(), "{line}")
+    let _ = writeln!(std::io::stderr(), "{line}");
 }
 
 /// How long a publisher leaves its connected subscribers to look for samples once (see
@@ -535,7 +538,7 @@ pub fn recorded_ship_motion(path: &std::path::Path, built: &Built) -> Result<Vec
     let rec = crate::read::Recording::open(path)?;
     let msgs = ship_samples(&rec, usize::MAX)?;
     for w in &rec.warnings {
-        let _ = writeln_err(&format!("warning: {}: {w}", path.display()));
+        writeln_err(&format!("warning: {}: {w}", path.display()));
     }
     check_ship_samples(path, built, &msgs, msgs.len() as u64)?;
     Ok(msgs)
@@ -567,7 +570,7 @@ fn ship_samples(rec: &crate::read::Recording, most: usize) -> Result<Vec<ShipMot
         Ok(if msgs.len() >= most { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) })
     })?;
     for w in &warnings {
-        let _ = writeln_err(&format!("warning: {}: {w}", rec.path.display()));
+        writeln_err(&format!("warning: {}: {w}", rec.path.display()));
     }
     Ok(msgs)
 }

@@ -90,7 +90,7 @@ pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCo
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             // A closed stderr (the launcher has gone) must not turn an error into a panic.
-            let _ = crate::cosim::writeln_err(&format!("{label}: error: {}", chain(&e)));
+            crate::cosim::writeln_err(&format!("{label}: error: {}", chain(&e)));
             std::process::ExitCode::FAILURE
         }
     }

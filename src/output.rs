@@ -28,22 +28,22 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// `path` with its existing directory resolved (symbolic links and `..` followed).
-fn resolved(path: &Path) -> Option<PathBuf> {
-    let name = path.file_name()?;
-    let dir = match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+/// The directory `path` is in (`.` for a bare file name).
+fn parent_dir(path: &Path) -> PathBuf {
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
         Some(d) => d.to_path_buf(),
         None => PathBuf::from("."),
-    };
-    Some(std::fs::canonicalize(dir).ok()?.join(name))
+    }
+}
+
+/// `path` with its existing directory resolved (symbolic links and `..` followed).
+fn resolved(path: &Path) -> Option<PathBuf> {
+    Some(std::fs::canonicalize(parent_dir(path)).ok()?.join(path.file_name()?))
 }
 
 /// The nearest existing ancestor of `path`'s directory (the one a create would write into).
 fn existing_dir(path: &Path) -> PathBuf {
-    let mut dir = match path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        Some(d) => d.to_path_buf(),
-        None => PathBuf::from("."),
-    };
+    let mut dir = parent_dir(path);
     while !dir.exists() {
         match dir.parent().filter(|d| !d.as_os_str().is_empty()) {
             Some(p) => dir = p.to_path_buf(),
@@ -71,15 +71,7 @@ pub fn check(path: &Path, what: &str, overwrite: bool, inputs: &[&Path]) -> Resu
     if path.as_os_str().is_empty() {
         bail!("the {what}'s path is empty");
     }
-    for input in inputs {
-        if same_file(path, input) {
-            bail!(
-                "{}: the {what} would be written over {}, an input of this command: choose another file",
-                path.display(),
-                input.display()
-            );
-        }
-    }
+    refuse_inputs(path, what, inputs)?;
     match std::fs::metadata(path) {
         Ok(m) if m.is_dir() => bail!("{}: is a directory, not a file for the {what}", path.display()),
         Ok(m) if m.is_file() => {
@@ -115,6 +107,18 @@ pub fn check(path: &Path, what: &str, overwrite: bool, inputs: &[&Path]) -> Resu
     Ok(())
 }
 
+/// `path` is none of `inputs`.
+fn refuse_inputs(path: &Path, what: &str, inputs: &[&Path]) -> Result<()> {
+    if let Some(input) = inputs.iter().find(|i| same_file(path, i)) {
+        bail!(
+            "{}: the {what} would be written over {}, an input of this command: choose another file",
+            path.display(),
+            input.display()
+        );
+    }
+    Ok(())
+}
+
 /// Whether another process holds the writer's lock on `path`.
 fn locked_by_another(path: &Path) -> bool {
     let Ok(f) = OpenOptions::new().read(true).open(path) else { return false };
@@ -128,20 +132,12 @@ fn locked_by_another(path: &Path) -> bool {
     }
 }
 
-/// An output file open for writing, locked against every other lashsim writer while it is
-/// open.
-#[derive(Debug)]
-pub struct Output {
-    /// The file.
-    pub file: File,
-    /// Whether it is a regular file (a device or FIFO is a sink).
-    pub regular: bool,
-}
-
 /// Create (or, with `overwrite`, replace) the output `path` after [`check`] has passed again:
 /// its directory is made, a new file is created exclusively (so that two writers racing for
-/// one name cannot both get it), an existing one is locked before it is truncated.
-pub fn create(path: &Path, what: &str, overwrite: bool, inputs: &[&Path]) -> Result<Output> {
+/// one name cannot both get it), an existing one is locked before it is truncated. A regular
+/// file stays locked against every other lashsim writer while it is open; a device or FIFO
+/// is a sink, written as it is.
+pub fn create(path: &Path, what: &str, overwrite: bool, inputs: &[&Path]) -> Result<File> {
     check(path, what, overwrite, inputs)?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the directory", dir.display()))?;
@@ -172,23 +168,19 @@ pub fn create(path: &Path, what: &str, overwrite: bool, inputs: &[&Path]) -> Res
         }
         file.set_len(0).with_context(|| format!("{}: cannot truncate the {what}", path.display()))?;
     }
-    Ok(Output { file, regular })
+    Ok(file)
 }
 
 /// [`create`] behind a large write buffer.
 pub fn create_buffered(path: &Path, what: &str, overwrite: bool, inputs: &[&Path]) -> Result<BufWriter<File>> {
-    Ok(BufWriter::with_capacity(1 << 20, create(path, what, overwrite, inputs)?.file))
+    Ok(BufWriter::with_capacity(1 << 20, create(path, what, overwrite, inputs)?))
 }
 
 /// Write `text` to `path` all at once: into a temporary file beside it, renamed over it when
 /// complete, so that a failure leaves the old file (or none) and never half a file. The
 /// directory must exist.
 pub fn write_atomic(path: &Path, text: &[u8], inputs: &[&Path]) -> Result<()> {
-    for input in inputs {
-        if same_file(path, input) {
-            bail!("{}: would be written over an input of this command; choose another file", path.display());
-        }
-    }
+    refuse_inputs(path, "output", inputs)?;
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(format!(".partial-{}", std::process::id()));
     let tmp = PathBuf::from(tmp);

@@ -93,13 +93,12 @@ where
         let kept: Vec<Vec<(f64, f64)>> = p.series.iter().map(|s| plottable(s.points)).collect();
         let left_out: usize = p.series.iter().zip(&kept).map(|(s, k)| s.points.len() - k.len()).sum();
         if left_out > 0 {
-            let _ = crate::cosim::writeln_err(&format!(
+            crate::cosim::writeln_err(&format!(
                 "warning: figure `{}`: {left_out} point(s) that are not finite or lie beyond ±{PLOT_LIMIT:e} were left out",
                 p.title
             ));
         }
-        let hlines: Vec<&(f64, String)> =
-            p.hlines.iter().filter(|(v, _)| v.is_finite() && v.abs() <= PLOT_LIMIT).collect();
+        let hlines: Vec<&(f64, String)> = p.hlines.iter().filter(|(v, _)| drawable(*v)).collect();
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for points in &kept {
             for &(x, y) in points {
@@ -170,10 +169,14 @@ where
 /// an axis that wide.
 pub const PLOT_LIMIT: f64 = 1e9;
 
-/// The points of a series that a figure can draw: finite, within ±[`PLOT_LIMIT`].
+/// Whether a figure can draw value `v`: finite, within ±[`PLOT_LIMIT`].
+fn drawable(v: f64) -> bool {
+    v.is_finite() && v.abs() <= PLOT_LIMIT
+}
+
+/// The points of a series that a figure can draw.
 fn plottable(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    let ok = |v: f64| v.is_finite() && v.abs() <= PLOT_LIMIT;
-    points.iter().copied().filter(|&(x, y)| ok(x) && ok(y)).collect()
+    points.iter().copied().filter(|&(x, y)| drawable(x) && drawable(y)).collect()
 }
 
 /// Thin a long series for drawing: in each of `buckets` equal spans of the points, keep the
@@ -220,15 +223,14 @@ where
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the figure: {e}");
     root.fill(&WHITE).map_err(e)?;
-    let ok = |v: f64| v.is_finite() && v.abs() <= PLOT_LIMIT;
-    let left_out = bars.iter().filter(|b| !ok(b.1)).count();
+    let left_out = bars.iter().filter(|b| !drawable(b.1)).count();
     if left_out > 0 {
-        let _ = crate::cosim::writeln_err(&format!(
+        crate::cosim::writeln_err(&format!(
             "warning: figure `{title}`: {left_out} bar(s) that are not finite or lie beyond ±{PLOT_LIMIT:e} were left out"
         ));
     }
-    let bars: Vec<(String, f64)> = bars.iter().map(|b| (b.0.clone(), if ok(b.1) { b.1 } else { 0.0 })).collect();
-    let hlines: Vec<&(f64, String)> = hlines.iter().filter(|h| ok(h.0)).collect();
+    let bars: Vec<(String, f64)> = bars.iter().map(|b| (b.0.clone(), if drawable(b.1) { b.1 } else { 0.0 })).collect();
+    let hlines: Vec<&(f64, String)> = hlines.iter().filter(|h| drawable(h.0)).collect();
     let top = bars.iter().map(|b| b.1).chain(hlines.iter().map(|h| h.0)).fold(0.0f64, f64::max).max(1e-9) * 1.15;
     let n = bars.len().max(1);
     let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();

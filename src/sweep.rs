@@ -195,8 +195,7 @@ impl Sweep {
     /// it), and check the scenarios of its first `check` cases (all of them for `load`).
     pub fn parse(text: &str, path: &Path, check: usize) -> Result<Self> {
         let f = path.display().to_string();
-        let text = text.to_string();
-        let file: SweepFile = toml::from_str(&text).map_err(|e| {
+        let file: SweepFile = toml::from_str(text).map_err(|e| {
             let at = e.span().map(|s| {
                 let line = text[..s.start].matches('\n').count() + 1;
                 format!(":{line}")

@@ -232,7 +232,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
     })?;
     warn(&args.file, &warnings);
     for (topic, n) in &foreign {
-        let _ = lashsim::cosim::writeln_err(&format!(
+        lashsim::cosim::writeln_err(&format!(
             "warning: {}: {n} message(s) on channel `{topic}`, which is not one of lashsim's ({}), were not exported",
             args.file.display(),
             TOPICS.join(", ")

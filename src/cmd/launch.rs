@@ -41,12 +41,6 @@ pub struct Args {
 
 const NODES: [&str; 3] = ["recorder", "trailer-dynamics", "ship-motion"];
 
-/// A line on stderr; a closed stderr is no reason to stop supervising the nodes.
-fn say(line: &str) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stderr(), "{line}");
-}
-
 /// Send a signal to a process.
 #[allow(unsafe_code)]
 fn signal(pid: u32, sig: i32) {
@@ -93,7 +87,9 @@ pub fn run(args: Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(&scenario.output.directory).join(format!("{}-{run_id}.mcap", scenario.name)));
-    let inputs: Vec<&Path> = args.scenario.iter().chain(args.ship_from.iter()).map(PathBuf::as_path).collect();
+    let read: Vec<PathBuf> =
+        super::inputs_of(args.scenario.as_deref(), &scenario).into_iter().chain(args.ship_from.clone()).collect();
+    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     lashsim::output::check(&out, "recording", args.overwrite, &inputs)?;
     let dir = match &args.nodes_dir {
         Some(d) => d.clone(),
@@ -221,7 +217,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                         ));
                     }
                 } else {
-                    bar_out.suspend(|| say(&format!("[{name}] {line}")));
+                    bar_out.suspend(|| lashsim::cosim::writeln_err(&format!("[{name}] {line}")));
                 }
             }
         }));
@@ -233,7 +229,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                 if let Some((_, why)) = line.split_once(": error: ") {
                     errors.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(why.to_string());
                 }
-                bar_err.suspend(|| say(&format!("[{name}] {line}")));
+                bar_err.suspend(|| lashsim::cosim::writeln_err(&format!("[{name}] {line}")));
             }
         }));
         // No pause between starts: each publisher waits for its subscribers (the ship-motion
@@ -242,7 +238,6 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
     }
     let pids: Vec<u32> = children.iter().map(|c| c.id().unwrap_or(0)).collect();
     let mut done = [false; 3];
-    let mut failure: Option<String> = None;
     // Nodes that failed, in the order they ended.
     let mut failed: Vec<(usize, String)> = Vec::new();
     let mut interrupted: Option<&str> = None;
@@ -263,7 +258,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                     }
                 }, if interrupted.is_none() => {
                     interrupted = Some(sig);
-                    bar.suspend(|| say(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
+                    bar.suspend(|| lashsim::cosim::writeln_err(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
                     for (i, pid) in pids.iter().enumerate() {
                         if !done[i] { signal(*pid, libc::SIGTERM); }
                     }
@@ -284,9 +279,8 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
             if !status.success() && interrupted.is_none() {
                 failed.push((i, describe(status)));
             }
-            if !status.success() && failure.is_none() && interrupted.is_none() {
-                failure = Some(format!("the {} node failed with {}", NODES[i], describe(status)));
-                // Stop the others; SIGTERM lets the recorder finish its file.
+            if !status.success() && interrupted.is_none() && failed.len() == 1 {
+                // The first failure: stop the others; SIGTERM lets the recorder finish its file.
                 for (j, pid) in pids.iter().enumerate() {
                     if !done[j] {
                         signal(*pid, libc::SIGTERM);
@@ -301,7 +295,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
         let _ = tokio::time::timeout(Duration::from_secs(2), r).await;
     }
     bar.finish_and_clear();
-    if failure.is_some() {
+    if !failed.is_empty() {
         // Blame the node whose error is a cause, not a consequence of another node's end
         // (a peer that has gone, a stop it was asked for), and say why it failed.
         let errors = last_error.lock().unwrap_or_else(|e| e.into_inner()).clone();
@@ -310,7 +304,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                 e.contains("has gone") || e.contains("interrupted") || e.contains("stopped before the end")
             })
         };
-        let (i, how) = failed.iter().find(|(i, _)| !consequence(*i)).or(failed.first()).cloned().expect("a failure");
+        let (i, how) = failed.iter().find(|(i, _)| !consequence(*i)).unwrap_or(&failed[0]).clone();
         let why = errors[i].as_deref().map_or(String::new(), |e| format!(": {e}"));
         let others: Vec<&str> = failed.iter().filter(|(j, _)| *j != i).map(|(j, _)| NODES[*j]).collect();
         let also =

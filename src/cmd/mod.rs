@@ -48,6 +48,12 @@ impl ScenarioArgs {
     }
 }
 
+/// The files a command reads for a scenario, which none of its outputs may replace: the
+/// scenario file (when there is one) and the files it names (a motion CSV, a WAMIT table).
+pub fn inputs_of(path: Option<&Path>, scenario: &Scenario) -> Vec<std::path::PathBuf> {
+    path.map(Path::to_path_buf).into_iter().chain(scenario.input_files()).collect()
+}
+
 /// Load the scenario at `path`, or the embedded paper scenario; returns it with its name
 /// for messages and its text.
 pub fn load_scenario(path: Option<&Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {

@@ -73,7 +73,7 @@ const MAX_WAIT_S: f64 = 86_400.0;
 
 /// The run to watch: the one named (once it has a publisher), or the one live run; waiting up
 /// to `wait` seconds for it to appear.
-fn choose_run(run: Option<String>, wait: f64) -> Result<String> {
+fn choose_run(node: &Node<ipc::Service>, run: Option<String>, wait: f64) -> Result<String> {
     if !(wait.is_finite() && (0.0..=MAX_WAIT_S).contains(&wait)) {
         bail!("--wait takes 0 to {MAX_WAIT_S} seconds, got {}", lashsim_scenario::num(wait));
     }
@@ -81,13 +81,12 @@ fn choose_run(run: Option<String>, wait: f64) -> Result<String> {
         lashsim::cosim::check_run_id(r)?;
     }
     let until = Instant::now() + Duration::from_secs_f64(wait);
-    let probe = lashsim::cosim::make_node::<ipc::Service>("lashsim-probe")?;
     loop {
         let runs = live_runs();
         let waiting = Instant::now() < until && !lashsim::cosim::stopped();
         match &run {
             // Named: something publishes under it (a run, or a replay of some of its topics).
-            Some(r) if lashsim::cosim::live_publishers(&probe, r) > 0 => return Ok(r.clone()),
+            Some(r) if lashsim::cosim::live_publishers(node, r) > 0 => return Ok(r.clone()),
             Some(_) if waiting => std::thread::sleep(Duration::from_millis(50)),
             Some(r) => bail!(
                 "no run `{r}` is live (waited {wait} s){}; start one with `lashsim launch --run {r}`",
@@ -166,7 +165,7 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
         bail!("--duration takes a number of seconds, 0 or more, got {}", lashsim_scenario::num(d));
     }
     let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-monitor")?;
-    let run = choose_run(args.run.clone(), args.wait)?;
+    let run = choose_run(&node, args.run.clone(), args.wait)?;
     let names: Vec<String> = match &args.scenario {
         Some(p) => lashsim_scenario::Scenario::load(p, &[])?.lashings.iter().map(|l| l.id.clone()).collect(),
         None => Vec::new(),
@@ -283,7 +282,7 @@ pub fn echo(args: EchoArgs) -> Result<()> {
         .position(|t| *t == topic)
         .ok_or_else(|| anyhow!("`{}` is not a lashsim service: use one of {}", args.service, TOPICS.join(", ")))?;
     let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-echo")?;
-    let run = choose_run(run.or(args.run.clone()), args.wait)?;
+    let run = choose_run(&node, run.or(args.run.clone()), args.wait)?;
     match index {
         0 => echo_loop::<ShipMotionMsg>(&node, &run, args.count, AnyMsg::Ship),
         1 => echo_loop::<TrailerStateMsg>(&node, &run, args.count, AnyMsg::State),

@@ -56,11 +56,8 @@ pub fn run(args: Args) -> Result<()> {
     let steps = scenario.steps();
     let mut generator = source.generator(step).map_err(|e| anyhow!("{file}: {e}"))?;
     // Neither output may replace an input (the motion CSV the scenario replays, say).
-    let scenario_inputs = scenario.input_files();
-    let mut inputs: Vec<&std::path::Path> = scenario_inputs.iter().map(PathBuf::as_path).collect();
-    if let Some(s) = &args.scenario.scenario {
-        inputs.push(s);
-    }
+    let read = super::inputs_of(args.scenario.scenario.as_deref(), &scenario);
+    let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
     for (p, what) in [(&args.csv, "CSV"), (&args.plot, "figure")] {
         if let Some(p) = p {
             lashsim::output::check(p, what, true, &inputs)?;

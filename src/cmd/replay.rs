@@ -251,11 +251,10 @@ fn resimulate(args: Args) -> Result<()> {
         eprintln!("warning: {}: {w}", args.file.display());
     }
     let Some(out) = args.out.clone() else { bail!("--resimulate needs --out NEW.mcap") };
-    // Before anything is written (the recorded scenario's temporary copy included).
-    let given_scenario = args.resimulate.as_deref().filter(|p| p.as_os_str() != RECORDED);
-    let inputs: Vec<&std::path::Path> = std::iter::once(args.file.as_path()).chain(given_scenario).collect();
-    lashsim::output::check(&out, "recording", args.overwrite, &inputs)?;
     let given = args.resimulate.clone().filter(|p| p.as_os_str() != RECORDED);
+    // Before anything is written (the recorded scenario's temporary copy included).
+    let inputs: Vec<&std::path::Path> = std::iter::once(args.file.as_path()).chain(given.as_deref()).collect();
+    lashsim::output::check(&out, "recording", args.overwrite, &inputs)?;
     // The recorded scenario is re-run as it ran: its text with the recorded overrides, then
     // the user's.
     let mut set = if given.is_none() { rec.overrides() } else { Vec::new() };

@@ -39,11 +39,8 @@ pub fn run(args: Args) -> Result<()> {
     let built = scenario.build(&file)?;
     // Every check on the outputs before anything is written: neither may replace an input
     // or the other, the recording replaces an existing one only with --overwrite.
-    let scenario_inputs = scenario.input_files();
-    let mut inputs: Vec<&std::path::Path> = scenario_inputs.iter().map(PathBuf::as_path).collect();
-    if let Some(s) = &args.scenario.scenario {
-        inputs.push(s);
-    }
+    let read = super::inputs_of(args.scenario.scenario.as_deref(), &scenario);
+    let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
     if let Some(path) = &args.summary_json {
         lashsim::output::check(path, "summary", true, &inputs)?;
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {

@@ -16,7 +16,7 @@ pub enum ModelError {
     SingularMass,
     /// Some direction has no stiffness at all on a level deck, so no equilibrium is defined.
     #[error(
-        "the trailer is not held in every direction on a level still deck nothing is stiff along {dof}: no support has friction and tangential stiffness there and no lashing pulls along it; give the supports friction or the lashings pretension"
+        "the trailer is not held in every direction on a level still deck: nothing is stiff along {dof}: no support has friction and tangential stiffness there and no lashing pulls along it; give the supports friction or the lashings pretension"
     )]
     Unrestrained {
         /// A coordinate along which nothing holds the trailer.

@@ -36,7 +36,7 @@ fn non_negative(path: &str, x: f64) -> Check {
 }
 
 /// `x` within `lo..=hi`, the range a real ship, trailer or sea can have (the table in
-/// `docs/scenario.md`, "Ranges", gives each with its reason). A value outside it is refused:
+/// `docs/reliability.md`, "Input", gives them with their reasons). A value outside it is refused:
 /// accepted, it would compute effectively forever or mean nothing physical.
 fn within(path: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Check {
     finite(path, x)?;

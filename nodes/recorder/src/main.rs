@@ -30,10 +30,16 @@ fn main() -> std::process::ExitCode {
         let a = Args::parse();
         lashsim::cosim::install_stop_handler();
         let loaded = a.common.load()?;
-        let mut inputs: Vec<&std::path::Path> = a.input.iter().map(PathBuf::as_path).collect();
-        if let Some(s) = &a.common.scenario {
-            inputs.push(s);
-        }
+        // The run's inputs, the scenario's own files included: the recording replaces none.
+        let read: Vec<PathBuf> = a
+            .common
+            .scenario
+            .iter()
+            .cloned()
+            .chain(loaded.scenario.input_files())
+            .chain(a.input.iter().cloned())
+            .collect();
+        let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
         let info =
             lashsim::record::run_info(&loaded.built, &a.common.run, &loaded.scenario.name, &loaded.text, &a.common.set);
         let mut rec = lashsim::record::start(&a.out, a.overwrite, &inputs, &info)?;
