@@ -3,10 +3,9 @@
 
 mod common;
 
-use common::{lashsim, serial};
+use common::{kill, lashsim, pid_of, serial, spawn_launch, wait_until_live};
 
 use std::collections::BTreeMap;
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn tmp(name: &str) -> std::path::PathBuf {
@@ -41,26 +40,6 @@ fn summary(path: &std::path::Path) -> BTreeMap<String, String> {
         }
     }
     panic!("no lashsim.summary record");
-}
-
-/// Start `lashsim launch` in the background at a real-time factor, for a test to act on mid-run.
-fn spawn_launch(run: &str, realtime: &str, duration_s: &str, out: &std::path::Path) -> std::process::Child {
-    lashsim()
-        .args([
-            "launch",
-            "--run",
-            run,
-            "--realtime",
-            realtime,
-            "--set",
-            &format!("solver.duration_s={duration_s}"),
-            "--out",
-        ])
-        .arg(out)
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap()
 }
 
 fn launch(args: &[&str]) -> std::process::Output {
@@ -108,11 +87,6 @@ fn a_hundred_thousand_steps_arrive_complete_and_in_order() {
     assert_eq!(s["messages.trailer/lashings"], "100001");
 }
 
-fn pid_of(pattern: &str) -> Option<u32> {
-    let out = Command::new("pgrep").args(["-f", pattern]).output().ok()?;
-    String::from_utf8_lossy(&out.stdout).lines().next()?.trim().parse().ok()
-}
-
 fn wait_for_pid(pattern: &str) -> u32 {
     let start = Instant::now();
     loop {
@@ -122,20 +96,6 @@ fn wait_for_pid(pattern: &str) -> u32 {
         assert!(start.elapsed() < Duration::from_secs(10), "no process matching {pattern}");
         std::thread::sleep(Duration::from_millis(20));
     }
-}
-
-/// Wait until run `run` is live as `launch` sees it: its ship-motion publisher exists (the
-/// process appears a moment before it creates its publisher).
-fn wait_until_live(run: &str) {
-    let start = Instant::now();
-    while !lashsim::cosim::run_is_live(run).unwrap() {
-        assert!(start.elapsed() < Duration::from_secs(10), "run {run} never went live");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-fn kill(pid: u32, sig: &str) {
-    Command::new("kill").args([sig, &pid.to_string()]).status().unwrap();
 }
 
 /// No process of run `run` is left: a deadline on the observable condition (the nodes take a
@@ -154,7 +114,7 @@ fn a_killed_trailer_node_is_named_and_the_recording_survives() {
     let _serial = serial();
     let run = run_id("killtrailer");
     let path = tmp("killtrailer.mcap");
-    let child = spawn_launch(&run, "5", "60", &path);
+    let child = spawn_launch(&run, "5", "60", &path, &[]);
     let pid = wait_for_pid(&format!("lashsim-trailer-dynamics --run {run}"));
     // Mid-run: once the trailer has published step 700 (past the first chunks, well before the end).
     common::wait_for_step(&run, 700);
@@ -179,7 +139,7 @@ fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
     let _serial = serial();
     let run = run_id("killrec");
     let path = tmp("killrec.mcap");
-    let child = spawn_launch(&run, "5", "60", &path);
+    let child = spawn_launch(&run, "5", "60", &path, &[]);
     let pid = wait_for_pid(&format!("lashsim-recorder --run {run}"));
     // Once step 1250 is out, the recorder has flushed at least two chunks of 500 steps.
     common::wait_for_step(&run, 1250);
@@ -205,7 +165,7 @@ fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
     let _serial = serial();
     let run = run_id("stale");
     let path = tmp("stale.mcap");
-    let child = spawn_launch(&run, "2", "60", &path);
+    let child = spawn_launch(&run, "2", "60", &path, &[]);
     let pids: Vec<u32> = ["recorder", "trailer-dynamics", "ship-motion"]
         .iter()
         .map(|n| wait_for_pid(&format!("lashsim-{n} --run {run}")))
@@ -232,7 +192,7 @@ fn runs_are_separated_by_id() {
     let _serial = serial();
     let (r1, r2) = (run_id("one"), run_id("two"));
     let (p1, p2) = (tmp("one.mcap"), tmp("two.mcap"));
-    let a = spawn_launch(&r1, "10", "20", &p1);
+    let a = spawn_launch(&r1, "10", "20", &p1, &[]);
     wait_until_live(&r1);
     let same = launch(&["--run", &r1, "--set", "solver.duration_s=5", "--out", tmp("refused.mcap").to_str().unwrap()]);
     assert!(!same.status.success());
@@ -279,7 +239,7 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
     use iceoryx2::prelude::*;
     let run = run_id("monitor");
     let path = tmp("monitor.mcap");
-    let child = spawn_launch(&run, "4", "16", &path);
+    let child = spawn_launch(&run, "4", "16", &path, &[]);
     wait_for_pid(&format!("lashsim-ship-motion --run {run}"));
     // Mid-run: after step 300.
     common::wait_for_step(&run, 300);

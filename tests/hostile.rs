@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{gone_within, kill, lashsim, pid_of, serial, wait_until_live};
+use common::{gone_within, kill, lashsim, pid_of, serial, spawn_launch, wait_until_live};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -12,6 +12,13 @@ use std::time::{Duration, Instant};
 
 fn tmp(name: &str) -> PathBuf {
     common::tmp_in("hostile", name)
+}
+
+/// A path in the test's directory with no file at it (one left by an earlier run removed).
+fn fresh(name: &str) -> PathBuf {
+    let p = tmp(name);
+    let _ = std::fs::remove_file(&p);
+    p
 }
 
 fn run_id(tag: &str) -> String {
@@ -35,18 +42,6 @@ fn refused(o: &Output, want: &str) {
     assert_eq!(o.status.code(), Some(1), "exit status {:?}: {e}", o.status.code());
     assert!(!e.contains("panicked"), "{e}");
     assert!(e.contains(want), "`{want}` not in: {e}");
-}
-
-fn launch_bg(run: &str, realtime: &str, duration: &str, out: &Path, extra: &[&str]) -> std::process::Child {
-    lashsim()
-        .args(["launch", "--run", run, "--realtime", realtime, "--set", &format!("solver.duration_s={duration}")])
-        .args(extra)
-        .arg("--out")
-        .arg(out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
 }
 
 /// Wait until run `run` is running: live, with every reliable subscriber connected (the
@@ -84,9 +79,8 @@ fn wait_output(child: std::process::Child) -> Output {
 fn a_refused_launch_leaves_the_live_runs_recording_whole() {
     let _s = serial();
     let run = run_id("d1");
-    let path = tmp("d1.mcap");
-    let _ = std::fs::remove_file(&path);
-    let first = launch_bg(&run, "4", "12", &path, &[]);
+    let path = fresh("d1.mcap");
+    let first = spawn_launch(&run, "4", "12", &path, &[]);
     wait_until_live(&run);
     let before = std::fs::metadata(&path).unwrap().len();
     for extra in [&[][..], &["--overwrite"][..]] {
@@ -121,8 +115,7 @@ fn a_refused_launch_leaves_the_live_runs_recording_whole() {
 #[test]
 fn no_command_overwrites_a_recording_or_its_own_input() {
     let _s = serial();
-    let path = tmp("keep.mcap");
-    let _ = std::fs::remove_file(&path);
+    let path = fresh("keep.mcap");
     let o = run(&["simulate", "--duration", "1", "--out", path.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let original = std::fs::read(&path).unwrap();
@@ -165,8 +158,8 @@ fn of_two_racing_launches_exactly_one_records() {
         let b = tmp(&format!("race{round}-b.mcap"));
         let _ = std::fs::remove_file(&a);
         let _ = std::fs::remove_file(&b);
-        let ca = launch_bg(&run, "10", "3", &a, &[]);
-        let cb = launch_bg(&run, "10", "3", &b, &[]);
+        let ca = spawn_launch(&run, "10", "3", &a, &[]);
+        let cb = spawn_launch(&run, "10", "3", &b, &[]);
         let (oa, ob) = (wait_output(ca), wait_output(cb));
         let wins = [&oa, &ob].iter().filter(|o| o.status.success()).count();
         assert_eq!(wins, 1, "round {round}: a: {} b: {}", stderr(&oa), stderr(&ob));
@@ -214,9 +207,8 @@ fn killing_the_launcher_leaves_no_node_and_a_finished_recording() {
     let _s = serial();
     for (round, sig, realtime) in [(0, "-KILL", "5"), (1, "-KILL", "1000"), (2, "-TERM", "5")] {
         let run = run_id(&format!("kill{round}"));
-        let path = tmp(&format!("kill{round}.mcap"));
-        let _ = std::fs::remove_file(&path);
-        let child = launch_bg(&run, realtime, "3000", &path, &[]);
+        let path = fresh(&format!("kill{round}.mcap"));
+        let child = spawn_launch(&run, realtime, "3000", &path, &[]);
         // Mid-run: once step 400 is out.
         common::wait_for_step(&run, 400);
         let pid = child.id();
@@ -244,9 +236,8 @@ fn a_graceful_stop_leaves_no_dead_node() {
     lashsim::cosim::clean_dead_nodes();
     for round in 0..6 {
         let run = run_id(&format!("int{round}"));
-        let path = tmp(&format!("int{round}.mcap"));
-        let _ = std::fs::remove_file(&path);
-        let child = launch_bg(&run, "50", "3000", &path, &[]);
+        let path = fresh(&format!("int{round}.mcap"));
+        let child = spawn_launch(&run, "50", "3000", &path, &[]);
         wait_until_live(&run);
         std::thread::sleep(Duration::from_millis(100 + 97 * round));
         kill(child.id(), "-INT");
@@ -270,8 +261,7 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
     use lashsim_messages::ShipMotionMsg;
     let _s = serial();
     let run = run_id("foreign");
-    let path = tmp("foreign.mcap");
-    let _ = std::fs::remove_file(&path);
+    let path = fresh("foreign.mcap");
     let node = lashsim::cosim::make_node::<ipc::Service>("foreign-test").unwrap();
     let name: ServiceName = format!("lashsim/{run}/ship/motion").as_str().try_into().unwrap();
     {
@@ -294,7 +284,7 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
         assert!(!path.exists(), "the refused launch made a file");
     }
     // After: the run has made its services; a foreign publisher or subscriber is refused.
-    let child = launch_bg(&run, "5", "6", &path, &[]);
+    let child = spawn_launch(&run, "5", "6", &path, &[]);
     wait_until_connected(&run);
     // Opened as compatibly as possible (a default open asks for more ports than it has).
     let service = lashsim::cosim::reliable::<ipc::Service, ShipMotionMsg>(&node, &run, 1).unwrap();
@@ -307,8 +297,7 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
     let o = wait_output(child);
     assert!(o.status.success(), "{}", stderr(&o));
     // The same scenario in one process: the recording's payloads must be the same bytes.
-    let reference = tmp("foreign-simulate.mcap");
-    let _ = std::fs::remove_file(&reference);
+    let reference = fresh("foreign-simulate.mcap");
     let s = lashsim().args(["simulate", "--duration", "6", "--out"]).arg(&reference).output().unwrap();
     assert!(s.status.success(), "{}", stderr(&s));
     let (got, want) = (common::payloads(&path), common::payloads(&reference));
@@ -333,9 +322,8 @@ fn run_cmd_launch(run: &str, out: &Path, duration: &str) -> Output {
 fn a_stalled_subscriber_is_named_and_the_run_stops() {
     let _s = serial();
     let run = run_id("stall");
-    let path = tmp("stall.mcap");
-    let _ = std::fs::remove_file(&path);
-    let child = launch_bg(&run, "1000", "100000", &path, &[]);
+    let path = fresh("stall.mcap");
+    let child = spawn_launch(&run, "1000", "100000", &path, &[]);
     wait_until_connected(&run);
     let recorder = pid_of(&format!("lashsim-recorder --run {run}")).expect("the recorder");
     kill(recorder, "-STOP");
@@ -560,9 +548,8 @@ fn live_views_end_quietly_on_a_closed_or_full_stdout() {
     use std::os::unix::process::ExitStatusExt;
     let _s = serial();
     let run = run_id("pipes-live");
-    let path = tmp("pipes-live.mcap");
-    let _ = std::fs::remove_file(&path);
-    let launch = launch_bg(&run, "2", "30", &path, &[]);
+    let path = fresh("pipes-live.mcap");
+    let launch = spawn_launch(&run, "2", "30", &path, &[]);
     wait_until_connected(&run);
     for args in [
         vec!["echo", "trailer/lashings", "--run", &run, "-n", "500"],
@@ -605,8 +592,7 @@ fn plot_finishes_on_a_recording_with_absurd_values() {
         text += &format!("{t},{v:e}\n");
     }
     std::fs::write(&csv, text).unwrap();
-    let rec = tmp("spike.mcap");
-    let _ = std::fs::remove_file(&rec);
+    let rec = fresh("spike.mcap");
     let set = format!("motion={{ csv = {{ file = \"{}\" }} }}", csv.display());
     let o = run(&["simulate", "--duration", "3", "--set", &set, "--out", rec.to_str().unwrap()]);
     assert!(rec.exists(), "{}", stderr(&o));
@@ -709,8 +695,7 @@ fn echo_and_monitor_give_up_on_a_run_that_does_not_exist() {
     // A run id something publishes under is found, even when it publishes only some topics
     // (a replay of the lashings alone has no ship-motion publisher).
     let _s = serial();
-    let rec = tmp("some-topics.mcap");
-    let _ = std::fs::remove_file(&rec);
+    let rec = fresh("some-topics.mcap");
     assert!(run(&["simulate", "--duration", "20", "--out", rec.to_str().unwrap()]).status.success());
     let id = run_id("some-topics");
     let mut replay = lashsim()
@@ -812,8 +797,7 @@ fn a_directory_or_fifo_is_not_a_recording() {
     let dir = tmp("a-dir.mcap");
     std::fs::create_dir_all(&dir).unwrap();
     refused(&run(&["info", dir.to_str().unwrap()]), "is a directory, not a recording");
-    let fifo = tmp("a-fifo.mcap");
-    let _ = std::fs::remove_file(&fifo);
+    let fifo = fresh("a-fifo.mcap");
     assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
     refused(&run(&["info", fifo.to_str().unwrap()]), "is not a regular file");
 }
@@ -855,8 +839,7 @@ fn launch_keeps_a_failing_nodes_last_line() {
     std::fs::write(&csv, text).unwrap();
     let set = format!("motion={{ csv = {{ file = \"{}\" }} }}", csv.display());
     for round in 0..4 {
-        let path = tmp(&format!("lastline{round}.mcap"));
-        let _ = std::fs::remove_file(&path);
+        let path = fresh(&format!("lastline{round}.mcap"));
         let o = lashsim()
             .args(["launch", "--run", &run_id(&format!("last{round}")), "--set", "solver.duration_s=3", "--set", &set])
             .arg("--out")

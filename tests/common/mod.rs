@@ -84,9 +84,29 @@ pub fn gone_within(pattern: &str, within: std::time::Duration) -> bool {
 pub fn wait_until_live(run: &str) {
     let start = std::time::Instant::now();
     while !lashsim::cosim::run_is_live(run).unwrap() {
-        assert!(start.elapsed() < std::time::Duration::from_secs(20), "run {run} never went live");
+        assert!(start.elapsed() < std::time::Duration::from_secs(10), "run {run} never went live");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
+}
+
+/// Start `lashsim launch` in the background at a real-time factor, for a test to act on
+/// mid-run: stdout dropped, stderr piped for the test to read; `extra` arguments appended.
+pub fn spawn_launch(
+    run: &str,
+    realtime: &str,
+    duration_s: &str,
+    out: &std::path::Path,
+    extra: &[&str],
+) -> std::process::Child {
+    lashsim()
+        .args(["launch", "--run", run, "--realtime", realtime, "--set", &format!("solver.duration_s={duration_s}")])
+        .args(extra)
+        .arg("--out")
+        .arg(out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
 }
 
 /// Send signal `sig` (`-KILL`, `-TERM`, ...) to `pid`.
