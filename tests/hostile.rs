@@ -140,6 +140,10 @@ fn no_command_overwrites_a_recording_or_its_own_input() {
     let o = run(&["simulate", "--duration", "1", "--set", &set, "--out", csv.to_str().unwrap(), "--overwrite"]);
     refused(&o, "an input of this command");
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), motion);
+    let o =
+        run(&["launch", "--set", &set, "--set", "solver.duration_s=1", "--out", csv.to_str().unwrap(), "--overwrite"]);
+    refused(&o, "an input of this command");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), motion);
     // With --overwrite the recording is replaced, and is whole.
     let o = run(&["simulate", "--duration", "2", "--out", p, "--overwrite"]);
     assert!(o.status.success(), "{}", stderr(&o));
