@@ -34,6 +34,8 @@ fn main() {
         overrides: Vec::new(),
         version: "bench".into(),
         git_revision: "bench".into(),
+        statistics_from_s: 0.0,
+        statistics_reason: String::new(),
     };
     let path = std::env::temp_dir().join(format!("lashsim-bench-recording-{}.mcap", std::process::id()));
     let levels = [1, ZSTD_LEVEL, -10];

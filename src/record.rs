@@ -43,6 +43,8 @@ pub fn run_info(
         lashing_ids: built.model.params().lashings.iter().map(|l| l.id.clone()).collect(),
         version,
         git_revision,
+        statistics_from_s: built.statistics.from_s,
+        statistics_reason: built.statistics.reason.clone(),
     }
 }
 
@@ -84,8 +86,10 @@ struct Batch {
     bytes: Vec<u8>,
     /// Per step: its index, time, and where each channel's payload ends in `bytes`.
     steps: Vec<(u64, f64, [usize; 4])>,
-    /// The peak tension of each lashing over the batch.
+    /// The peak tension of each lashing over the batch's part of the statistics window.
     peaks: Vec<f64>,
+    /// The largest tension of each lashing over the batch.
+    maxima: Vec<f64>,
 }
 
 /// A [`Recorder`] on a thread of its own, so that the MCAP writer and zstd run beside the
@@ -97,6 +101,7 @@ pub struct BackgroundRecorder {
     batch: Batch,
     cdr: CdrWriter,
     messages: Option<Box<(TrailerStateMsg, LashingsMsg, SupportsMsg)>>,
+    statistics_from: f64,
     writer: Handoff<Batch, Recorder<BufWriter<File>>>,
 }
 
@@ -110,6 +115,7 @@ impl BackgroundRecorder {
     /// Start the writer thread for the recording at `path` (named in its errors).
     pub fn spawn(mut rec: Recorder<BufWriter<File>>, path: &Path) -> Result<Self> {
         let path = path.to_path_buf();
+        let statistics_from = rec.statistics_from();
         let writer = Handoff::<Batch, _>::spawn("recorder", 4, move |batches, give_back| {
             lower_priority();
             let failed = |e: anyhow::Error, step: u64| {
@@ -128,15 +134,16 @@ impl BackgroundRecorder {
                     }
                     rec.end_step(step).map_err(|e| failed(e.into(), step))?;
                 }
-                rec.note_peaks(batch.peaks.iter().copied());
+                rec.merge_peaks(&batch.peaks, &batch.maxima);
                 batch.bytes.clear();
                 batch.steps.clear();
                 batch.peaks.clear();
+                batch.maxima.clear();
                 let _ = give_back.try_send(batch);
             }
             Ok(rec)
         })?;
-        Ok(Self { batch: Batch::default(), cdr: CdrWriter::new(), messages: None, writer })
+        Ok(Self { batch: Batch::default(), cdr: CdrWriter::new(), messages: None, statistics_from, writer })
     }
 
     /// Queue step `k` of an in-process run.
@@ -164,9 +171,14 @@ impl BackgroundRecorder {
         let ends = [self.encode(ship), self.encode(state), self.encode(lashings), self.encode(supports)];
         let b = &mut self.batch;
         b.steps.push((ship.step, ship.time(), ends));
+        let inside = ship.time() >= self.statistics_from - 1e-9;
         b.peaks.resize(lashings.used().len(), 0.0);
-        for (p, l) in b.peaks.iter_mut().zip(lashings.used()) {
-            *p = p.max(l.tension);
+        b.maxima.resize(lashings.used().len(), 0.0);
+        for ((p, m), l) in b.peaks.iter_mut().zip(&mut b.maxima).zip(lashings.used()) {
+            *m = m.max(l.tension);
+            if inside {
+                *p = p.max(l.tension);
+            }
         }
         if b.steps.len() == BATCH { self.send() } else { Ok(()) }
     }

@@ -46,11 +46,13 @@ pub struct LashingSummary {
     pub id: String,
     /// "port" or "starboard".
     pub side: String,
-    /// Tension statistics, kN.
+    /// Tension statistics over the statistics window, kN.
     pub tension_kn: Stat,
+    /// Largest tension over the whole run, start-up included, kN.
+    pub run_max_kn: f64,
     /// Maximum securing load, kN.
     pub msl_kn: f64,
-    /// Peak tension over MSL.
+    /// Peak tension (in the window) over MSL.
     pub peak_utilisation: f64,
 }
 
@@ -61,8 +63,10 @@ pub struct SupportSummary {
     pub name: String,
     /// "trestle" or "suspension".
     pub kind: String,
-    /// Vertical reaction statistics, kN.
+    /// Vertical reaction statistics over the statistics window, kN.
     pub reaction_kn: Stat,
+    /// Largest vertical reaction over the whole run, kN.
+    pub run_max_kn: f64,
 }
 
 /// What `lashsim simulate --summary-json` writes.
@@ -74,6 +78,8 @@ pub struct Summary {
     pub duration_s: f64,
     /// Exchange steps taken.
     pub steps: u64,
+    /// The part of the run the statistics are taken over.
+    pub statistics: lashsim_scenario::StatisticsWindow,
     /// Per lashing.
     pub lashings: Vec<LashingSummary>,
     /// Per support.
@@ -85,6 +91,9 @@ pub struct Summary {
 pub struct SummaryBuilder {
     lashing: Vec<Stat>,
     support: Vec<Stat>,
+    lashing_max: Vec<f64>,
+    support_max: Vec<f64>,
+    window: lashsim_scenario::StatisticsWindow,
     steps: u64,
     t: f64,
 }
@@ -96,17 +105,28 @@ impl SummaryBuilder {
         Self {
             lashing: vec![Stat::default(); p.lashings.len()],
             support: vec![Stat::default(); p.supports.len()],
+            lashing_max: vec![0.0; p.lashings.len()],
+            support_max: vec![0.0; p.supports.len()],
+            window: built.statistics.clone(),
             steps: 0,
             t: 0.0,
         }
     }
     /// Add one step's outputs.
     pub fn push(&mut self, out: &Outputs) {
-        for (s, l) in self.lashing.iter_mut().zip(&out.lashings) {
-            s.push(l.tension);
+        let inside = self.window.holds(out.t);
+        for ((s, m), l) in self.lashing.iter_mut().zip(&mut self.lashing_max).zip(&out.lashings) {
+            *m = m.max(l.tension);
+            if inside {
+                s.push(l.tension);
+            }
         }
-        for (i, s) in self.support.iter_mut().enumerate() {
-            s.push(out.support_reaction(i));
+        for (i, (s, m)) in self.support.iter_mut().zip(&mut self.support_max).enumerate() {
+            let r = out.support_reaction(i);
+            *m = m.max(r);
+            if inside {
+                s.push(r);
+            }
         }
         self.steps += 1;
         self.t = out.t;
@@ -119,14 +139,17 @@ impl SummaryBuilder {
             duration_s: self.t,
             // The first sample is the settled start, not a step.
             steps: self.steps.saturating_sub(1),
+            statistics: self.window.clone(),
             lashings: p
                 .lashings
                 .iter()
                 .zip(&self.lashing)
-                .map(|(l, s)| LashingSummary {
+                .zip(&self.lashing_max)
+                .map(|((l, s), m)| LashingSummary {
                     id: l.id.clone(),
                     side: l.side.name().to_string(),
                     tension_kn: s.scaled(1e-3),
+                    run_max_kn: m * 1e-3,
                     msl_kn: l.msl * 1e-3,
                     peak_utilisation: s.peak / l.msl,
                 })
@@ -135,14 +158,30 @@ impl SummaryBuilder {
                 .supports
                 .iter()
                 .zip(&self.support)
-                .map(|(sp, s)| SupportSummary {
+                .zip(&self.support_max)
+                .map(|((sp, s), m)| SupportSummary {
                     name: sp.name.clone(),
                     kind: format!("{:?}", sp.kind).to_lowercase(),
                     reaction_kn: s.scaled(1e-3),
+                    run_max_kn: m * 1e-3,
                 })
                 .collect(),
         }
     }
+}
+
+/// The line every summary prints about its statistics window: where it starts and why,
+/// and a warning when it holds the start-up transient.
+pub fn write_window(
+    o: &mut impl std::io::Write,
+    w: &lashsim_scenario::StatisticsWindow,
+    duration_s: f64,
+) -> std::io::Result<()> {
+    writeln!(o, "window    statistics from {:.1} s to {:.1} s ({})", w.from_s, duration_s, w.reason)?;
+    if w.includes_start_up {
+        writeln!(o, "warning   the peaks below include the start-up transient: they are not steady-state figures")?;
+    }
+    Ok(())
 }
 
 /// Why a run stopped.

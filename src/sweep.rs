@@ -379,15 +379,19 @@ pub struct LashingResult {
     pub id: String,
     /// Side.
     pub side: String,
-    /// Peak tension, kN.
+    /// Peak tension in the statistics window, kN.
     pub peak_kn: f64,
-    /// Mean tension, kN.
+    /// Mean tension in the statistics window, kN.
     pub mean_kn: f64,
     /// Peak / MSL.
     pub utilisation: f64,
+    /// Largest tension over the whole run, start-up included, kN.
+    #[serde(default)]
+    pub run_max_kn: f64,
     /// MSL, kN.
     pub msl_kn: f64,
-    /// The peaks: the largest tension between successive up-crossings of the mean, kN.
+    /// The peaks in the statistics window: the largest tension between successive
+    /// up-crossings of the mean, kN.
     pub peaks_kn: Vec<f64>,
 }
 
@@ -413,9 +417,16 @@ pub struct CaseResult {
     pub case: Case,
     /// Simulated duration, s.
     pub duration_s: f64,
+    /// Start of the statistics window, s: peaks, means and utilisation are taken from here
+    /// to the end.
+    #[serde(default)]
+    pub statistics_from_s: f64,
+    /// Why the window starts there.
+    #[serde(default)]
+    pub statistics_window: String,
     /// Per lashing.
     pub lashings: Vec<LashingResult>,
-    /// Peak vertical reaction of the trestle (both sides together), kN.
+    /// Peak vertical reaction of the trestle (both sides together) in the window, kN.
     pub trestle_peak_kn: f64,
     /// Peak vertical reaction of the suspension, kN.
     pub suspension_peak_kn: f64,
@@ -491,12 +502,19 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
         None => None,
     };
     let mut failed = None;
+    let mut maxima = vec![0.0f64; p.lashings.len()];
     let result = crate::run::run_until(&built, built.steps, |k, ship, sim, out| {
-        for (s, l) in series.iter_mut().zip(&out.lashings) {
-            s.push(l.tension);
+        let inside = built.statistics.holds(out.t);
+        for ((s, m), l) in series.iter_mut().zip(&mut maxima).zip(&out.lashings) {
+            *m = m.max(l.tension);
+            if inside {
+                s.push(l.tension);
+            }
         }
         for (i, s) in supports.iter_mut().enumerate() {
-            *s = s.max(out.support_reaction(i));
+            if inside {
+                *s = s.max(out.support_reaction(i));
+            }
         }
         if let Some(r) = recorder.as_mut()
             && let Err(e) = r.push(k, ship, sim, out)
@@ -518,7 +536,8 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
         .lashings
         .iter()
         .zip(&series)
-        .map(|(l, s)| {
+        .zip(&maxima)
+        .map(|((l, s), run_max)| {
             let mean = s.iter().sum::<f64>() / s.len().max(1) as f64;
             let peak = s.iter().copied().fold(0.0, f64::max);
             LashingResult {
@@ -527,6 +546,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
                 peak_kn: peak / 1e3,
                 mean_kn: mean / 1e3,
                 utilisation: peak / l.msl,
+                run_max_kn: run_max / 1e3,
                 msl_kn: l.msl / 1e3,
                 peaks_kn: peaks(s, mean).into_iter().map(|x| x / 1e3).collect(),
             }
@@ -539,6 +559,8 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     let result = CaseResult {
         case: case.clone(),
         duration_s: built.steps as f64 * built.step,
+        statistics_from_s: built.statistics.from_s,
+        statistics_window: built.statistics.reason.clone(),
         lashings,
         trestle_peak_kn: peak_of(lashsim_model::SupportKind::Trestle),
         suspension_peak_kn: peak_of(lashsim_model::SupportKind::Suspension),

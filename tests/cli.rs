@@ -43,7 +43,7 @@ fn no_arguments_launches_the_default_co_simulation() {
     let out = lashsim().current_dir(&dir).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("complete: 12000 steps (120.0 s simulated)"), "{err}");
+    assert!(err.contains("complete: 30000 steps (300.0 s simulated)"), "{err}");
     let files: Vec<_> = std::fs::read_dir(dir.join("recordings")).unwrap().collect();
     assert_eq!(files.len(), 1);
     let name = files[0].as_ref().unwrap().file_name().into_string().unwrap();

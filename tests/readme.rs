@@ -5,14 +5,14 @@ mod common;
 
 use common::lashsim;
 
-/// The README says "A 120 s run of the default scenario is X MB (Y MB per simulated hour)".
+/// The README says "A 300 s run of the default scenario is X MB (Y MB per simulated hour)".
 /// A recording of the default scenario made here must be that size within 1 % (the
 /// recording's own size, not a formula: compression and chunking are in it).
 #[test]
 fn the_readme_recording_size_is_the_size_of_a_recording() {
     let readme = include_str!("../README.md").replace('\n', " ");
-    let after = readme.split("A 120 s run of the default scenario is ").nth(1).expect("the README's sentence");
-    let mb_120: f64 = after.split(" MB").next().unwrap().trim().parse().expect("a size in MB");
+    let after = readme.split("A 300 s run of the default scenario is ").nth(1).expect("the README's sentence");
+    let mb_run: f64 = after.split(" MB").next().unwrap().trim().parse().expect("a size in MB");
     let per_hour: f64 = after
         .split('(')
         .nth(1)
@@ -25,9 +25,9 @@ fn the_readme_recording_size_is_the_size_of_a_recording() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let bytes = std::fs::metadata(&path).unwrap().len() as f64;
     let measured = bytes / 1e6;
-    assert!((measured - mb_120).abs() <= 0.01 * mb_120, "README: {mb_120} MB; a recording: {measured:.2} MB");
-    // Per simulated hour: the 120 s run's bytes per step, 360 000 steps.
-    let steps = 12_001.0;
+    assert!((measured - mb_run).abs() <= 0.01 * mb_run, "README: {mb_run} MB; a recording: {measured:.2} MB");
+    // Per simulated hour: the 300 s run's bytes per step, 360 000 steps.
+    let steps = 30_001.0;
     let hour = bytes / steps * 360_000.0 / 1e6;
     assert!((hour - per_hour).abs() <= 0.01 * per_hour, "README: {per_hour} MB/h; a recording: {hour:.0} MB/h");
 }

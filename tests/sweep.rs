@@ -33,7 +33,21 @@ fn sweep(file: &str) -> Vec<Value> {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
-    v.as_array().unwrap().clone()
+    let rows = v.as_array().unwrap().clone();
+    // Every row says where its statistics start (issue 14) and keeps the whole run's maximum,
+    // which the window's peak cannot exceed; the CSV carries the same start.
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(head.last(), Some(&"statistics_from_s"));
+    for r in &rows {
+        let from = r["statistics_from_s"].as_f64().unwrap();
+        assert!(from >= 0.0 && from < r["duration_s"].as_f64().unwrap(), "{from}");
+        assert!(!r["statistics_window"].as_str().unwrap().is_empty());
+        for l in r["lashings"].as_array().unwrap() {
+            assert!(l["run_max_kn"].as_f64().unwrap() >= l["peak_kn"].as_f64().unwrap() - 1e-12);
+        }
+    }
+    rows
 }
 
 fn axis(r: &Value) -> f64 {

@@ -58,12 +58,15 @@ fn warn(path: &Path, warnings: &[String]) {
 #[derive(Debug, Default)]
 struct Scan {
     counts: BTreeMap<String, (u64, f64, f64)>,
+    /// Per lashing, the peak tension in the statistics window, N.
     peaks: Vec<f64>,
+    /// Per lashing, the largest tension read, N.
+    maxima: Vec<f64>,
     /// MSL implied by tension / utilisation, for a recording without a readable scenario.
     msl_seen: Vec<Option<f64>>,
 }
 
-fn scan(rec: &Recording) -> Result<(Scan, Vec<String>)> {
+fn scan(rec: &Recording, statistics_from: f64) -> Result<(Scan, Vec<String>)> {
     let mut s = Scan::default();
     let warnings = rec.for_each(0, u64::MAX, |m| {
         let t = m.log_time as f64 * 1e-9;
@@ -73,9 +76,13 @@ fn scan(rec: &Recording) -> Result<(Scan, Vec<String>)> {
         e.2 = e.2.max(t);
         if let Some(Ok(AnyMsg::Lashings(l))) = m.decode() {
             s.peaks.resize(l.count as usize, 0.0);
+            s.maxima.resize(l.count as usize, 0.0);
             s.msl_seen.resize(l.count as usize, None);
             for (i, x) in l.used().iter().enumerate() {
-                s.peaks[i] = s.peaks[i].max(x.tension);
+                s.maxima[i] = s.maxima[i].max(x.tension);
+                if t >= statistics_from - 1e-9 {
+                    s.peaks[i] = s.peaks[i].max(x.tension);
+                }
                 if x.utilisation > 0.0 && s.msl_seen[i].is_none() {
                     s.msl_seen[i] = Some(x.tension / x.utilisation);
                 }
@@ -110,20 +117,31 @@ pub fn info(args: InfoArgs) -> Result<()> {
             None => "unknown: no lashsim.summary record",
         }
     )?;
+    // Recordings made before the statistics window (issue 14) have neither key: their
+    // peaks are of the whole run.
+    let statistics_from: f64 = rec.meta.get("statistics_from_s").and_then(|v| v.parse().ok()).unwrap_or(0.0);
     // Whole files are described from their summary; others by reading what is there.
-    let (channels, span, peaks, implied_msl) = match (rec.indexed_channels(), rec.indexed_span(), &rec.end_meta) {
+    let (channels, span, peaks, maxima, implied_msl) = match (rec.indexed_channels(), rec.indexed_span(), &rec.end_meta)
+    {
         (Some(ch), Some(span), Some(end)) => {
-            let peaks: Vec<f64> = rec
-                .lashing_ids()
-                .iter()
-                .map(|id| end.get(&format!("peak_tension_n.{id}")).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN))
-                .collect();
+            let read = |key: &str| -> Vec<f64> {
+                rec.lashing_ids()
+                    .iter()
+                    .map(|id| end.get(&format!("{key}.{id}")).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN))
+                    .collect()
+            };
+            let peaks = read("peak_tension_n");
+            let maxima = if end.keys().any(|k| k.starts_with("run_max_tension_n.")) {
+                read("run_max_tension_n")
+            } else {
+                peaks.clone()
+            };
             let ch: Vec<(String, String, String, u64)> =
                 ch.into_iter().map(|c| (c.topic, c.schema, c.encoding, c.count)).collect();
-            (ch, Some((span.0 as f64 * 1e-9, span.1 as f64 * 1e-9)), peaks, Vec::new())
+            (ch, Some((span.0 as f64 * 1e-9, span.1 as f64 * 1e-9)), peaks, maxima, Vec::new())
         }
         _ => {
-            let (s, warnings) = scan(&rec)?;
+            let (s, warnings) = scan(&rec, statistics_from)?;
             warn(&args.file, &warnings);
             let span = s.counts.values().fold(None, |acc: Option<(f64, f64)>, c| {
                 Some(acc.map_or((c.1, c.2), |a| (a.0.min(c.1), a.1.max(c.2))))
@@ -144,7 +162,7 @@ pub fn info(args: InfoArgs) -> Result<()> {
                     (t.clone(), schema, "cdr".to_string(), c.0)
                 })
                 .collect();
-            (ch, span, s.peaks, s.msl_seen)
+            (ch, span, s.peaks, s.maxima, s.msl_seen)
         }
     };
     match span {
@@ -158,16 +176,26 @@ pub fn info(args: InfoArgs) -> Result<()> {
         writeln!(o, "{topic:<40} {:<44} {count:>10}", format!("{schema} / {encoding}"))?;
     }
     let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
-    writeln!(o, "\n{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util")?;
+    writeln!(o)?;
+    match rec.meta.get("statistics_window") {
+        Some(why) => writeln!(o, "window    statistics from {statistics_from:.1} s ({why})")?,
+        None => writeln!(o, "window    whole run (a recording made before lashsim kept a statistics window)")?,
+    }
+    writeln!(
+        o,
+        "{:<8} {:<10} {:>10} {:>11} {:>8} {:>7}",
+        "lashing", "side", "peak kN", "run max kN", "MSL kN", "util"
+    )?;
     for (i, peak) in peaks.iter().enumerate() {
         let msl = labels.lashing_msl_n.get(i).copied().or_else(|| implied_msl.get(i).copied().flatten());
         let util = msl.map(|m| peak / m);
         writeln!(
             o,
-            "{:<8} {:<10} {:>10.2} {:>8} {:>7}{}",
+            "{:<8} {:<10} {:>10.2} {:>11.2} {:>8} {:>7}{}",
             labels.lashings.get(i).cloned().unwrap_or_else(|| format!("#{i}")),
             labels.lashing_sides.get(i).map_or("?", String::as_str),
             peak / 1e3,
+            maxima.get(i).copied().unwrap_or(f64::NAN) / 1e3,
             msl.map_or("?".into(), |m| format!("{:.1}", m / 1e3)),
             util.map_or("?".into(), |u| format!("{:.0}%", 100.0 * u)),
             if util.is_some_and(|u| u > 1.0) { "  over MSL" } else { "" }

@@ -160,7 +160,7 @@ pub fn run(args: Args) -> Result<()> {
                 steps as f64 * step,
                 out.display()
             );
-            print_peaks(&out, built.model.params())?;
+            print_peaks(&out, &built)?;
             Ok(())
         }
         Err(e) => Err(e.context(format!("run `{run_id}`; whatever was recorded is in {}", out.display()))),
@@ -317,24 +317,33 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
     Ok(started.elapsed().as_secs_f64())
 }
 
-/// Every lashing's peak tension against its MSL, from the recording's summary record.
-fn print_peaks(path: &Path, p: &lashsim_model::TrailerParams) -> Result<()> {
+/// Every lashing's peak tension (in the statistics window) against its MSL, and its
+/// whole-run maximum, from the recording's summary record.
+fn print_peaks(path: &Path, built: &lashsim_scenario::Built) -> Result<()> {
+    let p = built.model.params();
     let rec = lashsim::read::Recording::open(path)?;
     let Some(meta) = rec.end_meta else {
         bail!("{}: no lashsim.summary record", path.display());
     };
     use std::io::Write;
     let mut o = std::io::stdout().lock();
-    writeln!(o, "{:<8} {:<10} {:>10} {:>8} {:>7}", "lashing", "side", "peak kN", "MSL kN", "util")?;
+    lashsim::run::write_window(&mut o, &built.statistics, built.steps as f64 * built.step)?;
+    writeln!(
+        o,
+        "{:<8} {:<10} {:>10} {:>11} {:>8} {:>7}",
+        "lashing", "side", "peak kN", "run max kN", "MSL kN", "util"
+    )?;
+    let read = |key: String| meta.get(&key).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
     for l in &p.lashings {
-        let peak: f64 = meta.get(&format!("peak_tension_n.{}", l.id)).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
+        let peak = read(format!("peak_tension_n.{}", l.id));
         let util = peak / l.msl;
         writeln!(
             o,
-            "{:<8} {:<10} {:>10.2} {:>8.1} {:>6.0}%{}",
+            "{:<8} {:<10} {:>10.2} {:>11.2} {:>8.1} {:>6.0}%{}",
             l.id,
             l.side.name(),
             peak / 1e3,
+            read(format!("run_max_tension_n.{}", l.id)) / 1e3,
             l.msl / 1e3,
             100.0 * util,
             if util > 1.0 { "  over MSL" } else { "" }

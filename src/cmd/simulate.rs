@@ -126,33 +126,39 @@ pub fn run(args: Args) -> Result<()> {
         built.stability.omega_max,
         built.stability.stiffest
     )?;
+    lashsim::run::write_window(&mut o, &summary.statistics, summary.duration_s)?;
     writeln!(o)?;
     writeln!(
         o,
-        "{:<8} {:<10} {:>10} {:>10} {:>10} {:>8} {:>7}",
-        "lashing", "side", "peak kN", "mean kN", "final kN", "MSL kN", "util"
+        "{:<8} {:<10} {:>10} {:>10} {:>10} {:>11} {:>8} {:>7}",
+        "lashing", "side", "peak kN", "mean kN", "final kN", "run max kN", "MSL kN", "util"
     )?;
     for l in &summary.lashings {
         writeln!(
             o,
-            "{:<8} {:<10} {:>10.2} {:>10.2} {:>10.2} {:>8.1} {:>6.0}%{}",
+            "{:<8} {:<10} {:>10.2} {:>10.2} {:>10.2} {:>11.2} {:>8.1} {:>6.0}%{}",
             l.id,
             l.side,
             l.tension_kn.peak,
             l.tension_kn.mean,
             l.tension_kn.last,
+            l.run_max_kn,
             l.msl_kn,
             100.0 * l.peak_utilisation,
             if l.peak_utilisation > 1.0 { "  over MSL" } else { "" }
         )?;
     }
     writeln!(o)?;
-    writeln!(o, "{:<19} {:>10} {:>10} {:>10}", "support (vertical)", "peak kN", "mean kN", "final kN")?;
+    writeln!(
+        o,
+        "{:<19} {:>10} {:>10} {:>10} {:>11}",
+        "support (vertical)", "peak kN", "mean kN", "final kN", "run max kN"
+    )?;
     for s in &summary.supports {
         writeln!(
             o,
-            "{:<19} {:>10.2} {:>10.2} {:>10.2}",
-            s.name, s.reaction_kn.peak, s.reaction_kn.mean, s.reaction_kn.last
+            "{:<19} {:>10.2} {:>10.2} {:>10.2} {:>11.2}",
+            s.name, s.reaction_kn.peak, s.reaction_kn.mean, s.reaction_kn.last, s.run_max_kn
         )?;
     }
     if let Some(path) = &args.out {

@@ -145,7 +145,7 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
         }
     }
     for id in &ids {
-        for f in ["peak_kN", "mean_kN", "utilisation"] {
+        for f in ["peak_kN", "mean_kN", "utilisation", "run_max_kN"] {
             head.push(format!("{id}_{f}"));
         }
     }
@@ -158,6 +158,7 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
             "csm_worst",
             "csm_worst_margin",
             "csm_unit",
+            "statistics_from_s",
         ]
         .map(String::from),
     );
@@ -172,8 +173,9 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
                     row.push(format!("{}", l.peak_kn));
                     row.push(format!("{}", l.mean_kn));
                     row.push(format!("{}", l.utilisation));
+                    row.push(format!("{}", l.run_max_kn));
                 }
-                None => row.extend([String::new(), String::new(), String::new()]),
+                None => row.extend([String::new(), String::new(), String::new(), String::new()]),
             }
         }
         row.push(format!("{}", r.trestle_peak_kn));
@@ -183,6 +185,7 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
         row.push(format!("\"{}\"", r.csm.worst));
         row.push(format!("{}", r.csm.worst_margin));
         row.push(r.csm.worst_unit.clone());
+        row.push(format!("{}", r.statistics_from_s));
         csv.push_str(&row.join(","));
         csv.push('\n');
     }

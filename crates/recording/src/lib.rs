@@ -53,6 +53,10 @@ pub struct RunInfo {
     pub version: String,
     /// Git revision of the build ("unknown" outside a checkout).
     pub git_revision: String,
+    /// Start of the statistics window, s: the summary's peaks are taken from here on.
+    pub statistics_from_s: f64,
+    /// Why the window starts there, in words.
+    pub statistics_reason: String,
 }
 
 /// The zstd level of the chunks: one of zstd's fast, negative levels. The payloads are
@@ -75,7 +79,11 @@ pub struct Recorder<W: Write + Seek> {
     writer: mcap::Writer<W>,
     channels: [u16; 4],
     counts: [u64; 4],
+    /// Per lashing, the peak tension in the statistics window, N.
     peaks: Vec<f64>,
+    /// Per lashing, the largest tension over the whole run, N.
+    maxima: Vec<f64>,
+    statistics_from: f64,
     lashing_ids: Vec<String>,
     last_flush_step: u64,
     cdr: CdrWriter,
@@ -118,6 +126,8 @@ impl<W: Write + Seek> Recorder<W> {
         meta.insert("lashings".to_string(), info.lashing_ids.join(","));
         // One per line: the scenario as run is the text with these applied.
         meta.insert("overrides".to_string(), info.overrides.join("\n"));
+        meta.insert("statistics_from_s".to_string(), format!("{}", info.statistics_from_s));
+        meta.insert("statistics_window".to_string(), info.statistics_reason.clone());
         writer.write_metadata(&mcap::records::Metadata { name: "lashsim".into(), metadata: meta })?;
         writer.attach(&mcap::Attachment {
             log_time: 0,
@@ -143,6 +153,8 @@ impl<W: Write + Seek> Recorder<W> {
             channels,
             counts: [0; 4],
             peaks: vec![0.0; info.lashing_ids.len()],
+            maxima: vec![0.0; info.lashing_ids.len()],
+            statistics_from: info.statistics_from_s,
             lashing_ids: info.lashing_ids.clone(),
             last_flush_step: 0,
             cdr: CdrWriter::new(),
@@ -160,7 +172,7 @@ impl<W: Write + Seek> Recorder<W> {
 
     /// Record one message already encoded as CDR (see [`Schema::write_cdr`]) on channel
     /// `index` of [`CHANNELS`]. A lashings message written this way must also be passed to
-    /// [`Recorder::note_peaks`].
+    /// [`Recorder::note_peaks`] (or its peaks to [`Recorder::merge_peaks`]).
     pub fn write_encoded(&mut self, index: usize, step: u64, time: f64, cdr: &[u8]) -> Result<(), RecordingError> {
         let time = (time * 1e9).round().max(0.0) as u64;
         let header = mcap::records::MessageHeader {
@@ -174,11 +186,32 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Keep the peak of every lashing's tension, for the summary.
-    pub fn note_peaks(&mut self, tensions: impl IntoIterator<Item = f64>) {
-        for (p, t) in self.peaks.iter_mut().zip(tensions) {
-            *p = p.max(t);
+    /// Keep the peak of every lashing's tension at time `t` (s), for the summary: in the
+    /// statistics window, and over the whole run.
+    pub fn note_peaks(&mut self, t: f64, tensions: impl IntoIterator<Item = f64>) {
+        let inside = t >= self.statistics_from - 1e-9;
+        for ((p, m), x) in self.peaks.iter_mut().zip(&mut self.maxima).zip(tensions) {
+            *m = m.max(x);
+            if inside {
+                *p = p.max(x);
+            }
         }
+    }
+
+    /// Merge peaks gathered elsewhere: per lashing, the peak in the statistics window and
+    /// the largest over the whole run, N.
+    pub fn merge_peaks(&mut self, window: &[f64], run: &[f64]) {
+        for (p, x) in self.peaks.iter_mut().zip(window) {
+            *p = p.max(*x);
+        }
+        for (m, x) in self.maxima.iter_mut().zip(run) {
+            *m = m.max(*x);
+        }
+    }
+
+    /// Start of the statistics window, s.
+    pub fn statistics_from(&self) -> f64 {
+        self.statistics_from
     }
 
     /// Record a ship-motion message.
@@ -191,7 +224,7 @@ impl<W: Write + Seek> Recorder<W> {
     }
     /// Record a lashings message (and keep every lashing's peak).
     pub fn lashings(&mut self, m: &LashingsMsg) -> Result<(), RecordingError> {
-        self.note_peaks(m.used().iter().map(|l| l.tension));
+        self.note_peaks(m.time(), m.used().iter().map(|l| l.tension));
         self.write(2, m)
     }
     /// Record a supports message.
@@ -235,8 +268,11 @@ impl<W: Write + Seek> Recorder<W> {
         for (c, n) in CHANNELS.iter().zip(self.counts) {
             meta.insert(format!("messages.{c}"), n.to_string());
         }
-        for (id, p) in self.lashing_ids.iter().zip(&self.peaks) {
+        meta.insert("statistics_from_s".to_string(), format!("{}", self.statistics_from));
+        for ((id, p), m) in self.lashing_ids.iter().zip(&self.peaks).zip(&self.maxima) {
+            // The peak in the statistics window; the whole run's maximum under its own name.
             meta.insert(format!("peak_tension_n.{id}"), format!("{p}"));
+            meta.insert(format!("run_max_tension_n.{id}"), format!("{m}"));
         }
         self.writer.write_metadata(&mcap::records::Metadata { name: "lashsim.summary".into(), metadata: meta })?;
         self.writer.finish()?;
@@ -259,6 +295,8 @@ mod tests {
             overrides: Vec::new(),
             version: "0".into(),
             git_revision: "0".into(),
+            statistics_from_s: 0.0,
+            statistics_reason: String::new(),
         }
     }
 

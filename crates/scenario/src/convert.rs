@@ -29,6 +29,27 @@ pub struct Built {
     pub steps: u64,
     /// The stiffest mode and the largest stable step.
     pub stability: model::Stability,
+    /// The part of the run that peaks, means and utilisation are taken over.
+    pub statistics: StatisticsWindow,
+}
+
+/// The part of a run that statistics are taken over: from `from_s` to the end.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StatisticsWindow {
+    /// Start of the window, s.
+    pub from_s: f64,
+    /// Where the start comes from, in words, for every summary to print.
+    pub reason: String,
+    /// Whether the window holds the source's start-up transient: a run shorter than the
+    /// motion's settling time, a source that never settles, or a start set earlier by hand.
+    pub includes_start_up: bool,
+}
+
+impl StatisticsWindow {
+    /// Whether a sample at time `t` is inside the window.
+    pub fn holds(&self, t: f64) -> bool {
+        t >= self.from_s - 1e-9
+    }
 }
 
 impl Scenario {
@@ -260,6 +281,48 @@ impl Scenario {
         })
     }
 
+    /// The statistics window: `output.statistics_from_s`, or by default from when the
+    /// motion has settled ([`MotionSource::start_up`]); the whole run, said so, where the run
+    /// ends before that.
+    pub fn statistics_window(&self, motion: &MotionSource) -> StatisticsWindow {
+        let duration = self.solver.duration_s;
+        let settled = motion.start_up();
+        if let Some(from) = self.output.statistics_from_s {
+            let early = settled.as_ref().is_none_or(|(t, _)| from < *t - 1e-9);
+            return StatisticsWindow {
+                from_s: from,
+                reason: match &settled {
+                    Some((t, why)) if early => format!(
+                        "output.statistics_from_s; before the motion settles at {} s ({why}), so it holds start-up transient",
+                        crate::num((t * 10.0).round() / 10.0)
+                    ),
+                    None => "output.statistics_from_s; the motion never settles (an undamped oscillator)".into(),
+                    _ => "output.statistics_from_s".into(),
+                },
+                includes_start_up: early,
+            };
+        }
+        match settled {
+            Some((t, why)) if t < duration => {
+                StatisticsWindow { from_s: t, reason: format!("default: {why}"), includes_start_up: false }
+            }
+            Some((t, why)) => StatisticsWindow {
+                from_s: 0.0,
+                reason: format!(
+                    "whole run, start-up included: the {} s run ends before the motion settles at {} s ({why}); lengthen solver.duration_s",
+                    crate::num(duration),
+                    crate::num((t * 10.0).round() / 10.0)
+                ),
+                includes_start_up: true,
+            },
+            None => StatisticsWindow {
+                from_s: 0.0,
+                reason: "whole run, start-up included: an undamped oscillator never settles".into(),
+                includes_start_up: true,
+            },
+        }
+    }
+
     /// Number of exchange steps in the run.
     pub fn steps(&self) -> u64 {
         (self.solver.duration_s / self.solver.step_s).round() as u64
@@ -314,6 +377,7 @@ impl Scenario {
         lashsim_seakeeping::MotionGenerator::new(motion.clone(), self.solver.step_s)
             .and_then(|mut g| g.sample(0))
             .map_err(|e| err("motion", e.to_string()))?;
+        let statistics = self.statistics_window(&motion);
         Ok(Built {
             model,
             motion,
@@ -321,6 +385,7 @@ impl Scenario {
             substeps: self.solver.substeps,
             steps: self.steps(),
             stability,
+            statistics,
         })
     }
 }

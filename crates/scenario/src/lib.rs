@@ -15,7 +15,7 @@ mod schema;
 mod validate;
 pub use validate::{DECK_POINT_MAX_HEIGHT_M, LASHING_MAX_LENGTH_M, MAX_SUBSTEPS, MAX_TOTAL_SUBSTEPS};
 
-pub use convert::Built;
+pub use convert::{Built, StatisticsWindow};
 pub use schema::*;
 
 use std::fmt;

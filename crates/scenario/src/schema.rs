@@ -533,11 +533,17 @@ pub struct Output {
     /// Write every n-th step.
     #[serde(default = "default_decimation")]
     pub decimation: usize,
+    /// Where the statistics (peaks, means, utilisation) start, s. Unset: when the motion
+    /// source has settled ([`lashsim_seakeeping::MotionSource::start_up`]: for waves through
+    /// the built-in model, the ramp plus three roll decay times), so that no summary reads a
+    /// start-up transient as a peak. The whole-run maximum is reported beside it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub statistics_from_s: Option<f64>,
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Self { directory: default_directory(), decimation: default_decimation() }
+        Self { directory: default_directory(), decimation: default_decimation(), statistics_from_s: None }
     }
 }
 

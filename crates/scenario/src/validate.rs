@@ -390,6 +390,21 @@ pub(crate) fn check(s: &Scenario) -> Check {
     if !(1..=1_000_000_000).contains(&s.output.decimation) {
         return fail("output.decimation", format!("must be 1..10⁹, got {}", s.output.decimation));
     }
+    if let Some(from) = s.output.statistics_from_s {
+        if !(from.is_finite() && from >= 0.0) {
+            return fail("output.statistics_from_s", format!("must be 0 s or more, got {}", num(from)));
+        }
+        if from >= s.solver.duration_s {
+            return fail(
+                "output.statistics_from_s",
+                format!(
+                    "{} s leaves no time for statistics in a {} s run (solver.duration_s)",
+                    num(from),
+                    num(s.solver.duration_s)
+                ),
+            );
+        }
+    }
     Ok(())
 }
 

@@ -166,6 +166,55 @@ impl MotionSource {
         self.sample_pure(t).expect("wave and decay sources are sampled through MotionSource::generator")
     }
 
+    /// How long this source takes to settle into its steady motion, s, and why: the time
+    /// before which a peak would be a start-up transient rather than a response to the sea.
+    ///
+    /// - Waves through the built-in model: the ramp plus three decay times `τ = 1/(ζ·ω_n)` of
+    ///   the slowest-decaying oscillator (roll, usually). A free oscillation of a linear
+    ///   oscillator decays as `e^{−t/τ}` (its closed-form solution), so after `3τ` what the
+    ///   start excited is down to `e^{−3}` ≈ 5 % of its initial amplitude. The quadratic
+    ///   damping only shortens the decay, so leaving it out errs on the late side. An
+    ///   undamped oscillator never settles: `None`.
+    /// - Waves through RAOs, harmonic motion, a static attitude: the ramp (these sources are
+    ///   steady once the ramp ends; they integrate nothing that could ring on).
+    /// - Still ship, free decay, a replayed record: 0 (a decay is all transient, and a
+    ///   record is what it is).
+    pub fn start_up(&self) -> Option<(f64, String)> {
+        let ramp = |r: &Ramp| r.duration.max(0.0);
+        Some(match self {
+            MotionSource::Still => (0.0, "a still ship has no start-up".into()),
+            MotionSource::Decay(_) => (0.0, "a free decay is all transient: statistics from its start".into()),
+            MotionSource::Replay(_) => (0.0, "a replayed record is taken as recorded".into()),
+            MotionSource::Static(s) => (ramp(&s.ramp), format!("the {} s ramp to the static attitude", ramp(&s.ramp))),
+            MotionSource::Harmonic(h) => {
+                (ramp(&h.ramp), format!("the {} s ramp of the harmonic motion", ramp(&h.ramp)))
+            }
+            MotionSource::Waves(w) => match &w.response {
+                Response::Rao(_) => (ramp(&w.ramp), format!("the {} s ramp of the RAO response", ramp(&w.ramp))),
+                Response::Model(m) => {
+                    let mut slowest = ("roll", 0.0f64);
+                    for (name, o) in [("roll", &m.roll), ("pitch", &m.pitch), ("heave", &m.heave)] {
+                        let rate = o.damping_ratio * o.omega_n();
+                        if !(rate > 0.0 && rate.is_finite()) {
+                            return None;
+                        }
+                        if 1.0 / rate > slowest.1 {
+                            slowest = (name, 1.0 / rate);
+                        }
+                    }
+                    let (name, tau) = slowest;
+                    (
+                        ramp(&w.ramp) + 3.0 * tau,
+                        format!(
+                            "the {} s ramp + 3 {name} decay times (3 × {tau:.1} s, 1/(ζ·ω_n)): the start-up transient down to 5 %",
+                            ramp(&w.ramp)
+                        ),
+                    )
+                }
+            },
+        })
+    }
+
     /// A generator of samples at `k·step`, k = 0, 1, 2, …
     pub fn generator(&self, step: f64) -> Result<crate::MotionGenerator, crate::MotionError> {
         crate::MotionGenerator::new(self.clone(), step)

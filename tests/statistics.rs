@@ -1,0 +1,125 @@
+//! The statistics window (issue 14): every summary takes its peaks, means and utilisation from
+//! when the motion has settled, says where that is, and keeps the whole-run maximum beside.
+
+mod common;
+
+use common::{lashsim, paper, run_collect};
+
+/// Hand calculation of the default start for the paper's case, from the scenario's numbers:
+/// roll T_d = 10 s, ζ = 0.05, so ω_n = 2π/10/√(1 − 0.05²) = 0.629105 rad/s; the free roll
+/// decays as e^{−ζω_n·t}, τ = 1/(ζω_n) = 31.7914 s; three of them bring a transient to
+/// e^{−3} ≈ 5 %; with the 20 s ramp the window starts at 20 + 95.374 = 115.374 s.
+const PAPER_FROM_S: f64 = 115.374;
+
+#[test]
+fn the_default_window_starts_when_the_roll_has_settled() {
+    let built = paper(&[]);
+    assert!((built.statistics.from_s - PAPER_FROM_S).abs() < 1e-3, "{:?}", built.statistics);
+    assert!(!built.statistics.includes_start_up);
+}
+
+/// The summary's peaks are the largest tensions at t ≥ the window's start, its run maxima the
+/// largest over the whole run: checked against the model's outputs collected step by step
+/// here (a second, direct reading of the same run), in the JSON summary, the printed table
+/// and the recording's summary record alike.
+#[test]
+fn every_summary_takes_its_peaks_over_the_window() {
+    let dir = common::tmp_in("statistics", "window");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (json, rec) = (dir.join("summary.json"), dir.join("run.mcap"));
+    let _ = std::fs::remove_file(&json);
+    let _ = std::fs::remove_file(&rec);
+    let out = lashsim()
+        .args(["simulate", "--duration", "200", "--summary-json"])
+        .arg(&json)
+        .arg("--out")
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("window    statistics from 115.4 s to 200.0 s (default: the 20 s ramp + 3 roll decay times"),
+        "{text}"
+    );
+    assert!(!text.contains("warning"), "{text}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let from = v["statistics"]["from_s"].as_f64().unwrap();
+    assert!((from - PAPER_FROM_S).abs() < 1e-3);
+
+    let built = paper(&["solver.duration_s=200"]);
+    let (_, outs) = run_collect(&built, &built.motion, built.steps);
+    let meta = lashsim::read::Recording::open(&rec).unwrap().end_meta.unwrap();
+    let mut transient_seen = false;
+    for (i, l) in v["lashings"].as_array().unwrap().iter().enumerate() {
+        let all = outs.iter().map(|o| o.lashings[i].tension).fold(0.0, f64::max);
+        let window = outs.iter().filter(|o| o.t >= from - 1e-9).map(|o| o.lashings[i].tension).fold(0.0, f64::max);
+        let mean = {
+            let w: Vec<f64> = outs.iter().filter(|o| o.t >= from - 1e-9).map(|o| o.lashings[i].tension).collect();
+            w.iter().sum::<f64>() / w.len() as f64
+        };
+        let id = l["id"].as_str().unwrap();
+        assert!((l["tension_kn"]["peak"].as_f64().unwrap() - window / 1e3).abs() < 1e-9, "{id}");
+        assert!((l["tension_kn"]["mean"].as_f64().unwrap() - mean / 1e3).abs() < 1e-9, "{id}");
+        assert!((l["run_max_kn"].as_f64().unwrap() - all / 1e3).abs() < 1e-9, "{id}");
+        assert!((l["peak_utilisation"].as_f64().unwrap() - window / 98.1e3).abs() < 1e-12, "{id}");
+        let recorded: f64 = meta[&format!("peak_tension_n.{id}")].parse().unwrap();
+        let recorded_max: f64 = meta[&format!("run_max_tension_n.{id}")].parse().unwrap();
+        assert!((recorded - window).abs() < 1e-6 && (recorded_max - all).abs() < 1e-6, "{id}");
+        transient_seen |= all > window * 1.05;
+    }
+    // The paper's case does have a start-up transient above its steady peaks (L4: 21.7 kN in
+    // the first 115 s against 21.0 after); otherwise this test would not tell the two apart.
+    assert!(transient_seen);
+}
+
+#[test]
+fn a_run_shorter_than_the_settling_time_says_its_peaks_include_the_start_up() {
+    let out = lashsim().args(["simulate", "--duration", "45"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("window    statistics from 0.0 s to 45.0 s (whole run, start-up included"), "{text}");
+    assert!(text.contains("warning   the peaks below include the start-up transient"), "{text}");
+}
+
+#[test]
+fn a_window_set_by_hand_is_used_and_checked() {
+    let built = paper(&["output.statistics_from_s=200"]);
+    assert_eq!(built.statistics.from_s, 200.0);
+    assert!(!built.statistics.includes_start_up);
+    let early = paper(&["output.statistics_from_s=30"]);
+    assert!(early.statistics.includes_start_up, "{:?}", early.statistics);
+    for (value, reason) in [("300", "leaves no time for statistics"), ("-1", "must be 0 s or more"), ("nan", "")] {
+        let out = lashsim().args(["simulate", "--set", &format!("output.statistics_from_s={value}")]).output().unwrap();
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("output.statistics_from_s") && err.contains(reason), "{value}: {err}");
+    }
+}
+
+/// Once the window starts, the roll is the steady-state response of a linear oscillator:
+/// with the quadratic damping off, its amplitude is |H(ω_e)|·φ_eq with
+/// `H = ω_n²/(ω_n² − ω_e² + 2iζω_nω_e)` written out here (the closed-form steady solution),
+/// within the 5 % the three decay times leave of the transient; before it, the roll differs.
+#[test]
+fn inside_the_window_the_roll_is_the_closed_form_steady_response() {
+    let built = paper(&["ship.motions.roll.quadratic_damping=0"]);
+    let lashsim_seakeeping::MotionSource::Waves(w) = &built.motion else { panic!("waves") };
+    let lashsim_seakeeping::Response::Model(m) = &w.response else { panic!("model") };
+    let c = &w.components[0];
+    let phi_eq = m.excitation(c, w.heading, w.gravity).roll.abs();
+    let we = lashsim_seakeeping::encounter_frequency(c.omega, w.speed, w.heading, w.gravity).abs();
+    let (zeta, td) = (0.05f64, 10.0f64);
+    let wn = std::f64::consts::TAU / td / (1.0 - zeta * zeta).sqrt();
+    let h = wn * wn / ((wn * wn - we * we).powi(2) + (2.0 * zeta * wn * we).powi(2)).sqrt();
+    let steady = h * phi_eq;
+    let mut g = built.motion.generator(built.step).unwrap();
+    let (mut before, mut inside) = (0.0f64, 0.0f64);
+    for k in 0..=built.steps {
+        let s = g.sample(k).unwrap();
+        let roll = s.disp[lashsim_seakeeping::dof::ROLL].abs();
+        if s.t >= built.statistics.from_s { inside = inside.max(roll) } else { before = before.max(roll) }
+    }
+    assert!((inside / steady - 1.0).abs() < 0.05, "window {inside} rad, closed form {steady} rad");
+    assert!((before / steady - 1.0).abs() > 0.05, "start-up {before} rad, closed form {steady} rad");
+}
