@@ -493,6 +493,8 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
     let csv_dir = tmp("pipes-csv");
     let plot_dir = tmp("pipes-plot");
     let sweep_dir = tmp("pipes-sweep");
+    let scratch = tmp("pipes-cwd");
+    std::fs::create_dir_all(&scratch).unwrap();
     let commands: Vec<Vec<String>> = vec![
         vec!["scenario".into()],
         vec!["simulate".into(), "--duration".into(), "1".into()],
@@ -524,7 +526,10 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
                 "full" => Stdio::from(std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap()),
                 _ => Stdio::piped(),
             };
-            let mut child = lashsim().args(c).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
+            // In a scratch directory: `motion --csv -` writes a file named `-`, which must not
+            // land in the checkout (it once did, and was committed).
+            let mut child =
+                lashsim().args(c).current_dir(&scratch).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
             // The reader of the pipe goes away before the command writes anything.
             drop(child.stdout.take());
             let o = child.wait_with_output().unwrap();
