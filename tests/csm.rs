@@ -224,32 +224,47 @@ fn bad_input_is_refused_with_field_and_reason() {
 
 #[test]
 fn arguments_outside_the_tables_are_errors_unless_extrapolation_is_asked_for() {
-    let u = edited("speed_kn = 17.0", "speed_kn = 26.0").unwrap();
+    let u = edited("speed_kn = 17.0", "speed_kn = 32.0").unwrap();
     match check(&u, Method::Advanced) {
         Err(CsmError::OutOfTable { field, table, range, .. }) => {
             assert_eq!(field, "ship.speed_kn");
             assert!(table.contains("Table 7"));
-            assert_eq!(range, (9.0, 24.0));
+            assert_eq!(range, (9.0, 30.0));
         }
         other => panic!("{other:?}"),
     }
     let msg = check(&u, Method::Advanced).unwrap_err().to_string();
-    assert!(msg.contains("Table 7") && msg.contains("9 to 24") && msg.contains("extrapolate"), "{msg}");
+    assert!(msg.contains("Table 7") && msg.contains("9 to 30") && msg.contains("extrapolate"), "{msg}");
     let u = edited("length_bp_m = 150.0", "length_bp_m = 240.0").unwrap();
     assert!(check(&u, Method::Advanced).unwrap_err().to_string().contains("ship.length_bp_m"));
     let u = edited("gm_m = 2.0", "gm_m = 4.0").unwrap(); // B/GM 5.25 < 7
     assert!(check(&u, Method::Advanced).unwrap_err().to_string().contains("Table 8"));
-    // With extrapolation: Table 7 continued linearly beyond 24 kn.
-    let u = edited("extrapolate = false", "extrapolate = true").and_then(|_| {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
-        parse_cargo_unit(
-            &text.replace("extrapolate = false", "extrapolate = true").replace("speed_kn = 17.0", "speed_kn = 27.0"),
+    // With extrapolation: Table 7 continued linearly beyond 30 kn.
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+    let r = check(
+        &parse_cargo_unit(
+            &text.replace("extrapolate = false", "extrapolate = true").replace("speed_kn = 17.0", "speed_kn = 33.0"),
         )
-    });
-    let r = check(&u.unwrap(), Method::Advanced).unwrap();
-    // At 150 m: 24 kn gives (1.07 + 0.98)/2 = 1.025, 21 kn (0.98 + 0.90)/2 = 0.94; at 27 kn
-    // 1.025 + (1.025 − 0.94) = 1.11.
-    close(r.loads.length_speed_factor.unwrap(), 1.11, "extrapolated Table 7");
+        .unwrap(),
+        Method::Advanced,
+    )
+    .unwrap();
+    // At 150 m: 30 kn gives (1.25 + 1.14)/2 = 1.195, 27 kn (1.16 + 1.06)/2 = 1.11; at 33 kn
+    // 1.195 + (1.195 − 1.11) = 1.28.
+    close(r.loads.length_speed_factor.unwrap(), 1.28, "extrapolated Table 7");
+}
+
+/// Issue 14: Table 7 as the paper prints it has rows for 27 and 30 kn, which lashsim left out
+/// (it refused a 27 kn ship). Read by hand from the paper's Table 7 at 150 m, between the
+/// 140 and 160 m columns: 27 kn (1.16 + 1.06)/2 = 1.11, 30 kn (1.25 + 1.14)/2 = 1.195; and
+/// 28.5 kn halfway between, 1.1525.
+#[test]
+fn table_7_has_the_papers_27_and_30_knot_rows() {
+    for (speed, want) in [("27.0", 1.11), ("30.0", 1.195), ("28.5", 1.1525)] {
+        let u = edited("speed_kn = 17.0", &format!("speed_kn = {speed}")).unwrap();
+        let r = check(&u, Method::Advanced).unwrap();
+        close(r.loads.length_speed_factor.unwrap(), want, &format!("Table 7 at {speed} kn"));
+    }
 }
 
 /// Issue 14: wind and sea sloshing follow the deck. The paper's trailer stands on the main

@@ -61,19 +61,22 @@ pub const A_X: [f64; 4] = [3.8, 2.9, 2.0, 1.5];
 /// Table 6: basic vertical acceleration a_z (m/s²) by x/L, every level.
 pub const A_Z: [f64; 11] = [7.6, 7.6, 6.2, 5.0, 4.3, 4.3, 5.0, 6.2, 7.6, 9.2, 9.2];
 
-/// Table 7's rows: service speed, kn.
-pub const SPEEDS_KN: [f64; 6] = [9.0, 12.0, 15.0, 18.0, 21.0, 24.0];
+/// Table 7's rows: service speed, kn (9 to 30 kn, as the paper prints the table; before issue
+/// 14 lashsim stopped at 24 kn and refused 27 and 30).
+pub const SPEEDS_KN: [f64; 8] = [9.0, 12.0, 15.0, 18.0, 21.0, 24.0, 27.0, 30.0];
 /// Table 7's columns: length between perpendiculars, m.
 pub const LENGTHS_M: [f64; 11] = [50.0, 60.0, 70.0, 80.0, 90.0, 100.0, 120.0, 140.0, 160.0, 180.0, 200.0];
 /// Table 7: correction factor for length and speed. Rows are speeds and columns lengths
 /// (the paper's labels are swapped).
-pub const LENGTH_SPEED: [[f64; 11]; 6] = [
+pub const LENGTH_SPEED: [[f64; 11]; 8] = [
     [1.20, 1.09, 1.00, 0.92, 0.85, 0.79, 0.70, 0.63, 0.57, 0.53, 0.49],
     [1.34, 1.22, 1.12, 1.03, 0.95, 0.90, 0.79, 0.72, 0.65, 0.60, 0.56],
     [1.49, 1.36, 1.24, 1.15, 1.07, 1.00, 0.89, 0.80, 0.73, 0.68, 0.63],
     [1.64, 1.49, 1.37, 1.27, 1.18, 1.10, 0.98, 0.89, 0.82, 0.76, 0.71],
     [1.78, 1.62, 1.49, 1.38, 1.29, 1.21, 1.08, 0.98, 0.90, 0.83, 0.78],
     [1.93, 1.76, 1.62, 1.50, 1.40, 1.31, 1.17, 1.07, 0.98, 0.91, 0.85],
+    [2.08, 1.90, 1.75, 1.62, 1.51, 1.41, 1.27, 1.16, 1.06, 0.99, 0.92],
+    [2.23, 2.04, 1.88, 1.74, 1.62, 1.51, 1.37, 1.25, 1.14, 1.07, 0.99],
 ];
 
 /// Table 8's columns: B/GM (13 stands for "13 or above").
