@@ -50,12 +50,31 @@ fn sweep(file: &str) -> Vec<Value> {
     rows
 }
 
-fn axis(r: &Value) -> f64 {
-    r["case"]["axes"][0]["number"].as_f64().unwrap()
+/// The value of a numeric axis (its field's last part, e.g. `period_s`) in a case.
+fn axis(r: &Value, name: &str) -> f64 {
+    r["case"]["axes"].as_array().unwrap().iter().find(|a| a["axis"].as_str().unwrap().ends_with(name)).unwrap()
+        ["number"]
+        .as_f64()
+        .unwrap()
 }
 
+/// The label of an axis in a case.
+fn label<'a>(r: &'a Value, name: &str) -> &'a str {
+    r["case"]["axes"].as_array().unwrap().iter().find(|a| a["axis"] == name).unwrap()["label"].as_str().unwrap()
+}
+
+/// The peak tension of a lashing in the statistics window, kN.
 fn peak(r: &Value, id: &str) -> f64 {
-    r["lashings"].as_array().unwrap().iter().find(|l| l["id"] == id).unwrap()["peak_kn"].as_f64().unwrap()
+    lashing(r, id)["peak_kn"].as_f64().unwrap()
+}
+
+/// The mean tension of a lashing in the statistics window, kN.
+fn mean(r: &Value, id: &str) -> f64 {
+    lashing(r, id)["mean_kn"].as_f64().unwrap()
+}
+
+fn lashing<'a>(r: &'a Value, id: &str) -> &'a Value {
+    r["lashings"].as_array().unwrap().iter().find(|l| l["id"] == id).unwrap()
 }
 
 /// The largest lashing load of a case.
@@ -63,58 +82,158 @@ fn load(r: &Value) -> f64 {
     r["lashings"].as_array().unwrap().iter().map(|l| l["peak_kn"].as_f64().unwrap()).fold(0.0, f64::max)
 }
 
+/// The study's cases in one reading: "roll+pitch" (the paper's) or "all" (lashsim's default).
+fn reading<'a>(rows: &'a [Value], drive: &str) -> Vec<&'a Value> {
+    rows.iter().filter(|r| label(r, "drive") == drive).collect()
+}
+
+/// Finding 1 (the paper's Figure 20 plots right lashing 1): in beam seas R1 grows with the
+/// wave period up to the roll resonance period, 10 s, and falls after it, over the study's
+/// whole range 6–16 s in the paper's reading, and from 7 s with all six motions. The largest lashing's curve is printed beside it; with
+/// all six motions it is not the paper's shape (sway loads it in short waves, docs/validation.md).
 #[test]
 fn study_b_peaks_at_the_roll_resonance_period() {
     let _g = serial();
     let rows = sweep("beam-period.toml");
-    assert_eq!(rows.len(), 21);
-    let (t, l) = rows.iter().map(|r| (axis(r), load(r))).fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-    for r in &rows {
-        println!("T = {:5.1} s  largest peak {:6.2} kN", axis(r), load(r));
+    assert_eq!(rows.len(), 42);
+    for drive in ["roll+pitch", "all"] {
+        let cases = reading(&rows, drive);
+        for r in &cases {
+            println!(
+                "{drive:<10} T = {:5.1} s  R1 {:6.2} kN  largest {:6.2} kN",
+                axis(r, "period_s"),
+                peak(r, "R1"),
+                load(r)
+            );
+        }
+        let (t, _) = cases
+            .iter()
+            .map(|r| (axis(r, "period_s"), peak(r, "R1")))
+            .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        assert!((t - 10.0).abs() <= 0.5 + 1e-9, "{drive}: R1 peaks at {t} s");
+        let r1: Vec<(f64, f64)> = cases.iter().map(|r| (axis(r, "period_s"), peak(r, "R1"))).collect();
+        for w in r1.windows(2) {
+            let ((t0, p0), (t1, p1)) = (w[0], w[1]);
+            // With all six motions the sway of the shortest, steepest waves (H/λ = 1/12 at 6 s)
+            // gives R1 a shoulder below 7 s; from 7 s it grows to the resonance.
+            let from = if drive == "all" { 7.0 } else { 0.0 };
+            if t1 <= t && t0 >= from {
+                assert!(p1 > p0, "{drive}: R1 must grow towards resonance: {t0} s {p0} kN, {t1} s {p1} kN");
+            } else if t0 >= t {
+                assert!(p1 < p0, "{drive}: R1 must fall after resonance: {t0} s {p0} kN, {t1} s {p1} kN");
+            }
+        }
     }
-    // The ship's roll period is 10 s (Table 1's decay test); in beam seas encounter = wave period.
-    println!("largest load {l:.2} kN at T = {t} s; the roll resonance is at 10 s");
-    assert!((t - 10.0).abs() <= 0.5 + 1e-9, "peak at {t} s");
-    // Growing up to resonance and falling after it.
-    let at = |p: f64| rows.iter().find(|r| (axis(r) - p).abs() < 1e-9).map(load).unwrap();
-    assert!(at(7.0) < at(9.0) && at(9.0) < at(10.0), "grows towards resonance");
-    assert!(at(10.0) > at(12.0) && at(12.0) > at(14.0) && at(14.0) > at(16.0), "falls after it");
+    // In the paper's reading the largest lashing has the same shape; with sway the largest load
+    // in a 14 s beam sea is a third lower (the ship moves with the water, docs/validation.md).
+    let at = |drive: &str, t: f64| {
+        reading(&rows, drive).into_iter().find(|r| (axis(r, "period_s") - t).abs() < 1e-9).map(load).unwrap()
+    };
+    assert!(at("all", 14.0) < 0.8 * at("roll+pitch", 14.0), "{} vs {}", at("all", 14.0), at("roll+pitch", 14.0));
 }
 
+/// Finding 2: beam seas give the largest lashing loads, at the paper's 24 kn and at 0 kn, in
+/// both readings. At 24 kn most headings are detuned by the speed (a 10 s wave at 135° is met
+/// every 6.4 s, not at the roll's 10 s); at 0 kn every heading meets the wave at 10 s.
 #[test]
 fn study_a_is_largest_in_beam_seas() {
     let _g = serial();
     let rows = sweep("heading.toml");
-    assert_eq!(rows.len(), 7);
-    for r in &rows {
-        println!("heading {:5.1} deg  largest peak {:6.2} kN", axis(r), load(r));
+    assert_eq!(rows.len(), 28);
+    for drive in ["roll+pitch", "all"] {
+        for speed in [0.0, 24.0] {
+            let cases: Vec<&Value> =
+                reading(&rows, drive).into_iter().filter(|r| axis(r, "speed_kn") == speed).collect();
+            assert_eq!(cases.len(), 7);
+            for r in &cases {
+                println!(
+                    "{drive:<10} {speed:4} kn  heading {:5.1}°  largest {:6.2} kN",
+                    axis(r, "heading_deg"),
+                    load(r)
+                );
+            }
+            let (h, _) = cases
+                .iter()
+                .map(|r| (axis(r, "heading_deg"), load(r)))
+                .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+            assert_eq!(h, 90.0, "{drive}, {speed} kn: beam seas give the largest load");
+        }
     }
-    let (h, _) = rows.iter().map(|r| (axis(r), load(r))).fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-    assert_eq!(h, 90.0, "beam seas give the largest load");
+    let te = lashsim_seakeeping::encounter_frequency(
+        std::f64::consts::TAU / 10.0,
+        24.0 * lashsim_seakeeping::KNOT,
+        135f64.to_radians(),
+        9.81,
+    );
+    assert!((std::f64::consts::TAU / te - 6.4).abs() < 0.05, "{}", std::f64::consts::TAU / te);
 }
 
+/// Finding 3 (the paper's Figure 22 plots the mean of lashing 4, left and right): the mean
+/// load of lashing 4 grows as the trailer moves away from the centres of roll and pitch,
+/// positions 1 < 2 < 3 < 4, in both readings: on the left (the waves come from port) and for
+/// left and right together. The peaks grow on the left too. Alone, the right lashing 4 dips at
+/// position 3, the trailer having moved 8.5 m to port (docs/validation.md).
+///
+/// Finding 5: the lashings of one side do not share the load equally, unlike the
+/// prescriptive check's assumption.
 #[test]
 fn study_c_grows_from_position_1_to_4_and_the_findings_on_sides_hold() {
     let _g = serial();
     let rows = sweep("positions.toml");
-    assert_eq!(rows.len(), 4);
-    // The paper's Figure 22 shows lashing 4, left and right.
-    for id in ["L4", "R4"] {
-        let p: Vec<f64> = rows.iter().map(|r| peak(r, id)).collect();
-        println!("{id} peak at positions 1-4: {p:.2?} kN");
-        assert!(p.windows(2).all(|w| w[1] > w[0]), "{id}: {p:?}");
-    }
-    // Finding 4: lashing 1 left and right differ, the waves coming from port. Finding 5: the
-    // lashings of one side do not share the load equally, unlike the prescriptive check.
-    for r in &rows {
-        let (l1, r1) = (peak(r, "L1"), peak(r, "R1"));
-        assert!((l1 - r1).abs() > 0.1 * l1.max(r1), "L1 {l1} against R1 {r1}");
-        for side in ["L", "R"] {
-            let p: Vec<f64> = (1..=4).map(|i| peak(r, &format!("{side}{i}"))).collect();
-            let (lo, hi) = (p.iter().copied().fold(f64::MAX, f64::min), p.iter().copied().fold(0.0, f64::max));
-            assert!(hi > 1.5 * lo, "{side} lashings: {p:?}");
+    assert_eq!(rows.len(), 8);
+    for drive in ["roll+pitch", "all"] {
+        let cases = reading(&rows, drive);
+        let series = |f: &dyn Fn(&Value) -> f64| cases.iter().map(|r| f(r)).collect::<Vec<f64>>();
+        let grows = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
+        let l4_mean = series(&|r| mean(r, "L4"));
+        let both_mean = series(&|r| mean(r, "L4") + mean(r, "R4"));
+        let l4_peak = series(&|r| peak(r, "L4"));
+        println!(
+            "{drive}: L4 mean {l4_mean:.2?}, L4+R4 mean {both_mean:.2?}, L4 peak {l4_peak:.2?}, R4 mean {:.2?} kN",
+            series(&|r| mean(r, "R4"))
+        );
+        assert!(grows(&l4_mean) && grows(&both_mean) && grows(&l4_peak), "{drive}");
+        for r in &cases {
+            for side in ["L", "R"] {
+                let p: Vec<f64> = (1..=4).map(|i| peak(r, &format!("{side}{i}"))).collect();
+                let (lo, hi) = (p.iter().copied().fold(f64::MAX, f64::min), p.iter().copied().fold(0.0, f64::max));
+                assert!(hi > 1.5 * lo, "{drive}: {side} lashings: {p:?}");
+            }
         }
     }
+}
+
+/// Finding 4 (left and right lashing 1 differ because the waves come from port): in beam seas
+/// it comes from heave alone. Driven by roll and pitch, or by every motion but heave, the
+/// trailer on the centreline loads its left and right lashings alike, to 0.1 %; with heave
+/// they differ by more than 20 %.
+#[test]
+fn finding_4_in_beam_seas_comes_from_heave() {
+    let json = tmp("finding-4.json");
+    let peaks = |drive: &str| -> (f64, f64) {
+        let _ = std::fs::remove_file(&json);
+        let out = lashsim()
+            .args(["simulate", "--set", "motion.regular-wave.heading_deg=90"])
+            .args(["--set", "motion.regular-wave.period_s=10", "--set", &format!("ship.drive={drive}")])
+            .arg("--summary-json")
+            .arg(&json)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let p = |id: &str| {
+            v["lashings"].as_array().unwrap().iter().find(|l| l["id"] == id).unwrap()["tension_kn"]["peak"]
+                .as_f64()
+                .unwrap()
+        };
+        (p("L1"), p("R1"))
+    };
+    for drive in [r#"["roll","pitch"]"#, r#"["surge","sway","roll","pitch","yaw"]"#] {
+        let (l, r) = peaks(drive);
+        assert!((l - r).abs() <= 1e-3 * l.max(r), "{drive}: L1 {l} R1 {r}");
+    }
+    let (l, r) = peaks(r#"["surge","sway","heave","roll","pitch","yaw"]"#);
+    assert!((l - r).abs() > 0.2 * l.max(r), "with heave: L1 {l} R1 {r}");
 }
 
 #[test]
@@ -153,10 +272,10 @@ fn each_case_carries_the_lashsim_csm_result_for_that_case() {
             );
         }
         assert_eq!(r["csm"]["pass"].as_bool().unwrap(), pass, "case {id}");
-        verdicts.insert(
-            r["case"]["axes"][0]["label"].as_str().unwrap().to_string(),
-            r["csm"]["worst_margin"].as_f64().unwrap(),
-        );
+        // The check does not depend on which motions drive the trailer: one verdict a position.
+        let position = label(r, "position").to_string();
+        let margin = r["csm"]["worst_margin"].as_f64().unwrap();
+        assert!(verdicts.insert(position, margin).is_none_or(|m| m == margin), "case {id}");
     }
     println!("CSM worst margin by position: {verdicts:?}");
     // The check depends on the stowage: positions 2 and 3 share a row of Table 6 and 0.9 L.

@@ -153,6 +153,7 @@ impl Scenario {
             period: c.period_s,
             damping_ratio: c.damping_ratio,
             quadratic: c.quadratic_damping,
+            added_mass_fraction: c.added_mass_fraction,
         };
         let m = &self.ship.motions;
         ShipResponseModel {

@@ -39,6 +39,7 @@ impl Scenario {
             weather_exposed: None,
             paper_angles_deg: None,
             extrapolate: false,
+            service_speed_kn: None,
         });
         let t = &self.trailer;
         let mass_t: f64 = t.sections.iter().map(|s| s.mass_t).sum();
@@ -131,7 +132,7 @@ impl Scenario {
                 length_m: self.ship.length_bp_m,
                 breadth_m: self.ship.breadth_m,
                 gm_m: self.ship.gm_m,
-                speed_kn: self.ship.speed_kn,
+                speed_kn: csm.service_speed_kn.unwrap_or(self.ship.speed_kn),
             },
             stowage: Stowage { level, x_over_l: self.placement.x_over_l, weather_exposed },
             cargo: Cargo {

@@ -61,6 +61,11 @@ pub struct Csm {
     /// Allow extrapolation beyond Tables 7 and 8.
     #[serde(default)]
     pub extrapolate: bool,
+    /// The service speed Table 7 is read at, kn (default: `ship.speed_kn`). The Code's
+    /// accelerations are for the ship at its service speed (Annex 13, Table 7); a study that
+    /// runs the ship slower through the waves still checks the arrangement at it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub service_speed_kn: Option<f64>,
 }
 
 /// Principal particulars of the ship (Table 1) and its decks.
@@ -75,7 +80,8 @@ pub struct Ship {
     pub draught_m: f64,
     /// Depth to the main deck, m.
     pub depth_m: f64,
-    /// Service speed, kn.
+    /// Speed through the waves, kn; also the service speed of the prescriptive check unless
+    /// `csm.service_speed_kn` says otherwise.
     pub speed_kn: f64,
     /// Metacentric height, m.
     pub gm_m: f64,
@@ -416,6 +422,12 @@ pub struct OscillatorConfig {
     /// Quadratic damping coefficient, per rad (roll, pitch) or per m (heave).
     #[serde(default)]
     pub quadratic_damping: f64,
+    /// The added mass (or added inertia) as a fraction of the total, `A/(M + A)`, 0..1: the
+    /// part of the wave's excitation that goes into accelerating the water around the hull
+    /// (`F = C·x_eq + A·ẍ_eq`). 0, the default, is the paper's wave-slope excitation, which
+    /// over-predicts (docs/ship-motion.md compares both with Capytaine).
+    #[serde(default)]
+    pub added_mass_fraction: f64,
 }
 
 /// The ship's built-in roll, pitch and heave response.
@@ -435,9 +447,24 @@ impl Default for ShipMotions {
     /// assumed (docs/ship-motion.md).
     fn default() -> Self {
         Self {
-            roll: OscillatorConfig { period_s: 10.0, damping_ratio: 0.05, quadratic_damping: 0.5 },
-            pitch: OscillatorConfig { period_s: 8.5, damping_ratio: 0.3, quadratic_damping: 0.0 },
-            heave: OscillatorConfig { period_s: 5.5, damping_ratio: 0.3, quadratic_damping: 0.0 },
+            roll: OscillatorConfig {
+                period_s: 10.0,
+                damping_ratio: 0.05,
+                quadratic_damping: 0.5,
+                added_mass_fraction: 0.0,
+            },
+            pitch: OscillatorConfig {
+                period_s: 8.5,
+                damping_ratio: 0.3,
+                quadratic_damping: 0.0,
+                added_mass_fraction: 0.0,
+            },
+            heave: OscillatorConfig {
+                period_s: 5.5,
+                damping_ratio: 0.3,
+                quadratic_damping: 0.0,
+                added_mass_fraction: 0.0,
+            },
         }
     }
 }

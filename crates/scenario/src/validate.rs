@@ -293,6 +293,10 @@ pub(crate) fn check(s: &Scenario) -> Check {
             return fail(f("damping_ratio"), "must be below 1 (an oscillator, not overdamped)");
         }
         non_negative(&f("quadratic_damping"), o.quadratic_damping)?;
+        non_negative(&f("added_mass_fraction"), o.added_mass_fraction)?;
+        if o.added_mass_fraction >= 1.0 {
+            return fail(f("added_mass_fraction"), "must be below 1: A/(M + A) of a body that has mass");
+        }
     }
     let rao = |path: &str, r: &Option<RaoFile>| -> Check {
         if let Some(r) = r {

@@ -72,11 +72,21 @@ impl Phasors {
     }
 }
 
+/// The excitation at one instant: heave, roll, pitch equilibria and their second derivatives.
+struct Forcing {
+    x: [f64; 3],
+    a: [f64; 3],
+    elevation: f64,
+}
+
 #[derive(Clone, Debug)]
 struct Ode {
     model: ShipResponseModel,
     exc: Vec<Excitation>,
     amplitude: Vec<f64>,
+    /// Per component, the factor on the water's displacement for surge, sway and yaw: see
+    /// [`follow_factor`].
+    follow: Vec<f64>,
     phasors: Phasors,
     /// roll, roll rate, pitch, pitch rate, heave, heave rate.
     x: [f64; 6],
@@ -85,27 +95,55 @@ struct Ode {
 }
 
 impl Ode {
-    /// Equilibrium excitation (heave, roll, pitch) and elevation at the phasors' current time.
-    fn forcing(&self, t: f64) -> ([f64; 3], f64) {
-        let (mut h, mut r, mut p, mut e) = (0.0, 0.0, 0.0, 0.0);
-        for ((z, x), a) in self.phasors.z.iter().zip(&self.exc).zip(&self.amplitude) {
-            h += x.heave * z.re;
-            r += x.roll * z.im;
-            p += x.pitch * z.im;
+    /// Equilibrium excitation (heave, roll, pitch) with its second time derivatives, and the
+    /// elevation, at the phasors' current time.
+    fn forcing(&self, t: f64) -> Forcing {
+        // Per mode: Σ, dΣ/dt, d²Σ/dt² of A·cos ψ (heave) or A·sin ψ (roll, pitch).
+        let mut sum = [[0.0f64; 3]; 3];
+        let mut e = 0.0;
+        for (((z, x), a), w) in self.phasors.z.iter().zip(&self.exc).zip(&self.amplitude).zip(&self.phasors.omega_e) {
+            sum[0][0] += x.heave * z.re;
+            sum[0][1] -= x.heave * w * z.im;
+            sum[0][2] -= x.heave * w * w * z.re;
+            for (acc, amp) in sum.iter_mut().skip(1).zip([x.roll, x.pitch]) {
+                acc[0] += amp * z.im;
+                acc[1] += amp * w * z.re;
+                acc[2] -= amp * w * w * z.im;
+            }
             e += a * z.re;
         }
-        let s = self.ramp.eval(t).0;
-        ([h * s, r * s, p * s], e * s)
+        let (s, ds, dds) = self.ramp.eval(t);
+        Forcing { x: sum.map(|m| m[0] * s), a: sum.map(|m| dds * m[0] + 2.0 * ds * m[1] + s * m[2]), elevation: e * s }
     }
-    fn deriv(&self, x: &[f64; 6], f: &[f64; 3]) -> [f64; 6] {
+    /// Surge, sway and yaw at the phasors' current time `t`, each `(x, ẋ, ẍ)`: the ship follows
+    /// the averaged water-particle displacement (no oscillator), ramped like the excitation.
+    fn followed(&self, t: f64) -> [(f64, f64, f64); 3] {
+        // Per mode: Σ, dΣ/dt, d²Σ/dt² of A·sin ψ (surge, sway) or A·cos ψ (yaw).
+        let mut sum = [[0.0f64; 3]; 3];
+        let omegas = &self.phasors.omega_e;
+        for (((z, x), w), f) in self.phasors.z.iter().zip(&self.exc).zip(omegas).zip(&self.follow) {
+            for (acc, amp) in sum.iter_mut().take(2).zip([x.surge * f, x.sway * f]) {
+                acc[0] += amp * z.im;
+                acc[1] += amp * w * z.re;
+                acc[2] -= amp * w * w * z.im;
+            }
+            let yaw = x.yaw * f;
+            sum[2][0] += yaw * z.re;
+            sum[2][1] -= yaw * w * z.im;
+            sum[2][2] -= yaw * w * w * z.re;
+        }
+        let (r, dr, ddr) = self.ramp.eval(t);
+        sum.map(|[x, v, a]| (r * x, dr * x + r * v, ddr * x + 2.0 * dr * v + r * a))
+    }
+    fn deriv(&self, x: &[f64; 6], f: &Forcing) -> [f64; 6] {
         let m = &self.model;
         [
             x[1],
-            m.roll.acceleration(x[0], x[1], f[1]),
+            m.roll.acceleration(x[0], x[1], f.x[1], f.a[1]),
             x[3],
-            m.pitch.acceleration(x[2], x[3], f[2]),
+            m.pitch.acceleration(x[2], x[3], f.x[2], f.a[2]),
             x[5],
-            m.heave.acceleration(x[4], x[5], f[0]),
+            m.heave.acceleration(x[4], x[5], f.x[0], f.a[0]),
         ]
     }
 }
@@ -157,6 +195,12 @@ impl MotionGenerator {
                             model: *m,
                             exc: w.components.iter().map(|c| m.excitation(c, w.heading, w.gravity)).collect(),
                             amplitude: w.components.iter().map(|c| c.amplitude).collect(),
+                            follow: w
+                                .components
+                                .iter()
+                                .zip(&omega_e)
+                                .map(|(c, we)| follow_factor(c.omega, *we))
+                                .collect(),
                             phasors: Phasors::new(omega_e, phase, delta),
                             x: [0.0; 6],
                             substeps,
@@ -166,9 +210,22 @@ impl MotionGenerator {
                     Response::Rao(table) => {
                         let mut amp = Vec::with_capacity(w.components.len());
                         for (c, we) in w.components.iter().zip(&omega_e) {
-                            let rao = table.at(we.abs().max(1e-9), w.heading).map_err(MotionError::Rao)?;
-                            // A component met from behind (ω_e < 0) turns the other way.
-                            amp.push(rao.map(|x| if *we < 0.0 { x.conj() * c.amplitude } else { x * c.amplitude }));
+                            // A WAMIT table is tabulated by wave frequency at zero speed: read it
+                            // at the wave's own frequency (its length, hence its steepness, are
+                            // what the table's wave had), and run time at the encounter
+                            // frequency. The approximation: the hull's dynamics at speed are
+                            // taken as they are at zero speed (docs/ship-motion.md).
+                            let rao = table.at(c.omega, w.heading).map_err(MotionError::Rao)?;
+                            // A component met from behind (ω_e < 0) turns the other way. Surge,
+                            // sway and yaw, which nothing restores, answer the table's force met
+                            // at ω_e: their zero-speed RAO times (ω/ω_e)², as in the built-in model.
+                            let follow = follow_factor(c.omega, *we);
+                            let mut modes =
+                                rao.map(|x| if *we < 0.0 { x.conj() * c.amplitude } else { x * c.amplitude });
+                            for m in [dof::SURGE, dof::SWAY, dof::YAW] {
+                                modes[m] *= follow;
+                            }
+                            amp.push(modes);
                         }
                         Kind::Rao(Box::new(RaoSum {
                             amp,
@@ -186,6 +243,7 @@ impl MotionGenerator {
                     model: d.model,
                     exc: Vec::new(),
                     amplitude: Vec::new(),
+                    follow: Vec::new(),
                     phasors: Phasors::new(Vec::new(), Vec::new(), step / substeps as f64 / 2.0),
                     x: [d.roll, 0.0, d.pitch, 0.0, d.heave, 0.0],
                     substeps,
@@ -224,11 +282,11 @@ impl MotionGenerator {
                         let h = self.step / ode.substeps as f64;
                         for s in 0..ode.substeps {
                             let ts = t0 + s as f64 * h;
-                            let (f0, _) = ode.forcing(ts);
+                            let f0 = ode.forcing(ts);
                             ode.phasors.advance();
-                            let (fm, _) = ode.forcing(ts + h / 2.0);
+                            let fm = ode.forcing(ts + h / 2.0);
                             ode.phasors.advance();
-                            let (f1, _) = ode.forcing(ts + h);
+                            let f1 = ode.forcing(ts + h);
                             let x = ode.x;
                             let k1 = ode.deriv(&x, &f0);
                             let x2 = std::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
@@ -243,13 +301,18 @@ impl MotionGenerator {
                     }
                     self.next += 1;
                 }
-                let (f, elevation) = ode.forcing(t);
+                let f = ode.forcing(t);
                 let d = ode.deriv(&ode.x, &f);
                 let mut m = ShipMotion::still(t);
-                m.wave_elevation = elevation;
+                m.wave_elevation = f.elevation;
                 for (i, (x, v, a)) in [(dof::ROLL, 0), (dof::PITCH, 2), (dof::HEAVE, 4)]
                     .map(|(i, j)| (i, (ode.x[j], ode.x[j + 1], d[j + 1])))
                 {
+                    m.disp[i] = x;
+                    m.vel[i] = v;
+                    m.acc[i] = a;
+                }
+                for (i, (x, v, a)) in [dof::SURGE, dof::SWAY, dof::YAW].into_iter().zip(ode.followed(t)) {
                     m.disp[i] = x;
                     m.vel[i] = v;
                     m.acc[i] = a;
@@ -288,6 +351,21 @@ impl MotionGenerator {
             }
         }
     }
+}
+
+/// The factor on the water's displacement with which the ship surges, sways and yaws, for a
+/// component of wave frequency ω met at ω_e: `(ω/ω_e)²`, at most 25.
+///
+/// What moves a body with no restoring force is the force of the water's acceleration,
+/// `(M + A)·ω²·ξ` (Froude–Krylov and the added mass, in waves long against the body), and the
+/// ship meets that force at ω_e: its acceleration is the water's, `ω²·ξ`, and its displacement
+/// `ω²·ξ/ω_e²`. At zero speed that is the water's own displacement. Overtaken by following
+/// waves (|ω_e| → 0) a body without surge damping would drift without bound; the factor stops
+/// at 25 (|ω_e| = ω/5, encounter periods five times the wave's), where the ship's own
+/// resistance, which the model leaves out, would long have taken over.
+pub fn follow_factor(omega: f64, omega_e: f64) -> f64 {
+    let r = omega / omega_e.abs().max(1e-12);
+    (r * r).min(25.0)
 }
 
 /// RK4 substeps per exchange step: at least 60 per shortest period in play.

@@ -24,7 +24,7 @@ pub mod response;
 mod sources;
 pub mod waves;
 
-pub use generator::{MotionError, MotionGenerator};
+pub use generator::{MotionError, MotionGenerator, follow_factor};
 pub use kinematics::{DeckPoint, ShipKinematics};
 pub use rao::{RaoError, RaoTable};
 pub use replay::{Replay, ReplayError};

@@ -13,9 +13,9 @@ const G: f64 = 9.81;
 
 fn paper_ship(quadratic_roll: f64) -> ShipResponseModel {
     ShipResponseModel {
-        roll: Oscillator { period: 10.0, damping_ratio: 0.05, quadratic: quadratic_roll },
-        pitch: Oscillator { period: 8.5, damping_ratio: 0.3, quadratic: 0.0 },
-        heave: Oscillator { period: 5.5, damping_ratio: 0.3, quadratic: 0.0 },
+        roll: Oscillator { period: 10.0, damping_ratio: 0.05, quadratic: quadratic_roll, added_mass_fraction: 0.0 },
+        pitch: Oscillator { period: 8.5, damping_ratio: 0.3, quadratic: 0.0, added_mass_fraction: 0.0 },
+        heave: Oscillator { period: 5.5, damping_ratio: 0.3, quadratic: 0.0, added_mass_fraction: 0.0 },
         length: 111.8,
         breadth: 18.9,
         draught: 4.9,
@@ -77,8 +77,130 @@ fn free_decay_has_the_natural_periods_and_damping() {
     }
 }
 
+/// The wave as a raft the size of the waterplane would see it, by quadrature on a grid: the
+/// least-squares plane through the elevation `ζ = a·e^{−kT/2}·cos(ψ − k·r)` over
+/// `|x| ≤ L/2, |y| ≤ B/2` (its mean is the heave, its slopes the roll and pitch: on a
+/// symmetric rectangle the three fits decouple into `∫ζ/A`, `∫y·ζ/∫y²`, `∫x·ζ/∫x²`), and the
+/// mean and lever-weighted slope of the horizontal particle displacement
+/// `ξ = a·e^{−kT/2}·sin(ψ − k·r)` along the wave's direction. A second formulation of
+/// [`ShipResponseModel::excitation`]'s closed forms: sums over 400 × 100 points, no sinc.
+/// Returns surge, sway, heave, roll, pitch, yaw at phase ψ.
+fn plane_fit(m: &ShipResponseModel, a: f64, omega: f64, mu: f64, psi: f64) -> [f64; 6] {
+    let k = omega * omega / G;
+    let (kx, ky) = (k * mu.cos(), -k * mu.sin());
+    let amp = a * (-k * m.draught / 2.0).exp();
+    let (nx, ny) = (400, 100);
+    let mut s = [0.0f64; 8]; // Σζ, Σyζ, Σy², Σxζ, Σx², Σξx, Σξy, Σx·ξy
+    for i in 0..nx {
+        let x = ((i as f64 + 0.5) / nx as f64 - 0.5) * m.length;
+        for j in 0..ny {
+            let y = ((j as f64 + 0.5) / ny as f64 - 0.5) * m.breadth;
+            let phase = psi - kx * x - ky * y;
+            let (zeta, xi) = (amp * phase.cos(), amp * phase.sin());
+            let (xi_x, xi_y) = (xi * mu.cos(), -xi * mu.sin());
+            for (acc, v) in s.iter_mut().zip([zeta, y * zeta, y * y, x * zeta, x * x, xi_x, xi_y, x * xi_y]) {
+                *acc += v;
+            }
+        }
+    }
+    let n = (nx * ny) as f64;
+    // Roll lowers starboard (−y) for positive φ: φ = ∂ζ/∂y; pitch lowers the bow: θ = −∂ζ/∂x;
+    // yaw turns the bow to port (+y): ψ = ∂ξ_y/∂x.
+    [s[5] / n, s[6] / n, s[0] / n, s[1] / s[2], -s[3] / s[4], s[7] / s[4]]
+}
+
+/// The built-in excitation is the plane fit of the wave over the waterplane, for every mode,
+/// heading and wavelength from λ/L = 0.5 to 3 (and very long waves): each closed form checked
+/// against the quadrature above, in phase (ψ = 0) and in quadrature (ψ = π/2).
+#[test]
+fn every_mode_sees_the_wave_averaged_over_the_waterplane() {
+    let m = paper_ship(0.0);
+    for lambda_over_l in [0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 50.0] {
+        let k = TAU / (lambda_over_l * m.length);
+        let omega = (k * G).sqrt();
+        for mu_deg in [0.0f64, 30.0, 90.0, 135.0, 180.0, 250.0] {
+            let mu = mu_deg.to_radians();
+            let e = m.excitation(&WaveComponent { amplitude: 1.3, omega, phase: 0.0 }, mu, G);
+            let sin_part = plane_fit(&m, 1.3, omega, mu, PI / 2.0);
+            let cos_part = plane_fit(&m, 1.3, omega, mu, 0.0);
+            // heave and yaw go with cos ψ, the others with sin ψ (and vanish at ψ = 0).
+            let want = [sin_part[0], sin_part[1], cos_part[2], sin_part[3], sin_part[4], cos_part[5]];
+            let got = [e.surge, e.sway, e.heave, e.roll, e.pitch, e.yaw];
+            let scale = [1.3, 1.3, 1.3, 1.3 * k, 1.3 * k, 1.3 * k];
+            for d in 0..6 {
+                let tol = 2e-4 * scale[d];
+                assert!(
+                    (got[d] - want[d]).abs() <= tol,
+                    "λ/L {lambda_over_l}, μ {mu_deg}°, {}: closed form {} vs quadrature {}",
+                    dof::NAMES[d],
+                    got[d],
+                    want[d]
+                );
+                let other = if matches!(d, 2 | 5) { sin_part[d] } else { cos_part[d] };
+                assert!(other.abs() <= tol, "{}: out-of-phase part {other}", dof::NAMES[d]);
+            }
+        }
+    }
+}
+
+/// The paper's case (H 4.725 m, T 13.18 s, 135°): the roll excitation averaged along the
+/// length is 1/1.156 of the unaveraged one (the issue's ×1.15): `G_L = sin b/b` with
+/// `b = k·cos 45°·L/2 = 0.0232·0.707·55.9 = 0.9165`, `sin(0.9165)/0.9165 = 0.8655`, by hand.
+#[test]
+fn the_papers_roll_excitation_is_averaged_along_the_length() {
+    let m = paper_ship(0.0);
+    let omega = TAU / 13.18;
+    let e = m.excitation(&WaveComponent { amplitude: 1.0, omega, phase: 0.0 }, 135f64.to_radians(), G);
+    let short = ShipResponseModel { length: 1e-6, ..m };
+    let e0 = short.excitation(&WaveComponent { amplitude: 1.0, omega, phase: 0.0 }, 135f64.to_radians(), G);
+    assert!((e.roll / e0.roll - 0.8655).abs() < 5e-4, "{}", e.roll / e0.roll);
+}
+
+/// A body that moves with the water feels gravity and the water's acceleration together
+/// normal to the wave surface: in beam seas long against the ship, at zero speed, the lateral
+/// specific force on the deck is `a·ω²·(H − 1)·sin ψ` to first order (gravity tilted by the
+/// roll `H·k·a`, less the sway acceleration `ω²·a` of the water), vanishing as the roll's
+/// transfer function H → 1. So roll and sway must come with opposite signs, and in head seas
+/// pitch and surge likewise. The closed form is written out here; H is the oscillator's.
+#[test]
+fn a_ship_in_long_waves_feels_no_side_force() {
+    let model = paper_ship(0.0);
+    let a = 1.0;
+    for (mu_deg, axis, osc) in [(90.0f64, 1usize, model.roll), (180.0, 0, model.pitch)] {
+        let period = 60.0;
+        let omega = TAU / period;
+        let src = MotionSource::Waves(WaveMotion {
+            components: vec![WaveComponent { amplitude: a, omega, phase: 0.0 }],
+            heading: mu_deg.to_radians(),
+            speed: 0.0,
+            response: Response::Model(model),
+            ramp: Ramp { duration: 60.0 },
+            gravity: G,
+        });
+        let s = series(&src, 0.05, 1500.0);
+        let tail = &s[s.len() - 1200..];
+        let felt = tail
+            .iter()
+            .map(|m| {
+                lashsim_seakeeping::ShipKinematics::from_motion(m, G).specific_force_at(&Vector3::zeros())[axis].abs()
+            })
+            .fold(0.0, f64::max);
+        let wn = TAU / osc.period / (1.0 - osc.damping_ratio.powi(2)).sqrt();
+        let h = nalgebra::Complex::new(wn * wn, 0.0)
+            / nalgebra::Complex::new(wn * wn - omega * omega, 2.0 * osc.damping_ratio * wn * omega);
+        // The averaging over the hull is 1 to 1e-4 at λ = 5.6 km; the depth factor e^{−kT/2} multiplies both.
+        let k = omega * omega / G;
+        let want = a * (-k * model.draught / 2.0).exp() * omega * omega * (h - 1.0).norm();
+        let unbalanced = a * omega * omega;
+        eprintln!("μ {mu_deg}: felt {felt:.3e} m/s², closed form {want:.3e}, gravity tilt alone {unbalanced:.3e}");
+        assert!((felt - want).abs() < 0.05 * want + 1e-6, "μ {mu_deg}: {felt} vs {want}");
+        assert!(felt < 0.1 * unbalanced);
+    }
+}
+
 /// Acceptance 3: in a regular wave the steady roll, pitch and heave amplitudes are the linear
-/// model's transfer function times the Froude–Krylov excitation, computed here in closed form.
+/// model's transfer function (written out here) times the raft's plane fit of the wave (the
+/// quadrature above), and surge, sway and yaw move with the averaged water's acceleration.
 #[test]
 fn regular_wave_steady_state_matches_the_transfer_function() {
     let model = paper_ship(0.0);
@@ -96,26 +218,33 @@ fn regular_wave_steady_state_matches_the_transfer_function() {
     let s = series(&src, 0.01, 600.0);
     let tail = &s[s.len() - 3000..];
     let amp = |d: usize| tail.iter().map(|m| m.disp[d].abs()).fold(0.0, f64::max);
-    // Closed form: k = ω²/g, the encounter frequency, the averaging over B, L and T/2.
-    let k = omega * omega / G;
     let we = omega - omega * omega * u * mu.cos() / G;
-    let (kx, ky) = (k * mu.cos(), -k * mu.sin());
-    let slope = |b: f64| 3.0 * (b.sin() - b * b.cos()) / b.powi(3);
-    let depth = (-k * 4.9 / 2.0).exp();
     let transfer = |o: &Oscillator| {
         let wn = TAU / o.period / (1.0 - o.damping_ratio.powi(2)).sqrt();
         wn * wn / ((wn * wn - we * we).powi(2) + (2.0 * o.damping_ratio * wn * we).powi(2)).sqrt()
     };
-    let roll = a * ky.abs() * slope(ky * 18.9 / 2.0) * depth * transfer(&model.roll);
-    let pitch = a * kx.abs() * slope(kx * 111.8 / 2.0) * depth * transfer(&model.pitch);
-    let b = kx * 111.8 / 2.0;
-    let heave = a * (b.sin() / b).abs() * depth * transfer(&model.heave);
-    for (d, want) in [(dof::ROLL, roll), (dof::PITCH, pitch), (dof::HEAVE, heave)] {
+    let fit_sin = plane_fit(&model, a, omega, mu, PI / 2.0);
+    let fit_cos = plane_fit(&model, a, omega, mu, 0.0);
+    let roll = fit_sin[3].abs() * transfer(&model.roll);
+    let pitch = fit_sin[4].abs() * transfer(&model.pitch);
+    let heave = fit_cos[2].abs() * transfer(&model.heave);
+    // Surge, sway and yaw: the water's acceleration met at ω_e, so the water's displacement
+    // times (ω/ω_e)² (here 0.493: T_e = 9.254 s against T = 13.18 s).
+    let follow = (omega / we).powi(2);
+    assert!((follow - (9.254f64 / 13.18).powi(2)).abs() < 1e-3, "{follow}");
+    for (d, want) in [
+        (dof::ROLL, roll),
+        (dof::PITCH, pitch),
+        (dof::HEAVE, heave),
+        (dof::SURGE, fit_sin[0].abs() * follow),
+        (dof::SWAY, fit_sin[1].abs() * follow),
+        (dof::YAW, fit_cos[5].abs() * follow),
+    ] {
         let got = amp(d);
         eprintln!("{}: simulated {got:.5}, analytic {want:.5}", dof::NAMES[d]);
         assert!((got / want - 1.0).abs() < 0.01, "{}: {got} vs analytic {want}", dof::NAMES[d]);
     }
-    // Plausible for the paper's steep wave: roll about 10°.
+    // The paper's steep wave: roll about 7.6° (8.5° before the length averaging).
     assert!(roll.to_degrees() > 5.0 && roll.to_degrees() < 15.0, "{}", roll.to_degrees());
 }
 
@@ -394,13 +523,14 @@ fn rao_superposition_matches_the_time_domain_model() {
             let e = model.excitation(&WaveComponent { amplitude: 1.0, omega: w, phase: 0.0 }, mu, G);
             let i = nalgebra::Complex::new(0.0, 1.0);
             // roll_eq = R·sin ψ = Re{−i·R·e^{iψ}}; heave_eq = Z·cos ψ.
+            // Surge, sway and yaw follow the water: transfer function 1.
             let modes = [
-                nalgebra::Complex::new(0.0, 0.0),
-                nalgebra::Complex::new(0.0, 0.0),
+                -i * e.surge,
+                -i * e.sway,
                 model.heave.transfer(w) * e.heave,
                 -i * model.roll.transfer(w) * e.roll,
                 -i * model.pitch.transfer(w) * e.pitch,
-                nalgebra::Complex::new(0.0, 0.0),
+                nalgebra::Complex::new(e.yaw, 0.0),
             ];
             for (m, x) in modes.iter().enumerate() {
                 text += &format!("{per} {beta} {} {} {} {} {}\n", m + 1, x.norm(), x.arg().to_degrees(), x.re, x.im);
@@ -421,21 +551,112 @@ fn rao_superposition_matches_the_time_domain_model() {
         };
         let td = series(&wave(Response::Model(model)), 0.01, 400.0);
         let fd = series(&wave(Response::Rao(table.clone())), 0.01, 400.0);
-        for d in [dof::HEAVE, dof::ROLL, dof::PITCH] {
+        for d in 0..6 {
             let amp = td[td.len() - 2000..].iter().map(|m| m.disp[d].abs()).fold(0.0, f64::max);
             let diff = td[td.len() - 2000..]
                 .iter()
                 .zip(&fd[fd.len() - 2000..])
                 .map(|(x, y)| (x.disp[d] - y.disp[d]).abs())
                 .fold(0.0, f64::max);
-            // Head seas do not roll; otherwise every mode moves.
-            let still = mu_deg == 180.0 && d == dof::ROLL;
+            // Head seas do not roll, sway or yaw; otherwise every mode moves.
+            let still = mu_deg == 180.0 && matches!(d, dof::ROLL | dof::SWAY | dof::YAW);
             assert!(still || amp > 1e-4, "μ {mu_deg}: {} does not move", dof::NAMES[d]);
             assert!(
                 diff <= 0.01 * amp.max(1e-9),
                 "μ {mu_deg} {}: RAO and model differ by {diff} of {amp}",
                 dof::NAMES[d]
             );
+        }
+    }
+}
+
+/// Issue 14: a zero-speed table is read at the wave's own frequency, and time runs at the
+/// encounter frequency. The reference is the time-domain model at 24 kn with stiff, quasi-
+/// static oscillators (0.5 s periods, ζ = 0.05, so H ≈ 1 within 0.2 % at both the wave and the encounter frequency
+/// and the hull's speed-dependent dynamics drop out): its motion is the raft's plane fit of
+/// the wave (k = ω²/g), met at ω_e. The table holds the same model's transfer functions at
+/// zero speed. Read by wave frequency, the two agree to 1.5 %; read at the encounter frequency
+/// (the old lookup) the slopes would come out at k_e/k ≈ 2 times too steep.
+#[test]
+fn a_zero_speed_rao_table_is_read_at_the_wave_frequency() {
+    let stiff = Oscillator { period: 0.5, damping_ratio: 0.05, quadratic: 0.0, added_mass_fraction: 0.0 };
+    let model = ShipResponseModel { roll: stiff, pitch: stiff, heave: stiff, ..paper_ship(0.0) };
+    let (a, period, mu, u) = (2.0, 13.18, 135f64.to_radians(), 24.0 * KNOT);
+    let omega = TAU / period;
+    let i = nalgebra::Complex::new(0.0, 1.0);
+    let mut text = String::new();
+    // The table spans the wave frequency and the encounter frequency alike.
+    for per in [5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0] {
+        let w = TAU / per;
+        for beta in [0.0f64, 45.0, 90.0, 135.0, 180.0] {
+            let e = model.excitation(&WaveComponent { amplitude: 1.0, omega: w, phase: 0.0 }, (-beta).to_radians(), G);
+            let modes = [
+                -i * e.surge,
+                -i * e.sway,
+                model.heave.transfer(w) * e.heave,
+                -i * model.roll.transfer(w) * e.roll,
+                -i * model.pitch.transfer(w) * e.pitch,
+                nalgebra::Complex::new(e.yaw, 0.0),
+            ];
+            for (m, x) in modes.iter().enumerate() {
+                text += &format!("{per} {beta} {} {} {} {} {}\n", m + 1, x.norm(), x.arg().to_degrees(), x.re, x.im);
+            }
+        }
+    }
+    let table = std::sync::Arc::new(RaoTable::parse(&text, "model.4", 1.0).unwrap());
+    let wave = |response| {
+        MotionSource::Waves(WaveMotion {
+            components: vec![WaveComponent { amplitude: a, omega, phase: 0.4 }],
+            heading: mu,
+            speed: u,
+            response,
+            ramp: Ramp { duration: 20.0 },
+            gravity: G,
+        })
+    };
+    let td = series(&wave(Response::Model(model)), 0.005, 200.0);
+    let fd = series(&wave(Response::Rao(table)), 0.005, 200.0);
+    let we = encounter_frequency(omega, u, mu, G);
+    assert!(we / omega > 1.4, "the case must be one where the two frequencies differ: {we} vs {omega}");
+    for d in [dof::HEAVE, dof::ROLL, dof::PITCH, dof::SWAY, dof::YAW] {
+        let tail = td.len() - 8000..;
+        let amp = td[tail.clone()].iter().map(|m| m.disp[d].abs()).fold(0.0, f64::max);
+        let diff =
+            td[tail.clone()].iter().zip(&fd[tail]).map(|(x, y)| (x.disp[d] - y.disp[d]).abs()).fold(0.0, f64::max);
+        assert!(amp > 1e-4, "{} does not move", dof::NAMES[d]);
+        assert!(diff <= 0.015 * amp, "{}: RAO at speed and time domain differ by {diff} of {amp}", dof::NAMES[d]);
+    }
+}
+
+/// The added-mass fraction μ: `(M + A)ẍ + B·ẋ + C·x = C·x_eq + A·ẍ_eq` has, for a regular
+/// excitation at ω_e, the steady amplitude `|ω_n² − μω_e²| / |ω_n² − ω_e² + 2iζω_nω_e|·x_eq`
+/// (written out here), which the time integration must reach; μ → 1 (all the inertia the
+/// water's) makes the body follow the raft at every frequency.
+#[test]
+fn the_added_mass_fraction_takes_its_share_of_the_excitation() {
+    let omega = TAU / 13.18;
+    let (mu_h, u) = (90f64.to_radians(), 0.0);
+    for fraction in [0.4, 0.999] {
+        let roll = Oscillator { period: 10.0, damping_ratio: 0.05, quadratic: 0.0, added_mass_fraction: fraction };
+        let model = ShipResponseModel { roll, ..paper_ship(0.0) };
+        let src = MotionSource::Waves(WaveMotion {
+            components: vec![WaveComponent { amplitude: 1.0, omega, phase: 0.0 }],
+            heading: mu_h,
+            speed: u,
+            response: Response::Model(model),
+            ramp: Ramp { duration: 20.0 },
+            gravity: G,
+        });
+        let s = series(&src, 0.01, 900.0);
+        let got = s[s.len() - 3000..].iter().map(|m| m.disp[dof::ROLL].abs()).fold(0.0, f64::max);
+        let phi_eq = plane_fit(&model, 1.0, omega, mu_h, PI / 2.0)[3].abs();
+        let wn = TAU / 10.0 / (1.0f64 - 0.05 * 0.05).sqrt();
+        let h = (wn * wn - fraction * omega * omega).abs()
+            / ((wn * wn - omega * omega).powi(2) + (2.0 * 0.05 * wn * omega).powi(2)).sqrt();
+        assert!((got / (h * phi_eq) - 1.0).abs() < 0.01, "μ {fraction}: {got} vs {}", h * phi_eq);
+        if fraction > 0.99 {
+            // Up to the damping's share, 1 − |ω_n² − ω²|/|ω_n² − ω² + 2iζω_nω| = 1.4 % here.
+            assert!((got / phi_eq - 1.0).abs() < 0.02, "follows the raft: {got} vs {phi_eq}");
         }
     }
 }
