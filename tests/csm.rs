@@ -303,3 +303,27 @@ fn wind_and_sloshing_follow_the_deck() {
     let err = s.cargo_unit("paper", Some("main"), false).unwrap_err();
     assert_eq!(err.field.as_deref(), Some("ship.decks[0].weather_exposed"), "{err}");
 }
+
+/// Issue 14: a study that runs the ship slower through the waves (the heading study at 0 kn)
+/// still checks the arrangement at the service speed Table 7 is read at,
+/// `csm.service_speed_kn`: the paper's ship at 0 kn with a 24 kn service speed gets exactly the
+/// 24 kn check, Table 7's 1.2274 at 111.8 m ((1.31·8.2 + 1.17·11.8)/20, by hand from the row).
+/// Without it a 0 kn ship is outside Table 7; a service speed outside the table is refused by
+/// name.
+#[test]
+fn the_check_reads_table_7_at_the_service_speed() {
+    let unit = |o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+        Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &o).and_then(|s| s.cargo_unit("paper", None, false))
+    };
+    let service = check(&unit(&["ship.speed_kn=0", "csm.service_speed_kn=24"]).unwrap(), Method::Advanced).unwrap();
+    let paper = check(&unit(&[]).unwrap(), Method::Advanced).unwrap();
+    close(service.loads.length_speed_factor.unwrap(), (1.31 * 8.2 + 1.17 * 11.8) / 20.0, "Table 7 at 24 kn");
+    assert_eq!(service.loads.length_speed_factor, paper.loads.length_speed_factor);
+    let slow = unit(&["ship.speed_kn=0"]).unwrap();
+    assert!(check(&slow, Method::Advanced).unwrap_err().to_string().contains("Table 7"));
+    for bad in ["-5", "nan", "1e300", "8"] {
+        let e = unit(&[&format!("csm.service_speed_kn={bad}")]).unwrap_err().to_string();
+        assert!(e.contains("csm.service_speed_kn") && e.contains("9 to 30 kn"), "{bad}: {e}");
+    }
+}

@@ -16,6 +16,12 @@
 mod input;
 pub mod tables;
 
+/// A number for an error message: plain, or in exponent form when it is huge or tiny (a
+/// 1e300 typed by mistake is not 300 digits long).
+fn short(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e9).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
+}
+
 use serde::{Deserialize, Serialize};
 
 pub use input::{CargoFile, parse_cargo_unit};
@@ -208,7 +214,7 @@ pub enum CsmError {
         reason: String,
     },
     /// An argument outside a table's range, without extrapolation asked for.
-    #[error("`{field}`: {value} is outside {table}, which covers {} to {}; set `extrapolate = true` to extrapolate linearly", range.0, range.1)]
+    #[error("`{field}`: {} is outside {table}, which covers {} to {}; set `extrapolate = true` to extrapolate linearly", short(*value), range.0, range.1)]
     OutOfTable {
         /// The input field that led there.
         field: String,

@@ -367,6 +367,17 @@ pub(crate) fn check(s: &Scenario) -> Check {
             within("csm.paper_angles_deg[0]", a, 0.0, 90.0, "°")?;
             within("csm.paper_angles_deg[1]", b, 0.0, 90.0, "°")?;
         }
+        if let Some(v) = c.service_speed_kn {
+            // Table 7 covers 9 to 30 kn; beyond it only with `extrapolate`, and never past 60 kn.
+            let (lo, hi) = if c.extrapolate { (0.0, 60.0) } else { (9.0, 30.0) };
+            let why = if c.extrapolate { "" } else { " (Table 7's speeds; `csm.extrapolate = true` goes beyond)" };
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return fail(
+                    "csm.service_speed_kn",
+                    format!("must be {} to {} kn{why}, got {}", num(lo), num(hi), num(v)),
+                );
+            }
+        }
     }
     within("solver.step_s", s.solver.step_s, 1e-5, 1.0, "s")?;
     if !(1..=MAX_SUBSTEPS).contains(&s.solver.substeps) {
