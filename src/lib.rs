@@ -6,6 +6,7 @@
 //! scenario file in `lashsim-scenario`.
 
 pub mod bus_error;
+pub mod capytaine;
 pub mod cosim;
 pub mod fields;
 pub mod fuzzing;
