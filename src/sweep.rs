@@ -408,6 +408,9 @@ pub struct CsmResult {
     pub worst_margin: f64,
     /// kN or kN·m.
     pub worst_unit: String,
+    /// Where the arrangement lies outside the method's assumptions (`lashsim csm` prints them).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// One case's results.
@@ -478,6 +481,7 @@ pub fn csm(scenario: &Scenario, name: &str, method: lashsim_csm::Method) -> Resu
         worst: format!("{} ({})", worst.check, worst.side),
         worst_margin: worst.margin,
         worst_unit: worst.unit.to_string(),
+        warnings: report.warnings.clone(),
     })
 }
 

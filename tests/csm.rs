@@ -327,3 +327,34 @@ fn the_check_reads_table_7_at_the_service_speed() {
         assert!(e.contains("csm.service_speed_kn") && e.contains("9 to 30 kn"), "{bad}: {e}");
     }
 }
+
+/// Issue 14: the advanced method assumes lashings close to the transverse direction (Annex 13
+/// §7.2, remarks on the balance of forces: beyond 30° off transverse, excluding the lashing
+/// from transverse sliding is to be considered). The paper's chains run from the spar end,
+/// 0.9 m out, to a deck point 1.5 m out and 0.5 m along: 0.6 m across and 0.5 m along, so
+/// atan(0.5/0.6) = 39.81° off transverse, by hand. Every one of the eight is flagged; a chain
+/// moved to 0.1 m along (atan(0.1/0.6) = 9.46°) is not; the alternative method, which resolves
+/// each angle, flags none.
+#[test]
+fn lashings_far_off_transverse_are_outside_the_advanced_method() {
+    let unit = |o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+        Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &o)
+            .unwrap()
+            .cargo_unit("paper", None, false)
+            .unwrap()
+    };
+    let u = unit(&[]);
+    for l in &u.lashings {
+        close(l.horizontal_angle_deg.abs(), (0.5f64 / 0.6).atan().to_degrees(), &l.id);
+    }
+    let w = check(&u, Method::Advanced).unwrap().warnings;
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("8 of 8") && w[0].contains("Annex 13 §7.2") && w[0].contains("--method alternative"),
+        "{w:?}"
+    );
+    assert!(check(&u, Method::Alternative).unwrap().warnings.is_empty());
+    let w = check(&unit(&["lashings[0].deck_point_m=[1.1, 1.5, 0.0]"]), Method::Advanced).unwrap().warnings;
+    assert!(w[0].contains("7 of 8") && !w[0].contains("L1 "), "{w:?}");
+}

@@ -187,6 +187,9 @@ fn print_report(o: &mut impl Write, u: &CargoUnit, r: &Report) -> std::io::Resul
             if c.ok { "holds" } else { "FAILS" }
         )?;
     }
+    for w in &r.warnings {
+        writeln!(o, "warning: {w}")?;
+    }
     for n in &r.notes {
         writeln!(o, "note: {n}")?;
     }

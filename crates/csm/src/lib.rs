@@ -29,7 +29,7 @@ pub use tables::{Interpolation, Level};
 
 /// Gravitational acceleration used by the Code, m/s².
 pub const G: f64 = 9.81;
-/// Wind pressure on cargo on deck, kN/m² (Annex 13 §6).
+/// Wind pressure on cargo on deck, kN/m² (Annex 13 §7.1, the external forces).
 pub const WIND_PRESSURE_KN_M2: f64 = 1.0;
 /// Sea-sloshing pressure on cargo on deck, kN/m², over the area up to 2 m above the deck.
 pub const SLOSHING_PRESSURE_KN_M2: f64 = 1.0;
@@ -331,6 +331,46 @@ pub struct Report {
     pub rule_of_thumb: Vec<Check>,
     /// Remarks on the method.
     pub notes: Vec<String>,
+    /// Where the arrangement lies outside what the method assumes, each with the clause:
+    /// the verdict above does not cover it (see [`scope_warnings`]).
+    pub warnings: Vec<String>,
+}
+
+/// The largest horizontal securing angle, degrees from the transverse direction, for which the
+/// advanced method's transverse credit is taken as the Code takes it (Annex 13 §7.2, the
+/// remarks to the balance of forces: a larger deviation from the transverse direction calls
+/// for considering the lashing's exclusion from the transverse sliding balance).
+pub const ADVANCED_MAX_HORIZONTAL_ANGLE_DEG: f64 = 30.0;
+
+/// The arrangement's departures from what a method assumes. The advanced method (§7.2)
+/// credits each lashing with `f = μ·sin α + cos α` in the transverse and in the longitudinal
+/// balance alike, which holds for lashings close to transverse: a lashing more than 30° off
+/// the transverse direction is outside it, and its longitudinal component is counted twice
+/// over. The alternative method (§7.3) resolves each lashing's horizontal angle β
+/// (`f_y = μ·sin α + cos α·cos β`, `f_x = μ·sin α + cos α·sin β`) and has no such limit.
+pub fn scope_warnings(u: &CargoUnit, method: Method) -> Vec<String> {
+    if method != Method::Advanced {
+        return Vec::new();
+    }
+    let wide: Vec<String> = u
+        .lashings
+        .iter()
+        .filter(|l| l.horizontal_angle_deg.abs() > ADVANCED_MAX_HORIZONTAL_ANGLE_DEG)
+        .map(|l| format!("{} {:.1}°", l.id, l.horizontal_angle_deg.abs()))
+        .collect();
+    if wide.is_empty() {
+        return Vec::new();
+    }
+    vec![format!(
+        "outside the advanced method's scope (Annex 13 §7.2, remarks on the balance of forces): {} of {} lashings deviate \
+         more than {ADVANCED_MAX_HORIZONTAL_ANGLE_DEG}° from the transverse direction ({}); the Code would consider \
+         excluding them from transverse sliding, and the method credits each of them in full both transversely and \
+         longitudinally. The alternative method (§7.3, --method alternative) resolves every lashing's angle: check \
+         this arrangement with it",
+        wide.len(),
+        u.lashings.len(),
+        wide.join(", ")
+    )]
 }
 
 impl Report {
@@ -434,7 +474,7 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
     let mu = u.cargo.friction;
     let weight = m * G;
 
-    // Accelerations and forces: Annex 13 §6 and eq (1) of the paper.
+    // Accelerations and external forces: Annex 13 §7.1 (its Tables 6–8) and eq (1) of the paper.
     let (f_ls, f_bgm, corrected) = match method {
         Method::Advanced | Method::Alternative => {
             let (f_ls, steps) = tables::length_speed_factor(u.ship.length_m, u.ship.speed_kn, u.extrapolate)?;
@@ -663,5 +703,6 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
         checks,
         rule_of_thumb,
         notes,
+        warnings: scope_warnings(u, method),
     })
 }
