@@ -26,7 +26,7 @@
 
 #define LASHSIM_SHIP_MOTION_TYPE_NAME "lashsim::ShipMotion::v1"
 #define LASHSIM_TRAILER_STATE_TYPE_NAME "lashsim::TrailerState::v1"
-#define LASHSIM_LASHINGS_TYPE_NAME "lashsim::Lashings::v1"
+#define LASHSIM_LASHINGS_TYPE_NAME "lashsim::Lashings::v2"
 #define LASHSIM_SUPPORTS_TYPE_NAME "lashsim::Supports::v1"
 
 #ifdef __cplusplus
@@ -65,9 +65,9 @@ typedef struct lashsim_Lashing {
     double length;      /* m */
     double elongation;  /* L - L0, m (negative while slack) */
     double utilisation; /* tension / MSL */
-    double moment[3];   /* about the trailer's nominal centre of gravity, N m */
-    uint8_t slack;      /* 1 while slack */
+    uint8_t slack;      /* 1 while slack; before moment, as on the wire */
     uint8_t reserved[7];
+    double moment[3];   /* about the trailer's nominal centre of gravity, N m */
 } lashsim_Lashing;
 
 /* Every lashing, in scenario order: the first `count` are used. */

@@ -21,7 +21,7 @@ fn rust_layout() -> BTreeMap<String, usize> {
     }
     ty!("lashsim_ShipMotion", ShipMotionMsg, [step, t, disp, vel, acc, wave_elevation]);
     ty!("lashsim_TrailerState", TrailerStateMsg, [step, t, n_dof, n_anchors, q, v, anchors]);
-    ty!("lashsim_Lashing", LashingMsg, [tension, force, length, elongation, utilisation, moment, slack, reserved]);
+    ty!("lashsim_Lashing", LashingMsg, [tension, force, length, elongation, utilisation, slack, reserved, moment]);
     ty!("lashsim_Lashings", LashingsMsg, [step, t, count, reserved, lashings]);
     ty!(
         "lashsim_Support",
@@ -108,4 +108,44 @@ fn the_python_mirrors_match_the_rust_layouts() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(parse(&out.stdout), rust);
+}
+
+/// Issue 15: the memory order of every payload is its wire order. Each `.msg` section's
+/// fields, in the order the file gives them (the CDR order), must appear in the same order
+/// among the `repr(C)` struct's fields sorted by offset (the struct may add counts and
+/// padding the `.msg` does not have). v1 of the lashing put `slack` after `moment` in memory
+/// and before it on the wire, and a subscriber written from `Lashings.msg` read wrong values.
+#[test]
+fn memory_order_is_wire_order() {
+    let rust = rust_layout();
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/schemas");
+    let mut checked = 0;
+    for (file, top) in [
+        ("ShipMotion.msg", "lashsim_ShipMotion"),
+        ("TrailerState.msg", "lashsim_TrailerState"),
+        ("Lashings.msg", "lashsim_Lashings"),
+        ("Supports.msg", "lashsim_Supports"),
+    ] {
+        let text = std::fs::read_to_string(format!("{dir}/{file}")).unwrap();
+        let mut sections: Vec<(String, Vec<String>)> = vec![(top.to_string(), Vec::new())];
+        for line in text.lines().map(str::trim) {
+            if let Some(t) = line.strip_prefix("MSG: lashsim/") {
+                sections.push((format!("lashsim_{t}"), Vec::new()));
+            } else if !(line.is_empty() || line.starts_with('#') || line.starts_with('=')) {
+                let name = line.split_whitespace().nth(1).unwrap().to_string();
+                sections.last_mut().unwrap().1.push(name);
+            }
+        }
+        for (ty, wire) in sections {
+            let mut memory: Vec<(usize, String)> = rust
+                .iter()
+                .filter_map(|(k, v)| k.strip_prefix(&format!("{ty}.")).map(|f| (*v, f.to_string())))
+                .collect();
+            memory.sort();
+            let memory: Vec<String> = memory.into_iter().map(|(_, f)| f).filter(|f| wire.contains(f)).collect();
+            assert_eq!(memory, wire, "{ty}: memory order against {file}");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 6);
 }

@@ -60,9 +60,9 @@ class Lashing(ctypes.Structure):
         ("length", ctypes.c_double),
         ("elongation", ctypes.c_double),
         ("utilisation", ctypes.c_double),
-        ("moment", ctypes.c_double * 3),
-        ("slack", ctypes.c_uint8),
+        ("slack", ctypes.c_uint8),  # before moment, as on the wire
         ("reserved", ctypes.c_uint8 * 7),
+        ("moment", ctypes.c_double * 3),
     ]
 
 
@@ -79,7 +79,7 @@ class Lashings(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        return "lashsim::Lashings::v1"
+        return "lashsim::Lashings::v2"
 
 
 class Support(ctypes.Structure):

@@ -244,12 +244,13 @@ pub struct LashingMsg {
     pub elongation: f64,
     /// Tension / MSL.
     pub utilisation: f64,
-    /// Moment on the trailer about its nominal centre of gravity, N·m.
-    pub moment: [f64; 3],
-    /// 1 while slack, else 0.
+    /// 1 while slack, else 0. Before `moment`, as on the wire and in `Lashings.msg`: the
+    /// memory order is the wire order (issue 15; v1 had them the other way round).
     pub slack: u8,
     /// Padding, zero.
     pub reserved: [u8; 7],
+    /// Moment on the trailer about its nominal centre of gravity, N·m.
+    pub moment: [f64; 3],
 }
 
 const EMPTY_LASHING: LashingMsg = LashingMsg {
@@ -265,7 +266,7 @@ const EMPTY_LASHING: LashingMsg = LashingMsg {
 
 /// Every lashing (`schemas/Lashings.msg`).
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("lashsim::Lashings::v1")]
+#[type_name("lashsim::Lashings::v2")]
 #[repr(C)]
 pub struct LashingsMsg {
     /// Step index.
