@@ -40,6 +40,8 @@ enum Command {
     Echo(cmd::monitor::EchoArgs),
     /// Run a sweep file's cases in parallel into one table of lashing loads and CSM verdicts.
     Sweep(cmd::sweep::Args),
+    /// The runs on this host's bus: their nodes, services and rates, and stale ones.
+    List(cmd::list::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -57,6 +59,7 @@ fn main() -> std::process::ExitCode {
         Command::Monitor(a) => cmd::monitor::monitor(a),
         Command::Echo(a) => cmd::monitor::echo(a),
         Command::Sweep(a) => cmd::sweep::run(a),
+        Command::List(a) => cmd::list::run(a),
     };
     // Everything printed is in the pipe or the file before the exit status says so: a
     // buffered write that fails at exit would otherwise fail silently.

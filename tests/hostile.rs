@@ -518,6 +518,8 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
         vec!["replay".into(), r.clone(), "--max-speed".into(), "--run".into(), run_id("pipes-replay")],
         vec!["echo".into(), "ship/motion".into(), "--wait".into(), "0".into()],
         vec!["monitor".into(), "--wait".into(), "0".into()],
+        vec!["list".into(), "--rate-window".into(), "0".into()],
+        vec!["list".into(), "--json".into(), "--rate-window".into(), "0".into()],
         vec!["help".into(), "launch".into()],
     ];
     for c in &commands {

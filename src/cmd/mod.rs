@@ -3,6 +3,7 @@
 pub mod csm;
 pub mod inspect;
 pub mod launch;
+pub mod list;
 pub mod monitor;
 pub mod motion;
 pub mod replay;
