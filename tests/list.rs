@@ -19,7 +19,15 @@ fn list_shows_a_live_run_and_the_stale_remains_of_a_killed_one() {
     let run = format!("list-{}", std::process::id());
     let out = common::tmp_in("list", "run.mcap");
     let _ = std::fs::remove_file(&out);
-    let mut child = spawn_launch(&run, "1", "120", &out, &[]);
+    // Killed when the test ends, also when it fails half-way (a panic would leave a 120 s run).
+    struct Reaper(std::process::Child);
+    impl Drop for Reaper {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
+    let mut child = Reaper(spawn_launch(&run, "1", "120", &out, &[]));
     wait_until_live(&run);
     std::thread::sleep(std::time::Duration::from_millis(500));
 
@@ -53,7 +61,7 @@ fn list_shows_a_live_run_and_the_stale_remains_of_a_killed_one() {
     let pids: Vec<String> = String::from_utf8_lossy(&pids.stdout).split_whitespace().map(String::from).collect();
     assert!(pids.len() >= 4, "launcher and three nodes: {pids:?}");
     std::process::Command::new("kill").arg("-KILL").args(&pids).status().unwrap();
-    let _ = child.wait();
+    let _ = child.0.wait();
     assert!(gone_within(&format!("run {run}"), std::time::Duration::from_secs(5)));
 
     let r = list(&run).expect("the killed run's remains are listed");
