@@ -65,25 +65,36 @@ impl Labels {
 }
 
 const XYZ: [&str; 3] = ["x", "y", "z"];
+
+/// A number as every CSV and `echo` line writes it: the shortest text that parses back to the
+/// same `f64`, in plain decimals from 1e-4 to 1e15 and in exponent form outside (5.69e-12,
+/// not 0.00000000000569…).
+pub fn number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
+}
+
+/// The ship-motion CSV dialect, one for `lashsim export` and `lashsim motion --csv` alike and
+/// the one `[motion.csv]` replays: `step, time_s`, then per degree of freedom its displacement
+/// (`surge_m` … `roll_rad` …), rate (`…_rate_<unit>_per_s`) and acceleration
+/// (`…_accel_<unit>_per_s2`), then `wave_elevation_m`, every value in SI units.
+pub fn ship_motion_header() -> Vec<String> {
+    let mut h = vec!["step".to_string(), "time_s".to_string()];
+    for (kind, suffix) in [("", ""), ("_rate", "_per_s"), ("_accel", "_per_s2")] {
+        for (n, u) in SHIP {
+            h.push(format!("{n}{kind}_{u}{suffix}"));
+        }
+    }
+    h.push("wave_elevation_m".into());
+    h
+}
 const SHIP: [(&str, &str); 6] =
     [("surge", "m"), ("sway", "m"), ("heave", "m"), ("roll", "rad"), ("pitch", "rad"), ("yaw", "rad")];
 
 /// Column names, with units, of a message (its variable-length parts sized as in `m`).
 pub fn header(m: &AnyMsg, labels: &Labels) -> Vec<String> {
-    let mut h = vec!["step".to_string(), "t_s".to_string()];
+    let mut h = vec!["step".to_string(), "time_s".to_string()];
     match m {
-        AnyMsg::Ship(_) => {
-            for (n, u) in SHIP {
-                h.push(format!("{n}_{u}"));
-            }
-            for (n, u) in SHIP {
-                h.push(format!("{n}_rate_{u}_per_s"));
-            }
-            for (n, u) in SHIP {
-                h.push(format!("{n}_acc_{u}_per_s2"));
-            }
-            h.push("wave_elevation_m".into());
-        }
+        AnyMsg::Ship(_) => return ship_motion_header(),
         AnyMsg::State(s) => {
             for i in 0..s.n_dof as usize {
                 h.push(labels.dof(i));

@@ -190,3 +190,65 @@ fn motion_writes_csv_and_a_figure_and_the_csv_replays() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("covers only 30.000 s"));
 }
+
+/// Issue 15: one ship-motion CSV dialect. `lashsim export` of a recording and `lashsim motion
+/// --csv` of the same scenario write the same header, and the same bytes for the same samples;
+/// every number reads back to the very `f64` recorded (shortest round-trip text, exponent form
+/// for the tiny ones instead of long plain decimals); and the exported file replays through
+/// `[motion.csv]` as it is, its samples coming back unchanged.
+#[test]
+fn export_and_motion_write_one_ship_motion_dialect_that_replays() {
+    let rec = tmp("dialect.mcap");
+    let _ = std::fs::remove_file(&rec);
+    let out = lashsim().args(["simulate", "--duration", "5", "--out"]).arg(&rec).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let dir = tmp("dialect-csv");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(lashsim().arg("export").arg(&rec).arg("--csv").arg(&dir).output().unwrap().status.success());
+    let exported = std::fs::read_to_string(dir.join("ship_motion.csv")).unwrap();
+    let motion_csv = tmp("dialect-motion.csv");
+    let _ = std::fs::remove_file(&motion_csv);
+    assert!(lashsim().args(["motion", "--duration", "5", "--csv"]).arg(&motion_csv).output().unwrap().status.success());
+    let written = std::fs::read_to_string(&motion_csv).unwrap();
+    assert_eq!(exported.lines().next(), written.lines().next(), "one header");
+    assert_eq!(exported, written, "the same samples, the same bytes");
+
+    // Every number is the recorded f64, bit for bit, and none is a long run of zeros.
+    let recording = lashsim::read::Recording::open(&rec).unwrap();
+    let mut recorded = Vec::new();
+    recording
+        .for_each(0, u64::MAX, |m| {
+            if let Some(Ok(lashsim_messages::AnyMsg::Ship(s))) = m.decode() {
+                recorded.push(s);
+            }
+            Ok(std::ops::ControlFlow::Continue(()))
+        })
+        .unwrap();
+    assert_eq!(recorded.len(), 501);
+    for (line, s) in exported.lines().skip(1).zip(&recorded) {
+        assert!(!line.contains("0.0000"), "{line}");
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let want: Vec<f64> = [s.step as f64, s.t]
+            .into_iter()
+            .chain(s.disp)
+            .chain(s.vel)
+            .chain(s.acc)
+            .chain([s.wave_elevation])
+            .collect();
+        assert_eq!(
+            v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            want.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
+    }
+    // Replayed, the samples come back: the spline passes through its knots, and the file
+    // gives every rate and acceleration.
+    let replay = lashsim_seakeeping::Replay::parse(&exported, "ship_motion.csv").unwrap();
+    for s in recorded.iter().step_by(50) {
+        let m = replay.sample(s.t);
+        for i in 0..6 {
+            for (got, want) in [(m.disp[i], s.disp[i]), (m.vel[i], s.vel[i]), (m.acc[i], s.acc[i])] {
+                assert!((got - want).abs() <= 1e-12 * (1.0 + want.abs()), "t {}: {got} vs {want}", s.t);
+            }
+        }
+    }
+}

@@ -231,7 +231,7 @@ fn info_export_and_plot_read_whole_truncated_and_foreign_files() {
     let csv = std::fs::read_to_string(dir.join("trailer_lashings.csv")).unwrap();
     let mut lines = csv.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(&head[..4], &["step", "t_s", "L1_tension_N", "L1_force_x_N"]);
+    assert_eq!(&head[..4], &["step", "time_s", "L1_tension_N", "L1_force_x_N"]);
     assert!(head.contains(&"R4_utilisation_1") && head.contains(&"L3_moment_z_Nm"), "{head:?}");
     let built =
         lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &["solver.duration_s=10".into()])

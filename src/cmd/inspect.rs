@@ -252,7 +252,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
         line.push_str(&d.step().to_string());
         for v in &row {
             line.push(',');
-            line.push_str(&v.to_string());
+            line.push_str(&lashsim::fields::number(*v));
         }
         writeln!(w, "{line}").with_context(|| format!("{}: cannot write", path.display()))?;
         counts[i] += 1;

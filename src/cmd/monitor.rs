@@ -315,7 +315,7 @@ fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static>(
             values(&m, &mut row);
             let mut line = format!("{}={}", h[0], m.step());
             for (n, v) in h.iter().skip(1).zip(&row) {
-                line.push_str(&format!(" {n}={v}"));
+                line.push_str(&format!(" {n}={}", lashsim::fields::number(*v)));
             }
             writeln!(out, "{line}")?;
             printed += 1;

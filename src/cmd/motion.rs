@@ -19,29 +19,17 @@ pub struct Args {
     pub plot: Option<PathBuf>,
 }
 
-const UNITS: [&str; 6] = ["m", "m", "m", "deg", "deg", "deg"];
-
-/// The CSV header: the replay format's column names.
+/// The CSV header: the one ship-motion dialect ([`lashsim::fields::ship_motion_header`]).
 pub fn csv_header() -> String {
-    let mut h = vec!["time_s".to_string()];
-    for (kind, suffix) in [("", ""), ("_rate", "_per_s"), ("_accel", "_per_s2")] {
-        for (i, n) in dof::NAMES.iter().enumerate() {
-            h.push(format!("{n}{kind}_{}{suffix}", UNITS[i]));
-        }
-    }
-    h.push("wave_elevation_m".into());
-    h.join(",")
+    lashsim::fields::ship_motion_header().join(",")
 }
 
-fn csv_row(m: &ShipMotion) -> String {
-    let scale = |i: usize| if i >= 3 { 180.0 / std::f64::consts::PI } else { 1.0 };
-    let mut r = vec![format!("{}", m.t)];
+fn csv_row(k: u64, m: &ShipMotion) -> String {
+    let mut r = vec![k.to_string(), lashsim::fields::number(m.t)];
     for arr in [&m.disp, &m.vel, &m.acc] {
-        for (i, v) in arr.iter().enumerate() {
-            r.push(format!("{}", v * scale(i)));
-        }
+        r.extend(arr.iter().map(|v| lashsim::fields::number(*v)));
     }
-    r.push(format!("{}", m.wave_elevation));
+    r.push(lashsim::fields::number(m.wave_elevation));
     r.join(",")
 }
 
@@ -81,7 +69,7 @@ pub fn run(args: Args) -> Result<()> {
             *p = p.max(d.abs());
         }
         if let Some(w) = csv.as_mut() {
-            writeln!(w, "{}", csv_row(&m))?;
+            writeln!(w, "{}", csv_row(k, &m))?;
         }
         if k % decimate == 0 {
             series[0].push((m.t, m.disp[dof::ROLL].to_degrees()));

@@ -6,7 +6,9 @@
 //! `wave_elevation_m`. Rates and
 //! accelerations may be given too: `roll_rate_deg_per_s`, `roll_accel_deg_per_s2`,
 //! `heave_rate_m_per_s`, `heave_accel_m_per_s2`, and so on. Columns may come in any order; a
-//! degree of freedom without a column is zero.
+//! degree of freedom without a column is zero. A `step` column (the exchange step, which
+//! `lashsim export` and `lashsim motion --csv` write first) is read over, so their files replay
+//! as they are.
 //!
 //! # Derivatives and resampling
 //! Each column is interpolated by a natural cubic spline through its samples, so that the
@@ -133,6 +135,11 @@ impl Replay {
             }
             if name == "time_s" {
                 time_col = Some(c);
+                cols.push(None);
+                continue;
+            }
+            // The exchange step of a file lashsim wrote (`export`, `motion --csv`): read over.
+            if name == "step" {
                 cols.push(None);
                 continue;
             }
