@@ -198,6 +198,32 @@ fn a_ship_in_long_waves_feels_no_side_force() {
     }
 }
 
+/// A WAMIT table of the built-in model's own zero-speed transfer functions at the given
+/// periods and WAMIT headings: roll_eq = R·sin ψ = Re{−i·R·e^{iψ}}, heave_eq = Z·cos ψ, and
+/// surge, sway and yaw following the water (transfer function 1).
+fn model_rao_table(model: &ShipResponseModel, periods: &[f64], betas: &[f64]) -> std::sync::Arc<RaoTable> {
+    let i = nalgebra::Complex::new(0.0, 1.0);
+    let mut text = String::new();
+    for &per in periods {
+        let w = TAU / per;
+        for &beta in betas {
+            let e = model.excitation(&WaveComponent { amplitude: 1.0, omega: w, phase: 0.0 }, (-beta).to_radians(), G);
+            let modes = [
+                -i * e.surge,
+                -i * e.sway,
+                model.heave.transfer(w) * e.heave,
+                -i * model.roll.transfer(w) * e.roll,
+                -i * model.pitch.transfer(w) * e.pitch,
+                nalgebra::Complex::new(e.yaw, 0.0),
+            ];
+            for (m, x) in modes.iter().enumerate() {
+                text += &format!("{per} {beta} {} {} {} {} {}\n", m + 1, x.norm(), x.arg().to_degrees(), x.re, x.im);
+            }
+        }
+    }
+    std::sync::Arc::new(RaoTable::parse(&text, "model.4", 1.0).unwrap())
+}
+
 /// Acceptance 3: in a regular wave the steady roll, pitch and heave amplitudes are the linear
 /// model's transfer function (written out here) times the raft's plane fit of the wave (the
 /// quadrature above), and surge, sway and yaw move with the averaged water's acceleration.
@@ -515,29 +541,7 @@ fn rao_superposition_matches_the_time_domain_model() {
     let (a, period) = (2.0, 11.0);
     let omega = TAU / period;
     // Table at WAMIT β = 0, 60, 120, 180, i.e. μ = 0, 300, 240, 180; periods around 11 s.
-    let mut text = String::new();
-    for per in [10.0, period, 12.0] {
-        let w = TAU / per;
-        for beta in [0.0f64, 60.0, 120.0, 180.0] {
-            let mu = (-beta).to_radians();
-            let e = model.excitation(&WaveComponent { amplitude: 1.0, omega: w, phase: 0.0 }, mu, G);
-            let i = nalgebra::Complex::new(0.0, 1.0);
-            // roll_eq = R·sin ψ = Re{−i·R·e^{iψ}}; heave_eq = Z·cos ψ.
-            // Surge, sway and yaw follow the water: transfer function 1.
-            let modes = [
-                -i * e.surge,
-                -i * e.sway,
-                model.heave.transfer(w) * e.heave,
-                -i * model.roll.transfer(w) * e.roll,
-                -i * model.pitch.transfer(w) * e.pitch,
-                nalgebra::Complex::new(e.yaw, 0.0),
-            ];
-            for (m, x) in modes.iter().enumerate() {
-                text += &format!("{per} {beta} {} {} {} {} {}\n", m + 1, x.norm(), x.arg().to_degrees(), x.re, x.im);
-            }
-        }
-    }
-    let table = std::sync::Arc::new(RaoTable::parse(&text, "model.4", 1.0).unwrap());
+    let table = model_rao_table(&model, &[10.0, period, 12.0], &[0.0, 60.0, 120.0, 180.0]);
     for mu_deg in [120.0f64, 180.0, 60.0] {
         let wave = |response| {
             MotionSource::Waves(WaveMotion {
@@ -583,27 +587,9 @@ fn a_zero_speed_rao_table_is_read_at_the_wave_frequency() {
     let model = ShipResponseModel { roll: stiff, pitch: stiff, heave: stiff, ..paper_ship(0.0) };
     let (a, period, mu, u) = (2.0, 13.18, 135f64.to_radians(), 24.0 * KNOT);
     let omega = TAU / period;
-    let i = nalgebra::Complex::new(0.0, 1.0);
-    let mut text = String::new();
     // The table spans the wave frequency and the encounter frequency alike.
-    for per in [5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0] {
-        let w = TAU / per;
-        for beta in [0.0f64, 45.0, 90.0, 135.0, 180.0] {
-            let e = model.excitation(&WaveComponent { amplitude: 1.0, omega: w, phase: 0.0 }, (-beta).to_radians(), G);
-            let modes = [
-                -i * e.surge,
-                -i * e.sway,
-                model.heave.transfer(w) * e.heave,
-                -i * model.roll.transfer(w) * e.roll,
-                -i * model.pitch.transfer(w) * e.pitch,
-                nalgebra::Complex::new(e.yaw, 0.0),
-            ];
-            for (m, x) in modes.iter().enumerate() {
-                text += &format!("{per} {beta} {} {} {} {} {}\n", m + 1, x.norm(), x.arg().to_degrees(), x.re, x.im);
-            }
-        }
-    }
-    let table = std::sync::Arc::new(RaoTable::parse(&text, "model.4", 1.0).unwrap());
+    let periods = [5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0];
+    let table = model_rao_table(&model, &periods, &[0.0, 45.0, 90.0, 135.0, 180.0]);
     let wave = |response| {
         MotionSource::Waves(WaveMotion {
             components: vec![WaveComponent { amplitude: a, omega, phase: 0.4 }],
