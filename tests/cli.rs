@@ -252,3 +252,18 @@ fn export_and_motion_write_one_ship_motion_dialect_that_replays() {
         }
     }
 }
+
+/// `motion --csv -` writes the CSV to standard output (the summary to standard error), as a
+/// user piping it expects; it once wrote a file named `-`.
+#[test]
+fn motion_csv_dash_is_standard_output() {
+    let dir = tmp("dash");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = lashsim().current_dir(&dir).args(["motion", "--csv", "-", "--duration", "2"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 202);
+    assert_eq!(lashsim_seakeeping::Replay::parse(&text, "stdout").unwrap().span(), (0.0, 2.0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("encounter period 9.254 s"));
+    assert!(!dir.join("-").exists());
+}

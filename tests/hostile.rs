@@ -528,8 +528,8 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
                 "full" => Stdio::from(std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap()),
                 _ => Stdio::piped(),
             };
-            // In a scratch directory: `motion --csv -` writes a file named `-`, which must not
-            // land in the checkout (it once did, and was committed).
+            // In a scratch directory, so that nothing a command writes lands in the checkout
+            // (`motion --csv -` once wrote a file named `-` there, which was committed).
             let mut child =
                 lashsim().args(c).current_dir(&scratch).stdout(stdout).stderr(Stdio::piped()).spawn().unwrap();
             // The reader of the pipe goes away before the command writes anything.

@@ -11,7 +11,8 @@ use lashsim_seakeeping::{MotionSource, ShipMotion, dof, encounter_frequency};
 pub struct Args {
     #[command(flatten)]
     pub scenario: super::ScenarioArgs,
-    /// Write every sample to this CSV file (the replay format, with rates and accelerations).
+    /// Write every sample to this CSV file (the replay format, with rates and accelerations);
+    /// `-` writes it to standard output (and the summary to standard error).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
     /// Draw roll and pitch (and heave and the wave elevation) against time into this PNG/SVG.
@@ -46,15 +47,20 @@ pub fn run(args: Args) -> Result<()> {
     // Neither output may replace an input (the motion CSV the scenario replays, say).
     let read = super::inputs_of(args.scenario.scenario.as_deref(), &scenario);
     let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
+    // `--csv -` writes the CSV to standard output, and the summary then goes to standard error.
+    let to_stdout = args.csv.as_deref() == Some(std::path::Path::new("-"));
     for (p, what) in [(&args.csv, "CSV"), (&args.plot, "figure")] {
-        if let Some(p) = p {
+        if let Some(p) = p
+            && !(to_stdout && what == "CSV")
+        {
             lashsim::output::check(p, what, true, &inputs)?;
         }
     }
-    let mut csv = match &args.csv {
-        Some(p) => Some(std::io::BufWriter::new(
+    let mut csv: Option<std::io::BufWriter<Box<dyn Write>>> = match &args.csv {
+        Some(_) if to_stdout => Some(std::io::BufWriter::new(Box::new(std::io::stdout().lock()))),
+        Some(p) => Some(std::io::BufWriter::new(Box::new(
             std::fs::File::create(p).with_context(|| format!("{}: cannot write the CSV", p.display()))?,
-        )),
+        ))),
         None => None,
     };
     if let Some(w) = csv.as_mut() {
@@ -81,7 +87,8 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(mut w) = csv {
         w.flush()?;
     }
-    let mut o = std::io::stdout().lock();
+    let mut o: Box<dyn Write> =
+        if to_stdout { Box::new(std::io::stderr().lock()) } else { Box::new(std::io::stdout().lock()) };
     writeln!(o, "scenario  {} ({file}), {} samples of {} s", scenario.name, steps + 1, step)?;
     if let MotionSource::Waves(w) = &source {
         if w.components.len() == 1 {
@@ -111,7 +118,7 @@ pub fn run(args: Args) -> Result<()> {
         peaks[dof::PITCH].to_degrees(),
         peaks[dof::HEAVE]
     )?;
-    if let Some(p) = &args.csv {
+    if let Some(p) = args.csv.as_ref().filter(|_| !to_stdout) {
         writeln!(o, "csv       {}", p.display())?;
     }
     if let Some(p) = &args.plot {
