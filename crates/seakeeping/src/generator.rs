@@ -72,6 +72,26 @@ impl Phasors {
     }
 }
 
+/// `A·cos ψ` and its first two time derivatives, for the phasor `z = e^{iψ}` turning at `w`.
+#[inline]
+fn cos_terms(a: f64, z: &Complex<f64>, w: f64) -> [f64; 3] {
+    [a * z.re, -a * w * z.im, -a * w * w * z.re]
+}
+
+/// `A·sin ψ` and its first two time derivatives.
+#[inline]
+fn sin_terms(a: f64, z: &Complex<f64>, w: f64) -> [f64; 3] {
+    [a * z.im, a * w * z.re, -a * w * w * z.im]
+}
+
+/// Add `b` to `a`, element by element.
+#[inline]
+fn add(a: &mut [f64; 3], b: [f64; 3]) {
+    for (x, y) in a.iter_mut().zip(b) {
+        *x += y;
+    }
+}
+
 /// The excitation at one instant: heave, roll, pitch equilibria and their second derivatives.
 struct Forcing {
     x: [f64; 3],
@@ -101,39 +121,28 @@ impl Ode {
         // Per mode: Σ, dΣ/dt, d²Σ/dt² of A·cos ψ (heave) or A·sin ψ (roll, pitch).
         let mut sum = [[0.0f64; 3]; 3];
         let mut e = 0.0;
-        for (((z, x), a), w) in self.phasors.z.iter().zip(&self.exc).zip(&self.amplitude).zip(&self.phasors.omega_e) {
-            sum[0][0] += x.heave * z.re;
-            sum[0][1] -= x.heave * w * z.im;
-            sum[0][2] -= x.heave * w * w * z.re;
-            for (acc, amp) in sum.iter_mut().skip(1).zip([x.roll, x.pitch]) {
-                acc[0] += amp * z.im;
-                acc[1] += amp * w * z.re;
-                acc[2] -= amp * w * w * z.im;
-            }
+        for (((z, x), a), &w) in self.phasors.z.iter().zip(&self.exc).zip(&self.amplitude).zip(&self.phasors.omega_e) {
+            add(&mut sum[0], cos_terms(x.heave, z, w));
+            add(&mut sum[1], sin_terms(x.roll, z, w));
+            add(&mut sum[2], sin_terms(x.pitch, z, w));
             e += a * z.re;
         }
-        let (s, ds, dds) = self.ramp.eval(t);
-        Forcing { x: sum.map(|m| m[0] * s), a: sum.map(|m| dds * m[0] + 2.0 * ds * m[1] + s * m[2]), elevation: e * s }
+        let ramped = sum.map(|m| self.ramp.apply(t, m));
+        Forcing { x: ramped.map(|m| m[0]), a: ramped.map(|m| m[2]), elevation: e * self.ramp.eval(t).0 }
     }
-    /// Surge, sway and yaw at the phasors' current time `t`, each `(x, ẋ, ẍ)`: the ship follows
-    /// the averaged water-particle displacement (no oscillator), ramped like the excitation.
-    fn followed(&self, t: f64) -> [(f64, f64, f64); 3] {
+    /// Surge, sway and yaw at the phasors' current time `t`, each `[x, ẋ, ẍ]`: the ship moves
+    /// with the averaged water (times [`follow_factor`], no oscillator), ramped like the
+    /// excitation.
+    fn followed(&self, t: f64) -> [[f64; 3]; 3] {
         // Per mode: Σ, dΣ/dt, d²Σ/dt² of A·sin ψ (surge, sway) or A·cos ψ (yaw).
         let mut sum = [[0.0f64; 3]; 3];
         let omegas = &self.phasors.omega_e;
-        for (((z, x), w), f) in self.phasors.z.iter().zip(&self.exc).zip(omegas).zip(&self.follow) {
-            for (acc, amp) in sum.iter_mut().take(2).zip([x.surge * f, x.sway * f]) {
-                acc[0] += amp * z.im;
-                acc[1] += amp * w * z.re;
-                acc[2] -= amp * w * w * z.im;
-            }
-            let yaw = x.yaw * f;
-            sum[2][0] += yaw * z.re;
-            sum[2][1] -= yaw * w * z.im;
-            sum[2][2] -= yaw * w * w * z.re;
+        for (((z, x), &w), f) in self.phasors.z.iter().zip(&self.exc).zip(omegas).zip(&self.follow) {
+            add(&mut sum[0], sin_terms(x.surge * f, z, w));
+            add(&mut sum[1], sin_terms(x.sway * f, z, w));
+            add(&mut sum[2], cos_terms(x.yaw * f, z, w));
         }
-        let (r, dr, ddr) = self.ramp.eval(t);
-        sum.map(|[x, v, a]| (r * x, dr * x + r * v, ddr * x + 2.0 * dr * v + r * a))
+        sum.map(|m| self.ramp.apply(t, m))
     }
     fn deriv(&self, x: &[f64; 6], f: &Forcing) -> [f64; 6] {
         let m = &self.model;
@@ -312,10 +321,8 @@ impl MotionGenerator {
                     m.vel[i] = v;
                     m.acc[i] = a;
                 }
-                for (i, (x, v, a)) in [dof::SURGE, dof::SWAY, dof::YAW].into_iter().zip(ode.followed(t)) {
-                    m.disp[i] = x;
-                    m.vel[i] = v;
-                    m.acc[i] = a;
+                for (i, r) in [dof::SURGE, dof::SWAY, dof::YAW].into_iter().zip(ode.followed(t)) {
+                    [m.disp[i], m.vel[i], m.acc[i]] = r;
                 }
                 Ok(m)
             }
@@ -327,26 +334,19 @@ impl MotionGenerator {
                     sum.phasors.advance();
                 }
                 let mut m = ShipMotion::still(t);
-                let (r, dr, ddr) = sum.ramp.eval(t);
-                let mut x = [0.0; 6];
-                let mut v = [0.0; 6];
-                let mut a = [0.0; 6];
+                // Per mode: Σ Re{ξ·a·e^{iψ}} and its first two time derivatives.
+                let mut sums = [[0.0f64; 3]; 6];
                 let mut elevation = 0.0;
-                for (((z, amp), w), wa) in sum.phasors.z.iter().zip(&sum.amp).zip(&sum.omega_e).zip(&sum.wave) {
+                for (((z, amp), &w), wa) in sum.phasors.z.iter().zip(&sum.amp).zip(&sum.omega_e).zip(&sum.wave) {
                     elevation += wa * z.re;
-                    for mode in 0..6 {
-                        let c = amp[mode] * z;
-                        x[mode] += c.re;
-                        v[mode] += -w * c.im; // Re{iω·c}
-                        a[mode] += -w * w * c.re;
+                    for (s, x) in sums.iter_mut().zip(amp) {
+                        add(s, cos_terms(1.0, &(x * z), w));
                     }
                 }
-                for i in 0..6 {
-                    m.disp[i] = r * x[i];
-                    m.vel[i] = dr * x[i] + r * v[i];
-                    m.acc[i] = ddr * x[i] + 2.0 * dr * v[i] + r * a[i];
+                for (i, s) in sums.into_iter().enumerate() {
+                    [m.disp[i], m.vel[i], m.acc[i]] = sum.ramp.apply(t, s);
                 }
-                m.wave_elevation = r * elevation;
+                m.wave_elevation = sum.ramp.eval(t).0 * elevation;
                 Ok(m)
             }
         }

@@ -30,6 +30,13 @@ impl Ramp {
         let dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / (d * d);
         (s, ds, dds)
     }
+
+    /// The ramped signal `s(t)·x(t)` and its first two derivatives, by the product rule,
+    /// from the signal's `[x, ẋ, ẍ]` at `t`.
+    pub fn apply(&self, t: f64, [x, v, a]: [f64; 3]) -> [f64; 3] {
+        let (s, ds, dds) = self.eval(t);
+        [s * x, ds * x + s * v, dds * x + 2.0 * ds * v + s * a]
+    }
 }
 
 /// A ship held at a constant heel and trim, reached through a [`Ramp`].
@@ -140,16 +147,12 @@ impl MotionSource {
                 }
             }
             MotionSource::Harmonic(h) => {
-                let (r, dr, ddr) = h.ramp.eval(t);
                 for (i, d) in h.dofs.iter().enumerate() {
                     let Some(d) = d else { continue };
                     let w = std::f64::consts::TAU / d.period;
                     let (s, c) = (w * t + d.phase).sin_cos();
-                    let (x, dx, ddx) = (d.amplitude * s, d.amplitude * w * c, -d.amplitude * w * w * s);
-                    // Product rule on r(t)·x(t).
-                    m.disp[i] = r * x;
-                    m.vel[i] = dr * x + r * dx;
-                    m.acc[i] = ddr * x + 2.0 * dr * dx + r * ddx;
+                    let a = d.amplitude;
+                    [m.disp[i], m.vel[i], m.acc[i]] = h.ramp.apply(t, [a * s, a * w * c, -a * w * w * s]);
                 }
             }
             MotionSource::Replay(r) => return Some(r.sample(t)),
