@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::Result;
 use lashsim_messages::{CdrWriter, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
-use lashsim_recording::{Recorder, RunInfo};
+use lashsim_recording::{Peaks, Recorder, RunInfo};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::ShipMotion;
 
@@ -86,10 +86,8 @@ struct Batch {
     bytes: Vec<u8>,
     /// Per step: its index, time, and where each channel's payload ends in `bytes`.
     steps: Vec<(u64, f64, [usize; 4])>,
-    /// The peak tension of each lashing over the batch's part of the statistics window.
-    peaks: Vec<f64>,
-    /// The largest tension of each lashing over the batch.
-    maxima: Vec<f64>,
+    /// The lashings' peaks over the batch.
+    peaks: Peaks,
 }
 
 /// A [`Recorder`] on a thread of its own, so that the MCAP writer and zstd run beside the
@@ -134,11 +132,10 @@ impl BackgroundRecorder {
                     }
                     rec.end_step(step).map_err(|e| failed(e.into(), step))?;
                 }
-                rec.merge_peaks(&batch.peaks, &batch.maxima);
+                rec.merge_peaks(&batch.peaks);
                 batch.bytes.clear();
                 batch.steps.clear();
                 batch.peaks.clear();
-                batch.maxima.clear();
                 let _ = give_back.try_send(batch);
             }
             Ok(rec)
@@ -171,15 +168,7 @@ impl BackgroundRecorder {
         let ends = [self.encode(ship), self.encode(state), self.encode(lashings), self.encode(supports)];
         let b = &mut self.batch;
         b.steps.push((ship.step, ship.time(), ends));
-        let inside = ship.time() >= self.statistics_from - 1e-9;
-        b.peaks.resize(lashings.used().len(), 0.0);
-        b.maxima.resize(lashings.used().len(), 0.0);
-        for ((p, m), l) in b.peaks.iter_mut().zip(&mut b.maxima).zip(lashings.used()) {
-            *m = m.max(l.tension);
-            if inside {
-                *p = p.max(l.tension);
-            }
-        }
+        b.peaks.note(ship.time(), self.statistics_from, lashings.used().iter().map(|l| l.tension));
         if b.steps.len() == BATCH { self.send() } else { Ok(()) }
     }
 

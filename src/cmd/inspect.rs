@@ -58,10 +58,8 @@ fn warn(path: &Path, warnings: &[String]) {
 #[derive(Debug, Default)]
 struct Scan {
     counts: BTreeMap<String, (u64, f64, f64)>,
-    /// Per lashing, the peak tension in the statistics window, N.
-    peaks: Vec<f64>,
-    /// Per lashing, the largest tension read, N.
-    maxima: Vec<f64>,
+    /// The lashings' peaks, in the statistics window and over what was read.
+    peaks: lashsim_recording::Peaks,
     /// MSL implied by tension / utilisation, for a recording without a readable scenario.
     msl_seen: Vec<Option<f64>>,
 }
@@ -75,14 +73,9 @@ fn scan(rec: &Recording, statistics_from: f64) -> Result<(Scan, Vec<String>)> {
         e.1 = e.1.min(t);
         e.2 = e.2.max(t);
         if let Some(Ok(AnyMsg::Lashings(l))) = m.decode() {
-            s.peaks.resize(l.count as usize, 0.0);
-            s.maxima.resize(l.count as usize, 0.0);
+            s.peaks.note(t, statistics_from, l.used().iter().map(|x| x.tension));
             s.msl_seen.resize(l.count as usize, None);
             for (i, x) in l.used().iter().enumerate() {
-                s.maxima[i] = s.maxima[i].max(x.tension);
-                if t >= statistics_from - 1e-9 {
-                    s.peaks[i] = s.peaks[i].max(x.tension);
-                }
                 if x.utilisation > 0.0 && s.msl_seen[i].is_none() {
                     s.msl_seen[i] = Some(x.tension / x.utilisation);
                 }
@@ -162,7 +155,7 @@ pub fn info(args: InfoArgs) -> Result<()> {
                     (t.clone(), schema, "cdr".to_string(), c.0)
                 })
                 .collect();
-            (ch, span, s.peaks, s.maxima, s.msl_seen)
+            (ch, span, s.peaks.window, s.peaks.run, s.msl_seen)
         }
     };
     match span {

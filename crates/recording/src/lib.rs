@@ -71,6 +71,53 @@ pub struct RunInfo {
 /// `chunks_use_the_fast_level` fails if it ever stops doing so.
 pub const ZSTD_LEVEL: i32 = -5;
 
+/// Every lashing's largest tension, N: in the statistics window (from `from` s on) and over
+/// the whole run. The recorder keeps one for the summary record; `lashsim info` rebuilds one
+/// from a file without a summary.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Peaks {
+    /// Per lashing, the peak in the window.
+    pub window: Vec<f64>,
+    /// Per lashing, the largest over the whole run.
+    pub run: Vec<f64>,
+}
+
+impl Peaks {
+    /// Take in one step's tensions at time `t` (s), with the window starting at `from` (s);
+    /// grows to as many lashings as the step has.
+    pub fn note(&mut self, t: f64, from: f64, tensions: impl IntoIterator<Item = f64>) {
+        let inside = t >= from - 1e-9;
+        for (i, x) in tensions.into_iter().enumerate() {
+            if i == self.run.len() {
+                self.run.push(0.0);
+                self.window.push(0.0);
+            }
+            self.run[i] = self.run[i].max(x);
+            if inside {
+                self.window[i] = self.window[i].max(x);
+            }
+        }
+    }
+
+    /// Take in peaks gathered elsewhere (over another stretch of the same run).
+    pub fn merge(&mut self, other: &Peaks) {
+        for (mine, theirs) in [(&mut self.window, &other.window), (&mut self.run, &other.run)] {
+            if mine.len() < theirs.len() {
+                mine.resize(theirs.len(), 0.0);
+            }
+            for (p, x) in mine.iter_mut().zip(theirs) {
+                *p = p.max(*x);
+            }
+        }
+    }
+
+    /// Forget everything, keeping the storage.
+    pub fn clear(&mut self) {
+        self.window.clear();
+        self.run.clear();
+    }
+}
+
 /// The four channels, in service order.
 pub const CHANNELS: [&str; 4] = [ShipMotionMsg::TOPIC, TrailerStateMsg::TOPIC, LashingsMsg::TOPIC, SupportsMsg::TOPIC];
 
@@ -79,10 +126,7 @@ pub struct Recorder<W: Write + Seek> {
     writer: mcap::Writer<W>,
     channels: [u16; 4],
     counts: [u64; 4],
-    /// Per lashing, the peak tension in the statistics window, N.
-    peaks: Vec<f64>,
-    /// Per lashing, the largest tension over the whole run, N.
-    maxima: Vec<f64>,
+    peaks: Peaks,
     statistics_from: f64,
     lashing_ids: Vec<String>,
     last_flush_step: u64,
@@ -152,8 +196,7 @@ impl<W: Write + Seek> Recorder<W> {
             writer,
             channels,
             counts: [0; 4],
-            peaks: vec![0.0; info.lashing_ids.len()],
-            maxima: vec![0.0; info.lashing_ids.len()],
+            peaks: Peaks { window: vec![0.0; info.lashing_ids.len()], run: vec![0.0; info.lashing_ids.len()] },
             statistics_from: info.statistics_from_s,
             lashing_ids: info.lashing_ids.clone(),
             last_flush_step: 0,
@@ -189,24 +232,12 @@ impl<W: Write + Seek> Recorder<W> {
     /// Keep the peak of every lashing's tension at time `t` (s), for the summary: in the
     /// statistics window, and over the whole run.
     pub fn note_peaks(&mut self, t: f64, tensions: impl IntoIterator<Item = f64>) {
-        let inside = t >= self.statistics_from - 1e-9;
-        for ((p, m), x) in self.peaks.iter_mut().zip(&mut self.maxima).zip(tensions) {
-            *m = m.max(x);
-            if inside {
-                *p = p.max(x);
-            }
-        }
+        self.peaks.note(t, self.statistics_from, tensions);
     }
 
-    /// Merge peaks gathered elsewhere: per lashing, the peak in the statistics window and
-    /// the largest over the whole run, N.
-    pub fn merge_peaks(&mut self, window: &[f64], run: &[f64]) {
-        for (p, x) in self.peaks.iter_mut().zip(window) {
-            *p = p.max(*x);
-        }
-        for (m, x) in self.maxima.iter_mut().zip(run) {
-            *m = m.max(*x);
-        }
+    /// Merge peaks gathered elsewhere (a batch of steps noted with [`Recorder::statistics_from`]).
+    pub fn merge_peaks(&mut self, peaks: &Peaks) {
+        self.peaks.merge(peaks);
     }
 
     /// Start of the statistics window, s.
@@ -269,7 +300,7 @@ impl<W: Write + Seek> Recorder<W> {
             meta.insert(format!("messages.{c}"), n.to_string());
         }
         meta.insert("statistics_from_s".to_string(), format!("{}", self.statistics_from));
-        for ((id, p), m) in self.lashing_ids.iter().zip(&self.peaks).zip(&self.maxima) {
+        for ((id, p), m) in self.lashing_ids.iter().zip(&self.peaks.window).zip(&self.peaks.run) {
             // The peak in the statistics window; the whole run's maximum under its own name.
             meta.insert(format!("peak_tension_n.{id}"), format!("{p}"));
             meta.insert(format!("run_max_tension_n.{id}"), format!("{m}"));
