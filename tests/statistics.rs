@@ -123,3 +123,25 @@ fn inside_the_window_the_roll_is_the_closed_form_steady_response() {
     assert!((inside / steady - 1.0).abs() < 0.05, "window {inside} rad, closed form {steady} rad");
     assert!((before / steady - 1.0).abs() > 0.05, "start-up {before} rad, closed form {steady} rad");
 }
+
+/// A recording cut short before its statistics window starts has no peak in the window:
+/// `info` says so and shows "-", not 0 kN (which would read as a slack lashing), and still
+/// gives the maximum of what it could read.
+#[test]
+fn info_on_a_file_cut_before_the_window_shows_no_peak() {
+    let whole = common::tmp_in("statistics", "whole.mcap");
+    let _ = std::fs::remove_file(&whole);
+    let out = lashsim().args(["simulate", "--duration", "150", "--out"]).arg(&whole).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // The first 60 % of the file: about 90 s of the 150, all before 115.4 s.
+    let bytes = std::fs::read(&whole).unwrap();
+    let cut = common::tmp_in("statistics", "cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 6 / 10]).unwrap();
+    let out = lashsim().arg("info").arg(&cut).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("ends before the window starts: no peak in it"), "{text}");
+    let l4 = text.lines().find(|l| l.starts_with("L4 ")).unwrap();
+    let cols: Vec<&str> = l4.split_whitespace().collect();
+    assert_eq!(cols[2], "-", "{l4}");
+    assert!(cols[3].parse::<f64>().unwrap() > 1.0, "{l4}");
+}

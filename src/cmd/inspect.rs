@@ -179,15 +179,20 @@ pub fn info(args: InfoArgs) -> Result<()> {
         "{:<8} {:<10} {:>10} {:>11} {:>8} {:>7}",
         "lashing", "side", "peak kN", "run max kN", "MSL kN", "util"
     )?;
+    // A file cut short before the window starts has no peak in it: say so, not 0 kN.
+    let window_read = span.is_some_and(|(_, end)| end >= statistics_from - 1e-9);
+    if !window_read {
+        writeln!(o, "          (what could be read ends before the window starts: no peak in it)")?;
+    }
     for (i, peak) in peaks.iter().enumerate() {
         let msl = labels.lashing_msl_n.get(i).copied().or_else(|| implied_msl.get(i).copied().flatten());
-        let util = msl.map(|m| peak / m);
+        let util = msl.filter(|_| window_read).map(|m| peak / m);
         writeln!(
             o,
-            "{:<8} {:<10} {:>10.2} {:>11.2} {:>8} {:>7}{}",
+            "{:<8} {:<10} {:>10} {:>11.2} {:>8} {:>7}{}",
             labels.lashings.get(i).cloned().unwrap_or_else(|| format!("#{i}")),
             labels.lashing_sides.get(i).map_or("?", String::as_str),
-            peak / 1e3,
+            if window_read { format!("{:.2}", peak / 1e3) } else { "-".into() },
             maxima.get(i).copied().unwrap_or(f64::NAN) / 1e3,
             msl.map_or("?".into(), |m| format!("{:.1}", m / 1e3)),
             util.map_or("?".into(), |u| format!("{:.0}%", 100.0 * u)),
