@@ -22,6 +22,19 @@ fn paper_ship(quadratic_roll: f64) -> ShipResponseModel {
     }
 }
 
+/// One regular wave of amplitude `a` (m), frequency `omega` (rad/s) and `phase`, met at
+/// heading `mu` (rad) and speed `u` (m/s), through `response`, after a `ramp_s` start.
+fn regular_wave(response: Response, a: f64, omega: f64, phase: f64, mu: f64, u: f64, ramp_s: f64) -> MotionSource {
+    MotionSource::Waves(WaveMotion {
+        components: vec![WaveComponent { amplitude: a, omega, phase }],
+        heading: mu,
+        speed: u,
+        response,
+        ramp: Ramp { duration: ramp_s },
+        gravity: G,
+    })
+}
+
 fn series(source: &MotionSource, step: f64, duration: f64) -> Vec<ShipMotion> {
     let mut g = source.generator(step).unwrap();
     (0..=(duration / step).round() as u64).map(|k| g.sample(k).unwrap()).collect()
@@ -169,14 +182,7 @@ fn a_ship_in_long_waves_feels_no_side_force() {
     for (mu_deg, axis, osc) in [(90.0f64, 1usize, model.roll), (180.0, 0, model.pitch)] {
         let period = 60.0;
         let omega = TAU / period;
-        let src = MotionSource::Waves(WaveMotion {
-            components: vec![WaveComponent { amplitude: a, omega, phase: 0.0 }],
-            heading: mu_deg.to_radians(),
-            speed: 0.0,
-            response: Response::Model(model),
-            ramp: Ramp { duration: 60.0 },
-            gravity: G,
-        });
+        let src = regular_wave(Response::Model(model), a, omega, 0.0, mu_deg.to_radians(), 0.0, 60.0);
         let s = series(&src, 0.05, 1500.0);
         let tail = &s[s.len() - 1200..];
         let felt = tail
@@ -233,14 +239,7 @@ fn regular_wave_steady_state_matches_the_transfer_function() {
     let (h, t, mu, u) = (4.725, 13.18, 135f64.to_radians(), 24.0 * KNOT);
     let a = h / 2.0;
     let omega = TAU / t;
-    let src = MotionSource::Waves(WaveMotion {
-        components: vec![WaveComponent { amplitude: a, omega, phase: 0.3 }],
-        heading: mu,
-        speed: u,
-        response: Response::Model(model),
-        ramp: Ramp { duration: 20.0 },
-        gravity: G,
-    });
+    let src = regular_wave(Response::Model(model), a, omega, 0.3, mu, u, 20.0);
     let s = series(&src, 0.01, 600.0);
     let tail = &s[s.len() - 3000..];
     let amp = |d: usize| tail.iter().map(|m| m.disp[d].abs()).fold(0.0, f64::max);
@@ -543,16 +542,7 @@ fn rao_superposition_matches_the_time_domain_model() {
     // Table at WAMIT β = 0, 60, 120, 180, i.e. μ = 0, 300, 240, 180; periods around 11 s.
     let table = model_rao_table(&model, &[10.0, period, 12.0], &[0.0, 60.0, 120.0, 180.0]);
     for mu_deg in [120.0f64, 180.0, 60.0] {
-        let wave = |response| {
-            MotionSource::Waves(WaveMotion {
-                components: vec![WaveComponent { amplitude: a, omega, phase: 0.7 }],
-                heading: mu_deg.to_radians(),
-                speed: 0.0,
-                response,
-                ramp: Ramp { duration: 20.0 },
-                gravity: G,
-            })
-        };
+        let wave = |response| regular_wave(response, a, omega, 0.7, mu_deg.to_radians(), 0.0, 20.0);
         let td = series(&wave(Response::Model(model)), 0.01, 400.0);
         let fd = series(&wave(Response::Rao(table.clone())), 0.01, 400.0);
         for d in 0..6 {
@@ -590,16 +580,7 @@ fn a_zero_speed_rao_table_is_read_at_the_wave_frequency() {
     // The table spans the wave frequency and the encounter frequency alike.
     let periods = [5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0];
     let table = model_rao_table(&model, &periods, &[0.0, 45.0, 90.0, 135.0, 180.0]);
-    let wave = |response| {
-        MotionSource::Waves(WaveMotion {
-            components: vec![WaveComponent { amplitude: a, omega, phase: 0.4 }],
-            heading: mu,
-            speed: u,
-            response,
-            ramp: Ramp { duration: 20.0 },
-            gravity: G,
-        })
-    };
+    let wave = |response| regular_wave(response, a, omega, 0.4, mu, u, 20.0);
     let td = series(&wave(Response::Model(model)), 0.005, 200.0);
     let fd = series(&wave(Response::Rao(table)), 0.005, 200.0);
     let we = encounter_frequency(omega, u, mu, G);
@@ -625,14 +606,7 @@ fn the_added_mass_fraction_takes_its_share_of_the_excitation() {
     for fraction in [0.4, 0.999] {
         let roll = Oscillator { period: 10.0, damping_ratio: 0.05, quadratic: 0.0, added_mass_fraction: fraction };
         let model = ShipResponseModel { roll, ..paper_ship(0.0) };
-        let src = MotionSource::Waves(WaveMotion {
-            components: vec![WaveComponent { amplitude: 1.0, omega, phase: 0.0 }],
-            heading: mu_h,
-            speed: u,
-            response: Response::Model(model),
-            ramp: Ramp { duration: 20.0 },
-            gravity: G,
-        });
+        let src = regular_wave(Response::Model(model), 1.0, omega, 0.0, mu_h, u, 20.0);
         let s = series(&src, 0.01, 900.0);
         let got = s[s.len() - 3000..].iter().map(|m| m.disp[dof::ROLL].abs()).fold(0.0, f64::max);
         let phi_eq = plane_fit(&model, 1.0, omega, mu_h, PI / 2.0)[3].abs();
