@@ -13,12 +13,13 @@
 //! same waterplane average (see [`ShipResponseModel::excitation`]): the elevation averaged over
 //! the length and the breadth, its slope (lever-weighted) across the breadth for roll and
 //! along the length for pitch. The linear transfer function is
-//! `H(ω) = ω_n² / (ω_n² − ω² + 2iζω_nω)`.
+//! `H(ω) = (ω_n² − μω²) / (ω_n² − ω² + 2iζω_nω)` ([`Oscillator::transfer`]).
 //!
 //! Surge, sway and yaw have no hydrostatic restoring force: in waves long against the ship a
 //! floating body moves with the water around it, so the built-in model moves the ship with
 //! the horizontal water-particle displacement averaged over the same waterplane (transfer
-//! function 1), and yaws it with that displacement's lever-weighted slope along the length.
+//! function 1 at zero speed, see `follow_factor` at speed), and yaws it with that
+//! displacement's lever-weighted slope along the length.
 //! `docs/ship-motion.md` compares all six with the panel code Capytaine.
 
 use nalgebra::Complex;
