@@ -1,8 +1,14 @@
-# lashsim/msg/TrailerState v1: the trailer's generalised coordinates relative to the deck.
+# lashsim/msg/TrailerState v2: The trailer's generalised coordinates relative to the deck.
 # Rigid chassis: x, y, z (m), pitch, yaw (rad), then one roll (rad) per section.
 # Flexible chassis: x, y, z (m), roll, pitch (rad) of each section in turn.
-uint64 step          # exchange step index
-float64 t            # simulated time, s
-float64[] q          # coordinates (m, rad)
-float64[] v          # their rates (m/s, rad/s)
-float64[] anchors    # friction anchors, x and y per support side (m)
+# Generated from crates/messages/src/lib.rs (`message!`); do not edit: change the definition there and run `LASHSIM_BLESS=1 cargo test -p lashsim-messages --test generated`.
+uint64 step               # Exchange step index.
+float64 t                 # Simulated time. [s]
+float64[] q               # Coordinates (m or rad).
+float64[] v               # Their rates (m/s or rad/s).
+lashsim/Anchor[] anchors  # Friction anchors, port then starboard of each support in turn.
+================================================================================
+MSG: lashsim/Anchor
+# One friction anchor: where a support side's stick-slip friction spring is anchored.
+float64 x  # Deck x of the anchor. [m]
+float64 y  # Deck y of the anchor. [m]

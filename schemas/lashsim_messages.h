@@ -1,19 +1,21 @@
 /*
  * lashsim message payloads for C and C++ monitors: the shared-memory layouts of the
- * `#[repr(C)]` types in crates/messages, published on the iceoryx2 services
+ * `#[repr(C)]` payloads, published on the iceoryx2 services
  *
- *   lashsim/<run>/ship/motion         lashsim_ShipMotion    "lashsim::ShipMotion::v1"
- *   lashsim/<run>/trailer/state       lashsim_TrailerState  "lashsim::TrailerState::v1"
- *   lashsim/<run>/trailer/lashings    lashsim_Lashings      "lashsim::Lashings::v1"
- *   lashsim/<run>/trailer/supports    lashsim_Supports      "lashsim::Supports::v1"
+ *   lashsim/<run>/ship/motion          lashsim_ShipMotion       "lashsim::ShipMotion::v1"
+ *   lashsim/<run>/trailer/state        lashsim_TrailerState     "lashsim::TrailerState::v2"
+ *   lashsim/<run>/trailer/lashings     lashsim_Lashings         "lashsim::Lashings::v2"
+ *   lashsim/<run>/trailer/supports     lashsim_Supports         "lashsim::Supports::v1"
  *
  * and their lossy live copies under lashsim/<run>/live/..., which is where a monitor should
  * subscribe (it can then neither slow the run nor take samples from the recorder). The
  * user header is empty ("()"). Open a service with the payload's type name, size and
  * alignment; C++ picks the type name up from IOX2_TYPE_NAME.
  *
- * Units are SI (m, rad, s, N, N m). tests/layout.rs checks every size, alignment and offset
- * here against the Rust types.
+ * Memory order is wire order: the fields come in the order of the `.msg` schemas, with
+ * sequence lengths and padding added. Units are SI (m, rad, s, N, N m).
+ *
+ * Generated from crates/messages/src/lib.rs (`message!`); do not edit: change the definition there and run `LASHSIM_BLESS=1 cargo test -p lashsim-messages --test generated`.
  */
 #ifndef LASHSIM_MESSAGES_H
 #define LASHSIM_MESSAGES_H
@@ -25,9 +27,13 @@
 #define LASHSIM_MAX_SUPPORTS 8
 
 #define LASHSIM_SHIP_MOTION_TYPE_NAME "lashsim::ShipMotion::v1"
-#define LASHSIM_TRAILER_STATE_TYPE_NAME "lashsim::TrailerState::v1"
+#define LASHSIM_SHIP_MOTION_TOPIC "ship/motion"
+#define LASHSIM_TRAILER_STATE_TYPE_NAME "lashsim::TrailerState::v2"
+#define LASHSIM_TRAILER_STATE_TOPIC "trailer/state"
 #define LASHSIM_LASHINGS_TYPE_NAME "lashsim::Lashings::v2"
+#define LASHSIM_LASHINGS_TOPIC "trailer/lashings"
 #define LASHSIM_SUPPORTS_TYPE_NAME "lashsim::Supports::v1"
+#define LASHSIM_SUPPORTS_TOPIC "trailer/supports"
 
 #ifdef __cplusplus
 #define LASHSIM_TYPE_NAME(name) static constexpr const char* IOX2_TYPE_NAME = name;
@@ -35,69 +41,89 @@
 #define LASHSIM_TYPE_NAME(name)
 #endif
 
-/* Ship motion at the reference point. */
+/* The ship's motion at its motion reference point, one per step.
+ * Ship axes x forward, y to port, z up; surge, sway, heave in m (earth axes moving with
+ * the mean speed); roll, pitch, yaw in rad (Z-Y-X Euler angles; positive roll lowers
+ * starboard, positive pitch lowers the bow).
+ * 168 bytes, aligned to 8. */
 typedef struct lashsim_ShipMotion {
     LASHSIM_TYPE_NAME(LASHSIM_SHIP_MOTION_TYPE_NAME)
-    uint64_t step;         /* exchange step index */
-    double t;              /* simulated time, s */
-    double disp[6];        /* surge, sway, heave (m), roll, pitch, yaw (rad) */
-    double vel[6];         /* their rates */
-    double acc[6];         /* their accelerations */
-    double wave_elevation; /* at the reference point, m */
+    uint64_t step; /* Exchange step index. */
+    double t; /* Simulated time. [s] */
+    double disp[6]; /* Surge, sway, heave, roll, pitch, yaw. [m, rad] */
+    double vel[6]; /* Their rates. [m/s, rad/s] */
+    double acc[6]; /* Their accelerations. [m/s^2, rad/s^2] */
+    double wave_elevation; /* Wave elevation at the reference point. [m] */
 } lashsim_ShipMotion;
 
-/* The trailer's state: the first n_dof coordinates and n_anchors friction anchors are used. */
+/* One friction anchor: where a support side's stick-slip friction spring is anchored.
+ * 16 bytes, aligned to 8. */
+typedef struct lashsim_Anchor {
+    double x; /* Deck x of the anchor. [m] */
+    double y; /* Deck y of the anchor. [m] */
+} lashsim_Anchor;
+
+/* The trailer's generalised coordinates relative to the deck.
+ * Rigid chassis: x, y, z (m), pitch, yaw (rad), then one roll (rad) per section.
+ * Flexible chassis: x, y, z (m), roll, pitch (rad) of each section in turn.
+ * 1816 bytes, aligned to 8. */
 typedef struct lashsim_TrailerState {
     LASHSIM_TYPE_NAME(LASHSIM_TRAILER_STATE_TYPE_NAME)
-    uint64_t step;
-    double t;
-    uint32_t n_dof;
-    uint32_t n_anchors;
-    double q[LASHSIM_MAX_DOF];                       /* coordinates, m and rad */
-    double v[LASHSIM_MAX_DOF];                       /* rates */
-    double anchors[2 * LASHSIM_MAX_SUPPORTS][2];     /* x, y per support side, m */
+    uint64_t step; /* Exchange step index. */
+    double t; /* Simulated time. [s] */
+    uint32_t n_dof; /* Number of coordinates used, of `q` and of `v`. (On the wire: the length of its sequences.) */
+    uint32_t n_anchors; /* Number of friction anchors used (two per support: port, starboard). (On the wire: the length of its sequences.) */
+    double q[LASHSIM_MAX_DOF]; /* Coordinates (m or rad). The first `n_dof` are used. */
+    double v[LASHSIM_MAX_DOF]; /* Their rates (m/s or rad/s). The first `n_dof` are used. */
+    lashsim_Anchor anchors[2 * LASHSIM_MAX_SUPPORTS]; /* Friction anchors, port then starboard of each support in turn. The first `n_anchors` are used. */
 } lashsim_TrailerState;
 
-/* One lashing. */
+/* One lashing. Forces and moments in deck (ship) axes; moments about the trailer's
+ * nominal centre of gravity.
+ * 88 bytes, aligned to 8. */
 typedef struct lashsim_Lashing {
-    double tension;     /* N, never negative */
-    double force[3];    /* on the trailer, deck axes, N */
-    double length;      /* m */
-    double elongation;  /* L - L0, m (negative while slack) */
-    double utilisation; /* tension / MSL */
-    uint8_t slack;      /* 1 while slack; before moment, as on the wire */
-    uint8_t reserved[7];
-    double moment[3];   /* about the trailer's nominal centre of gravity, N m */
+    double tension; /* Tension, never negative. [N] */
+    double force[3]; /* Force of the lashing on the trailer. [N] */
+    double length; /* Length. [m] */
+    double elongation; /* Elongation L - L0 (negative while slack). [m] */
+    double utilisation; /* Tension / MSL. [1] */
+    uint8_t slack; /* 1 while slack (carries no load), else 0. (0 or 1; bool on the wire) */
+    uint8_t reserved[7]; /* Padding, zero. (Not on the wire.) */
+    double moment[3]; /* Moment of the lashing on the trailer. [N m] */
 } lashsim_Lashing;
 
-/* Every lashing, in scenario order: the first `count` are used. */
+/* Every lashing's state at the end of a step, in scenario order.
+ * 2840 bytes, aligned to 8. */
 typedef struct lashsim_Lashings {
     LASHSIM_TYPE_NAME(LASHSIM_LASHINGS_TYPE_NAME)
-    uint64_t step;
-    double t;
-    uint32_t count;
-    uint32_t reserved;
-    lashsim_Lashing lashings[LASHSIM_MAX_LASHINGS];
+    uint64_t step; /* Exchange step index. */
+    double t; /* Simulated time. [s] */
+    uint32_t count; /* Number of lashings used. (On the wire: the length of its sequences.) */
+    uint32_t reserved; /* Padding, zero. (Not on the wire.) */
+    lashsim_Lashing lashings[LASHSIM_MAX_LASHINGS]; /* One per lashing. The first `count` are used. */
 } lashsim_Lashings;
 
-/* One support (trestle or suspension), port and starboard contacts. */
+/* One support (trestle or suspension), both sides. Deck axes; moments about the
+ * trailer's nominal centre of gravity.
+ * 96 bytes, aligned to 8. */
 typedef struct lashsim_Support {
-    double port_normal;           /* vertical reaction on the trailer, N */
-    double port_friction[2];      /* friction force x, y, N */
-    double starboard_normal;
-    double starboard_friction[2];
-    double force[3];              /* total force on the trailer, deck axes, N */
-    double moment[3];             /* total moment about the nominal centre of gravity, N m */
+    double port_normal; /* Vertical reaction of the port contact on the trailer. [N] */
+    double port_friction[2]; /* Its friction force (x, y). [N] */
+    double starboard_normal; /* Vertical reaction of the starboard contact. [N] */
+    double starboard_friction[2]; /* Its friction force (x, y). [N] */
+    double force[3]; /* Total force of the support on the trailer. [N] */
+    double moment[3]; /* Total moment of the support on the trailer. [N m] */
 } lashsim_Support;
 
-/* Every support, in scenario order: the first `count` are used. */
+/* Trestle and suspension forces at the end of a step.
+ * 792 bytes, aligned to 8. */
 typedef struct lashsim_Supports {
     LASHSIM_TYPE_NAME(LASHSIM_SUPPORTS_TYPE_NAME)
-    uint64_t step;
-    double t;
-    uint32_t count;
-    uint32_t reserved;
-    lashsim_Support supports[LASHSIM_MAX_SUPPORTS];
+    uint64_t step; /* Exchange step index. */
+    double t; /* Simulated time. [s] */
+    uint32_t count; /* Number of supports used. (On the wire: the length of its sequences.) */
+    uint32_t reserved; /* Padding, zero. (Not on the wire.) */
+    lashsim_Support supports[LASHSIM_MAX_SUPPORTS]; /* One per support, in scenario order. The first `count` are used. */
 } lashsim_Supports;
 
 #endif /* LASHSIM_MESSAGES_H */

@@ -22,7 +22,7 @@ use iceoryx2::port::update_connections::UpdateConnections as _;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::PortFactory as _;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
-use lashsim_messages::{LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{Message, LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_scenario::Built;
 
@@ -188,7 +188,7 @@ pub const TRAILER_SUBSCRIBERS: usize = 1;
 /// subscribers: a run's reliable ports are its own nodes' only, so a process the run did not
 /// start cannot add a publisher (and feed the trailer foreign samples) or a subscriber that
 /// never reads (and stall the run). Monitors use the live copies ([`live`]).
-pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
+pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(
     node: &Node<S>,
     run: &str,
     subscribers: usize,
@@ -209,7 +209,7 @@ pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static
 /// anything, a run or a replay, is publishing under that id. Opens the services that exist,
 /// and creates none.
 pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
-    fn one<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(node: &Node<S>, run: &str) -> usize {
+    fn one<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(node: &Node<S>, run: &str) -> usize {
         let Ok(n) = name(&live_name(run, T::TOPIC)) else { return 0 };
         // Asking for one subscriber opens the service whatever its count; `live` makes it.
         live_settings(node.service_builder(&n).publish_subscribe::<T>())
@@ -232,7 +232,7 @@ fn live_settings<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
 }
 
 /// Open (or create) a live, lossy service.
-pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + 'static>(
+pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(
     node: &Node<S>,
     run: &str,
 ) -> Result<PortFactory<S, T, ()>> {
@@ -288,7 +288,7 @@ const SUBSCRIBER_GRACE: Duration = Duration::from_millis(20);
 
 /// A reliable publisher and its live copy.
 #[allow(missing_debug_implementations)]
-pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
+pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> {
     service: PortFactory<S, T, ()>,
     reliable: iceoryx2::port::publisher::Publisher<S, T, ()>,
     live: iceoryx2::port::publisher::Publisher<S, T, ()>,
@@ -296,7 +296,7 @@ pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy 
     expected: usize,
 }
 
-impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Outlet<S, T> {
+impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Outlet<S, T> {
     /// Create both publishers.
     pub fn new(node: &Node<S>, run: &str, subscribers: usize) -> Result<Self> {
         let service = reliable::<S, T>(node, run, subscribers)?;

@@ -16,8 +16,10 @@ pub struct Labels {
     pub lashing_msl_n: Vec<f64>,
     /// Support names.
     pub supports: Vec<String>,
-    /// Coordinate names with their units, e.g. `chassis_x_m`.
+    /// Coordinate names, e.g. `chassis_x`.
     pub dofs: Vec<String>,
+    /// Their units, `m` or `rad`.
+    pub dof_units: Vec<String>,
 }
 
 fn slug(s: &str) -> String {
@@ -46,16 +48,33 @@ impl Labels {
         labels.lashing_msl_n = params.lashings.iter().map(|l| l.msl).collect();
         labels.supports = params.supports.iter().map(|s| slug(&s.name)).collect();
         if let Ok(model) = TrailerModel::new(params) {
-            labels.dofs = (0..model.ndof())
-                .map(|i| format!("{}_{}", slug(&model.dof_name(i)), if model.dof_is_angle(i) { "rad" } else { "m" }))
-                .collect();
+            labels.dofs = (0..model.ndof()).map(|i| slug(&model.dof_name(i))).collect();
+            labels.dof_units =
+                (0..model.ndof()).map(|i| if model.dof_is_angle(i) { "rad" } else { "m" }.to_string()).collect();
         }
         labels
     }
 
-    fn lashing(&self, i: usize) -> String {
-        self.lashings.get(i).cloned().unwrap_or_else(|| format!("lashing{i}"))
+}
+
+/// Names every sequence entry as the run does: a lashing by its id (`L1`), a support by its
+/// name, a coordinate by its name with its unit, a friction anchor by its support and side;
+/// generic names where the scenario is not known.
+impl lashsim_messages::Labels for Labels {
+    fn entry(&self, seq: &str, i: usize) -> (String, Option<String>) {
+        let unit = |i: usize| self.dof_units.get(i).cloned();
+        match seq {
+            "lashings" => (self.lashings.get(i).cloned().unwrap_or_else(|| format!("lashing{i}")), None),
+            "supports" => (self.support(i), None),
+            "q" => (self.dof(i), unit(i)),
+            "v" => (self.dof(i), unit(i).map(|u| format!("{u}/s"))),
+            "anchors" => (format!("{}_{}_anchor", self.support(i / 2), ["port", "starboard"][i % 2]), None),
+            _ => (format!("{seq}{i}"), None),
+        }
     }
+}
+
+impl Labels {
     fn support(&self, i: usize) -> String {
         self.supports.get(i).cloned().unwrap_or_else(|| format!("support{i}"))
     }
@@ -63,8 +82,6 @@ impl Labels {
         self.dofs.get(i).cloned().unwrap_or_else(|| format!("q{i}"))
     }
 }
-
-const XYZ: [&str; 3] = ["x", "y", "z"];
 
 /// A number as every CSV and `echo` line writes it: the shortest text that parses back to the
 /// same `f64`, in plain decimals from 1e-4 to 1e15 and in exponent form outside (5.69e-12,
@@ -76,118 +93,21 @@ pub fn number(x: f64) -> String {
 /// The ship-motion CSV dialect, one for `lashsim export` and `lashsim motion --csv` alike and
 /// the one `[motion.csv]` replays: `step, time_s`, then per degree of freedom its displacement
 /// (`surge_m` … `roll_rad` …), rate (`…_rate_<unit>_per_s`) and acceleration
-/// (`…_accel_<unit>_per_s2`), then `wave_elevation_m`, every value in SI units.
+/// (`…_accel_<unit>_per_s2`), then `wave_elevation_m`, every value in SI units: the column
+/// names of [`lashsim_messages::ShipMotionMsg`]'s definition.
 pub fn ship_motion_header() -> Vec<String> {
-    let mut h = vec!["step".to_string(), "time_s".to_string()];
-    for (kind, suffix) in [("", ""), ("_rate", "_per_s"), ("_accel", "_per_s2")] {
-        for (n, u) in SHIP {
-            h.push(format!("{n}{kind}_{u}{suffix}"));
-        }
-    }
-    h.push("wave_elevation_m".into());
-    h
+    use lashsim_messages::{Message, Wire};
+    lashsim_messages::ShipMotionMsg::ZERO.column_names(&lashsim_messages::def::Generic)
 }
-const SHIP: [(&str, &str); 6] =
-    [("surge", "m"), ("sway", "m"), ("heave", "m"), ("roll", "rad"), ("pitch", "rad"), ("yaw", "rad")];
 
-/// Column names, with units, of a message (its variable-length parts sized as in `m`).
+/// Column names, with units, of a message (its variable-length parts sized as in `m`): the
+/// message definition's field walk, with the run's names for lashings, supports and
+/// coordinates.
 pub fn header(m: &AnyMsg, labels: &Labels) -> Vec<String> {
-    let mut h = vec!["step".to_string(), "time_s".to_string()];
-    match m {
-        AnyMsg::Ship(_) => return ship_motion_header(),
-        AnyMsg::State(s) => {
-            for i in 0..s.n_dof as usize {
-                h.push(labels.dof(i));
-            }
-            for i in 0..s.n_dof as usize {
-                h.push(format!("{}_per_s", labels.dof(i)));
-            }
-            for i in 0..s.n_anchors as usize {
-                let side = if i % 2 == 0 { "port" } else { "starboard" };
-                let name = labels.support(i / 2);
-                h.push(format!("{name}_{side}_anchor_x_m"));
-                h.push(format!("{name}_{side}_anchor_y_m"));
-            }
-        }
-        AnyMsg::Lashings(l) => {
-            for i in 0..l.count as usize {
-                let id = labels.lashing(i);
-                h.push(format!("{id}_tension_N"));
-                for a in XYZ {
-                    h.push(format!("{id}_force_{a}_N"));
-                }
-                h.push(format!("{id}_length_m"));
-                h.push(format!("{id}_elongation_m"));
-                h.push(format!("{id}_utilisation_1"));
-                h.push(format!("{id}_slack_bool"));
-                for a in XYZ {
-                    h.push(format!("{id}_moment_{a}_Nm"));
-                }
-            }
-        }
-        AnyMsg::Supports(s) => {
-            for i in 0..s.count as usize {
-                let n = labels.support(i);
-                h.push(format!("{n}_port_normal_N"));
-                h.push(format!("{n}_port_friction_x_N"));
-                h.push(format!("{n}_port_friction_y_N"));
-                h.push(format!("{n}_starboard_normal_N"));
-                h.push(format!("{n}_starboard_friction_x_N"));
-                h.push(format!("{n}_starboard_friction_y_N"));
-                for a in XYZ {
-                    h.push(format!("{n}_force_{a}_N"));
-                }
-                for a in XYZ {
-                    h.push(format!("{n}_moment_{a}_Nm"));
-                }
-            }
-        }
-    }
-    h
+    m.column_names(labels)
 }
 
-/// The values after `step`, in [`header`]'s order.
+/// The values in [`header`]'s order (the step first, as a number).
 pub fn values(m: &AnyMsg, out: &mut Vec<f64>) {
-    out.clear();
-    match m {
-        AnyMsg::Ship(s) => {
-            out.push(s.t);
-            out.extend_from_slice(&s.disp);
-            out.extend_from_slice(&s.vel);
-            out.extend_from_slice(&s.acc);
-            out.push(s.wave_elevation);
-        }
-        AnyMsg::State(s) => {
-            out.push(s.t);
-            let n = s.n_dof as usize;
-            out.extend_from_slice(&s.q[..n]);
-            out.extend_from_slice(&s.v[..n]);
-            for a in &s.anchors[..s.n_anchors as usize] {
-                out.extend_from_slice(a);
-            }
-        }
-        AnyMsg::Lashings(l) => {
-            out.push(l.t);
-            for x in l.used() {
-                out.push(x.tension);
-                out.extend_from_slice(&x.force);
-                out.push(x.length);
-                out.push(x.elongation);
-                out.push(x.utilisation);
-                out.push(x.slack as f64);
-                out.extend_from_slice(&x.moment);
-            }
-        }
-        AnyMsg::Supports(s) => {
-            out.push(s.t);
-            for x in s.used() {
-                out.push(x.port_normal);
-                out.extend_from_slice(&x.port_friction);
-                out.push(x.starboard_normal);
-                out.extend_from_slice(&x.starboard_friction);
-                out.extend_from_slice(&x.force);
-                out.extend_from_slice(&x.moment);
-            }
-        }
-    }
+    m.values(out);
 }

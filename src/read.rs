@@ -73,7 +73,7 @@ pub fn topic_index(topic: &str) -> Option<usize> {
 pub struct ChannelInfo {
     /// Topic.
     pub topic: String,
-    /// Schema name and encoding.
+    /// Channel name and encoding.
     pub schema: String,
     /// Message encoding.
     pub encoding: String,

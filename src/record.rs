@@ -5,7 +5,7 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use anyhow::Result;
-use lashsim_messages::{CdrWriter, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{Message, CdrWriter, LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_recording::{Peaks, Recorder, RunInfo};
 use lashsim_scenario::Built;
@@ -172,7 +172,7 @@ impl BackgroundRecorder {
         if b.steps.len() == BATCH { self.send() } else { Ok(()) }
     }
 
-    fn encode(&mut self, m: &impl Schema) -> usize {
+    fn encode(&mut self, m: &impl Channel) -> usize {
         self.cdr.clear();
         m.write_cdr(&mut self.cdr);
         self.batch.bytes.extend_from_slice(self.cdr.as_bytes());

@@ -7,28 +7,55 @@ mod common;
 use std::collections::BTreeMap;
 use std::mem::{align_of, offset_of, size_of};
 
-use lashsim_messages::{LashingMsg, LashingsMsg, ShipMotionMsg, SupportMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::def::{MessageDef, Ty};
+use lashsim_messages::{Channel, ForChannel, LashingMsg, LashingsMsg, each_channel};
 
-/// (C type, field or "", size or offset, alignment), from the Rust side.
+/// Every payload's and nested message's definition, each once.
+fn defs() -> Vec<MessageDef> {
+    struct Defs;
+    impl ForChannel for Defs {
+        type Output = MessageDef;
+        fn run<T: Channel>(&mut self) -> MessageDef {
+            T::def()
+        }
+    }
+    fn walk(d: &MessageDef, out: &mut Vec<MessageDef>) {
+        for f in &d.fields {
+            let mut t = &f.ty;
+            while let Ty::Array(e, _, _) = t {
+                t = e;
+            }
+            if let Ty::Struct(n) = t {
+                walk(n, out);
+            }
+        }
+        if !out.iter().any(|o| o.name == d.name) {
+            out.push(d.clone());
+        }
+    }
+    let mut out = Vec::new();
+    for d in each_channel(&mut Defs) {
+        walk(&d, &mut out);
+    }
+    out
+}
+
+/// (C type, field or "", size or offset, alignment), from the Rust side: `size_of`,
+/// `align_of` and `offset_of!` of the Rust types, which the message definitions record.
 fn rust_layout() -> BTreeMap<String, usize> {
     let mut m = BTreeMap::new();
-    macro_rules! ty {
-        ($c:literal, $t:ty, [$($f:ident),*]) => {
-            m.insert(format!("{} size", $c), size_of::<$t>());
-            m.insert(format!("{} align", $c), align_of::<$t>());
-            $( m.insert(format!("{}.{}", $c, stringify!($f)), offset_of!($t, $f)); )*
-        };
+    for d in defs() {
+        let c = format!("lashsim_{}", d.name);
+        m.insert(format!("{c} size"), d.size);
+        m.insert(format!("{c} align"), d.align);
+        for f in &d.fields {
+            m.insert(format!("{c}.{}", f.name), f.offset);
+        }
     }
-    ty!("lashsim_ShipMotion", ShipMotionMsg, [step, t, disp, vel, acc, wave_elevation]);
-    ty!("lashsim_TrailerState", TrailerStateMsg, [step, t, n_dof, n_anchors, q, v, anchors]);
-    ty!("lashsim_Lashing", LashingMsg, [tension, force, length, elongation, utilisation, slack, reserved, moment]);
-    ty!("lashsim_Lashings", LashingsMsg, [step, t, count, reserved, lashings]);
-    ty!(
-        "lashsim_Support",
-        SupportMsg,
-        [port_normal, port_friction, starboard_normal, starboard_friction, force, moment]
-    );
-    ty!("lashsim_Supports", SupportsMsg, [step, t, count, reserved, supports]);
+    // The definitions' figures are the compiler's own: spot-check one against it directly.
+    assert_eq!(m["lashsim_Lashing.moment"], offset_of!(LashingMsg, moment));
+    assert_eq!(m["lashsim_Lashings size"], size_of::<LashingsMsg>());
+    assert_eq!(m["lashsim_Lashings align"], align_of::<LashingsMsg>());
     m
 }
 
@@ -147,5 +174,5 @@ fn memory_order_is_wire_order() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 6);
+    assert_eq!(checked, defs().len());
 }

@@ -5,7 +5,7 @@ mod common;
 
 use std::process::Command;
 
-use lashsim_messages::{LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use serde_json::Value;
 
 fn tmp(name: &str) -> std::path::PathBuf {
@@ -77,8 +77,11 @@ fn third_party_readers_decode_every_field() {
         let m = &state[k];
         assert_eq!(f64s(&m["q"]), &st.q[..st.n_dof as usize]);
         assert_eq!(f64s(&m["v"]), &st.v[..st.n_dof as usize]);
-        let anchors: Vec<f64> = st.anchors[..st.n_anchors as usize].iter().flatten().copied().collect();
-        assert_eq!(f64s(&m["anchors"]), anchors);
+        let anchors = m["anchors"].as_array().unwrap();
+        assert_eq!(anchors.len(), st.n_anchors as usize);
+        for (x, y) in anchors.iter().zip(&st.anchors) {
+            assert_eq!((x["x"].as_f64(), x["y"].as_f64()), (Some(y.x), Some(y.y)));
+        }
         let ls = lash[k]["lashings"].as_array().unwrap();
         assert_eq!(ls.len(), l.count as usize);
         for (x, y) in ls.iter().zip(l.used()) {

@@ -10,7 +10,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
-use lashsim_messages::{LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{Message, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     common::tmp_in("replay", name)
@@ -80,7 +80,7 @@ impl Subscribers {
     }
 }
 
-fn cdr<T: lashsim_messages::Schema>(m: &T) -> Vec<u8> {
+fn cdr<T: lashsim_messages::Channel>(m: &T) -> Vec<u8> {
     m.to_cdr()
 }
 
@@ -204,7 +204,6 @@ fn resimulation_is_byte_identical_and_follows_new_parameters() {
     let l1 = |m: &[(u32, u64, Vec<u8>)]| -> Vec<f64> {
         m.iter()
             .map(|(_, _, d)| {
-                use lashsim_messages::Schema;
                 LashingsMsg::read_cdr(d).unwrap().lashings[0].tension
             })
             .collect()
@@ -397,7 +396,6 @@ fn the_python_monitor_receives_live_data() {
     // What the Python monitor printed is what the run recorded.
     let rec = read(&tmp(&format!("{run}.mcap")));
     for r in &rows {
-        use lashsim_messages::Schema;
         let (_, _, d) = &rec["trailer/lashings"][r[0] as usize];
         let m = LashingsMsg::read_cdr(d).unwrap();
         for i in 0..8 {

@@ -1,12 +1,15 @@
 """ctypes mirrors of lashsim's shared-memory payloads (see ../lashsim_messages.h).
 
-Each class names its iceoryx2 type with `type_name()`, so that the `iceoryx2` Python
-package (0.10) opens lashsim's services with it:
+Each payload class names its iceoryx2 type with `type_name()` and its service with
+`service_name(run)`, so that the `iceoryx2` Python package (0.10) opens lashsim's
+services with it:
 
-    service = node.service_builder(iox2.ServiceName.new(f"lashsim/{run}/live/trailer/lashings")) \
+    service = node.service_builder(iox2.ServiceName.new(Lashings.service_name(run))) \
         .publish_subscribe(Lashings).open_or_create()
 
-Units are SI. The tests check these sizes against the Rust types.
+Memory order is wire order. Units are SI.
+
+Generated from crates/messages/src/lib.rs (`message!`); do not edit: change the definition there and run `LASHSIM_BLESS=1 cargo test -p lashsim-messages --test generated`.
 """
 
 import ctypes
@@ -17,95 +20,159 @@ MAX_SUPPORTS = 8
 
 
 class ShipMotion(ctypes.Structure):
-    """Ship motion at the reference point."""
+    """The ship's motion at its motion reference point, one per step.
+    Ship axes x forward, y to port, z up; surge, sway, heave in m (earth axes moving with
+    the mean speed); roll, pitch, yaw in rad (Z-Y-X Euler angles; positive roll lowers
+    starboard, positive pitch lowers the bow).
+
+    168 bytes, aligned to 8.
+    """
 
     _fields_ = [
-        ("step", ctypes.c_uint64),
-        ("t", ctypes.c_double),
-        ("disp", ctypes.c_double * 6),
-        ("vel", ctypes.c_double * 6),
-        ("acc", ctypes.c_double * 6),
-        ("wave_elevation", ctypes.c_double),
+        ("step", ctypes.c_uint64),  # Exchange step index.
+        ("t", ctypes.c_double),  # Simulated time. [s]
+        ("disp", ctypes.c_double * 6),  # Surge, sway, heave, roll, pitch, yaw. [m, rad]
+        ("vel", ctypes.c_double * 6),  # Their rates. [m/s, rad/s]
+        ("acc", ctypes.c_double * 6),  # Their accelerations. [m/s^2, rad/s^2]
+        ("wave_elevation", ctypes.c_double),  # Wave elevation at the reference point. [m]
     ]
+
+    TOPIC = "ship/motion"
 
     @staticmethod
     def type_name() -> str:
         return "lashsim::ShipMotion::v1"
 
+    @classmethod
+    def service_name(cls, run: str, live: bool = True) -> str:
+        return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
 
-class TrailerState(ctypes.Structure):
-    """The trailer's state: the first n_dof coordinates and n_anchors anchors are used."""
+
+class Anchor(ctypes.Structure):
+    """One friction anchor: where a support side's stick-slip friction spring is anchored.
+
+    16 bytes, aligned to 8.
+    """
 
     _fields_ = [
-        ("step", ctypes.c_uint64),
-        ("t", ctypes.c_double),
-        ("n_dof", ctypes.c_uint32),
-        ("n_anchors", ctypes.c_uint32),
-        ("q", ctypes.c_double * MAX_DOF),
-        ("v", ctypes.c_double * MAX_DOF),
-        ("anchors", (ctypes.c_double * 2) * (2 * MAX_SUPPORTS)),
+        ("x", ctypes.c_double),  # Deck x of the anchor. [m]
+        ("y", ctypes.c_double),  # Deck y of the anchor. [m]
     ]
+
+
+class TrailerState(ctypes.Structure):
+    """The trailer's generalised coordinates relative to the deck.
+    Rigid chassis: x, y, z (m), pitch, yaw (rad), then one roll (rad) per section.
+    Flexible chassis: x, y, z (m), roll, pitch (rad) of each section in turn.
+
+    1816 bytes, aligned to 8.
+    """
+
+    _fields_ = [
+        ("step", ctypes.c_uint64),  # Exchange step index.
+        ("t", ctypes.c_double),  # Simulated time. [s]
+        ("n_dof", ctypes.c_uint32),  # Number of coordinates used, of `q` and of `v`. (On the wire: the length of its sequences.)
+        ("n_anchors", ctypes.c_uint32),  # Number of friction anchors used (two per support: port, starboard). (On the wire: the length of its sequences.)
+        ("q", ctypes.c_double * MAX_DOF),  # Coordinates (m or rad). The first `n_dof` are used.
+        ("v", ctypes.c_double * MAX_DOF),  # Their rates (m/s or rad/s). The first `n_dof` are used.
+        ("anchors", Anchor * (2 * MAX_SUPPORTS)),  # Friction anchors, port then starboard of each support in turn. The first `n_anchors` are used.
+    ]
+
+    TOPIC = "trailer/state"
 
     @staticmethod
     def type_name() -> str:
-        return "lashsim::TrailerState::v1"
+        return "lashsim::TrailerState::v2"
+
+    @classmethod
+    def service_name(cls, run: str, live: bool = True) -> str:
+        return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
 
 
 class Lashing(ctypes.Structure):
-    """One lashing."""
+    """One lashing. Forces and moments in deck (ship) axes; moments about the trailer's
+    nominal centre of gravity.
+
+    88 bytes, aligned to 8.
+    """
 
     _fields_ = [
-        ("tension", ctypes.c_double),
-        ("force", ctypes.c_double * 3),
-        ("length", ctypes.c_double),
-        ("elongation", ctypes.c_double),
-        ("utilisation", ctypes.c_double),
-        ("slack", ctypes.c_uint8),  # before moment, as on the wire
-        ("reserved", ctypes.c_uint8 * 7),
-        ("moment", ctypes.c_double * 3),
+        ("tension", ctypes.c_double),  # Tension, never negative. [N]
+        ("force", ctypes.c_double * 3),  # Force of the lashing on the trailer. [N]
+        ("length", ctypes.c_double),  # Length. [m]
+        ("elongation", ctypes.c_double),  # Elongation L - L0 (negative while slack). [m]
+        ("utilisation", ctypes.c_double),  # Tension / MSL. [1]
+        ("slack", ctypes.c_uint8),  # 1 while slack (carries no load), else 0. (0 or 1; bool on the wire)
+        ("reserved", ctypes.c_uint8 * 7),  # Padding, zero. (Not on the wire.)
+        ("moment", ctypes.c_double * 3),  # Moment of the lashing on the trailer. [N m]
     ]
 
 
 class Lashings(ctypes.Structure):
-    """Every lashing, in scenario order: the first `count` are used."""
+    """Every lashing's state at the end of a step, in scenario order.
+
+    2840 bytes, aligned to 8.
+    """
 
     _fields_ = [
-        ("step", ctypes.c_uint64),
-        ("t", ctypes.c_double),
-        ("count", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint32),
-        ("lashings", Lashing * MAX_LASHINGS),
+        ("step", ctypes.c_uint64),  # Exchange step index.
+        ("t", ctypes.c_double),  # Simulated time. [s]
+        ("count", ctypes.c_uint32),  # Number of lashings used. (On the wire: the length of its sequences.)
+        ("reserved", ctypes.c_uint32),  # Padding, zero. (Not on the wire.)
+        ("lashings", Lashing * MAX_LASHINGS),  # One per lashing. The first `count` are used.
     ]
+
+    TOPIC = "trailer/lashings"
 
     @staticmethod
     def type_name() -> str:
         return "lashsim::Lashings::v2"
 
+    @classmethod
+    def service_name(cls, run: str, live: bool = True) -> str:
+        return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
+
 
 class Support(ctypes.Structure):
-    """One support, port and starboard contacts."""
+    """One support (trestle or suspension), both sides. Deck axes; moments about the
+    trailer's nominal centre of gravity.
+
+    96 bytes, aligned to 8.
+    """
 
     _fields_ = [
-        ("port_normal", ctypes.c_double),
-        ("port_friction", ctypes.c_double * 2),
-        ("starboard_normal", ctypes.c_double),
-        ("starboard_friction", ctypes.c_double * 2),
-        ("force", ctypes.c_double * 3),
-        ("moment", ctypes.c_double * 3),
+        ("port_normal", ctypes.c_double),  # Vertical reaction of the port contact on the trailer. [N]
+        ("port_friction", ctypes.c_double * 2),  # Its friction force (x, y). [N]
+        ("starboard_normal", ctypes.c_double),  # Vertical reaction of the starboard contact. [N]
+        ("starboard_friction", ctypes.c_double * 2),  # Its friction force (x, y). [N]
+        ("force", ctypes.c_double * 3),  # Total force of the support on the trailer. [N]
+        ("moment", ctypes.c_double * 3),  # Total moment of the support on the trailer. [N m]
     ]
 
 
 class Supports(ctypes.Structure):
-    """Every support, in scenario order: the first `count` are used."""
+    """Trestle and suspension forces at the end of a step.
+
+    792 bytes, aligned to 8.
+    """
 
     _fields_ = [
-        ("step", ctypes.c_uint64),
-        ("t", ctypes.c_double),
-        ("count", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint32),
-        ("supports", Support * MAX_SUPPORTS),
+        ("step", ctypes.c_uint64),  # Exchange step index.
+        ("t", ctypes.c_double),  # Simulated time. [s]
+        ("count", ctypes.c_uint32),  # Number of supports used. (On the wire: the length of its sequences.)
+        ("reserved", ctypes.c_uint32),  # Padding, zero. (Not on the wire.)
+        ("supports", Support * MAX_SUPPORTS),  # One per support, in scenario order. The first `count` are used.
     ]
+
+    TOPIC = "trailer/supports"
 
     @staticmethod
     def type_name() -> str:
         return "lashsim::Supports::v1"
+
+    @classmethod
+    def service_name(cls, run: str, live: bool = True) -> str:
+        return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
+
+
+CHANNELS = [ShipMotion, TrailerState, Lashings, Supports]

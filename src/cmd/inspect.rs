@@ -247,8 +247,9 @@ pub fn export(args: ExportArgs) -> Result<()> {
         let (path, w) = files[i].as_mut().expect("opened above");
         values(&d, &mut row);
         line.clear();
+        // The step as an integer, then every other column (the step is the first value too).
         line.push_str(&d.step().to_string());
-        for v in &row {
+        for v in &row[1..] {
             line.push(',');
             line.push_str(&lashsim::fields::number(*v));
         }

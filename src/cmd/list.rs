@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
 use iceoryx2::prelude::*;
-use lashsim_messages::{LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use serde::Serialize;
 
 /// Arguments of `lashsim list`.

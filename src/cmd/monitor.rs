@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Result, anyhow, bail};
 use iceoryx2::prelude::*;
 use lashsim::fields::{Labels, header, values};
-use lashsim_messages::{AnyMsg, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg};
+use lashsim_messages::{AnyMsg, LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg};
 
 /// Arguments of `lashsim monitor`.
 #[derive(Debug, clap::Args)]
@@ -106,7 +106,7 @@ fn choose_run(node: &Node<ipc::Service>, run: Option<String>, wait: f64) -> Resu
 
 type Sub<T> = iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>;
 
-struct Live<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
+struct Live<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> {
     service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
     sub: Sub<T>,
     latest: Option<T>,
@@ -116,7 +116,7 @@ struct Live<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> {
     speed: f64,
 }
 
-impl<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static> Live<T> {
+impl<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
         let service = lashsim::cosim::live::<ipc::Service, T>(node, run)?;
         let sub = service
@@ -291,7 +291,7 @@ pub fn echo(args: EchoArgs) -> Result<()> {
     }
 }
 
-fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static>(
+fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static>(
     node: &Node<ipc::Service>,
     run: &str,
     count: Option<u64>,
@@ -314,7 +314,7 @@ fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Schema + Copy + 'static>(
             let h = names.get_or_insert_with(|| header(&m, &labels));
             values(&m, &mut row);
             let mut line = format!("{}={}", h[0], m.step());
-            for (n, v) in h.iter().skip(1).zip(&row) {
+            for (n, v) in h.iter().zip(&row).skip(1) {
                 line.push_str(&format!(" {n}={}", lashsim::fields::number(*v)));
             }
             writeln!(out, "{line}")?;

@@ -53,6 +53,10 @@ impl CdrWriter {
     pub fn bool(&mut self, x: bool) {
         self.buf.push(x as u8);
     }
+    /// `uint8`.
+    pub fn u8(&mut self, x: u8) {
+        self.buf.push(x);
+    }
     /// `float64[N]`.
     pub fn f64s(&mut self, xs: &[f64]) {
         if xs.is_empty() {
@@ -106,6 +110,16 @@ pub enum CdrError {
         /// The capacity.
         max: usize,
     },
+    /// Two sequences that share one length (`q` and `v`) have different lengths.
+    #[error("`{field}` holds {n} elements where the message's other sequence of the same length holds {expected}")]
+    LengthMismatch {
+        /// The sequence.
+        field: &'static str,
+        /// Its length.
+        n: usize,
+        /// The length of the earlier one.
+        expected: usize,
+    },
 }
 
 /// Reads one CDR payload written by [`CdrWriter`].
@@ -148,6 +162,10 @@ impl<'a> CdrReader<'a> {
     /// `bool`.
     pub fn bool(&mut self, field: &'static str) -> Result<bool, CdrError> {
         Ok(self.take(1, 1, field)?[0] != 0)
+    }
+    /// `uint8`.
+    pub fn u8(&mut self, field: &'static str) -> Result<u8, CdrError> {
+        Ok(self.take(1, 1, field)?[0])
     }
     /// `float64[N]` into `out`.
     pub fn f64s(&mut self, out: &mut [f64], field: &'static str) -> Result<(), CdrError> {

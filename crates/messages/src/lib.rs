@@ -10,12 +10,16 @@
 #![allow(unsafe_code)]
 
 mod cdr;
+pub mod def;
+pub mod generate;
 
-use iceoryx2::prelude::*;
 use lashsim_model::{Outputs, State};
 use lashsim_seakeeping::ShipMotion;
 
 pub use cdr::{CdrError, CdrReader, CdrWriter};
+pub use def::{Labels, Message, Wire};
+#[doc(hidden)]
+pub use iceoryx2::prelude::ZeroCopySend;
 
 /// Largest number of lashings a payload carries.
 pub const MAX_LASHINGS: usize = 32;
@@ -24,71 +28,33 @@ pub const MAX_SUPPORTS: usize = 8;
 /// Largest number of generalised coordinates.
 pub const MAX_DOF: usize = 96;
 
-/// Service names under a run id.
-pub mod service {
-    /// `lashsim/<run>/ship/motion`.
-    pub fn ship_motion(run: &str) -> String {
-        format!("lashsim/{run}/ship/motion")
-    }
-    /// `lashsim/<run>/trailer/state`.
-    pub fn trailer_state(run: &str) -> String {
-        format!("lashsim/{run}/trailer/state")
-    }
-    /// `lashsim/<run>/trailer/lashings`.
-    pub fn trailer_lashings(run: &str) -> String {
-        format!("lashsim/{run}/trailer/lashings")
-    }
-    /// `lashsim/<run>/trailer/supports`.
-    pub fn trailer_supports(run: &str) -> String {
-        format!("lashsim/{run}/trailer/supports")
-    }
-}
-
-/// A message with its schema.
-pub trait Schema {
-    /// ROS 2 type name, e.g. `lashsim/msg/ShipMotion`.
-    const SCHEMA_NAME: &'static str;
-    /// The `ros2msg` definition (the file in `schemas/`).
-    const SCHEMA: &'static str;
-    /// Channel topic suffix, e.g. `ship/motion`.
-    const TOPIC: &'static str;
-    /// Step index.
-    fn step(&self) -> u64;
-    /// Simulated time, s.
-    fn time(&self) -> f64;
-    /// Append the CDR encoding's fields to `w` (which holds the encapsulation header).
-    fn write_cdr(&self, w: &mut CdrWriter);
-    /// Decode a payload written by [`Schema::write_cdr`]: the message is bit for bit the one
-    /// that was encoded (unused capacity is zero, as [`Schema`] types are built).
-    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError>
-    where
-        Self: Sized;
-    /// The CDR encoding, with its 4-byte encapsulation header.
-    fn to_cdr(&self) -> Vec<u8> {
-        let mut w = CdrWriter::new();
-        self.write_cdr(&mut w);
-        w.finish()
+message! {
+    /// The ship's motion at its motion reference point, one per step.
+    /// Ship axes x forward, y to port, z up; surge, sway, heave in m (earth axes moving with
+    /// the mean speed); roll, pitch, yaw in rad (Z-Y-X Euler angles; positive roll lowers
+    /// starboard, positive pitch lowers the bow).
+    #[message(name = "ShipMotion", type_name = "lashsim::ShipMotion::v1")]
+    pub struct ShipMotionMsg {
+        /// Exchange step index.
+        pub step: u64 => data,
+        /// Simulated time.
+        pub t: f64 => data["s", names = &["time"]],
+        /// Surge, sway, heave, roll, pitch, yaw.
+        pub disp: [f64; 6] => data["m, rad", names = &SHIP_DOF, units = &["m", "m", "m", "rad", "rad", "rad"]],
+        /// Their rates.
+        pub vel: [f64; 6] => data["m/s, rad/s", names = &SHIP_RATE, units = &["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"]],
+        /// Their accelerations.
+        pub acc: [f64; 6] => data["m/s^2, rad/s^2", names = &SHIP_ACCEL,
+            units = &["m/s^2", "m/s^2", "m/s^2", "rad/s^2", "rad/s^2", "rad/s^2"]],
+        /// Wave elevation at the reference point.
+        pub wave_elevation: f64 => data["m"],
     }
 }
 
-/// Ship motion at the reference point (`schemas/ShipMotion.msg`).
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("lashsim::ShipMotion::v1")]
-#[repr(C)]
-pub struct ShipMotionMsg {
-    /// Step index.
-    pub step: u64,
-    /// Simulated time, s.
-    pub t: f64,
-    /// Surge, sway, heave (m), roll, pitch, yaw (rad).
-    pub disp: [f64; 6],
-    /// Rates.
-    pub vel: [f64; 6],
-    /// Accelerations.
-    pub acc: [f64; 6],
-    /// Wave elevation at the reference point, m.
-    pub wave_elevation: f64,
-}
+/// Column names of the ship's six motions.
+const SHIP_DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+const SHIP_RATE: [&str; 6] = ["surge_rate", "sway_rate", "heave_rate", "roll_rate", "pitch_rate", "yaw_rate"];
+const SHIP_ACCEL: [&str; 6] = ["surge_accel", "sway_accel", "heave_accel", "roll_accel", "pitch_accel", "yaw_accel"];
 
 impl ShipMotionMsg {
     /// From a sample.
@@ -101,69 +67,44 @@ impl ShipMotionMsg {
     }
 }
 
-impl Schema for ShipMotionMsg {
-    const SCHEMA_NAME: &'static str = "lashsim/msg/ShipMotion";
-    const SCHEMA: &'static str = include_str!("../../../schemas/ShipMotion.msg");
-    const TOPIC: &'static str = "ship/motion";
-    fn step(&self) -> u64 {
-        self.step
-    }
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn write_cdr(&self, w: &mut CdrWriter) {
-        w.u64(self.step);
-        w.f64(self.t);
-        w.f64s(&self.disp);
-        w.f64s(&self.vel);
-        w.f64s(&self.acc);
-        w.f64(self.wave_elevation);
-    }
-    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
-        let mut r = CdrReader::new(bytes)?;
-        let mut m = Self::new(r.u64("step")?, &ShipMotion::still(0.0));
-        m.t = r.f64("t")?;
-        r.f64s(&mut m.disp, "disp")?;
-        r.f64s(&mut m.vel, "vel")?;
-        r.f64s(&mut m.acc, "acc")?;
-        m.wave_elevation = r.f64("wave_elevation")?;
-        Ok(m)
+message! {
+    /// One friction anchor: where a support side's stick-slip friction spring is anchored.
+    #[message(name = "Anchor")]
+    pub struct AnchorMsg {
+        /// Deck x of the anchor.
+        pub x: f64 => data["m"],
+        /// Deck y of the anchor.
+        pub y: f64 => data["m"],
     }
 }
 
-/// The trailer's state (`schemas/TrailerState.msg`).
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("lashsim::TrailerState::v1")]
-#[repr(C)]
-pub struct TrailerStateMsg {
-    /// Step index.
-    pub step: u64,
-    /// Simulated time, s.
-    pub t: f64,
-    /// Number of coordinates used.
-    pub n_dof: u32,
-    /// Number of friction anchors used (support sides).
-    pub n_anchors: u32,
-    /// Coordinates (m, rad).
-    pub q: [f64; MAX_DOF],
-    /// Rates.
-    pub v: [f64; MAX_DOF],
-    /// Friction anchors (x, y) per support side, m.
-    pub anchors: [[f64; 2]; 2 * MAX_SUPPORTS],
+message! {
+    /// The trailer's generalised coordinates relative to the deck.
+    /// Rigid chassis: x, y, z (m), pitch, yaw (rad), then one roll (rad) per section.
+    /// Flexible chassis: x, y, z (m), roll, pitch (rad) of each section in turn.
+    #[message(name = "TrailerState", type_name = "lashsim::TrailerState::v2")]
+    pub struct TrailerStateMsg {
+        /// Exchange step index.
+        pub step: u64 => data,
+        /// Simulated time.
+        pub t: f64 => data["s", names = &["time"]],
+        /// Number of coordinates used, of `q` and of `v`.
+        pub n_dof: u32 => len,
+        /// Number of friction anchors used (two per support: port, starboard).
+        pub n_anchors: u32 => len,
+        /// Coordinates (m or rad).
+        pub q: [f64; MAX_DOF] => seq(n_dof),
+        /// Their rates (m/s or rad/s).
+        pub v: [f64; MAX_DOF] => seq(n_dof),
+        /// Friction anchors, port then starboard of each support in turn.
+        pub anchors: [AnchorMsg; 2 * MAX_SUPPORTS] => seq(n_anchors),
+    }
 }
 
 impl TrailerStateMsg {
     /// From a state.
     pub fn new(step: u64, s: &State) -> Self {
-        let mut m = Self {
-            step,
-            t: s.t,
-            n_dof: 0,
-            n_anchors: 0,
-            q: [0.0; MAX_DOF],
-            v: [0.0; MAX_DOF],
-            anchors: [[0.0; 2]; 2 * MAX_SUPPORTS],
-        };
+        let mut m = <Self as Wire>::ZERO;
         m.set(step, s);
         m
     }
@@ -178,113 +119,57 @@ impl TrailerStateMsg {
         let n = self.n_dof as usize;
         self.q[..n].copy_from_slice(&s.q[..n]);
         self.v[..n].copy_from_slice(&s.v[..n]);
-        let a = self.n_anchors as usize;
-        self.anchors[..a].copy_from_slice(&s.anchors[..a]);
-    }
-}
-
-impl Schema for TrailerStateMsg {
-    const SCHEMA_NAME: &'static str = "lashsim/msg/TrailerState";
-    const SCHEMA: &'static str = include_str!("../../../schemas/TrailerState.msg");
-    const TOPIC: &'static str = "trailer/state";
-    fn step(&self) -> u64 {
-        self.step
-    }
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn write_cdr(&self, w: &mut CdrWriter) {
-        w.u64(self.step);
-        w.f64(self.t);
-        let n = self.n_dof as usize;
-        w.seq_f64(&self.q[..n]);
-        w.seq_f64(&self.v[..n]);
-        w.seq_f64(self.anchors[..self.n_anchors as usize].as_flattened());
-    }
-    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
-        let mut r = CdrReader::new(bytes)?;
-        let step = r.u64("step")?;
-        let t = r.f64("t")?;
-        let n = r.len(MAX_DOF, "q")?;
-        let mut m = Self {
-            step,
-            t,
-            n_dof: n as u32,
-            n_anchors: 0,
-            q: [0.0; MAX_DOF],
-            v: [0.0; MAX_DOF],
-            anchors: [[0.0; 2]; 2 * MAX_SUPPORTS],
-        };
-        r.f64s(&mut m.q[..n], "q")?;
-        let nv = r.len(MAX_DOF, "v")?;
-        if nv != n {
-            return Err(CdrError::TooLong { field: "v", n: nv, max: n });
+        for (m, a) in self.anchors.iter_mut().zip(&s.anchors) {
+            *m = AnchorMsg { x: a[0], y: a[1] };
         }
-        r.f64s(&mut m.v[..n], "v")?;
-        let na = r.len(4 * MAX_SUPPORTS, "anchors")?;
-        m.n_anchors = (na / 2) as u32;
-        for a in &mut m.anchors[..na / 2] {
-            r.f64s(a, "anchors")?;
-        }
-        Ok(m)
     }
 }
 
-/// One lashing in a [`LashingsMsg`].
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[repr(C)]
-pub struct LashingMsg {
-    /// Tension, N.
-    pub tension: f64,
-    /// Force on the trailer in deck axes, N.
-    pub force: [f64; 3],
-    /// Length, m.
-    pub length: f64,
-    /// Elongation L − L₀, m.
-    pub elongation: f64,
-    /// Tension / MSL.
-    pub utilisation: f64,
-    /// 1 while slack, else 0. Before `moment`, as on the wire and in `Lashings.msg`: the
-    /// memory order is the wire order (issue 15; v1 had them the other way round).
-    pub slack: u8,
-    /// Padding, zero.
-    pub reserved: [u8; 7],
-    /// Moment on the trailer about its nominal centre of gravity, N·m.
-    pub moment: [f64; 3],
+message! {
+    /// One lashing. Forces and moments in deck (ship) axes; moments about the trailer's
+    /// nominal centre of gravity.
+    #[message(name = "Lashing")]
+    pub struct LashingMsg {
+        /// Tension, never negative.
+        pub tension: f64 => data["N"],
+        /// Force of the lashing on the trailer.
+        pub force: [f64; 3] => data["N", names = &["force_x", "force_y", "force_z"]],
+        /// Length.
+        pub length: f64 => data["m"],
+        /// Elongation L - L0 (negative while slack).
+        pub elongation: f64 => data["m"],
+        /// Tension / MSL.
+        pub utilisation: f64 => data["1"],
+        /// 1 while slack (carries no load), else 0.
+        pub slack: u8 => flag,
+        /// Padding, zero.
+        pub reserved: [u8; 7] => pad,
+        /// Moment of the lashing on the trailer.
+        pub moment: [f64; 3] => data["N m", names = &["moment_x", "moment_y", "moment_z"]],
+    }
 }
 
-const EMPTY_LASHING: LashingMsg = LashingMsg {
-    tension: 0.0,
-    force: [0.0; 3],
-    length: 0.0,
-    elongation: 0.0,
-    utilisation: 0.0,
-    moment: [0.0; 3],
-    slack: 0,
-    reserved: [0; 7],
-};
-
-/// Every lashing (`schemas/Lashings.msg`).
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("lashsim::Lashings::v2")]
-#[repr(C)]
-pub struct LashingsMsg {
-    /// Step index.
-    pub step: u64,
-    /// Simulated time, s.
-    pub t: f64,
-    /// Number of lashings used.
-    pub count: u32,
-    /// Padding, zero.
-    pub reserved: u32,
-    /// The lashings, in scenario order.
-    pub lashings: [LashingMsg; MAX_LASHINGS],
+message! {
+    /// Every lashing's state at the end of a step, in scenario order.
+    #[message(name = "Lashings", type_name = "lashsim::Lashings::v2")]
+    pub struct LashingsMsg {
+        /// Exchange step index.
+        pub step: u64 => data,
+        /// Simulated time.
+        pub t: f64 => data["s", names = &["time"]],
+        /// Number of lashings used.
+        pub count: u32 => len,
+        /// Padding, zero.
+        pub reserved: u32 => pad,
+        /// One per lashing.
+        pub lashings: [LashingMsg; MAX_LASHINGS] => seq(count),
+    }
 }
 
 impl LashingsMsg {
     /// From a step's outputs.
     pub fn new(step: u64, o: &Outputs) -> Self {
-        let mut m = Self { step, t: o.t, count: 0, reserved: 0, lashings: [EMPTY_LASHING; MAX_LASHINGS] };
+        let mut m = <Self as Wire>::ZERO;
         m.set(step, o);
         m
     }
@@ -312,97 +197,47 @@ impl LashingsMsg {
     }
 }
 
-impl Schema for LashingsMsg {
-    const SCHEMA_NAME: &'static str = "lashsim/msg/Lashings";
-    const SCHEMA: &'static str = include_str!("../../../schemas/Lashings.msg");
-    const TOPIC: &'static str = "trailer/lashings";
-    fn step(&self) -> u64 {
-        self.step
-    }
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn write_cdr(&self, w: &mut CdrWriter) {
-        w.u64(self.step);
-        w.f64(self.t);
-        w.u32(self.count);
-        for l in self.used() {
-            w.f64(l.tension);
-            w.f64s(&l.force);
-            w.f64(l.length);
-            w.f64(l.elongation);
-            w.f64(l.utilisation);
-            w.bool(l.slack != 0);
-            w.f64s(&l.moment);
-        }
-    }
-    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
-        let mut r = CdrReader::new(bytes)?;
-        let step = r.u64("step")?;
-        let t = r.f64("t")?;
-        let n = r.len(MAX_LASHINGS, "lashings")?;
-        let mut m = Self { step, t, count: n as u32, reserved: 0, lashings: [EMPTY_LASHING; MAX_LASHINGS] };
-        for l in &mut m.lashings[..n] {
-            l.tension = r.f64("tension")?;
-            r.f64s(&mut l.force, "force")?;
-            l.length = r.f64("length")?;
-            l.elongation = r.f64("elongation")?;
-            l.utilisation = r.f64("utilisation")?;
-            l.slack = r.bool("slack")? as u8;
-            r.f64s(&mut l.moment, "moment")?;
-        }
-        Ok(m)
+message! {
+    /// One support (trestle or suspension), both sides. Deck axes; moments about the
+    /// trailer's nominal centre of gravity.
+    #[message(name = "Support")]
+    pub struct SupportMsg {
+        /// Vertical reaction of the port contact on the trailer.
+        pub port_normal: f64 => data["N"],
+        /// Its friction force (x, y).
+        pub port_friction: [f64; 2] => data["N", names = &["port_friction_x", "port_friction_y"]],
+        /// Vertical reaction of the starboard contact.
+        pub starboard_normal: f64 => data["N"],
+        /// Its friction force (x, y).
+        pub starboard_friction: [f64; 2] => data["N", names = &["starboard_friction_x", "starboard_friction_y"]],
+        /// Total force of the support on the trailer.
+        pub force: [f64; 3] => data["N", names = &["force_x", "force_y", "force_z"]],
+        /// Total moment of the support on the trailer.
+        pub moment: [f64; 3] => data["N m", names = &["moment_x", "moment_y", "moment_z"]],
     }
 }
 
-/// One support in a [`SupportsMsg`].
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[repr(C)]
-pub struct SupportMsg {
-    /// Vertical reaction of the port contact, N.
-    pub port_normal: f64,
-    /// Its friction (x, y), N.
-    pub port_friction: [f64; 2],
-    /// Vertical reaction of the starboard contact, N.
-    pub starboard_normal: f64,
-    /// Its friction (x, y), N.
-    pub starboard_friction: [f64; 2],
-    /// Total force on the trailer, deck axes, N.
-    pub force: [f64; 3],
-    /// Total moment about the trailer's nominal centre of gravity, N·m.
-    pub moment: [f64; 3],
-}
-
-const EMPTY_SUPPORT: SupportMsg = SupportMsg {
-    port_normal: 0.0,
-    port_friction: [0.0; 2],
-    starboard_normal: 0.0,
-    starboard_friction: [0.0; 2],
-    force: [0.0; 3],
-    moment: [0.0; 3],
-};
-
-/// Trestle and suspension (`schemas/Supports.msg`).
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("lashsim::Supports::v1")]
-#[repr(C)]
-pub struct SupportsMsg {
-    /// Step index.
-    pub step: u64,
-    /// Simulated time, s.
-    pub t: f64,
-    /// Number of supports used.
-    pub count: u32,
-    /// Padding, zero.
-    pub reserved: u32,
-    /// The supports, in scenario order.
-    pub supports: [SupportMsg; MAX_SUPPORTS],
+message! {
+    /// Trestle and suspension forces at the end of a step.
+    #[message(name = "Supports", type_name = "lashsim::Supports::v1")]
+    pub struct SupportsMsg {
+        /// Exchange step index.
+        pub step: u64 => data,
+        /// Simulated time.
+        pub t: f64 => data["s", names = &["time"]],
+        /// Number of supports used.
+        pub count: u32 => len,
+        /// Padding, zero.
+        pub reserved: u32 => pad,
+        /// One per support, in scenario order.
+        pub supports: [SupportMsg; MAX_SUPPORTS] => seq(count),
+    }
 }
 
 impl SupportsMsg {
     /// From a step's outputs.
     pub fn new(step: u64, o: &Outputs) -> Self {
-        let mut m = Self { step, t: o.t, count: 0, reserved: 0, supports: [EMPTY_SUPPORT; MAX_SUPPORTS] };
+        let mut m = <Self as Wire>::ZERO;
         m.set(step, o);
         m
     }
@@ -429,103 +264,185 @@ impl SupportsMsg {
     }
 }
 
-impl Schema for SupportsMsg {
-    const SCHEMA_NAME: &'static str = "lashsim/msg/Supports";
-    const SCHEMA: &'static str = include_str!("../../../schemas/Supports.msg");
-    const TOPIC: &'static str = "trailer/supports";
-    fn step(&self) -> u64 {
-        self.step
-    }
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn write_cdr(&self, w: &mut CdrWriter) {
-        w.u64(self.step);
-        w.f64(self.t);
-        w.u32(self.count);
-        for s in self.used() {
-            w.f64(s.port_normal);
-            w.f64s(&s.port_friction);
-            w.f64(s.starboard_normal);
-            w.f64s(&s.starboard_friction);
-            w.f64s(&s.force);
-            w.f64s(&s.moment);
-        }
-    }
-    fn read_cdr(bytes: &[u8]) -> Result<Self, CdrError> {
-        let mut r = CdrReader::new(bytes)?;
-        let step = r.u64("step")?;
-        let t = r.f64("t")?;
-        let n = r.len(MAX_SUPPORTS, "supports")?;
-        let mut m = Self { step, t, count: n as u32, reserved: 0, supports: [EMPTY_SUPPORT; MAX_SUPPORTS] };
-        for s in &mut m.supports[..n] {
-            s.port_normal = r.f64("port_normal")?;
-            r.f64s(&mut s.port_friction, "port_friction")?;
-            s.starboard_normal = r.f64("starboard_normal")?;
-            r.f64s(&mut s.starboard_friction, "starboard_friction")?;
-            r.f64s(&mut s.force, "force")?;
-            r.f64s(&mut s.moment, "moment")?;
-        }
-        Ok(m)
-    }
+/// A channel of a run: a topic and the message it carries. [`CHANNELS`] lists them, and
+/// [`each_channel`] and [`with_channel`] walk them generically, so that the recorder, replay,
+/// export, echo, monitor, info and the tests iterate one list instead of naming four.
+pub trait Channel: Message + ZeroCopySend {
+    /// Topic under the run, e.g. `trailer/lashings`.
+    const TOPIC: &'static str;
+    /// Its index in [`CHANNELS`].
+    const INDEX: usize;
+    /// As an [`AnyMsg`].
+    fn any(self) -> AnyMsg;
 }
 
-/// Any of the four messages, as read from a recording.
-// The variants are the fixed-size payloads themselves, read and used one at a time; boxing
-// them would add an allocation per message read for no saving.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum AnyMsg {
-    /// `ship/motion`.
-    Ship(ShipMotionMsg),
-    /// `trailer/state`.
-    State(TrailerStateMsg),
-    /// `trailer/lashings`.
-    Lashings(LashingsMsg),
-    /// `trailer/supports`.
-    Supports(SupportsMsg),
+/// Something done for one channel's message type: see [`each_channel`] and [`with_channel`].
+pub trait ForChannel {
+    /// What it gives back.
+    type Output;
+    /// Do it for channel `T`.
+    fn run<T: Channel>(&mut self) -> Self::Output;
 }
 
-/// The four topics, in channel order.
-pub const TOPICS: [&str; 4] = [ShipMotionMsg::TOPIC, TrailerStateMsg::TOPIC, LashingsMsg::TOPIC, SupportsMsg::TOPIC];
+/// One channel's description.
+#[derive(Debug, Clone, Copy)]
+pub struct ChannelInfo {
+    /// Topic under the run.
+    pub topic: &'static str,
+    /// ROS 2 type name.
+    pub schema_name: &'static str,
+    /// iceoryx2 type name.
+    pub type_name: &'static str,
+    /// The `ros2msg` schema text.
+    pub schema: fn() -> &'static str,
+}
 
-impl AnyMsg {
-    /// Decode a payload of `topic` (one of [`TOPICS`]); `None` for another topic.
-    pub fn decode(topic: &str, bytes: &[u8]) -> Option<Result<Self, CdrError>> {
-        Some(match topic {
-            ShipMotionMsg::TOPIC => ShipMotionMsg::read_cdr(bytes).map(Self::Ship),
-            TrailerStateMsg::TOPIC => TrailerStateMsg::read_cdr(bytes).map(Self::State),
-            LashingsMsg::TOPIC => LashingsMsg::read_cdr(bytes).map(Self::Lashings),
-            SupportsMsg::TOPIC => SupportsMsg::read_cdr(bytes).map(Self::Supports),
-            _ => return None,
+macro_rules! channels {
+    ($($variant:ident($msg:ident) = $index:literal, $topic:literal;)*) => {
+        $(impl Channel for $msg {
+            const TOPIC: &'static str = $topic;
+            const INDEX: usize = $index;
+            fn any(self) -> AnyMsg {
+                AnyMsg::$variant(self)
+            }
+        })*
+
+        /// Any channel's message, as read from a recording.
+        // The variants are the fixed-size payloads themselves, read and used one at a time;
+        // boxing them would add an allocation per message read for no saving.
+        #[allow(clippy::large_enum_variant)]
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub enum AnyMsg {
+            $(#[doc = concat!("`", $topic, "`.")] $variant($msg),)*
+        }
+
+        /// The channels, in channel order (the order of the recording's channels).
+        pub const CHANNELS: [ChannelInfo; [$($index),*].len()] = [$(ChannelInfo {
+            topic: $topic,
+            schema_name: <$msg as Message>::SCHEMA_NAME,
+            type_name: <$msg as Message>::TYPE_NAME,
+            schema: <$msg as Message>::schema,
+        }),*];
+
+        /// The topics, in channel order.
+        pub const TOPICS: [&str; CHANNELS.len()] = [$($topic),*];
+
+        /// Do `f` for every channel, in channel order.
+        pub fn each_channel<F: ForChannel>(f: &mut F) -> Vec<F::Output> {
+            vec![$(f.run::<$msg>()),*]
+        }
+
+        /// Do `f` for the channel at `index` in [`CHANNELS`]; `None` past the end.
+        pub fn with_channel<F: ForChannel>(index: usize, f: &mut F) -> Option<F::Output> {
+            match index {
+                $($index => Some(f.run::<$msg>()),)*
+                _ => None,
+            }
+        }
+
+        impl AnyMsg {
+            /// Decode a payload of `topic` (one of [`TOPICS`]); `None` for another topic.
+            pub fn decode(topic: &str, bytes: &[u8]) -> Option<Result<Self, CdrError>> {
+                Some(match topic {
+                    $($topic => $msg::read_cdr(bytes).map(Self::$variant),)*
+                    _ => return None,
+                })
+            }
+            /// Its index in [`CHANNELS`].
+            pub fn index(&self) -> usize {
+                match self {
+                    $(Self::$variant(_) => $index,)*
+                }
+            }
+            /// Its step.
+            pub fn step(&self) -> u64 {
+                match self {
+                    $(Self::$variant(m) => m.step,)*
+                }
+            }
+            /// Its simulated time, s.
+            pub fn time(&self) -> f64 {
+                match self {
+                    $(Self::$variant(m) => m.t,)*
+                }
+            }
+            /// Its column names with units (CSV header, `echo`), its sequences sized as in
+            /// `self` and named by `labels`.
+            pub fn column_names(&self, labels: &dyn Labels) -> Vec<String> {
+                match self {
+                    $(Self::$variant(m) => m.column_names(labels),)*
+                }
+            }
+            /// Its values in [`AnyMsg::column_names`] order, into `out` (cleared first).
+            pub fn values(&self, out: &mut Vec<f64>) {
+                out.clear();
+                match self {
+                    $(Self::$variant(m) => m.values(out),)*
+                }
+            }
+            /// Its CDR encoding.
+            pub fn to_cdr(&self) -> Vec<u8> {
+                match self {
+                    $(Self::$variant(m) => m.to_cdr(),)*
+                }
+            }
+        }
+    };
+}
+
+channels! {
+    Ship(ShipMotionMsg) = 0, "ship/motion";
+    State(TrailerStateMsg) = 1, "trailer/state";
+    Lashings(LashingsMsg) = 2, "trailer/lashings";
+    Supports(SupportsMsg) = 3, "trailer/supports";
+}
+
+/// The index in [`CHANNELS`] of `topic`.
+pub fn channel_index(topic: &str) -> Option<usize> {
+    TOPICS.iter().position(|t| *t == topic)
+}
+
+/// A lashsim service name, built and parsed in one place: `lashsim/<run>/<topic>` for a
+/// reliable service, `lashsim/<run>/live/<topic>` for its lossy live copy.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BusName {
+    /// Run id.
+    pub run: String,
+    /// Whether it is the live (lossy) copy.
+    pub live: bool,
+    /// Topic under the run (`trailer/lashings`, or another service such as `run/description`).
+    pub topic: String,
+}
+
+impl BusName {
+    /// The reliable service `lashsim/<run>/<topic>`.
+    pub fn reliable(run: &str, topic: &str) -> Self {
+        Self { run: run.into(), live: false, topic: topic.into() }
+    }
+    /// The live copy `lashsim/<run>/live/<topic>`.
+    pub fn live(run: &str, topic: &str) -> Self {
+        Self { run: run.into(), live: true, topic: topic.into() }
+    }
+    /// Parse a full name; `None` if it is not under `lashsim/`.
+    pub fn parse(name: &str) -> Option<Self> {
+        let (run, rest) = name.strip_prefix("lashsim/")?.split_once('/')?;
+        if run.is_empty() || rest.is_empty() {
+            return None;
+        }
+        Some(match rest.strip_prefix("live/") {
+            Some(topic) => Self::live(run, topic),
+            None => Self::reliable(run, rest),
         })
     }
-    /// Its index in [`TOPICS`].
-    pub fn index(&self) -> usize {
-        match self {
-            Self::Ship(_) => 0,
-            Self::State(_) => 1,
-            Self::Lashings(_) => 2,
-            Self::Supports(_) => 3,
-        }
+    /// The channel it carries, if it is one of [`CHANNELS`].
+    pub fn channel(&self) -> Option<usize> {
+        channel_index(&self.topic)
     }
-    /// Its step.
-    pub fn step(&self) -> u64 {
-        match self {
-            Self::Ship(m) => m.step,
-            Self::State(m) => m.step,
-            Self::Lashings(m) => m.step,
-            Self::Supports(m) => m.step,
-        }
-    }
-    /// Its simulated time, s.
-    pub fn time(&self) -> f64 {
-        match self {
-            Self::Ship(m) => m.t,
-            Self::State(m) => m.t,
-            Self::Lashings(m) => m.t,
-            Self::Supports(m) => m.t,
-        }
+}
+
+impl std::fmt::Display for BusName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "lashsim/{}/{}{}", self.run, if self.live { "live/" } else { "" }, self.topic)
     }
 }
 

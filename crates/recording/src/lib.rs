@@ -23,7 +23,7 @@
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
-use lashsim_messages::{CdrWriter, LashingsMsg, Schema, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{BusName, CdrWriter, Channel, LashingsMsg, Message, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 
 /// A failure to write the recording.
 #[derive(Debug, thiserror::Error)]
@@ -118,14 +118,15 @@ impl Peaks {
     }
 }
 
-/// The four channels, in service order.
-pub const CHANNELS: [&str; 4] = [ShipMotionMsg::TOPIC, TrailerStateMsg::TOPIC, LashingsMsg::TOPIC, SupportsMsg::TOPIC];
+/// The channels' topics, in channel order ([`lashsim_messages::CHANNELS`]).
+pub const CHANNELS: [&str; N] = lashsim_messages::TOPICS;
+const N: usize = lashsim_messages::CHANNELS.len();
 
 /// Writes one run.
 pub struct Recorder<W: Write + Seek> {
     writer: mcap::Writer<W>,
-    channels: [u16; 4],
-    counts: [u64; 4],
+    channels: [u16; N],
+    counts: [u64; N],
     peaks: Peaks,
     statistics_from: f64,
     lashing_ids: Vec<String>,
@@ -180,22 +181,16 @@ impl<W: Write + Seek> Recorder<W> {
             media_type: "application/toml".into(),
             data: std::borrow::Cow::Borrowed(info.scenario_text.as_bytes()),
         })?;
-        let mut channels = [0u16; 4];
-        let schemas = [
-            (ShipMotionMsg::SCHEMA_NAME, ShipMotionMsg::SCHEMA),
-            (TrailerStateMsg::SCHEMA_NAME, TrailerStateMsg::SCHEMA),
-            (LashingsMsg::SCHEMA_NAME, LashingsMsg::SCHEMA),
-            (SupportsMsg::SCHEMA_NAME, SupportsMsg::SCHEMA),
-        ];
-        for (i, ((name, text), topic)) in schemas.iter().zip(CHANNELS).enumerate() {
-            let schema = writer.add_schema(name, "ros2msg", text.as_bytes())?;
-            channels[i] =
-                writer.add_channel(schema, &format!("lashsim/{}/{topic}", info.run_id), "cdr", &BTreeMap::new())?;
+        let mut channels = [0u16; N];
+        for (i, c) in lashsim_messages::CHANNELS.iter().enumerate() {
+            let schema = writer.add_schema(c.schema_name, "ros2msg", (c.schema)().as_bytes())?;
+            let topic = BusName::reliable(&info.run_id, c.topic).to_string();
+            channels[i] = writer.add_channel(schema, &topic, "cdr", &BTreeMap::new())?;
         }
         Ok(Self {
             writer,
             channels,
-            counts: [0; 4],
+            counts: [0; N],
             peaks: Peaks { window: vec![0.0; info.lashing_ids.len()], run: vec![0.0; info.lashing_ids.len()] },
             statistics_from: info.statistics_from_s,
             lashing_ids: info.lashing_ids.clone(),
@@ -204,7 +199,7 @@ impl<W: Write + Seek> Recorder<W> {
         })
     }
 
-    fn write<M: Schema>(&mut self, index: usize, m: &M) -> Result<(), RecordingError> {
+    fn write<M: Channel>(&mut self, index: usize, m: &M) -> Result<(), RecordingError> {
         let mut cdr = std::mem::take(&mut self.cdr);
         cdr.clear();
         m.write_cdr(&mut cdr);
@@ -213,7 +208,7 @@ impl<W: Write + Seek> Recorder<W> {
         r
     }
 
-    /// Record one message already encoded as CDR (see [`Schema::write_cdr`]) on channel
+    /// Record one message already encoded as CDR (see [`Message::write_cdr`]) on channel
     /// `index` of [`CHANNELS`]. A lashings message written this way must also be passed to
     /// [`Recorder::note_peaks`] (or its peaks to [`Recorder::merge_peaks`]).
     pub fn write_encoded(&mut self, index: usize, step: u64, time: f64, cdr: &[u8]) -> Result<(), RecordingError> {
@@ -245,22 +240,12 @@ impl<W: Write + Seek> Recorder<W> {
         self.statistics_from
     }
 
-    /// Record a ship-motion message.
-    pub fn ship_motion(&mut self, m: &ShipMotionMsg) -> Result<(), RecordingError> {
-        self.write(0, m)
-    }
-    /// Record a trailer-state message.
-    pub fn trailer_state(&mut self, m: &TrailerStateMsg) -> Result<(), RecordingError> {
-        self.write(1, m)
-    }
-    /// Record a lashings message (and keep every lashing's peak).
-    pub fn lashings(&mut self, m: &LashingsMsg) -> Result<(), RecordingError> {
-        self.note_peaks(m.time(), m.used().iter().map(|l| l.tension));
-        self.write(2, m)
-    }
-    /// Record a supports message.
-    pub fn supports(&mut self, m: &SupportsMsg) -> Result<(), RecordingError> {
-        self.write(3, m)
+    /// Record a message on its channel (and, for lashings, keep every lashing's peak).
+    pub fn record<M: Channel>(&mut self, m: &M) -> Result<(), RecordingError> {
+        if let Some(l) = (m as &dyn std::any::Any).downcast_ref::<LashingsMsg>() {
+            self.note_peaks(l.time(), l.used().iter().map(|l| l.tension));
+        }
+        self.write(M::INDEX, m)
     }
 
     /// Record one step's four messages, in channel order, and flush at the cadence.
@@ -271,10 +256,10 @@ impl<W: Write + Seek> Recorder<W> {
         lashings: &LashingsMsg,
         supports: &SupportsMsg,
     ) -> Result<(), RecordingError> {
-        self.ship_motion(ship)?;
-        self.trailer_state(state)?;
-        self.lashings(lashings)?;
-        self.supports(supports)?;
+        self.record(ship)?;
+        self.record(state)?;
+        self.record(lashings)?;
+        self.record(supports)?;
         self.end_step(ship.step)
     }
 
@@ -354,7 +339,7 @@ mod tests {
                 m.vel[i] = (t * (0.3 + 0.1 * i as f64)).cos() + noise();
                 m.acc[i] = -(t * (0.3 + 0.1 * i as f64)).sin() + noise();
             }
-            rec.ship_motion(&m).unwrap();
+            rec.record(&m).unwrap();
             rec.end_step(k).unwrap();
         }
         let file = rec.finish(true).unwrap().into_inner();
