@@ -36,6 +36,7 @@ fn main() {
         git_revision: "bench".into(),
         statistics_from_s: 0.0,
         statistics_reason: String::new(),
+        description: None,
     };
     let path = std::env::temp_dir().join(format!("lashsim-bench-recording-{}.mcap", std::process::id()));
     let levels = [1, ZSTD_LEVEL, -10];

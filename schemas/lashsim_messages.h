@@ -6,6 +6,7 @@
  *   lashsim/<run>/trailer/state        lashsim_TrailerState     "lashsim::TrailerState::v2"
  *   lashsim/<run>/trailer/lashings     lashsim_Lashings         "lashsim::Lashings::v2"
  *   lashsim/<run>/trailer/supports     lashsim_Supports         "lashsim::Supports::v1"
+ *   lashsim/<run>/run/description      lashsim_RunDescription   "lashsim::RunDescription::v1"
  *
  * and their lossy live copies under lashsim/<run>/live/..., which is where a monitor should
  * subscribe (it can then neither slow the run nor take samples from the recorder). The
@@ -34,6 +35,8 @@
 #define LASHSIM_LASHINGS_TOPIC "trailer/lashings"
 #define LASHSIM_SUPPORTS_TYPE_NAME "lashsim::Supports::v1"
 #define LASHSIM_SUPPORTS_TOPIC "trailer/supports"
+#define LASHSIM_RUN_DESCRIPTION_TYPE_NAME "lashsim::RunDescription::v1"
+#define LASHSIM_RUN_DESCRIPTION_TOPIC "run/description"
 
 #ifdef __cplusplus
 #define LASHSIM_TYPE_NAME(name) static constexpr const char* IOX2_TYPE_NAME = name;
@@ -125,5 +128,48 @@ typedef struct lashsim_Supports {
     uint32_t reserved; /* Padding, zero. (Not on the wire.) */
     lashsim_Support supports[LASHSIM_MAX_SUPPORTS]; /* One per support, in scenario order. The first `count` are used. */
 } lashsim_Supports;
+
+/* One lashing of a run, as the scenario names it.
+ * 48 bytes, aligned to 8. */
+typedef struct lashsim_LashingInfo {
+    char id[32]; /* Its id (`L1`): the name every command, file and monitor gives it. (UTF-8, NUL-padded; a string on the wire.) */
+    uint8_t side; /* 0 on the trailer's port side, 1 on its starboard side. */
+    uint8_t reserved[7]; /* Padding, zero. (Not on the wire.) */
+    double msl; /* Maximum securing load. [N] */
+} lashsim_LashingInfo;
+
+/* One support of a run.
+ * 32 bytes, aligned to 1. */
+typedef struct lashsim_SupportInfo {
+    char name[32]; /* Its name, as the scenario gives it. (UTF-8, NUL-padded; a string on the wire.) */
+} lashsim_SupportInfo;
+
+/* One generalised coordinate of a run's trailer model.
+ * 56 bytes, aligned to 1. */
+typedef struct lashsim_DofInfo {
+    char name[48]; /* Its name, e.g. `chassis x` or `section trestle roll`. (UTF-8, NUL-padded; a string on the wire.) */
+    uint8_t angle; /* 1 if it is an angle (rad), 0 if a length (m). */
+    uint8_t reserved[7]; /* Padding, zero. (Not on the wire.) */
+} lashsim_DofInfo;
+
+/* What a run is: its id and scenario, and the names of its lashings, supports and
+ * coordinates in the order the other messages carry them. Published once, latched, on
+ * `lashsim/<run>/run/description` (a late subscriber gets it), so that any monitor can
+ * name a lashing `L1` without the scenario file.
+ * 7424 bytes, aligned to 8. */
+typedef struct lashsim_RunDescription {
+    LASHSIM_TYPE_NAME(LASHSIM_RUN_DESCRIPTION_TYPE_NAME)
+    char run_id[72]; /* Run id. (UTF-8, NUL-padded; a string on the wire.) */
+    char scenario_name[128]; /* Scenario name. (UTF-8, NUL-padded; a string on the wire.) */
+    char version[32]; /* lashsim version that runs it. (UTF-8, NUL-padded; a string on the wire.) */
+    double step_s; /* Exchange step. [s] */
+    uint32_t n_lashings; /* Number of lashings used. (On the wire: the length of its sequences.) */
+    uint32_t n_supports; /* Number of supports used. (On the wire: the length of its sequences.) */
+    uint32_t n_dof; /* Number of coordinates used. (On the wire: the length of its sequences.) */
+    uint32_t reserved; /* Padding, zero. (Not on the wire.) */
+    lashsim_LashingInfo lashings[LASHSIM_MAX_LASHINGS]; /* The lashings, in message order. The first `n_lashings` are used. */
+    lashsim_SupportInfo supports[LASHSIM_MAX_SUPPORTS]; /* The supports, in message order. The first `n_supports` are used. */
+    lashsim_DofInfo dofs[LASHSIM_MAX_DOF]; /* The coordinates, in the order of `TrailerState.q`. The first `n_dof` are used. */
+} lashsim_RunDescription;
 
 #endif /* LASHSIM_MESSAGES_H */

@@ -22,7 +22,10 @@ use iceoryx2::port::update_connections::UpdateConnections as _;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::PortFactory as _;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
-use lashsim_messages::{Message, LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{
+    AnyMsg, BusName, Channel, DESCRIPTION_TOPIC, ForChannel, LashingsMsg, Message, RunDescriptionMsg, ShipMotionMsg,
+    SupportsMsg, TrailerStateMsg,
+};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_scenario::Built;
 
@@ -148,9 +151,9 @@ pub const BUFFER: usize = 2048;
 /// How long a publisher waits for its subscribers to connect.
 pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(30);
 
-/// Full service name of a topic under a run id.
+/// Full service name of a topic under a run id ([`BusName::reliable`]).
 pub fn service_name(run: &str, topic: &str) -> String {
-    format!("lashsim/{run}/{topic}")
+    BusName::reliable(run, topic).to_string()
 }
 
 /// The event the ship-motion node signals after each sample in real-time mode.
@@ -170,9 +173,9 @@ pub fn ship_event<S: Service>(
         .map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))
 }
 
-/// Live (lossy) copy of a topic.
+/// Live (lossy) copy of a topic ([`BusName::live`]).
 pub fn live_name(run: &str, topic: &str) -> String {
-    format!("lashsim/{run}/live/{topic}")
+    BusName::live(run, topic).to_string()
 }
 
 fn name(s: &str) -> Result<ServiceName> {
@@ -209,18 +212,19 @@ pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'stati
 /// anything, a run or a replay, is publishing under that id. Opens the services that exist,
 /// and creates none.
 pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
-    fn one<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(node: &Node<S>, run: &str) -> usize {
-        let Ok(n) = name(&live_name(run, T::TOPIC)) else { return 0 };
-        // Asking for one subscriber opens the service whatever its count; `live` makes it.
-        live_settings(node.service_builder(&n).publish_subscribe::<T>())
-            .max_subscribers(1)
-            .open()
-            .map_or(0, |s| s.dynamic_config().number_of_publishers())
+    struct One<'a, S: Service>(&'a Node<S>, &'a str);
+    impl<S: Service> ForChannel for One<'_, S> {
+        type Output = usize;
+        fn run<T: Channel>(&mut self) -> usize {
+            let Ok(n) = name(&live_name(self.1, T::TOPIC)) else { return 0 };
+            // Asking for one subscriber opens the service whatever its count; `live` makes it.
+            live_settings(self.0.service_builder(&n).publish_subscribe::<T>())
+                .max_subscribers(1)
+                .open()
+                .map_or(0, |s| s.dynamic_config().number_of_publishers())
+        }
     }
-    one::<S, ShipMotionMsg>(node, run)
-        + one::<S, TrailerStateMsg>(node, run)
-        + one::<S, LashingsMsg>(node, run)
-        + one::<S, SupportsMsg>(node, run)
+    lashsim_messages::each_channel(&mut One(node, run)).into_iter().sum()
 }
 
 /// The settings of every live, lossy service, but its subscriber count: safe overflow, a
@@ -285,6 +289,28 @@ pub fn writeln_err(line: &str) {
 /// How long a publisher leaves its connected subscribers to look for samples once (see
 /// [`Outlet::wait_for_subscribers`]).
 const SUBSCRIBER_GRACE: Duration = Duration::from_millis(20);
+
+/// An [`Outlet`] of any channel, for code that handles every channel alike (replay).
+pub trait AnyOutlet<S: Service> {
+    /// Publish `m` if it is this outlet's channel's message (else nothing).
+    fn send_any(&self, m: &AnyMsg) -> Result<()>;
+    /// [`Outlet::wait_for_subscribers_quietly`].
+    fn wait_for_subscribers_quietly(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()>;
+    /// [`Outlet::wait_until_drained`].
+    fn wait_until_drained(&self, node: &Node<S>);
+}
+
+impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> AnyOutlet<S> for Outlet<S, T> {
+    fn send_any(&self, m: &AnyMsg) -> Result<()> {
+        T::from_any(m).map_or(Ok(()), |x| self.send(x))
+    }
+    fn wait_for_subscribers_quietly(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()> {
+        Outlet::wait_for_subscribers_quietly(self, node, n, who)
+    }
+    fn wait_until_drained(&self, node: &Node<S>) {
+        Outlet::wait_until_drained(self, node)
+    }
+}
 
 /// A reliable publisher and its live copy.
 #[allow(missing_debug_implementations)]
@@ -780,7 +806,18 @@ impl Publishing {
 
 /// The trailer-dynamics node: integrate the trailer between consecutive ship samples and
 /// publish its state, lashings and supports every step (see [`Publishing`]).
-pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscribers: usize) -> Result<()> {
+pub fn trailer_node<S: Service>(
+    node: &Node<S>,
+    run: &str,
+    scenario_name: &str,
+    built: &Built,
+    subscribers: usize,
+) -> Result<()> {
+    let description = Description::publish(
+        node,
+        run,
+        &RunDescriptionMsg::new(run, scenario_name, env!("CARGO_PKG_VERSION"), built.step, &built.model),
+    )?;
     let mut sim = Simulator::new(built.model.clone());
     let mut out = Outputs::new(&built.model);
     let first = (TrailerStateMsg::new(0, sim.state()), LashingsMsg::new(0, &out), SupportsMsg::new(0, &out));
@@ -831,6 +868,9 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
         slot.1.set(k, &out);
         slot.2.set(k, &out);
         publishing.commit()?;
+        if k % DESCRIPTION_EVERY_STEPS == 0 {
+            description.serve();
+        }
         prev = Some(m);
         if stopped() {
             bail!("interrupted at step {k}");
@@ -838,6 +878,68 @@ pub fn trailer_node<S: Service>(node: &Node<S>, run: &str, built: &Built, subscr
     }
     drop(sub);
     publishing.finish()
+}
+
+/// Steps between two looks for new subscribers of the run description, which then get it.
+const DESCRIPTION_EVERY_STEPS: u64 = 64;
+
+/// The latched run description `lashsim/<run>/run/description` ([`RunDescriptionMsg`]): one
+/// sample, kept as history, which iceoryx2 hands to each subscriber when the publisher next
+/// looks at its connections ([`Description::serve`]).
+pub struct Description<S: Service> {
+    publisher: iceoryx2::port::publisher::Publisher<S, RunDescriptionMsg, ()>,
+    _service: PortFactory<S, RunDescriptionMsg, ()>,
+}
+
+impl<S: Service> std::fmt::Debug for Description<S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Description").finish_non_exhaustive()
+    }
+}
+
+fn description_settings<S: Service>(
+    b: iceoryx2::service::builder::publish_subscribe::Builder<RunDescriptionMsg, (), S>,
+) -> iceoryx2::service::builder::publish_subscribe::Builder<RunDescriptionMsg, (), S> {
+    b.enable_safe_overflow(true).subscriber_max_buffer_size(1).history_size(1).max_publishers(1).max_subscribers(32)
+}
+
+impl<S: Service> Description<S> {
+    /// Create the service and publish `d` on it.
+    pub fn publish(node: &Node<S>, run: &str, d: &RunDescriptionMsg) -> Result<Self> {
+        let n = service_name(run, DESCRIPTION_TOPIC);
+        let service = description_settings(node.service_builder(&name(&n)?).publish_subscribe::<RunDescriptionMsg>())
+            .open_or_create()
+            .map_err(|e| anyhow!("service {n}: {}", crate::bus_error::describe(&e)))?;
+        let publisher = service
+            .publisher_builder()
+            .create()
+            .map_err(|e| anyhow!("publisher on {n}: {}", crate::bus_error::describe(&e)))?;
+        publisher.send_copy(*d).map_err(|e| anyhow!("sending {n}: {}", crate::bus_error::describe(&e)))?;
+        Ok(Self { publisher, _service: service })
+    }
+    /// Hand the description to subscribers that have joined since the last look.
+    pub fn serve(&self) {
+        let _ = self.publisher.update_connections();
+    }
+}
+
+/// The description of live run `run`, waiting up to `wait` for it (`None` if none is
+/// published: a run of an older lashsim, or a replay of a recording without a scenario).
+pub fn read_description<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<RunDescriptionMsg> {
+    let n = name(&service_name(run, DESCRIPTION_TOPIC)).ok()?;
+    let service =
+        description_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>()).open().ok()?;
+    let sub = service.subscriber_builder().create().ok()?;
+    let until = Instant::now() + wait;
+    loop {
+        if let Ok(Some(s)) = sub.receive() {
+            return Some(*s);
+        }
+        if Instant::now() >= until || stopped() {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
 }
 
 /// The recorder node's loop: receive every channel's sample of each step in order and hand

@@ -35,6 +35,24 @@ fn slug(s: &str) -> String {
 }
 
 impl Labels {
+    /// From a live run's description ([`lashsim_messages::RunDescriptionMsg`]).
+    pub fn from_description(d: &lashsim_messages::RunDescriptionMsg) -> Self {
+        use lashsim_messages::def::text;
+        let lashings = &d.lashings[..d.n_lashings as usize];
+        let dofs = &d.dofs[..d.n_dof as usize];
+        Self {
+            lashings: d.lashing_ids(),
+            lashing_sides: lashings
+                .iter()
+                .map(|l| if l.side == 1 { "starboard" } else { "port" }.to_string())
+                .collect(),
+            lashing_msl_n: lashings.iter().map(|l| l.msl).collect(),
+            supports: d.support_names().iter().map(|s| slug(s)).collect(),
+            dofs: dofs.iter().map(|x| slug(text(&x.name))).collect(),
+            dof_units: dofs.iter().map(|x| if x.angle == 1 { "rad" } else { "m" }.to_string()).collect(),
+        }
+    }
+
     /// From the scenario a recording ran (see [`crate::read::Recording::scenario`]), falling
     /// back to `lashing_ids` and generic names.
     pub fn new(scenario: Option<&lashsim_scenario::Scenario>, lashing_ids: Vec<String>) -> Self {
@@ -54,7 +72,6 @@ impl Labels {
         }
         labels
     }
-
 }
 
 /// Names every sequence entry as the run does: a lashing by its id (`L1`), a support by its
@@ -110,4 +127,29 @@ pub fn header(m: &AnyMsg, labels: &Labels) -> Vec<String> {
 /// The values in [`header`]'s order (the step first, as a number).
 pub fn values(m: &AnyMsg, out: &mut Vec<f64>) {
     m.values(out);
+}
+
+/// One `echo` line: `name=value` for every column, the step (the first) as an integer.
+pub fn echo_line(names: &[String], values: &[f64]) -> String {
+    let mut line = String::new();
+    for (i, (n, v)) in names.iter().zip(values).enumerate() {
+        if i > 0 {
+            line.push(' ');
+        }
+        line.push_str(n);
+        line.push('=');
+        line.push_str(&if i == 0 { (*v as u64).to_string() } else { number(*v) });
+    }
+    line
+}
+
+/// One CSV row in [`header`]'s order, the step (the first) as an integer, into `line`.
+pub fn csv_row(values: &[f64], line: &mut String) {
+    line.clear();
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        line.push_str(&if i == 0 { (*v as u64).to_string() } else { number(*v) });
+    }
 }

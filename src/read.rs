@@ -61,11 +61,29 @@ impl Message {
     }
 }
 
-/// The topic suffix (`ship/motion`, ...) of a channel `lashsim/<run>/<suffix>`.
+/// Whether a recorded channel is the run's description (`lashsim/<run>/run/description`):
+/// lashsim's own, one message, not a per-step channel.
+pub fn is_description(topic: &str) -> bool {
+    lashsim_messages::BusName::parse(topic).is_some_and(|b| !b.live && b.topic == lashsim_messages::DESCRIPTION_TOPIC)
+}
+
+/// The run description a recording holds, if it has one that decodes.
+pub fn description(rec: &Recording) -> Option<lashsim_messages::RunDescriptionMsg> {
+    use lashsim_messages::Message;
+    let mut found = None;
+    let _ = rec.for_each(0, 0, |m| {
+        if is_description(&m.topic) {
+            found = lashsim_messages::RunDescriptionMsg::read_cdr(&m.data).ok();
+            return Ok(ControlFlow::Break(()));
+        }
+        Ok(ControlFlow::Continue(()))
+    });
+    found
+}
+
+/// The index in [`lashsim_messages::CHANNELS`] of a recorded channel `lashsim/<run>/<topic>`.
 pub fn topic_index(topic: &str) -> Option<usize> {
-    let rest = topic.strip_prefix("lashsim/")?;
-    let (_, suffix) = rest.split_once('/')?;
-    TOPICS.iter().position(|t| *t == suffix)
+    lashsim_messages::BusName::parse(topic).filter(|b| !b.live)?.channel()
 }
 
 /// A channel as the reader saw it.

@@ -5,7 +5,7 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use anyhow::Result;
-use lashsim_messages::{Message, CdrWriter, LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{CdrWriter, Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_recording::{Peaks, Recorder, RunInfo};
 use lashsim_scenario::Built;
@@ -45,6 +45,13 @@ pub fn run_info(
         git_revision,
         statistics_from_s: built.statistics.from_s,
         statistics_reason: built.statistics.reason.clone(),
+        description: Some(lashsim_messages::RunDescriptionMsg::new(
+            run_id,
+            scenario_name,
+            env!("CARGO_PKG_VERSION"),
+            built.step,
+            &built.model,
+        )),
     }
 }
 

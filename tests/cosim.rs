@@ -25,6 +25,10 @@ fn read(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let Ok(m) = m else { break };
         let topic = m.channel.topic.splitn(3, '/').nth(2).unwrap().to_string();
+        // The per-step channels only: the run description (one message) is checked apart.
+        if topic == lashsim_messages::DESCRIPTION_TOPIC {
+            continue;
+        }
         out.entry(topic).or_default().push((m.sequence, m.log_time, m.data.to_vec()));
     }
     out
@@ -75,6 +79,16 @@ fn a_hundred_thousand_steps_arrive_complete_and_in_order() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let r = read(&path);
     assert_eq!(r.len(), 4);
+    // And the run's description, once, naming the lashings as the scenario does.
+    let bytes = std::fs::read(&path).unwrap();
+    let described: Vec<_> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|m| m.channel.topic.ends_with("/run/description"))
+        .collect();
+    assert_eq!(described.len(), 1);
+    let d = <lashsim_messages::RunDescriptionMsg as lashsim_messages::Message>::read_cdr(&described[0].data).unwrap();
+    assert_eq!(d.lashing_ids(), ["L1", "L2", "L3", "L4", "R1", "R2", "R3", "R4"]);
     for (topic, msgs) in &r {
         assert_eq!(msgs.len(), 100_001, "{topic}");
         for (k, (seq, time, _)) in msgs.iter().enumerate() {
@@ -301,7 +315,7 @@ fn node_loops_run_in_one_process_over_local_services() {
     let (r2, b2) = (run.clone(), built.clone());
     let trailer = std::thread::spawn(move || {
         let node = lashsim::cosim::make_node::<local::Service>("trailer").unwrap();
-        lashsim::cosim::trailer_node(&node, &r2, &b2, 1).unwrap();
+        lashsim::cosim::trailer_node(&node, &r2, "paper", &b2, 1).unwrap();
     });
     let (r3, b3) = (run.clone(), built.clone());
     let ship = std::thread::spawn(move || {

@@ -7,37 +7,21 @@ mod common;
 use std::collections::BTreeMap;
 use std::mem::{align_of, offset_of, size_of};
 
-use lashsim_messages::def::{MessageDef, Ty};
-use lashsim_messages::{Channel, ForChannel, LashingMsg, LashingsMsg, each_channel};
+use lashsim_messages::def::MessageDef;
+use lashsim_messages::{Channel, ForChannel, LashingMsg, LashingsMsg, RunDescriptionMsg, each_channel, generate};
 
 /// Every payload's and nested message's definition, each once.
 fn defs() -> Vec<MessageDef> {
     struct Defs;
     impl ForChannel for Defs {
-        type Output = MessageDef;
-        fn run<T: Channel>(&mut self) -> MessageDef {
-            T::def()
+        type Output = (MessageDef, &'static str);
+        fn run<T: Channel>(&mut self) -> Self::Output {
+            (T::def(), T::TOPIC)
         }
     }
-    fn walk(d: &MessageDef, out: &mut Vec<MessageDef>) {
-        for f in &d.fields {
-            let mut t = &f.ty;
-            while let Ty::Array(e, _, _) = t {
-                t = e;
-            }
-            if let Ty::Struct(n) = t {
-                walk(n, out);
-            }
-        }
-        if !out.iter().any(|o| o.name == d.name) {
-            out.push(d.clone());
-        }
-    }
-    let mut out = Vec::new();
-    for d in each_channel(&mut Defs) {
-        walk(&d, &mut out);
-    }
-    out
+    let mut channels = each_channel(&mut Defs);
+    channels.push((RunDescriptionMsg::message_def(), lashsim_messages::DESCRIPTION_TOPIC));
+    generate::in_dependency_order(&channels).into_iter().map(|(d, _)| d).collect()
 }
 
 /// (C type, field or "", size or offset, alignment), from the Rust side: `size_of`,
@@ -152,6 +136,7 @@ fn memory_order_is_wire_order() {
         ("TrailerState.msg", "lashsim_TrailerState"),
         ("Lashings.msg", "lashsim_Lashings"),
         ("Supports.msg", "lashsim_Supports"),
+        ("RunDescription.msg", "lashsim_RunDescription"),
     ] {
         let text = std::fs::read_to_string(format!("{dir}/{file}")).unwrap();
         let mut sections: Vec<(String, Vec<String>)> = vec![(top.to_string(), Vec::new())];

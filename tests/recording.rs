@@ -5,7 +5,7 @@ mod common;
 
 use std::process::Command;
 
-use lashsim_messages::{LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use serde_json::Value;
 
 fn tmp(name: &str) -> std::path::PathBuf {
@@ -106,6 +106,24 @@ fn third_party_readers_decode_every_field() {
     }
     // Some lashing carried load, so the comparison covered non-trivial values.
     assert!(want.iter().any(|w| w.2.used().iter().any(|l| l.tension > 1000.0)));
+    // The run's description: one message, which names every lashing, support and
+    // coordinate as the scenario and the model do.
+    let desc = topic("run/description").as_array().unwrap();
+    assert_eq!(desc.len(), 1);
+    let p = built.model.params();
+    let ids: Vec<&str> = desc[0]["lashings"].as_array().unwrap().iter().map(|l| l["id"].as_str().unwrap()).collect();
+    assert_eq!(ids, p.lashings.iter().map(|l| l.id.as_str()).collect::<Vec<_>>());
+    for (x, l) in desc[0]["lashings"].as_array().unwrap().iter().zip(&p.lashings) {
+        assert_eq!(x["msl"].as_f64(), Some(l.msl));
+        assert_eq!(x["side"].as_u64(), Some(matches!(l.side, lashsim_model::Side::Starboard) as u64));
+    }
+    let supports: Vec<&str> =
+        desc[0]["supports"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(supports, p.supports.iter().map(|s| s.name.as_str()).collect::<Vec<_>>());
+    let dofs = desc[0]["dofs"].as_array().unwrap();
+    assert_eq!(dofs.len(), built.model.ndof());
+    assert_eq!(dofs[0]["name"].as_str(), Some(built.model.dof_name(0).as_str()));
+    assert_eq!(desc[0]["run_id"], "test");
 }
 
 /// Schemas embedded in the file are the files in `schemas/`; times, sequences, compression,
@@ -136,7 +154,8 @@ fn recordings_are_self_describing() {
             assert_eq!(h[1], h[2]);
         }
     }
-    assert_eq!(d["statistics"]["message_count"].as_u64(), Some(4 * 1201));
+    // Four channels a step, and the run description once.
+    assert_eq!(d["statistics"]["message_count"].as_u64(), Some(4 * 1201 + 1));
     assert_eq!(d["statistics"]["compression"], serde_json::json!(["zstd"]));
     // 1200 steps at a flush every 500: three chunks.
     assert_eq!(d["statistics"]["chunk_count"].as_u64(), Some(3));

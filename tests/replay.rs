@@ -10,7 +10,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
-use lashsim_messages::{Message, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{LashingsMsg, Message, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     common::tmp_in("replay", name)
@@ -42,6 +42,10 @@ fn read(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         let topic = m.channel.topic.splitn(3, '/').nth(2).unwrap().to_string();
+        // The per-step channels only (the run description is published apart, latched).
+        if topic == lashsim_messages::DESCRIPTION_TOPIC {
+            continue;
+        }
         out.entry(topic).or_default().push((m.sequence, m.log_time, m.data.to_vec()));
     }
     out
@@ -202,11 +206,7 @@ fn resimulation_is_byte_identical_and_follows_new_parameters() {
     }
     assert!(a["ship/motion"] == c["ship/motion"], "the softer run is driven by the same ship motion");
     let l1 = |m: &[(u32, u64, Vec<u8>)]| -> Vec<f64> {
-        m.iter()
-            .map(|(_, _, d)| {
-                LashingsMsg::read_cdr(d).unwrap().lashings[0].tension
-            })
-            .collect()
+        m.iter().map(|(_, _, d)| LashingsMsg::read_cdr(d).unwrap().lashings[0].tension).collect()
     };
     let (ta, tc) = (l1(&a["trailer/lashings"]), l1(&c["trailer/lashings"]));
     assert_eq!(tc.len(), 2001, "the softer run completes");
@@ -352,12 +352,16 @@ fn rust_monitors_receive_live_data() {
         .collect();
     assert_eq!(steps.len(), 20);
     assert!(steps.windows(2).all(|w| w[1] > w[0]), "live steps increase: {steps:?}");
-    assert!(text.lines().all(|l| l.contains("lashing7_tension_N=")), "eight lashings per message");
+    // Named as the run names them, from its description on the bus (no --scenario given).
+    for id in ["L1", "L4", "R1", "R4"] {
+        assert!(text.lines().all(|l| l.contains(&format!(" {id}_tension_N="))), "{id} in every message:\n{text}");
+    }
+    assert!(!text.contains("lashing0"), "{text}");
     let mon = lashsim().args(["monitor", "--run", &run, "--duration", "1.5", "--alarm", "0.05"]).output().unwrap();
     assert!(mon.status.success(), "{}", String::from_utf8_lossy(&mon.stderr));
     let m = String::from_utf8(mon.stdout).unwrap();
     let last = m.rsplit("lashsim monitor").next().unwrap();
-    for want in [&format!("lashsim/{run}/live/trailer/lashings") as &str, "ship  t", "#8", "kN"] {
+    for want in [&format!("lashsim/{run}/live/trailer/lashings") as &str, "ship  t", "R4", "kN"] {
         assert!(last.contains(want), "monitor lacks `{want}`:\n{last}");
     }
     // At 4x real time with a 0.01 s step, 400 messages a second.
@@ -380,27 +384,32 @@ fn the_python_monitor_receives_live_data() {
     let run = run_id("py");
     let mut launch = spawn_launch(&run, "4", "8");
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/python/monitor.py");
-    let out = Command::new(python).arg(script).args(["--run", &run, "--count", "10"]).output().unwrap();
+    // Built only from the generated ctypes mirrors: the lashing is named as the run names it,
+    // from the run's description on the bus.
+    let out =
+        Command::new(python).arg(script).args(["--run", &run, "--count", "10", "--lashing", "L1"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("# step t_s L1_tension_N\n"), "{text}");
     let rows: Vec<Vec<f64>> = text
         .lines()
         .filter(|l| !l.starts_with('#'))
         .map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 10, "{text}");
-    assert!(rows.iter().all(|r| r.len() == 2 + 8), "step, time and eight tensions: {text}");
+    assert!(rows.iter().all(|r| r.len() == 3), "step, time and L1's tension: {text}");
     assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "steps increase");
     assert!(rows.iter().all(|r| (r[1] - r[0] * 0.01).abs() < 1e-6), "t = 0.01 step");
     assert!(launch.wait().unwrap().success());
-    // What the Python monitor printed is what the run recorded.
-    let rec = read(&tmp(&format!("{run}.mcap")));
+    // What the Python monitor printed is, bit for bit (Python's repr round-trips), what the
+    // run recorded for L1.
+    let path = tmp(&format!("{run}.mcap"));
+    let l1 = lashsim::read::Recording::open(&path).unwrap().lashing_ids().iter().position(|x| x == "L1").unwrap();
+    let rec = read(&path);
     for r in &rows {
         let (_, _, d) = &rec["trailer/lashings"][r[0] as usize];
         let m = LashingsMsg::read_cdr(d).unwrap();
-        for i in 0..8 {
-            assert!((m.lashings[i].tension - r[2 + i]).abs() < 1e-3, "step {}: lashing {i}", r[0]);
-        }
+        assert_eq!(m.lashings[l1].tension, r[2], "step {}: L1", r[0]);
     }
 }
 

@@ -175,4 +175,76 @@ class Supports(ctypes.Structure):
         return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
 
 
-CHANNELS = [ShipMotion, TrailerState, Lashings, Supports]
+class LashingInfo(ctypes.Structure):
+    """One lashing of a run, as the scenario names it.
+
+    48 bytes, aligned to 8.
+    """
+
+    _fields_ = [
+        ("id", ctypes.c_char * 32),  # Its id (`L1`): the name every command, file and monitor gives it. (UTF-8, NUL-padded; a string on the wire.)
+        ("side", ctypes.c_uint8),  # 0 on the trailer's port side, 1 on its starboard side.
+        ("reserved", ctypes.c_uint8 * 7),  # Padding, zero. (Not on the wire.)
+        ("msl", ctypes.c_double),  # Maximum securing load. [N]
+    ]
+
+
+class SupportInfo(ctypes.Structure):
+    """One support of a run.
+
+    32 bytes, aligned to 1.
+    """
+
+    _fields_ = [
+        ("name", ctypes.c_char * 32),  # Its name, as the scenario gives it. (UTF-8, NUL-padded; a string on the wire.)
+    ]
+
+
+class DofInfo(ctypes.Structure):
+    """One generalised coordinate of a run's trailer model.
+
+    56 bytes, aligned to 1.
+    """
+
+    _fields_ = [
+        ("name", ctypes.c_char * 48),  # Its name, e.g. `chassis x` or `section trestle roll`. (UTF-8, NUL-padded; a string on the wire.)
+        ("angle", ctypes.c_uint8),  # 1 if it is an angle (rad), 0 if a length (m).
+        ("reserved", ctypes.c_uint8 * 7),  # Padding, zero. (Not on the wire.)
+    ]
+
+
+class RunDescription(ctypes.Structure):
+    """What a run is: its id and scenario, and the names of its lashings, supports and
+    coordinates in the order the other messages carry them. Published once, latched, on
+    `lashsim/<run>/run/description` (a late subscriber gets it), so that any monitor can
+    name a lashing `L1` without the scenario file.
+
+    7424 bytes, aligned to 8.
+    """
+
+    _fields_ = [
+        ("run_id", ctypes.c_char * 72),  # Run id. (UTF-8, NUL-padded; a string on the wire.)
+        ("scenario_name", ctypes.c_char * 128),  # Scenario name. (UTF-8, NUL-padded; a string on the wire.)
+        ("version", ctypes.c_char * 32),  # lashsim version that runs it. (UTF-8, NUL-padded; a string on the wire.)
+        ("step_s", ctypes.c_double),  # Exchange step. [s]
+        ("n_lashings", ctypes.c_uint32),  # Number of lashings used. (On the wire: the length of its sequences.)
+        ("n_supports", ctypes.c_uint32),  # Number of supports used. (On the wire: the length of its sequences.)
+        ("n_dof", ctypes.c_uint32),  # Number of coordinates used. (On the wire: the length of its sequences.)
+        ("reserved", ctypes.c_uint32),  # Padding, zero. (Not on the wire.)
+        ("lashings", LashingInfo * MAX_LASHINGS),  # The lashings, in message order. The first `n_lashings` are used.
+        ("supports", SupportInfo * MAX_SUPPORTS),  # The supports, in message order. The first `n_supports` are used.
+        ("dofs", DofInfo * MAX_DOF),  # The coordinates, in the order of `TrailerState.q`. The first `n_dof` are used.
+    ]
+
+    TOPIC = "run/description"
+
+    @staticmethod
+    def type_name() -> str:
+        return "lashsim::RunDescription::v1"
+
+    @classmethod
+    def service_name(cls, run: str, live: bool = True) -> str:
+        return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
+
+
+CHANNELS = [ShipMotion, TrailerState, Lashings, Supports, RunDescription]

@@ -147,9 +147,7 @@ pub fn info(args: InfoArgs) -> Result<()> {
                 .map(|(t, c)| {
                     let schema = schemas.get(t).cloned().unwrap_or_else(|| {
                         lashsim::read::topic_index(t)
-                            .map(|i| {
-                                format!("lashsim/msg/{}", ["ShipMotion", "TrailerState", "Lashings", "Supports"][i])
-                            })
+                            .map(|i| lashsim_messages::CHANNELS[i].schema_name.to_string())
                             .unwrap_or_default()
                     });
                     (t.clone(), schema, "cdr".to_string(), c.0)
@@ -226,7 +224,11 @@ pub fn export(args: ExportArgs) -> Result<()> {
     let mut line = String::new();
     let warnings = rec.for_each(0, u64::MAX, |m| {
         let Some(decoded) = m.decode() else {
-            *foreign.entry(m.topic.clone()).or_default() += 1;
+            // The run's description names the columns (its scenario does too); the rest is
+            // some other program's.
+            if !lashsim::read::is_description(&m.topic) {
+                *foreign.entry(m.topic.clone()).or_default() += 1;
+            }
             return Ok(ControlFlow::Continue(()));
         };
         let d = match decoded {
@@ -246,13 +248,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
         }
         let (path, w) = files[i].as_mut().expect("opened above");
         values(&d, &mut row);
-        line.clear();
-        // The step as an integer, then every other column (the step is the first value too).
-        line.push_str(&d.step().to_string());
-        for v in &row[1..] {
-            line.push(',');
-            line.push_str(&lashsim::fields::number(*v));
-        }
+        lashsim::fields::csv_row(&row, &mut line);
         writeln!(w, "{line}").with_context(|| format!("{}: cannot write", path.display()))?;
         counts[i] += 1;
         Ok(ControlFlow::Continue(()))

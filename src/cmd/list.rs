@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
 use iceoryx2::prelude::*;
-use lashsim_messages::{LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{BusName, Channel, ForChannel, ShipMotionMsg, with_channel};
 use serde::Serialize;
 
 /// Arguments of `lashsim list`.
@@ -95,13 +95,14 @@ fn counts(node: &Node<ipc::Service>, name: &str, topic: &str) -> Option<(usize, 
         let s = node.service_builder(&n).publish_subscribe::<T>().open().ok()?;
         Some((s.dynamic_config().number_of_publishers(), s.dynamic_config().number_of_subscribers()))
     }
-    match topic.strip_prefix("live/").unwrap_or(topic) {
-        t if t == ShipMotionMsg::TOPIC => open::<ShipMotionMsg>(node, name),
-        t if t == TrailerStateMsg::TOPIC => open::<TrailerStateMsg>(node, name),
-        t if t == LashingsMsg::TOPIC => open::<LashingsMsg>(node, name),
-        t if t == SupportsMsg::TOPIC => open::<SupportsMsg>(node, name),
-        _ => None,
+    struct Open<'a>(&'a Node<ipc::Service>, &'a str);
+    impl ForChannel for Open<'_> {
+        type Output = Option<(usize, usize)>;
+        fn run<T: Channel>(&mut self) -> Self::Output {
+            open::<T>(self.0, self.1)
+        }
     }
+    with_channel(lashsim_messages::channel_index(topic)?, &mut Open(node, name))?
 }
 
 /// Every run on the bus, from iceoryx2's service and node lists.
@@ -109,7 +110,7 @@ pub fn runs(node: &Node<ipc::Service>) -> Vec<RunRow> {
     let mut found: BTreeMap<String, Vec<ServiceRow>> = BTreeMap::new();
     let _ = ipc::Service::list(Config::global_config(), |s| {
         let name = s.static_details.name().to_string();
-        let Some((run, topic)) = name.strip_prefix("lashsim/").and_then(|r| r.split_once('/')) else {
+        let Some(BusName { run, topic, .. }) = BusName::parse(&name) else {
             return CallbackProgression::Continue;
         };
         let pattern = match s.static_details.messaging_pattern() {
@@ -123,10 +124,10 @@ pub fn runs(node: &Node<ipc::Service>) -> Vec<RunRow> {
             s.dynamic_details.as_ref().map(|d| d.nodes.iter().map(node_row).collect()).unwrap_or_default();
         nodes.sort();
         let (publishers, subscribers) = match pattern {
-            "publish-subscribe" => counts(node, &name, topic).map_or((None, None), |(p, s)| (Some(p), Some(s))),
+            "publish-subscribe" => counts(node, &name, &topic).map_or((None, None), |(p, s)| (Some(p), Some(s))),
             _ => (None, None),
         };
-        found.entry(run.to_string()).or_default().push(ServiceRow {
+        found.entry(run).or_default().push(ServiceRow {
             name: name.clone(),
             pattern,
             publishers,
@@ -142,7 +143,7 @@ pub fn runs(node: &Node<ipc::Service>) -> Vec<RunRow> {
             let mut nodes: Vec<NodeRow> = services.iter().flat_map(|s| s.nodes.iter().cloned()).collect();
             nodes.sort();
             nodes.dedup();
-            let ship = lashsim::cosim::service_name(&run, ShipMotionMsg::TOPIC);
+            let ship = BusName::reliable(&run, ShipMotionMsg::TOPIC).to_string();
             let publishing = services.iter().any(|s| s.name == ship && s.publishers.unwrap_or(0) > 0);
             let alive = nodes.iter().any(|n| n.state == "alive");
             let dead = nodes.iter().any(|n| n.state == "dead");

@@ -8,7 +8,9 @@ use std::time::{Duration, Instant};
 use anyhow::{Result, anyhow, bail};
 use iceoryx2::prelude::*;
 use lashsim::fields::{Labels, header, values};
-use lashsim_messages::{AnyMsg, LashingsMsg, Channel, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg};
+use lashsim_messages::{
+    BusName, Channel, ForChannel, LashingsMsg, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg, with_channel,
+};
 
 /// Arguments of `lashsim monitor`.
 #[derive(Debug, clap::Args)]
@@ -19,7 +21,8 @@ pub struct MonitorArgs {
     /// Utilisation (tension / MSL) above which a lashing is flagged.
     #[arg(long, default_value_t = 0.8, value_name = "FRACTION")]
     pub alarm: f64,
-    /// Lashing names from this scenario file (the messages carry indexes only).
+    /// Lashing names from this scenario file (default: the names the run publishes in its
+    /// description, `lashsim/<run>/run/description`).
     #[arg(long, value_name = "SCENARIO")]
     pub scenario: Option<std::path::PathBuf>,
     /// Redraw interval, ms.
@@ -54,12 +57,11 @@ pub struct EchoArgs {
 pub fn live_runs() -> Vec<String> {
     let mut runs = Vec::new();
     let _ = ipc::Service::list(Config::global_config(), |s| {
-        let name = s.static_details.name().to_string();
-        if let Some(rest) = name.strip_prefix("lashsim/")
-            && let Some((run, topic)) = rest.split_once("/live/")
-            && (topic == ShipMotionMsg::TOPIC || topic == LashingsMsg::TOPIC)
+        if let Some(b) = BusName::parse(s.static_details.name().as_str())
+            && b.live
+            && (b.topic == ShipMotionMsg::TOPIC || b.topic == LashingsMsg::TOPIC)
         {
-            runs.push(run.to_string());
+            runs.push(b.run);
         }
         CallbackProgression::Continue
     });
@@ -67,6 +69,9 @@ pub fn live_runs() -> Vec<String> {
     runs.dedup();
     runs
 }
+
+/// How long a monitor waits for a live run's description before it names lashings by index.
+const DESCRIPTION_WAIT: Duration = Duration::from_secs(2);
 
 /// The longest `--wait`, s: a day.
 const MAX_WAIT_S: f64 = 86_400.0;
@@ -166,9 +171,12 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
     }
     let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-monitor")?;
     let run = choose_run(&node, args.run.clone(), args.wait)?;
+    // The run names its lashings on the bus; a scenario file given by hand overrides that.
     let names: Vec<String> = match &args.scenario {
         Some(p) => lashsim_scenario::Scenario::load(p, &[])?.lashings.iter().map(|l| l.id.clone()).collect(),
-        None => Vec::new(),
+        None => {
+            lashsim::cosim::read_description(&node, &run, DESCRIPTION_WAIT).map(|d| d.lashing_ids()).unwrap_or_default()
+        }
     };
     let mut ship = Live::<ShipMotionMsg>::new(&node, &run)?;
     let mut state = Live::<TrailerStateMsg>::new(&node, &run)?;
@@ -273,32 +281,29 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
 /// `lashsim echo`.
 pub fn echo(args: EchoArgs) -> Result<()> {
     lashsim::cosim::install_stop_handler();
-    let (run, topic) = match args.service.strip_prefix("lashsim/").and_then(|r| r.split_once('/')) {
-        Some((run, topic)) => (Some(run.to_string()), topic.trim_start_matches("live/").to_string()),
+    let (run, topic) = match BusName::parse(&args.service) {
+        Some(b) => (Some(b.run), b.topic),
         None => (args.run.clone(), args.service.trim_matches('/').to_string()),
     };
-    let index = TOPICS
-        .iter()
-        .position(|t| *t == topic)
+    let index = lashsim_messages::channel_index(&topic)
         .ok_or_else(|| anyhow!("`{}` is not a lashsim service: use one of {}", args.service, TOPICS.join(", ")))?;
     let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-echo")?;
     let run = choose_run(&node, run.or(args.run.clone()), args.wait)?;
-    match index {
-        0 => echo_loop::<ShipMotionMsg>(&node, &run, args.count, AnyMsg::Ship),
-        1 => echo_loop::<TrailerStateMsg>(&node, &run, args.count, AnyMsg::State),
-        2 => echo_loop::<LashingsMsg>(&node, &run, args.count, AnyMsg::Lashings),
-        _ => echo_loop::<SupportsMsg>(&node, &run, args.count, AnyMsg::Supports),
+    struct Echo<'a>(&'a Node<ipc::Service>, &'a str, Option<u64>);
+    impl ForChannel for Echo<'_> {
+        type Output = Result<()>;
+        fn run<T: Channel>(&mut self) -> Result<()> {
+            echo_loop::<T>(self.0, self.1, self.2)
+        }
     }
+    with_channel(index, &mut Echo(&node, &run, args.count)).expect("a channel index")
 }
 
-fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static>(
-    node: &Node<ipc::Service>,
-    run: &str,
-    count: Option<u64>,
-    wrap: fn(T) -> AnyMsg,
-) -> Result<()> {
+fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64>) -> Result<()> {
     let live = Live::<T>::new(node, run)?;
-    let labels = Labels::default();
+    let labels = lashsim::cosim::read_description(node, run, DESCRIPTION_WAIT)
+        .map(|d| Labels::from_description(&d))
+        .unwrap_or_default();
     let mut names: Option<Vec<String>> = None;
     let mut row = Vec::new();
     let mut printed = 0u64;
@@ -310,13 +315,10 @@ fn echo_loop<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static>(
             live.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?
         {
             got = true;
-            let m = wrap(*s);
+            let m = s.any();
             let h = names.get_or_insert_with(|| header(&m, &labels));
             values(&m, &mut row);
-            let mut line = format!("{}={}", h[0], m.step());
-            for (n, v) in h.iter().zip(&row).skip(1) {
-                line.push_str(&format!(" {n}={}", lashsim::fields::number(*v)));
-            }
+            let line = lashsim::fields::echo_line(h, &row);
             writeln!(out, "{line}")?;
             printed += 1;
             if count.is_some_and(|c| printed >= c) {

@@ -8,9 +8,9 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow, bail};
 use iceoryx2::prelude::*;
-use lashsim::cosim::Outlet;
+use lashsim::cosim::{AnyOutlet, Outlet};
 use lashsim::read::Recording;
-use lashsim_messages::{AnyMsg, LashingsMsg, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg};
+use lashsim_messages::{AnyMsg, CHANNELS, Channel, ForChannel, TOPICS, with_channel};
 
 /// `--resimulate` without a scenario: the recorded one.
 const RECORDED: &str = "(the recorded scenario)";
@@ -112,6 +112,15 @@ pub fn run(args: Args) -> Result<()> {
     if lashsim::cosim::run_is_live(&run)? {
         bail!("a run with id `{run}` is live: replay under another id with --run");
     }
+    // Name the lashings on the bus as the run did, from the recorded scenario (with its
+    // recorded overrides); a recording without one is replayed without a description.
+    let description = match description(&rec, &run) {
+        Some(d) => Some(lashsim::cosim::Description::publish(&node, &run, &d)?),
+        None => {
+            eprintln!("warning: {}: no readable scenario: replaying without a run description", args.file.display());
+            None
+        }
+    };
     let mut outlets = Outlets::new(&node, &run, selected, args.subscribers)?;
     outlets.wait(&node, args.subscribers)?;
     eprintln!("replay: publishing {} under lashsim/{run}/", args.file.display());
@@ -137,6 +146,11 @@ pub fn run(args: Args) -> Result<()> {
             let d = m.decode().expect("a lashsim topic")?;
             outlets.send(&d)?;
             sent += 1;
+            if sent.is_multiple_of(256)
+                && let Some(d) = &description
+            {
+                d.serve();
+            }
             Ok(if lashsim::cosim::stopped() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
         })?;
         for w in &warnings {
@@ -152,6 +166,14 @@ pub fn run(args: Args) -> Result<()> {
         bail!("interrupted after {sent} messages");
     }
     Ok(())
+}
+
+/// The run description a recording's run published: from its scenario, as run.
+fn description(rec: &Recording, run: &str) -> Option<lashsim_messages::RunDescriptionMsg> {
+    let scenario = rec.scenario()?;
+    let model = lashsim_model::TrailerModel::new(scenario.trailer_params()).ok()?;
+    let step = scenario.solver.step_s;
+    Some(lashsim_messages::RunDescriptionMsg::new(run, &scenario.name, env!("CARGO_PKG_VERSION"), step, &model))
 }
 
 /// The range of `--speed` factors: from a millionth of the recorded pacing to a million
@@ -183,62 +205,39 @@ fn wait_until(started: Instant, due: f64) -> bool {
     }
 }
 
-/// A publisher per selected topic.
-struct Outlets {
-    ship: Option<Outlet<ipc::Service, ShipMotionMsg>>,
-    state: Option<Outlet<ipc::Service, TrailerStateMsg>>,
-    lashings: Option<Outlet<ipc::Service, LashingsMsg>>,
-    supports: Option<Outlet<ipc::Service, SupportsMsg>>,
-}
+/// A publisher per selected channel, in channel order.
+struct Outlets(Vec<Option<Box<dyn AnyOutlet<ipc::Service>>>>);
 
 impl Outlets {
-    fn new(node: &Node<ipc::Service>, run: &str, selected: [bool; 4], subscribers: usize) -> Result<Self> {
-        Ok(Self {
-            ship: selected[0].then(|| Outlet::new(node, run, subscribers)).transpose()?,
-            state: selected[1].then(|| Outlet::new(node, run, subscribers)).transpose()?,
-            lashings: selected[2].then(|| Outlet::new(node, run, subscribers)).transpose()?,
-            supports: selected[3].then(|| Outlet::new(node, run, subscribers)).transpose()?,
-        })
+    fn new(node: &Node<ipc::Service>, run: &str, selected: [bool; CHANNELS.len()], subscribers: usize) -> Result<Self> {
+        struct Make<'a>(&'a Node<ipc::Service>, &'a str, usize);
+        impl ForChannel for Make<'_> {
+            type Output = Result<Box<dyn AnyOutlet<ipc::Service>>>;
+            fn run<T: Channel>(&mut self) -> Self::Output {
+                Ok(Box::new(Outlet::<ipc::Service, T>::new(self.0, self.1, self.2)?))
+            }
+        }
+        let mut make = Make(node, run, subscribers);
+        let outlets = (0..CHANNELS.len())
+            .map(|i| selected[i].then(|| with_channel(i, &mut make).expect("a channel index")).transpose())
+            .collect::<Result<_>>()?;
+        Ok(Self(outlets))
     }
     fn wait(&mut self, node: &Node<ipc::Service>, n: usize) -> Result<()> {
         if n == 0 {
             return Ok(());
         }
-        let who = "the subscribers (--subscribers)";
-        if let Some(o) = &mut self.ship {
-            o.wait_for_subscribers_quietly(node, n, who)?;
-        }
-        if let Some(o) = &mut self.state {
-            o.wait_for_subscribers_quietly(node, n, who)?;
-        }
-        if let Some(o) = &mut self.lashings {
-            o.wait_for_subscribers_quietly(node, n, who)?;
-        }
-        if let Some(o) = &mut self.supports {
-            o.wait_for_subscribers_quietly(node, n, who)?;
+        for o in self.0.iter_mut().flatten() {
+            o.wait_for_subscribers_quietly(node, n, "the subscribers (--subscribers)")?;
         }
         std::thread::sleep(Duration::from_millis(20));
         Ok(())
     }
     fn send(&self, m: &AnyMsg) -> Result<()> {
-        match m {
-            AnyMsg::Ship(x) => self.ship.as_ref().map_or(Ok(()), |o| o.send(x)),
-            AnyMsg::State(x) => self.state.as_ref().map_or(Ok(()), |o| o.send(x)),
-            AnyMsg::Lashings(x) => self.lashings.as_ref().map_or(Ok(()), |o| o.send(x)),
-            AnyMsg::Supports(x) => self.supports.as_ref().map_or(Ok(()), |o| o.send(x)),
-        }
+        self.0[m.index()].as_ref().map_or(Ok(()), |o| o.send_any(m))
     }
     fn drain(&self, node: &Node<ipc::Service>) {
-        if let Some(o) = &self.ship {
-            o.wait_until_drained(node);
-        }
-        if let Some(o) = &self.state {
-            o.wait_until_drained(node);
-        }
-        if let Some(o) = &self.lashings {
-            o.wait_until_drained(node);
-        }
-        if let Some(o) = &self.supports {
+        for o in self.0.iter().flatten() {
             o.wait_until_drained(node);
         }
     }

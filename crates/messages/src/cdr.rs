@@ -57,6 +57,12 @@ impl CdrWriter {
     pub fn u8(&mut self, x: u8) {
         self.buf.push(x);
     }
+    /// `string`: a `uint32` length counting the terminating NUL, the bytes, the NUL.
+    pub fn string(&mut self, s: &str) {
+        self.u32(s.len() as u32 + 1);
+        self.buf.extend_from_slice(s.as_bytes());
+        self.buf.push(0);
+    }
     /// `float64[N]`.
     pub fn f64s(&mut self, xs: &[f64]) {
         if xs.is_empty() {
@@ -162,6 +168,18 @@ impl<'a> CdrReader<'a> {
     /// `bool`.
     pub fn bool(&mut self, field: &'static str) -> Result<bool, CdrError> {
         Ok(self.take(1, 1, field)?[0] != 0)
+    }
+    /// `string` into a NUL-padded field, which must hold it with its NUL.
+    pub fn string(&mut self, out: &mut [u8], field: &'static str) -> Result<(), CdrError> {
+        let n = self.u32(field)? as usize;
+        if n > out.len() {
+            return Err(CdrError::TooLong { field, n, max: out.len() });
+        }
+        let bytes = self.take(n, 1, field)?;
+        let text = bytes.strip_suffix(&[0]).unwrap_or(bytes);
+        out.fill(0);
+        out[..text.len()].copy_from_slice(text);
+        Ok(())
     }
     /// `uint8`.
     pub fn u8(&mut self, field: &'static str) -> Result<u8, CdrError> {

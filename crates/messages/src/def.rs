@@ -16,7 +16,9 @@
 //!   the message, of kind `len`) are on the wire, as a sequence `T[]`;
 //! - `len`: a sequence's length, a `u32` in memory; on the wire it is the sequence's length
 //!   prefix, not a field of its own (several sequences may share one length);
-//! - `pad`: padding, zero, in memory only.
+//! - `pad`: padding, zero, in memory only;
+//! - `text`: UTF-8 text in a `[u8; N]`, NUL-padded (so at most N − 1 bytes, and always
+//!   NUL-terminated for C), a `string` on the wire; it has no CSV column.
 
 use crate::cdr::{CdrError, CdrReader, CdrWriter};
 
@@ -51,6 +53,8 @@ pub enum Kind {
     Len,
     /// Padding: memory only, zero.
     Pad,
+    /// Text: a NUL-padded `[u8; N]` in memory, a `string` on the wire.
+    Text,
 }
 
 /// One field of a message.
@@ -79,7 +83,7 @@ pub struct FieldDef {
 impl FieldDef {
     /// Whether the field is on the wire (and in the `.msg`).
     pub fn on_wire(&self) -> bool {
-        matches!(self.kind, Kind::Data | Kind::Flag | Kind::Seq(_))
+        matches!(self.kind, Kind::Data | Kind::Flag | Kind::Seq(_) | Kind::Text)
     }
 }
 
@@ -255,10 +259,6 @@ pub trait Message: Wire + std::fmt::Debug + 'static {
     /// The `ros2msg` definition, generated from [`Message::def`] (and committed as
     /// `schemas/<Name>.msg`).
     fn schema() -> &'static str;
-    /// Step index.
-    fn step(&self) -> u64;
-    /// Simulated time, s.
-    fn time(&self) -> f64;
     /// Append the CDR encoding's fields to `w` (which holds the encapsulation header).
     fn write_cdr(&self, w: &mut CdrWriter) {
         self.write(w);
@@ -296,7 +296,14 @@ pub trait Message: Wire + std::fmt::Debug + 'static {
 /// fields follow (`L1_tension_N`), or, for a sequence of numbers, the entry is the column
 /// (`chassis_x_m`).
 #[doc(hidden)]
-pub fn seq_columns<T: Wire>(entries: &[T], c: Column, labels: &dyn Labels, out: &mut Vec<String>, field: &str, unit: &str) {
+pub fn seq_columns<T: Wire>(
+    entries: &[T],
+    c: Column,
+    labels: &dyn Labels,
+    out: &mut Vec<String>,
+    field: &str,
+    unit: &str,
+) {
     for (i, x) in entries.iter().enumerate() {
         let (name, entry_unit) = labels.entry(field, i);
         let prefix = column_name(c.prefix, &name, "");
@@ -325,6 +332,28 @@ impl Lengths {
             }
         }
     }
+}
+
+/// The text in a NUL-padded `text` field (up to its first NUL; invalid UTF-8 is cut at the
+/// first bad byte).
+pub fn text(bytes: &[u8]) -> &str {
+    let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+    match std::str::from_utf8(&bytes[..end]) {
+        Ok(s) => s,
+        Err(e) => std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default(),
+    }
+}
+
+/// Put `s` into a NUL-padded `text` field, cut at a character boundary to leave room for
+/// the terminating NUL. Returns whether it fitted whole.
+pub fn set_text(field: &mut [u8], s: &str) -> bool {
+    let mut n = s.len().min(field.len().saturating_sub(1));
+    while !s.is_char_boundary(n) {
+        n -= 1;
+    }
+    field.fill(0);
+    field[..n].copy_from_slice(&s.as_bytes()[..n]);
+    n == s.len()
 }
 
 /// The length expression of a fixed-array type as the source spells it: `MAX_DOF` from
@@ -416,6 +445,7 @@ macro_rules! message {
                 Ok(())
             }
             fn values(&self, out: &mut Vec<f64>) {
+                let _ = &out;
                 $($crate::message!(@values $kind $(($len))? self out $field);)*
             }
             fn columns(&self, c: $crate::def::Column, labels: &dyn $crate::def::Labels, out: &mut Vec<String>) {
@@ -474,12 +504,6 @@ macro_rules! message {
                 static SCHEMA: ::std::sync::OnceLock<String> = ::std::sync::OnceLock::new();
                 SCHEMA.get_or_init(|| $crate::generate::ros2msg(&Self::message_def()))
             }
-            fn step(&self) -> u64 {
-                self.step
-            }
-            fn time(&self) -> f64 {
-                self.t
-            }
         }
     };
 
@@ -494,10 +518,12 @@ macro_rules! message {
     (@kind pad) => { $crate::def::Kind::Pad };
     (@kind len) => { $crate::def::Kind::Len };
     (@kind seq ($len:ident)) => { $crate::def::Kind::Seq(stringify!($len)) };
+    (@kind text) => { $crate::def::Kind::Text };
 
     (@write data $s:ident $w:ident $f:ident) => { $crate::Wire::write(&$s.$f, $w) };
     (@write flag $s:ident $w:ident $f:ident) => { $w.bool($s.$f != 0) };
     (@write pad $s:ident $w:ident $f:ident) => {};
+    (@write text $s:ident $w:ident $f:ident) => { $w.string($crate::def::text(&$s.$f)) };
     (@write len $s:ident $w:ident $f:ident) => {};
     (@write seq ($len:ident) $s:ident $w:ident $f:ident) => {{
         let n = ($s.$len as usize).min($s.$f.len());
@@ -510,6 +536,7 @@ macro_rules! message {
     (@read data $s:ident $r:ident $l:ident $f:ident) => { $crate::Wire::read(&mut $s.$f, $r, stringify!($f))? };
     (@read flag $s:ident $r:ident $l:ident $f:ident) => { $s.$f = $r.bool(stringify!($f))? as u8 };
     (@read pad $s:ident $r:ident $l:ident $f:ident) => {};
+    (@read text $s:ident $r:ident $l:ident $f:ident) => { $r.string(&mut $s.$f, stringify!($f))? };
     (@read len $s:ident $r:ident $l:ident $f:ident) => {};
     (@read seq ($len:ident) $s:ident $r:ident $l:ident $f:ident) => {{
         let n = $r.len($s.$f.len(), stringify!($f))?;
@@ -523,6 +550,7 @@ macro_rules! message {
     (@values data $s:ident $o:ident $f:ident) => { $crate::Wire::values(&$s.$f, $o) };
     (@values flag $s:ident $o:ident $f:ident) => { $o.push(($s.$f != 0) as u8 as f64) };
     (@values pad $s:ident $o:ident $f:ident) => {};
+    (@values text $s:ident $o:ident $f:ident) => {};
     (@values len $s:ident $o:ident $f:ident) => {};
     (@values seq ($len:ident) $s:ident $o:ident $f:ident) => {{
         let n = ($s.$len as usize).min($s.$f.len());
@@ -540,6 +568,7 @@ macro_rules! message {
         $o.push($crate::def::column_name($c.prefix, stringify!($f), if $unit.is_empty() { "bool" } else { $unit }))
     };
     (@columns pad $s:ident, $c:ident, $l:ident, $o:ident, $f:ident, $unit:expr, $names:expr, $units:expr) => {};
+    (@columns text $s:ident, $c:ident, $l:ident, $o:ident, $f:ident, $unit:expr, $names:expr, $units:expr) => {};
     (@columns len $s:ident, $c:ident, $l:ident, $o:ident, $f:ident, $unit:expr, $names:expr, $units:expr) => {};
     (@columns seq ($len:ident) $s:ident, $c:ident, $l:ident, $o:ident, $f:ident, $unit:expr, $names:expr, $units:expr) => {{
         let n = ($s.$len as usize).min($s.$f.len());

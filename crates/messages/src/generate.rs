@@ -38,6 +38,7 @@ fn ros_type(ty: &Ty) -> String {
 fn ros_field_type(f: &FieldDef) -> String {
     match (&f.kind, &f.ty) {
         (Kind::Flag, _) => "bool".into(),
+        (Kind::Text, _) => "string".into(),
         (Kind::Seq(_), Ty::Array(t, _, _)) => format!("{}[]", ros_type(t)),
         (_, t) => ros_type(t),
     }
@@ -57,6 +58,23 @@ fn nested(def: &MessageDef, out: &mut Vec<MessageDef>) {
             }
         }
     }
+}
+
+/// Every message of `channels` with the messages nested in them, each once, each after the
+/// ones it uses: (definition, its topic if it is a channel's payload).
+pub fn in_dependency_order<'a>(channels: &[(MessageDef, &'a str)]) -> Vec<(MessageDef, Option<&'a str>)> {
+    let mut out: Vec<(MessageDef, Option<&str>)> = Vec::new();
+    for (d, topic) in channels {
+        let mut deps = Vec::new();
+        nested(d, &mut deps);
+        for n in deps {
+            if !out.iter().any(|(o, _)| o.name == n.name) {
+                out.push((n, None));
+            }
+        }
+        out.push((d.clone(), Some(*topic)));
+    }
+    out
 }
 
 fn msg_section(def: &MessageDef, out: &mut String) {
@@ -145,6 +163,7 @@ fn seq_note(f: &FieldDef) -> String {
         Kind::Flag => " (0 or 1; bool on the wire)".into(),
         Kind::Len => " (On the wire: the length of its sequences.)".into(),
         Kind::Pad => " (Not on the wire.)".into(),
+        Kind::Text => " (UTF-8, NUL-padded; a string on the wire.)".into(),
         Kind::Data => String::new(),
     }
 }
@@ -162,7 +181,7 @@ fn c_struct(def: &MessageDef, out: &mut String) {
     for f in &def.fields {
         out.push_str(&format!(
             "    {} {}{}; /* {}{} */\n",
-            c_elem(&f.ty),
+            if f.kind == Kind::Text { "char".into() } else { c_elem(&f.ty) },
             f.name,
             c_dims(f, &f.ty),
             comment(f).replace("*/", "* /"),
@@ -210,17 +229,8 @@ pub fn c_header(channels: &[(MessageDef, &str)]) -> String {
         "\n#ifdef __cplusplus\n#define LASHSIM_TYPE_NAME(name) static constexpr const char* IOX2_TYPE_NAME = name;\n\
          #else\n#define LASHSIM_TYPE_NAME(name)\n#endif\n\n",
     );
-    let mut done: Vec<&str> = Vec::new();
-    for (d, _) in channels {
-        let mut deps = Vec::new();
-        nested(d, &mut deps);
-        for n in deps {
-            if !done.contains(&n.name) {
-                done.push(n.name);
-                c_struct(&n, &mut out);
-            }
-        }
-        c_struct(d, &mut out);
+    for (d, _) in in_dependency_order(channels) {
+        c_struct(&d, &mut out);
     }
     out.push_str("#endif /* LASHSIM_MESSAGES_H */\n");
     out
@@ -248,7 +258,11 @@ fn py_class(def: &MessageDef, topic: Option<&str>, out: &mut String) {
     out.push_str(&format!("\n\n    {} bytes, aligned to {}.\n    \"\"\"\n\n", def.size, def.align));
     out.push_str("    _fields_ = [\n");
     for f in &def.fields {
-        out.push_str(&format!("        (\"{}\", {}),  # {}{}\n", f.name, py_type(f, &f.ty), comment(f), seq_note(f)));
+        let ty = match (&f.kind, &f.ty) {
+            (Kind::Text, Ty::Array(_, n, expr)) => format!("ctypes.c_char * {}", len_expr(f, *n, expr, "")),
+            _ => py_type(f, &f.ty),
+        };
+        out.push_str(&format!("        (\"{}\", {ty}),  # {}{}\n", f.name, comment(f), seq_note(f)));
     }
     out.push_str("    ]\n");
     if let (Some(tn), Some(topic)) = (def.type_name, topic) {
@@ -277,17 +291,8 @@ pub fn python(channels: &[(MessageDef, &str)]) -> String {
     for (c, v) in CONSTANTS {
         out.push_str(&format!("{c} = {v}\n"));
     }
-    let mut done: Vec<&str> = Vec::new();
-    for (d, topic) in channels {
-        let mut deps = Vec::new();
-        nested(d, &mut deps);
-        for n in deps {
-            if !done.contains(&n.name) {
-                done.push(n.name);
-                py_class(&n, None, &mut out);
-            }
-        }
-        py_class(d, Some(topic), &mut out);
+    for (d, topic) in in_dependency_order(channels) {
+        py_class(&d, topic, &mut out);
     }
     out.push_str(&format!(
         "\n\nCHANNELS = [{}]\n",
@@ -306,7 +311,8 @@ pub fn files() -> Vec<(String, String)> {
             (T::def(), T::TOPIC)
         }
     }
-    let channels = each_channel(&mut Defs);
+    let mut channels = each_channel(&mut Defs);
+    channels.push((crate::RunDescriptionMsg::message_def(), crate::DESCRIPTION_TOPIC));
     let mut files: Vec<(String, String)> =
         channels.iter().map(|(d, _)| (format!("schemas/{}.msg", d.name), ros2msg(d))).collect();
     files.push(("schemas/lashsim_messages.h".into(), c_header(&channels)));

@@ -264,6 +264,126 @@ impl SupportsMsg {
     }
 }
 
+/// Longest lashing id and support name, bytes: the scenario refuses longer ones, so that
+/// the run description carries them whole.
+pub const MAX_NAME_BYTES: usize = 31;
+// An id or name of MAX_NAME_BYTES fits `LashingInfoMsg::id` and `SupportInfoMsg::name` with its NUL.
+const _: () = assert!(MAX_NAME_BYTES < 32);
+
+message! {
+    /// One lashing of a run, as the scenario names it.
+    #[message(name = "LashingInfo")]
+    pub struct LashingInfoMsg {
+        /// Its id (`L1`): the name every command, file and monitor gives it.
+        pub id: [u8; 32] => text,
+        /// 0 on the trailer's port side, 1 on its starboard side.
+        pub side: u8 => data,
+        /// Padding, zero.
+        pub reserved: [u8; 7] => pad,
+        /// Maximum securing load.
+        pub msl: f64 => data["N"],
+    }
+}
+
+message! {
+    /// One support of a run.
+    #[message(name = "SupportInfo")]
+    pub struct SupportInfoMsg {
+        /// Its name, as the scenario gives it.
+        pub name: [u8; 32] => text,
+    }
+}
+
+message! {
+    /// One generalised coordinate of a run's trailer model.
+    #[message(name = "DofInfo")]
+    pub struct DofInfoMsg {
+        /// Its name, e.g. `chassis x` or `section trestle roll`.
+        pub name: [u8; 48] => text,
+        /// 1 if it is an angle (rad), 0 if a length (m).
+        pub angle: u8 => data,
+        /// Padding, zero.
+        pub reserved: [u8; 7] => pad,
+    }
+}
+
+message! {
+    /// What a run is: its id and scenario, and the names of its lashings, supports and
+    /// coordinates in the order the other messages carry them. Published once, latched, on
+    /// `lashsim/<run>/run/description` (a late subscriber gets it), so that any monitor can
+    /// name a lashing `L1` without the scenario file.
+    #[message(name = "RunDescription", type_name = "lashsim::RunDescription::v1")]
+    pub struct RunDescriptionMsg {
+        /// Run id.
+        pub run_id: [u8; 72] => text,
+        /// Scenario name.
+        pub scenario_name: [u8; 128] => text,
+        /// lashsim version that runs it.
+        pub version: [u8; 32] => text,
+        /// Exchange step.
+        pub step_s: f64 => data["s"],
+        /// Number of lashings used.
+        pub n_lashings: u32 => len,
+        /// Number of supports used.
+        pub n_supports: u32 => len,
+        /// Number of coordinates used.
+        pub n_dof: u32 => len,
+        /// Padding, zero.
+        pub reserved: u32 => pad,
+        /// The lashings, in message order.
+        pub lashings: [LashingInfoMsg; MAX_LASHINGS] => seq(n_lashings),
+        /// The supports, in message order.
+        pub supports: [SupportInfoMsg; MAX_SUPPORTS] => seq(n_supports),
+        /// The coordinates, in the order of `TrailerState.q`.
+        pub dofs: [DofInfoMsg; MAX_DOF] => seq(n_dof),
+    }
+}
+
+/// The topic of the run description, under the run.
+pub const DESCRIPTION_TOPIC: &str = "run/description";
+
+impl RunDescriptionMsg {
+    /// The description of a run of `model`.
+    pub fn new(
+        run_id: &str,
+        scenario_name: &str,
+        version: &str,
+        step_s: f64,
+        model: &lashsim_model::TrailerModel,
+    ) -> Self {
+        let mut d = <Self as Wire>::ZERO;
+        def::set_text(&mut d.run_id, run_id);
+        def::set_text(&mut d.scenario_name, scenario_name);
+        def::set_text(&mut d.version, version);
+        d.step_s = step_s;
+        let p = model.params();
+        d.n_lashings = p.lashings.len().min(MAX_LASHINGS) as u32;
+        for (m, l) in d.lashings.iter_mut().zip(&p.lashings) {
+            def::set_text(&mut m.id, &l.id);
+            m.side = matches!(l.side, lashsim_model::Side::Starboard) as u8;
+            m.msl = l.msl;
+        }
+        d.n_supports = p.supports.len().min(MAX_SUPPORTS) as u32;
+        for (m, s) in d.supports.iter_mut().zip(&p.supports) {
+            def::set_text(&mut m.name, &s.name);
+        }
+        d.n_dof = model.ndof().min(MAX_DOF) as u32;
+        for (i, m) in d.dofs.iter_mut().take(d.n_dof as usize).enumerate() {
+            def::set_text(&mut m.name, &model.dof_name(i));
+            m.angle = model.dof_is_angle(i) as u8;
+        }
+        d
+    }
+    /// The lashing ids, in message order.
+    pub fn lashing_ids(&self) -> Vec<String> {
+        self.lashings[..self.n_lashings as usize].iter().map(|l| def::text(&l.id).to_string()).collect()
+    }
+    /// The support names, in message order.
+    pub fn support_names(&self) -> Vec<String> {
+        self.supports[..self.n_supports as usize].iter().map(|s| def::text(&s.name).to_string()).collect()
+    }
+}
+
 /// A channel of a run: a topic and the message it carries. [`CHANNELS`] lists them, and
 /// [`each_channel`] and [`with_channel`] walk them generically, so that the recorder, replay,
 /// export, echo, monitor, info and the tests iterate one list instead of naming four.
@@ -274,6 +394,12 @@ pub trait Channel: Message + ZeroCopySend {
     const INDEX: usize;
     /// As an [`AnyMsg`].
     fn any(self) -> AnyMsg;
+    /// This channel's message in `m`, if `m` is one.
+    fn from_any(m: &AnyMsg) -> Option<&Self>;
+    /// Step index.
+    fn step(&self) -> u64;
+    /// Simulated time, s.
+    fn time(&self) -> f64;
 }
 
 /// Something done for one channel's message type: see [`each_channel`] and [`with_channel`].
@@ -304,6 +430,18 @@ macro_rules! channels {
             const INDEX: usize = $index;
             fn any(self) -> AnyMsg {
                 AnyMsg::$variant(self)
+            }
+            fn from_any(m: &AnyMsg) -> Option<&Self> {
+                match m {
+                    AnyMsg::$variant(x) => Some(x),
+                    _ => None,
+                }
+            }
+            fn step(&self) -> u64 {
+                self.step
+            }
+            fn time(&self) -> f64 {
+                self.t
             }
         })*
 

@@ -23,7 +23,10 @@
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
-use lashsim_messages::{BusName, CdrWriter, Channel, LashingsMsg, Message, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{
+    BusName, CdrWriter, Channel, DESCRIPTION_TOPIC, LashingsMsg, Message, RunDescriptionMsg, ShipMotionMsg,
+    SupportsMsg, TrailerStateMsg,
+};
 
 /// A failure to write the recording.
 #[derive(Debug, thiserror::Error)]
@@ -57,6 +60,9 @@ pub struct RunInfo {
     pub statistics_from_s: f64,
     /// Why the window starts there, in words.
     pub statistics_reason: String,
+    /// The run's description, as its trailer node publishes it on the bus: recorded as one
+    /// message on `lashsim/<run>/run/description` at time 0, before every other message.
+    pub description: Option<RunDescriptionMsg>,
 }
 
 /// The zstd level of the chunks: one of zstd's fast, negative levels. The payloads are
@@ -187,6 +193,15 @@ impl<W: Write + Seek> Recorder<W> {
             let topic = BusName::reliable(&info.run_id, c.topic).to_string();
             channels[i] = writer.add_channel(schema, &topic, "cdr", &BTreeMap::new())?;
         }
+        if let Some(d) = &info.description {
+            let schema =
+                writer.add_schema(RunDescriptionMsg::SCHEMA_NAME, "ros2msg", RunDescriptionMsg::schema().as_bytes())?;
+            let topic = BusName::reliable(&info.run_id, DESCRIPTION_TOPIC).to_string();
+            let channel = writer.add_channel(schema, &topic, "cdr", &BTreeMap::new())?;
+            let header =
+                mcap::records::MessageHeader { channel_id: channel, sequence: 0, log_time: 0, publish_time: 0 };
+            writer.write_to_known_channel(&header, &d.to_cdr())?;
+        }
         Ok(Self {
             writer,
             channels,
@@ -313,6 +328,7 @@ mod tests {
             git_revision: "0".into(),
             statistics_from_s: 0.0,
             statistics_reason: String::new(),
+            description: None,
         }
     }
 

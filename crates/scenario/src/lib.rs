@@ -13,7 +13,7 @@ mod locate;
 mod overrides;
 mod schema;
 mod validate;
-pub use validate::{DECK_POINT_MAX_HEIGHT_M, LASHING_MAX_LENGTH_M, MAX_SUBSTEPS, MAX_TOTAL_SUBSTEPS};
+pub use validate::{DECK_POINT_MAX_HEIGHT_M, LASHING_MAX_LENGTH_M, MAX_NAME_BYTES, MAX_SUBSTEPS, MAX_TOTAL_SUBSTEPS};
 
 pub use convert::{Built, StatisticsWindow};
 pub use schema::*;

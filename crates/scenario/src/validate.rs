@@ -71,6 +71,17 @@ fn name_unique<'a>(seen: &mut HashSet<&'a str>, path: &str, name: &'a str) -> Ch
     Ok(())
 }
 
+/// Longest lashing id or support name, bytes: the run description on the bus carries each
+/// whole in a fixed field (`lashsim_messages::MAX_NAME_BYTES`).
+pub const MAX_NAME_BYTES: usize = 31;
+
+fn name_length(path: &str, name: &str) -> Check {
+    if name.len() > MAX_NAME_BYTES {
+        return fail(path, format!("`{name}` is {} bytes long; a name has at most {MAX_NAME_BYTES}", name.len()));
+    }
+    Ok(())
+}
+
 pub(crate) fn check(s: &Scenario) -> Check {
     let sh = &s.ship;
     if let Err(e) = check_file_name("name", &s.name) {
@@ -168,6 +179,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
     for (i, sup) in t.supports.iter().enumerate() {
         let f = |n: &str| format!("trailer.supports[{i}].{n}");
         name_unique(&mut supports, &f("name"), &sup.name)?;
+        name_length(&f("name"), &sup.name)?;
         section_ref(&sections, &f("section"), &sup.section)?;
         within(&f("half_width_m"), sup.half_width_m, 0.0, 5.0, "m")?;
         finite(&f("below_spine_m"), sup.below_spine_m)?;
@@ -193,6 +205,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
     for (i, l) in s.lashings.iter().enumerate() {
         let f = |n: &str| format!("lashings[{i}].{n}");
         name_unique(&mut ids, &f("id"), &l.id)?;
+        name_length(&f("id"), &l.id)?;
         section_ref(&sections, &f("section"), &l.section)?;
         within(&f("spar_half_width_m"), l.spar_half_width_m, 0.0, 5.0, "m")?;
         finite(&f("spar_below_spine_m"), l.spar_below_spine_m)?;

@@ -22,6 +22,6 @@ fn main() -> std::process::ExitCode {
         lashsim::cosim::install_stop_handler();
         let loaded = a.common.load()?;
         let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-trailer-dynamics")?;
-        lashsim::cosim::trailer_node(&node, &a.common.run, &loaded.built, a.subscribers)
+        lashsim::cosim::trailer_node(&node, &a.common.run, &loaded.scenario.name, &loaded.built, a.subscribers)
     })
 }
