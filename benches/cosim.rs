@@ -27,7 +27,7 @@ fn exe() -> std::path::PathBuf {
 /// CPU seconds (user + system) of this process's children that have ended, their own
 /// children included (launch waits for its nodes).
 fn children_cpu() -> f64 {
-    lashsim::cosim::cpu_seconds(libc::RUSAGE_CHILDREN)
+    lashsim_bus::cpu_seconds(libc::RUSAGE_CHILDREN)
 }
 
 /// Wall and CPU seconds of one run of lashsim.
@@ -67,16 +67,16 @@ const BASELINE_SAMPLES: u64 = 2000;
 /// real-time mode; mark each arrival.
 fn baseline_subscriber(run: &str, out: &str, event: bool) {
     use iceoryx2::prelude::*;
-    let node = lashsim::cosim::make_node::<ipc::Service>("baseline-sub").unwrap();
-    let service = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run, 1).unwrap();
+    let node = lashsim_bus::make_node::<ipc::Service>("baseline-sub").unwrap();
+    let service = lashsim_bus::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run, 1).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
-    let events = lashsim::cosim::ship_event::<ipc::Service>(&node, run).unwrap();
+    let events = lashsim_bus::ship_event::<ipc::Service>(&node, run).unwrap();
     let listener = events.listener_builder().create().unwrap();
     let mut marks = String::new();
     let mut n = 0;
     while n < BASELINE_SAMPLES {
         if let Some(s) = sub.receive().unwrap() {
-            marks += &format!("{} {}\n", s.step, lashsim::cosim::monotonic_ns());
+            marks += &format!("{} {}\n", s.step, lashsim_bus::monotonic_ns());
             n += 1;
         } else if event {
             let _ = listener.timed_wait(|_| (), std::time::Duration::from_millis(100));
@@ -97,10 +97,9 @@ fn baseline(dir: &std::path::Path, event: bool) -> (f64, f64) {
         .args(["--baseline-sub", &run, marks.to_str().unwrap(), mode])
         .spawn()
         .unwrap();
-    let node = lashsim::cosim::make_node::<ipc::Service>("baseline-pub").unwrap();
-    let mut outlet =
-        lashsim::cosim::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run, 1).unwrap();
-    let events = lashsim::cosim::ship_event::<ipc::Service>(&node, &run).unwrap();
+    let node = lashsim_bus::make_node::<ipc::Service>("baseline-pub").unwrap();
+    let mut outlet = lashsim_bus::Outlet::<ipc::Service, lashsim_messages::ShipMotionMsg>::new(&node, &run, 1).unwrap();
+    let events = lashsim_bus::ship_event::<ipc::Service>(&node, &run).unwrap();
     let notifier = events.notifier_builder().create().unwrap();
     outlet.wait_for_subscribers(&node, 1, "the baseline subscriber").unwrap();
     let mut sent = std::collections::BTreeMap::new();
@@ -108,7 +107,7 @@ fn baseline(dir: &std::path::Path, event: bool) -> (f64, f64) {
     for k in 0..BASELINE_SAMPLES {
         std::thread::sleep(std::time::Duration::from_millis(10));
         msg.step = k;
-        sent.insert(k, lashsim::cosim::monotonic_ns());
+        sent.insert(k, lashsim_bus::monotonic_ns());
         outlet.send(&msg).unwrap();
         if event {
             notifier.notify().unwrap();

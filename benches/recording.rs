@@ -12,12 +12,12 @@ use lashsim_recording::{Recorder, RunInfo, ZSTD_LEVEL};
 
 /// CPU seconds (user + system) of the calling thread so far.
 fn thread_cpu() -> f64 {
-    lashsim::cosim::cpu_seconds(libc::RUSAGE_THREAD)
+    lashsim_bus::cpu_seconds(libc::RUSAGE_THREAD)
 }
 
 fn main() {
     let sample = concat!(env!("CARGO_MANIFEST_DIR"), "/recordings/paper-sample.mcap");
-    let rec = lashsim::read::Recording::open(std::path::Path::new(sample)).expect("the sample recording");
+    let rec = lashsim_recording::read::Recording::open(std::path::Path::new(sample)).expect("the sample recording");
     let mut msgs: Vec<(usize, u64, f64, Vec<u8>)> = Vec::new();
     rec.for_each(0, u64::MAX, |m| {
         msgs.push((m.index.expect("lashsim's channels"), m.sequence as u64, m.log_time as f64 * 1e-9, m.data));

@@ -53,7 +53,7 @@ impl Labels {
         }
     }
 
-    /// From the scenario a recording ran (see [`crate::read::Recording::scenario`]), falling
+    /// From the scenario a recording ran (see [`lashsim_recording::read::Recording::scenario`]), falling
     /// back to `lashing_ids` and generic names.
     pub fn new(scenario: Option<&lashsim_scenario::Scenario>, lashing_ids: Vec<String>) -> Self {
         let mut labels = Self { lashings: lashing_ids, ..Self::default() };

@@ -75,7 +75,7 @@ pub fn motion_csv(data: &[u8]) {
 /// A recording as `info`, `export` and `plot` read it: the summary, the metadata, the
 /// recorded scenario, and every message decoded.
 pub fn mcap(data: &[u8]) {
-    let Ok(rec) = crate::read::Recording::from_bytes(data.to_vec(), Path::new("fuzz.mcap")) else { return };
+    let Ok(rec) = lashsim_recording::read::Recording::from_bytes(data.to_vec(), Path::new("fuzz.mcap")) else { return };
     let _ = rec.indexed_channels();
     let _ = rec.indexed_span();
     let _ = rec.scenario();

@@ -74,7 +74,7 @@ fn main() -> std::process::ExitCode {
             // A bare I/O error, with no file named by any context, came from printing.
             let what =
                 if e.chain().count() == 1 && io_kind(&e).is_some() { "writing to standard output: " } else { "" };
-            let _ = writeln!(std::io::stderr(), "error: {what}{}", lashsim::node_cli::chain(&e));
+            let _ = writeln!(std::io::stderr(), "error: {what}{}", lashsim_bus::node::chain(&e));
             std::process::ExitCode::FAILURE
         }
     }

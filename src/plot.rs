@@ -93,7 +93,7 @@ where
         let kept: Vec<Vec<(f64, f64)>> = p.series.iter().map(|s| plottable(s.points)).collect();
         let left_out: usize = p.series.iter().zip(&kept).map(|(s, k)| s.points.len() - k.len()).sum();
         if left_out > 0 {
-            crate::cosim::writeln_err(&format!(
+            lashsim_bus::writeln_err(&format!(
                 "warning: figure `{}`: {left_out} point(s) that are not finite or lie beyond ±{PLOT_LIMIT:e} were left out",
                 p.title
             ));
@@ -225,7 +225,7 @@ where
     root.fill(&WHITE).map_err(e)?;
     let left_out = bars.iter().filter(|b| !drawable(b.1)).count();
     if left_out > 0 {
-        crate::cosim::writeln_err(&format!(
+        lashsim_bus::writeln_err(&format!(
             "warning: figure `{title}`: {left_out} bar(s) that are not finite or lie beyond ±{PLOT_LIMIT:e} were left out"
         ));
     }

@@ -335,7 +335,7 @@ impl Sweep {
                 .scenario(c)
                 .and_then(|s| Ok(s.build(&sweep.base_name)?))
                 .and_then(|b| match sweep.record {
-                    true => crate::record::check_capacity(&b).map_err(|e| anyhow!("record = true: {e}")),
+                    true => lashsim_bus::node::check_capacity(&b).map_err(|e| anyhow!("record = true: {e}")),
                     false => Ok(()),
                 })
                 .map_err(|e| anyhow!("{f}: case {} ({}): {e:#}", c.index, c.describe()))?;
@@ -495,13 +495,13 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     let mut supports = vec![0.0f64; p.supports.len()];
     let mut recorder = match record {
         Some(path) => {
-            crate::record::check_capacity(&built).map_err(|e| anyhow!("case {}: {e}", case.id))?;
+            lashsim_bus::node::check_capacity(&built).map_err(|e| anyhow!("case {}: {e}", case.id))?;
             // The case's own scenario: its overrides (one of them the sweep's own
             // `lashings_per_side`) are already applied.
-            let info = crate::record::run_info(&built, &case.id, &scenario.name, &scenario.to_toml(), &[]);
+            let info = lashsim_recording::run_info(&built, &case.id, &scenario.name, &scenario.to_toml(), &[]);
             // The case file is the sweep's own state: a case run again (`--fresh`, or one that
             // did not finish) replaces its own earlier recording.
-            Some(crate::record::start(path, true, &[sweep.file.as_path()], &info)?)
+            Some(lashsim_recording::start(path, true, &[sweep.file.as_path()], &info)?)
         }
         None => None,
     };

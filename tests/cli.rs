@@ -214,7 +214,7 @@ fn export_and_motion_write_one_ship_motion_dialect_that_replays() {
     assert_eq!(exported, written, "the same samples, the same bytes");
 
     // Every number is the recorded f64, bit for bit, and none is a long run of zeros.
-    let recording = lashsim::read::Recording::open(&rec).unwrap();
+    let recording = lashsim_recording::read::Recording::open(&rec).unwrap();
     let mut recorded = Vec::new();
     recording
         .for_each(0, u64::MAX, |m| {

@@ -257,8 +257,8 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
     wait_for_pid(&format!("lashsim-ship-motion --run {run}"));
     // Mid-run: after step 300.
     common::wait_for_step(&run, 300);
-    let node = lashsim::cosim::make_node::<ipc::Service>("test-monitor").unwrap();
-    let service = lashsim::cosim::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, &run).unwrap();
+    let node = lashsim_bus::make_node::<ipc::Service>("test-monitor").unwrap();
+    let service = lashsim_bus::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, &run).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
     let mut steps = Vec::new();
     let until = Instant::now() + Duration::from_millis(1500);
@@ -297,9 +297,9 @@ fn node_loops_run_in_one_process_over_local_services() {
     let steps = built.steps;
     let (r1, b1) = (run.clone(), built.clone());
     let recorder = std::thread::spawn(move || {
-        let node = lashsim::cosim::make_node::<local::Service>("rec").unwrap();
+        let node = lashsim_bus::make_node::<local::Service>("rec").unwrap();
         let mut got = Vec::new();
-        lashsim::cosim::recorder_node(
+        lashsim_recorder::recorder_node(
             &node,
             &r1,
             b1.steps,
@@ -314,13 +314,14 @@ fn node_loops_run_in_one_process_over_local_services() {
     });
     let (r2, b2) = (run.clone(), built.clone());
     let trailer = std::thread::spawn(move || {
-        let node = lashsim::cosim::make_node::<local::Service>("trailer").unwrap();
-        lashsim::cosim::trailer_node(&node, &r2, "paper", &b2, 1).unwrap();
+        let node = lashsim_bus::make_node::<local::Service>("trailer").unwrap();
+        lashsim_trailer_dynamics::trailer_node(&node, &r2, "paper", &b2, 1).unwrap();
     });
     let (r3, b3) = (run.clone(), built.clone());
     let ship = std::thread::spawn(move || {
-        let node = lashsim::cosim::make_node::<local::Service>("ship").unwrap();
-        lashsim::cosim::ship_motion_node(&node, &r3, &b3, None, 2, lashsim::cosim::ShipSource::Scenario).unwrap();
+        let node = lashsim_bus::make_node::<local::Service>("ship").unwrap();
+        lashsim_ship_motion::ship_motion_node(&node, &r3, &b3, None, 2, lashsim_ship_motion::ShipSource::Scenario)
+            .unwrap();
     });
     ship.join().unwrap();
     trailer.join().unwrap();

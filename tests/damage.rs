@@ -32,7 +32,7 @@ fn read_all(bytes: &[u8], tag: &str) -> (usize, usize) {
     let path = std::env::temp_dir().join(format!("lashsim-damage-{}-{tag}.mcap", std::process::id()));
     std::fs::write(&path, bytes).unwrap();
     let (mut ok, mut refused) = (0, 0);
-    if let Ok(rec) = lashsim::read::Recording::open(&path) {
+    if let Ok(rec) = lashsim_recording::read::Recording::open(&path) {
         let _ = rec.indexed_channels();
         let _ = lashsim::fields::Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
         let _ = rec.for_each(0, u64::MAX, |m| {
@@ -94,7 +94,7 @@ fn a_late_start_does_not_read_the_early_chunks() {
     }
     let path = std::env::temp_dir().join(format!("lashsim-damage-{}-early.mcap", std::process::id()));
     std::fs::write(&path, &b).unwrap();
-    let rec = lashsim::read::Recording::open(&path).unwrap();
+    let rec = lashsim_recording::read::Recording::open(&path).unwrap();
     assert!(rec.indexed(), "the summary is intact");
     let mut late = 0;
     let w = rec

@@ -49,10 +49,10 @@ fn refused(o: &Output, want: &str) {
 fn wait_until_connected(run: &str) {
     use iceoryx2::prelude::*;
     wait_until_live(run);
-    let node = lashsim::cosim::make_node::<ipc::Service>("hostile-watch").unwrap();
+    let node = lashsim_bus::make_node::<ipc::Service>("hostile-watch").unwrap();
     // Opening, with a requirement of one subscriber, an existing service: never creating one.
-    let ship = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run, 1).unwrap();
-    let supports = lashsim::cosim::reliable::<ipc::Service, lashsim_messages::SupportsMsg>(&node, run, 1);
+    let ship = lashsim_bus::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run, 1).unwrap();
+    let supports = lashsim_bus::reliable::<ipc::Service, lashsim_messages::SupportsMsg>(&node, run, 1);
     let start = Instant::now();
     loop {
         let s = ship.dynamic_config().number_of_subscribers();
@@ -237,7 +237,7 @@ fn killing_the_launcher_leaves_no_node_and_a_finished_recording() {
 #[test]
 fn a_graceful_stop_leaves_no_dead_node() {
     let _s = serial();
-    lashsim::cosim::clean_dead_nodes();
+    lashsim_bus::clean_dead_nodes();
     for round in 0..6 {
         let run = run_id(&format!("int{round}"));
         let path = fresh(&format!("int{round}.mcap"));
@@ -266,7 +266,7 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
     let _s = serial();
     let run = run_id("foreign");
     let path = fresh("foreign.mcap");
-    let node = lashsim::cosim::make_node::<ipc::Service>("foreign-test").unwrap();
+    let node = lashsim_bus::make_node::<ipc::Service>("foreign-test").unwrap();
     let name: ServiceName = format!("lashsim/{run}/ship/motion").as_str().try_into().unwrap();
     {
         // Before: a service with room for two publishers, and a publisher on it.
@@ -291,7 +291,7 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
     let child = spawn_launch(&run, "5", "6", &path, &[]);
     wait_until_connected(&run);
     // Opened as compatibly as possible (a default open asks for more ports than it has).
-    let service = lashsim::cosim::reliable::<ipc::Service, ShipMotionMsg>(&node, &run, 1).unwrap();
+    let service = lashsim_bus::reliable::<ipc::Service, ShipMotionMsg>(&node, &run, 1).unwrap();
     assert!(service.publisher_builder().create().is_err(), "a foreign publisher was admitted");
     assert!(service.subscriber_builder().create().is_err(), "a foreign reliable subscriber was admitted");
     let default_open = node.service_builder(&name).publish_subscribe::<ShipMotionMsg>().open();
@@ -371,7 +371,7 @@ fn another_user_is_told_why_the_bus_refuses_them() {
     }
     let _s = serial();
     // Root's bus exists (this machine's tests have used it); make sure of it.
-    let _n = lashsim::cosim::make_node::<iceoryx2::prelude::ipc::Service>("s4-owner").unwrap();
+    let _n = lashsim_bus::make_node::<iceoryx2::prelude::ipc::Service>("s4-owner").unwrap();
     let dir = tmp("s4");
     std::fs::create_dir_all(&dir).unwrap();
     Command::new("chmod").arg("777").arg(&dir).status().unwrap();

@@ -66,20 +66,20 @@ struct Subscribers {
 
 impl Subscribers {
     fn new(run: &str) -> Self {
-        let node = lashsim::cosim::make_node::<ipc::Service>("replay-test").unwrap();
-        let s0 = lashsim::cosim::reliable::<ipc::Service, ShipMotionMsg>(&node, run, 1).unwrap();
-        let s1 = lashsim::cosim::reliable::<ipc::Service, TrailerStateMsg>(&node, run, 1).unwrap();
-        let s2 = lashsim::cosim::reliable::<ipc::Service, LashingsMsg>(&node, run, 1).unwrap();
-        let s3 = lashsim::cosim::reliable::<ipc::Service, SupportsMsg>(&node, run, 1).unwrap();
-        let b = lashsim::cosim::BUFFER;
+        let node = lashsim_bus::make_node::<ipc::Service>("replay-test").unwrap();
+        let s0 = lashsim_bus::reliable::<ipc::Service, ShipMotionMsg>(&node, run, 1).unwrap();
+        let s1 = lashsim_bus::reliable::<ipc::Service, TrailerStateMsg>(&node, run, 1).unwrap();
+        let s2 = lashsim_bus::reliable::<ipc::Service, LashingsMsg>(&node, run, 1).unwrap();
+        let s3 = lashsim_bus::reliable::<ipc::Service, SupportsMsg>(&node, run, 1).unwrap();
+        let b = lashsim_bus::BUFFER;
         let ship = s0.subscriber_builder().buffer_size(b).create().unwrap();
         let state = s1.subscriber_builder().buffer_size(b).create().unwrap();
         let lashings = s2.subscriber_builder().buffer_size(b).create().unwrap();
         let supports = s3.subscriber_builder().buffer_size(b).create().unwrap();
-        lashsim::cosim::connect(&ship);
-        lashsim::cosim::connect(&state);
-        lashsim::cosim::connect(&lashings);
-        lashsim::cosim::connect(&supports);
+        lashsim_bus::connect(&ship);
+        lashsim_bus::connect(&state);
+        lashsim_bus::connect(&lashings);
+        lashsim_bus::connect(&supports);
         Self { _node: node, _services: (s0, s1, s2, s3), ship, state, lashings, supports }
     }
 }
@@ -404,7 +404,8 @@ fn the_python_monitor_receives_live_data() {
     // What the Python monitor printed is, bit for bit (Python's repr round-trips), what the
     // run recorded for L1.
     let path = tmp(&format!("{run}.mcap"));
-    let l1 = lashsim::read::Recording::open(&path).unwrap().lashing_ids().iter().position(|x| x == "L1").unwrap();
+    let l1 =
+        lashsim_recording::read::Recording::open(&path).unwrap().lashing_ids().iter().position(|x| x == "L1").unwrap();
     let rec = read(&path);
     for r in &rows {
         let (_, _, d) = &rec["trailer/lashings"][r[0] as usize];

@@ -49,7 +49,7 @@ fn every_summary_takes_its_peaks_over_the_window() {
 
     let built = paper(&["solver.duration_s=200"]);
     let (_, outs) = run_collect(&built, &built.motion, built.steps);
-    let meta = lashsim::read::Recording::open(&rec).unwrap().end_meta.unwrap();
+    let meta = lashsim_recording::read::Recording::open(&rec).unwrap().end_meta.unwrap();
     let mut transient_seen = false;
     for (i, l) in v["lashings"].as_array().unwrap().iter().enumerate() {
         let all = outs.iter().map(|o| o.lashings[i].tension).fold(0.0, f64::max);

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use lashsim::fields::{Labels, header, values};
-use lashsim::read::Recording;
 use lashsim_messages::{AnyMsg, TOPICS};
+use lashsim_recording::read::Recording;
 
 /// Arguments of `lashsim info`.
 #[derive(Debug, clap::Args)]
@@ -146,7 +146,7 @@ pub fn info(args: InfoArgs) -> Result<()> {
                 .iter()
                 .map(|(t, c)| {
                     let schema = schemas.get(t).cloned().unwrap_or_else(|| {
-                        lashsim::read::topic_index(t)
+                        lashsim_recording::read::topic_index(t)
                             .map(|i| lashsim_messages::CHANNELS[i].schema_name.to_string())
                             .unwrap_or_default()
                     });
@@ -161,7 +161,7 @@ pub fn info(args: InfoArgs) -> Result<()> {
         None => writeln!(o, "span      no messages")?,
     }
     let mut channels = channels;
-    channels.sort_by_key(|c| (lashsim::read::topic_index(&c.0).unwrap_or(usize::MAX), c.0.clone()));
+    channels.sort_by_key(|c| (lashsim_recording::read::topic_index(&c.0).unwrap_or(usize::MAX), c.0.clone()));
     writeln!(o, "\n{:<40} {:<44} {:>10}", "channel", "schema / encoding", "messages")?;
     for (topic, schema, encoding, count) in &channels {
         writeln!(o, "{topic:<40} {:<44} {count:>10}", format!("{schema} / {encoding}"))?;
@@ -212,7 +212,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
     let csv_path = |i: usize| args.csv.join(format!("{}.csv", TOPICS[i].replace('/', "_")));
     // Checked before the directory or any file is made: no CSV may replace the recording.
     for i in 0..TOPICS.len() {
-        lashsim::output::check(&csv_path(i), "CSV", true, &[&args.file])?;
+        lashsim_recording::output::check(&csv_path(i), "CSV", true, &[&args.file])?;
     }
     std::fs::create_dir_all(&args.csv)
         .with_context(|| format!("{}: cannot create the directory", args.csv.display()))?;
@@ -226,7 +226,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
         let Some(decoded) = m.decode() else {
             // The run's description names the columns (its scenario does too); the rest is
             // some other program's.
-            if !lashsim::read::is_description(&m.topic) {
+            if !lashsim_recording::read::is_description(&m.topic) {
                 *foreign.entry(m.topic.clone()).or_default() += 1;
             }
             return Ok(ControlFlow::Continue(()));
@@ -255,7 +255,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
     })?;
     warn(&args.file, &warnings);
     for (topic, n) in &foreign {
-        lashsim::cosim::writeln_err(&format!(
+        lashsim_bus::writeln_err(&format!(
             "warning: {}: {n} message(s) on channel `{topic}`, which is not one of lashsim's ({}), were not exported",
             args.file.display(),
             TOPICS.join(", ")
@@ -276,7 +276,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
     let rec = open(&args.file)?;
     for name in ["ship-motion", "lashing-tensions", "support-forces", "peak-utilisation"] {
         for ext in ["png", "svg"] {
-            lashsim::output::check(&args.out.join(format!("{name}.{ext}")), "figure", true, &[&args.file])?;
+            lashsim_recording::output::check(&args.out.join(format!("{name}.{ext}")), "figure", true, &[&args.file])?;
         }
     }
     std::fs::create_dir_all(&args.out)

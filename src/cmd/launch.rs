@@ -37,6 +37,10 @@ pub struct Args {
     /// Drive the run with the ship motion recorded in this file (`replay --resimulate`).
     #[arg(skip)]
     pub ship_from: Option<PathBuf>,
+    /// The run, already resolved (`replay --resimulate` resolves it from the recording):
+    /// then `scenario` and `set` are not read.
+    #[arg(skip)]
+    pub resolved: Option<lashsim_bus::node::ResolvedRun>,
 }
 
 const NODES: [&str; 3] = ["recorder", "trailer-dynamics", "ship-motion"];
@@ -73,24 +77,28 @@ fn describe(status: std::process::ExitStatus) -> String {
 pub fn run(args: Args) -> Result<()> {
     // Every check comes before anything is created, truncated or started.
     if let Some(f) = args.realtime {
-        lashsim::cosim::check_realtime(f)?;
+        lashsim_bus::check_realtime(f)?;
     }
-    let (scenario, file, _) = super::load_scenario(args.scenario.as_deref(), &args.set)?;
-    let built = scenario.build(&file)?;
-    lashsim::record::check_capacity(&built).map_err(|e| anyhow!("{file}: {e}"))?;
     let run_id = args.run.clone().unwrap_or_else(|| {
         let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
         format!("run-{t}-{}", std::process::id())
     });
-    lashsim::cosim::check_run_id(&run_id)?;
+    lashsim_bus::check_run_id(&run_id)?;
+    // The run is resolved once, here: the scenario file is read once, and every node builds
+    // its model from this same text and these overrides, handed to it on its stdin.
+    let resolved = match args.resolved.clone() {
+        Some(r) => lashsim_bus::node::ResolvedRun { run: run_id.clone(), ..r },
+        None => lashsim_bus::node::ResolvedRun::from_file(&run_id, args.scenario.as_deref(), &args.set)?,
+    };
+    let lashsim_bus::node::Loaded { scenario, built, .. } = resolved.load()?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(&scenario.output.directory).join(format!("{}-{run_id}.mcap", scenario.name)));
     let read: Vec<PathBuf> =
-        super::inputs_of(args.scenario.as_deref(), &scenario).into_iter().chain(args.ship_from.clone()).collect();
+        super::inputs_of(resolved.file.as_deref(), &scenario).into_iter().chain(args.ship_from.clone()).collect();
     let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
-    lashsim::output::check(&out, "recording", args.overwrite, &inputs)?;
+    lashsim_recording::output::check(&out, "recording", args.overwrite, &inputs)?;
     let dir = match &args.nodes_dir {
         Some(d) => d.clone(),
         None => std::env::current_exe()?
@@ -104,20 +112,24 @@ pub fn run(args: Args) -> Result<()> {
             bail!("node binary {} not found: build it with `cargo build --release`", b.display());
         }
     }
-    if let Some(f) = &args.ship_from {
-        // Checked here, before any process starts; the ship-motion node checks every sample.
-        lashsim::cosim::check_recorded_ship_motion(f, &built)?;
+    if let Some(f) = &args.ship_from
+        && args.resolved.is_none()
+    {
+        // Checked before any process starts (`replay --resimulate`, which resolves the run,
+        // has checked it on the recording it has open); the ship-motion node checks every
+        // sample.
+        lashsim_ship_motion::check_recorded_ship_motion(f, &built)?;
     }
     iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
     // One launch per run id: the lock is taken atomically, so of two launches started
     // together exactly one goes on; it is held until this process ends (or dies).
-    let _lock = lashsim::cosim::RunLock::acquire(&run_id)?;
+    let _lock = lashsim_bus::RunLock::acquire(&run_id)?;
     // A run killed with SIGKILL leaves shared memory behind: clean it before starting.
-    let cleaned = lashsim::cosim::clean_dead_nodes();
+    let cleaned = lashsim_bus::clean_dead_nodes();
     if cleaned > 0 {
         eprintln!("launch: removed the shared memory of {cleaned} dead node(s)");
     }
-    if lashsim::cosim::run_is_live(&run_id)? {
+    if lashsim_bus::run_is_live(&run_id)? {
         bail!(
             "a run with id `{run_id}` is live (service lashsim/{run_id}/ship/motion has a publisher): choose another \
              --run, or stop that run first"
@@ -125,17 +137,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     // The run's reliable services are its own: one that already exists was made by another
     // process, and its settings (or its ports) are not the run's.
-    lashsim::cosim::refuse_foreign_services(&run_id)?;
+    lashsim_bus::refuse_foreign_services(&run_id)?;
 
-    let mut common: Vec<String> = vec!["--run".into(), run_id.clone()];
-    if let Some(s) = &args.scenario {
-        common.push("--scenario".into());
-        common.push(s.display().to_string());
-    }
-    for s in &args.set {
-        common.push("--set".into());
-        common.push(s.clone());
-    }
+    let common: Vec<String> = vec!["--run".into(), run_id.clone(), "--resolved-stdin".into()];
     let mut per_node: Vec<Vec<String>> = vec![common.clone(); 3];
     per_node[0].extend(["--out".into(), out.display().to_string()]);
     if args.overwrite {
@@ -152,7 +156,7 @@ pub fn run(args: Args) -> Result<()> {
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
     let steps = built.steps;
     let step = built.step;
-    let outcome = rt.block_on(supervise(&binaries, &per_node, steps, step));
+    let outcome = rt.block_on(supervise(&binaries, &per_node, &resolved.to_json(), steps, step));
     match outcome {
         Ok(wall) => {
             eprintln!(
@@ -167,7 +171,7 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
-async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step: f64) -> Result<f64> {
+async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], resolved: &str, steps: u64, step: f64) -> Result<f64> {
     let started = Instant::now();
     let bar = indicatif::ProgressBar::new(steps);
     if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
@@ -187,19 +191,26 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
     for (i, (b, a)) in binaries.iter().zip(args).enumerate() {
         let mut child = Command::new(b)
             .args(a)
-            .stdin(Stdio::null())
+            .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .kill_on_drop(true)
             // The node stops (SIGTERM, so the recorder finishes its file) if this process
             // dies without stopping it first: SIGKILL, a crash.
-            .env(lashsim::cosim::PARENT_ENV, std::process::id().to_string())
+            .env(lashsim_bus::PARENT_ENV, std::process::id().to_string())
             // Their own process group: a Ctrl-C at the terminal reaches launch alone, which
             // stops the nodes in order and lets the recorder finish.
             .process_group(0)
             .spawn()
             .with_context(|| format!("starting {}", b.display()))?;
         let name = NODES[i];
+        // The resolved run, then end of input. A node that has already failed has closed
+        // its end: its own error says why, and the supervision below reports it.
+        if let Some(mut stdin) = child.stdin.take() {
+            use tokio::io::AsyncWriteExt as _;
+            let _ = stdin.write_all(resolved.as_bytes()).await;
+            let _ = stdin.shutdown().await;
+        }
         let out = child.stdout.take().expect("piped");
         let err = child.stderr.take().expect("piped");
         let bar_out = bar.clone();
@@ -217,7 +228,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                         ));
                     }
                 } else {
-                    bar_out.suspend(|| lashsim::cosim::writeln_err(&format!("[{name}] {line}")));
+                    bar_out.suspend(|| lashsim_bus::writeln_err(&format!("[{name}] {line}")));
                 }
             }
         }));
@@ -229,7 +240,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                 if let Some((_, why)) = line.split_once(": error: ") {
                     errors.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(why.to_string());
                 }
-                bar_err.suspend(|| lashsim::cosim::writeln_err(&format!("[{name}] {line}")));
+                bar_err.suspend(|| lashsim_bus::writeln_err(&format!("[{name}] {line}")));
             }
         }));
         // No pause between starts: each publisher waits for its subscribers (the ship-motion
@@ -258,7 +269,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
                     }
                 }, if interrupted.is_none() => {
                     interrupted = Some(sig);
-                    bar.suspend(|| lashsim::cosim::writeln_err(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
+                    bar.suspend(|| lashsim_bus::writeln_err(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
                     for (i, pid) in pids.iter().enumerate() {
                         if !done[i] { signal(*pid, libc::SIGTERM); }
                     }
@@ -321,7 +332,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], steps: u64, step:
 /// whole-run maximum, from the recording's summary record.
 fn print_peaks(path: &Path, built: &lashsim_scenario::Built) -> Result<()> {
     let p = built.model.params();
-    let rec = lashsim::read::Recording::open(path)?;
+    let rec = lashsim_recording::read::Recording::open(path)?;
     let Some(meta) = rec.end_meta else {
         bail!("{}: no lashsim.summary record", path.display());
     };

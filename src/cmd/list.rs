@@ -162,15 +162,15 @@ pub fn runs(node: &Node<ipc::Service>) -> Vec<RunRow> {
 /// Watch a live run's lossy ship-motion copy for `window`: the latest step and time, and the
 /// rate between the first and the last sample seen.
 fn measure(node: &Node<ipc::Service>, r: &mut RunRow, window: Duration) -> Result<()> {
-    let service = lashsim::cosim::live::<ipc::Service, ShipMotionMsg>(node, &r.run)?;
+    let service = lashsim_bus::live::<ipc::Service, ShipMotionMsg>(node, &r.run)?;
     let sub = service
         .subscriber_builder()
         .create()
-        .map_err(|e| anyhow::anyhow!("subscribing: {}", lashsim::bus_error::describe(&e)))?;
+        .map_err(|e| anyhow::anyhow!("subscribing: {}", lashsim_bus::error::describe(&e)))?;
     let started = Instant::now();
     let mut first: Option<(Instant, u64, f64)> = None;
     let mut last: Option<(Instant, u64, f64)> = None;
-    while started.elapsed() < window && !lashsim::cosim::stopped() {
+    while started.elapsed() < window && !lashsim_bus::stopped() {
         while let Ok(Some(s)) = sub.receive() {
             let m = *s.payload();
             let seen = (Instant::now(), m.step, m.t);
@@ -198,7 +198,7 @@ pub fn run(args: Args) -> Result<()> {
     if !(args.rate_window.is_finite() && (0.0..=60.0).contains(&args.rate_window)) {
         bail!("--rate-window takes 0 to 60 seconds, got {}", lashsim_scenario::num(args.rate_window));
     }
-    lashsim::cosim::install_stop_handler();
+    lashsim_bus::install_stop_handler();
     // A node of its own that leaves dead nodes alone: iceoryx2 cleans them up when a node is
     // created or dropped, and then a stale run would vanish before it could be listed.
     set_log_level_from_env_or(LogLevel::Error);
@@ -210,7 +210,7 @@ pub fn run(args: Args) -> Result<()> {
         .config(&config)
         .signal_handling_mode(SignalHandlingMode::Disabled)
         .create::<ipc::Service>()
-        .map_err(|e| anyhow::anyhow!("creating the iceoryx2 node: {}", lashsim::bus_error::describe(&e)))?;
+        .map_err(|e| anyhow::anyhow!("creating the iceoryx2 node: {}", lashsim_bus::error::describe(&e)))?;
     let mut rows = runs(&node);
     if args.rate_window > 0.0 {
         for r in rows.iter_mut().filter(|r| r.state == "live") {

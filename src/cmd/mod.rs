@@ -58,5 +58,5 @@ pub fn inputs_of(path: Option<&Path>, scenario: &Scenario) -> Vec<std::path::Pat
 /// Load the scenario at `path`, or the embedded paper scenario; returns it with its name
 /// for messages and its text.
 pub fn load_scenario(path: Option<&Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {
-    lashsim::node_cli::load_scenario(path, overrides)
+    lashsim_bus::node::load_scenario(path, overrides)
 }

@@ -83,15 +83,15 @@ fn choose_run(node: &Node<ipc::Service>, run: Option<String>, wait: f64) -> Resu
         bail!("--wait takes 0 to {MAX_WAIT_S} seconds, got {}", lashsim_scenario::num(wait));
     }
     if let Some(r) = &run {
-        lashsim::cosim::check_run_id(r)?;
+        lashsim_bus::check_run_id(r)?;
     }
     let until = Instant::now() + Duration::from_secs_f64(wait);
     loop {
         let runs = live_runs();
-        let waiting = Instant::now() < until && !lashsim::cosim::stopped();
+        let waiting = Instant::now() < until && !lashsim_bus::stopped();
         match &run {
             // Named: something publishes under it (a run, or a replay of some of its topics).
-            Some(r) if lashsim::cosim::live_publishers(node, r) > 0 => return Ok(r.clone()),
+            Some(r) if lashsim_bus::live_publishers(node, r) > 0 => return Ok(r.clone()),
             Some(_) if waiting => std::thread::sleep(Duration::from_millis(50)),
             Some(r) => bail!(
                 "no run `{r}` is live (waited {wait} s){}; start one with `lashsim launch --run {r}`",
@@ -123,18 +123,18 @@ struct Live<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> {
 
 impl<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
-        let service = lashsim::cosim::live::<ipc::Service, T>(node, run)?;
+        let service = lashsim_bus::live::<ipc::Service, T>(node, run)?;
         let sub = service
             .subscriber_builder()
             .create()
-            .map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?;
+            .map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?;
         Ok(Self { service, sub, latest: None, mark: None, rate: 0.0, speed: 0.0 })
     }
     /// Take everything waiting; the latest stays.
     fn drain(&mut self) -> Result<u64> {
         let mut n = 0;
         while let Some(s) =
-            self.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?
+            self.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?
         {
             self.latest = Some(*s);
             n += 1;
@@ -163,19 +163,19 @@ impl<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Live<T> {
 
 /// `lashsim monitor`.
 pub fn monitor(args: MonitorArgs) -> Result<()> {
-    lashsim::cosim::install_stop_handler();
+    lashsim_bus::install_stop_handler();
     if let Some(d) = args.duration
         && !(d.is_finite() && d >= 0.0)
     {
         bail!("--duration takes a number of seconds, 0 or more, got {}", lashsim_scenario::num(d));
     }
-    let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-monitor")?;
+    let node = lashsim_bus::make_node::<ipc::Service>("lashsim-monitor")?;
     let run = choose_run(&node, args.run.clone(), args.wait)?;
     // The run names its lashings on the bus; a scenario file given by hand overrides that.
     let names: Vec<String> = match &args.scenario {
         Some(p) => lashsim_scenario::Scenario::load(p, &[])?.lashings.iter().map(|l| l.id.clone()).collect(),
         None => {
-            lashsim::cosim::read_description(&node, &run, DESCRIPTION_WAIT).map(|d| d.lashing_ids()).unwrap_or_default()
+            lashsim_bus::read_description(&node, &run, DESCRIPTION_WAIT).map(|d| d.lashing_ids()).unwrap_or_default()
         }
     };
     let mut ship = Live::<ShipMotionMsg>::new(&node, &run)?;
@@ -222,7 +222,7 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
             for (topic, step, rate, speed) in rows {
                 o.push_str(&format!(
                     "{:<44} {:>10} {:>12.0} {:>8.1}x\n",
-                    lashsim::cosim::live_name(&run, &topic),
+                    lashsim_bus::live_name(&run, &topic),
                     step.map_or("-".into(), |k| k.to_string()),
                     rate,
                     speed
@@ -267,7 +267,7 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
         }
         let publishers = ship.publishers() + lashings.publishers();
         seen_publisher |= publishers > 0;
-        if lashsim::cosim::stopped()
+        if lashsim_bus::stopped()
             || args.duration.is_some_and(|d| started.elapsed().as_secs_f64() >= d)
             || (seen_publisher && publishers == 0)
         {
@@ -280,14 +280,14 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
 
 /// `lashsim echo`.
 pub fn echo(args: EchoArgs) -> Result<()> {
-    lashsim::cosim::install_stop_handler();
+    lashsim_bus::install_stop_handler();
     let (run, topic) = match BusName::parse(&args.service) {
         Some(b) => (Some(b.run), b.topic),
         None => (args.run.clone(), args.service.trim_matches('/').to_string()),
     };
     let index = lashsim_messages::channel_index(&topic)
         .ok_or_else(|| anyhow!("`{}` is not a lashsim service: use one of {}", args.service, TOPICS.join(", ")))?;
-    let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-echo")?;
+    let node = lashsim_bus::make_node::<ipc::Service>("lashsim-echo")?;
     let run = choose_run(&node, run.or(args.run.clone()), args.wait)?;
     struct Echo<'a>(&'a Node<ipc::Service>, &'a str, Option<u64>);
     impl ForChannel for Echo<'_> {
@@ -301,7 +301,7 @@ pub fn echo(args: EchoArgs) -> Result<()> {
 
 fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64>) -> Result<()> {
     let live = Live::<T>::new(node, run)?;
-    let labels = lashsim::cosim::read_description(node, run, DESCRIPTION_WAIT)
+    let labels = lashsim_bus::read_description(node, run, DESCRIPTION_WAIT)
         .map(|d| Labels::from_description(&d))
         .unwrap_or_default();
     let mut names: Option<Vec<String>> = None;
@@ -312,7 +312,7 @@ fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64
     loop {
         let mut got = false;
         while let Some(s) =
-            live.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim::bus_error::describe(&e)))?
+            live.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?
         {
             got = true;
             let m = s.any();
@@ -329,7 +329,7 @@ fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64
         out.flush()?;
         let publishers = live.publishers();
         seen_publisher |= publishers > 0;
-        if lashsim::cosim::stopped() || (seen_publisher && publishers == 0 && !got) {
+        if lashsim_bus::stopped() || (seen_publisher && publishers == 0 && !got) {
             return Ok(());
         }
         if !got {

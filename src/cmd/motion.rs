@@ -53,7 +53,7 @@ pub fn run(args: Args) -> Result<()> {
         if let Some(p) = p
             && !(to_stdout && what == "CSV")
         {
-            lashsim::output::check(p, what, true, &inputs)?;
+            lashsim_recording::output::check(p, what, true, &inputs)?;
         }
     }
     let mut csv: Option<std::io::BufWriter<Box<dyn Write>>> = match &args.csv {

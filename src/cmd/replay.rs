@@ -6,11 +6,12 @@ use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use iceoryx2::prelude::*;
-use lashsim::cosim::{AnyOutlet, Outlet};
-use lashsim::read::Recording;
+use lashsim_bus::node::ResolvedRun;
+use lashsim_bus::{AnyOutlet, Outlet};
 use lashsim_messages::{AnyMsg, CHANNELS, Channel, ForChannel, TOPICS, with_channel};
+use lashsim_recording::read::Recording;
 
 /// `--resimulate` without a scenario: the recorded one.
 const RECORDED: &str = "(the recorded scenario)";
@@ -78,7 +79,7 @@ pub fn run(args: Args) -> Result<()> {
         eprintln!("warning: {}: {w}", args.file.display());
     }
     let run = args.run.clone().or_else(|| rec.run_id().map(String::from)).unwrap_or_else(|| "replay".into());
-    lashsim::cosim::check_run_id(&run)?;
+    lashsim_bus::check_run_id(&run)?;
     let mut selected = [true; 4];
     if !args.topics.is_empty() {
         selected = [false; 4];
@@ -103,19 +104,18 @@ pub fn run(args: Args) -> Result<()> {
         bail!("--from is after --to");
     }
 
-    lashsim::cosim::install_stop_handler();
-    let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-replay")?;
+    lashsim_bus::install_stop_handler();
+    let node = lashsim_bus::make_node::<ipc::Service>("lashsim-replay")?;
     // A replay publishes as a run would: one process per run id.
-    let _lock =
-        lashsim::cosim::RunLock::acquire(&run).map_err(|e| anyhow!("{e}; replay under another id with --run"))?;
-    lashsim::cosim::clean_dead_nodes();
-    if lashsim::cosim::run_is_live(&run)? {
+    let _lock = lashsim_bus::RunLock::acquire(&run).map_err(|e| anyhow!("{e}; replay under another id with --run"))?;
+    lashsim_bus::clean_dead_nodes();
+    if lashsim_bus::run_is_live(&run)? {
         bail!("a run with id `{run}` is live: replay under another id with --run");
     }
     // Name the lashings on the bus as the run did, from the recorded scenario (with its
     // recorded overrides); a recording without one is replayed without a description.
     let description = match description(&rec, &run) {
-        Some(d) => Some(lashsim::cosim::Description::publish(&node, &run, &d)?),
+        Some(d) => Some(lashsim_bus::Description::publish(&node, &run, &d)?),
         None => {
             eprintln!("warning: {}: no readable scenario: replaying without a run description", args.file.display());
             None
@@ -151,18 +151,18 @@ pub fn run(args: Args) -> Result<()> {
             {
                 d.serve();
             }
-            Ok(if lashsim::cosim::stopped() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
+            Ok(if lashsim_bus::stopped() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
         })?;
         for w in &warnings {
             eprintln!("warning: {}: {w}", args.file.display());
         }
-        if !args.repeat || lashsim::cosim::stopped() {
+        if !args.repeat || lashsim_bus::stopped() {
             break;
         }
     }
     outlets.drain(&node);
     eprintln!("replay: {sent} messages published");
-    if lashsim::cosim::stopped() {
+    if lashsim_bus::stopped() {
         bail!("interrupted after {sent} messages");
     }
     Ok(())
@@ -186,7 +186,7 @@ const SPEED_RANGE: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
 fn wait_until(started: Instant, due: f64) -> bool {
     const SLICE: Duration = Duration::from_millis(50);
     loop {
-        if lashsim::cosim::stopped() {
+        if lashsim_bus::stopped() {
             return false;
         }
         let left = due - started.elapsed().as_secs_f64();
@@ -245,44 +245,46 @@ impl Outlets {
 
 /// `--resimulate`: `launch`, with the ship-motion node publishing the recorded motion.
 fn resimulate(args: Args) -> Result<()> {
+    // The recording is read here once for its scenario and its ship motion's checks; the
+    // ship-motion node reads the motion in its own process.
     let rec = Recording::open(&args.file)?;
     for w in &rec.warnings {
         eprintln!("warning: {}: {w}", args.file.display());
     }
     let Some(out) = args.out.clone() else { bail!("--resimulate needs --out NEW.mcap") };
     let given = args.resimulate.clone().filter(|p| p.as_os_str() != RECORDED);
-    // Before anything is written (the recorded scenario's temporary copy included).
-    let inputs: Vec<&std::path::Path> = std::iter::once(args.file.as_path()).chain(given.as_deref()).collect();
-    lashsim::output::check(&out, "recording", args.overwrite, &inputs)?;
-    // The recorded scenario is re-run as it ran: its text with the recorded overrides, then
-    // the user's.
-    let mut set = if given.is_none() { rec.overrides() } else { Vec::new() };
-    set.extend(args.set.iter().cloned());
-    let scenario = match given {
-        Some(p) => p,
+    // The run, resolved directly from the recording: its scenario text with the recorded
+    // overrides, then the user's, its relative file names against the recording's directory
+    // (or a scenario file named after --resimulate, with the user's overrides).
+    let run = args.run.clone().unwrap_or_else(|| format!("resim-{}", std::process::id()));
+    let resolved = match &given {
+        Some(p) => ResolvedRun::from_file(&run, Some(p), &args.set)?,
         None => {
             let text = rec
                 .scenario_text()
                 .ok_or_else(|| anyhow!("{}: no scenario recorded: name one after --resimulate", args.file.display()))?;
-            let dir = std::env::temp_dir().join(format!("lashsim-resimulate-{}", std::process::id()));
-            std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-            let p = dir.join("recorded-scenario.toml");
-            std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))?;
-            p
+            let mut overrides = rec.overrides();
+            overrides.extend(args.set.iter().cloned());
+            ResolvedRun {
+                run: run.clone(),
+                label: format!("{} (recorded scenario)", args.file.display()),
+                file: None,
+                text: text.to_string(),
+                overrides,
+                base_dir: args.file.parent().map(std::path::Path::to_path_buf),
+            }
         }
     };
-    let result = super::launch::run(super::launch::Args {
-        scenario: Some(scenario.clone()),
-        run: args.run.clone(),
+    let loaded = resolved.load()?;
+    lashsim_ship_motion::check_recorded_ship_motion_in(&rec, &loaded.built)?;
+    super::launch::run(super::launch::Args {
+        run: Some(run),
         out: Some(out),
         realtime: None,
         overwrite: args.overwrite,
-        set,
         nodes_dir: None,
         ship_from: Some(args.file.clone()),
-    });
-    if scenario.starts_with(std::env::temp_dir()) {
-        let _ = std::fs::remove_dir_all(scenario.parent().expect("a temporary directory"));
-    }
-    result
+        resolved: Some(resolved),
+        ..Default::default()
+    })
 }

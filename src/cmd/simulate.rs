@@ -34,7 +34,7 @@ pub struct Args {
 
 /// Run and print the summary.
 pub fn run(args: Args) -> Result<()> {
-    lashsim::cosim::check_run_id(&args.run)?;
+    lashsim_bus::check_run_id(&args.run)?;
     let (scenario, file, text) = args.scenario.load()?;
     let built = scenario.build(&file)?;
     // Every check on the outputs before anything is written: neither may replace an input
@@ -42,28 +42,28 @@ pub fn run(args: Args) -> Result<()> {
     let read = super::inputs_of(args.scenario.scenario.as_deref(), &scenario);
     let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
     if let Some(path) = &args.summary_json {
-        lashsim::output::check(path, "summary", true, &inputs)?;
+        lashsim_recording::output::check(path, "summary", true, &inputs)?;
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {
             anyhow::bail!("{}: cannot write the summary: {} is not a directory", path.display(), dir.display());
         }
     }
     if let (Some(out), Some(json)) = (&args.out, &args.summary_json)
-        && lashsim::output::same_file(out, json)
+        && lashsim_recording::output::same_file(out, json)
     {
         anyhow::bail!("{}: --out and --summary-json name the same file", out.display());
     }
     if let Some(path) = &args.out {
-        lashsim::record::check_capacity(&built).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
-        lashsim::output::check(path, "recording", args.overwrite, &inputs)?;
+        lashsim_bus::node::check_capacity(&built).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        lashsim_recording::output::check(path, "recording", args.overwrite, &inputs)?;
     }
     let mut recorder = match &args.out {
         Some(path) => {
             let mut info =
-                lashsim::record::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
+                lashsim_recording::run_info(&built, &args.run, &scenario.name, &text, &args.scenario.overrides());
             if args.reproducible {
                 info.git_revision = "not recorded (--reproducible)".into();
             }
-            Some(lashsim::record::start(path, args.overwrite, &inputs, &info)?)
+            Some(lashsim_recording::start(path, args.overwrite, &inputs, &info)?)
         }
         None => None,
     };
@@ -166,7 +166,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(path) = &args.summary_json {
         let json = serde_json::to_string_pretty(&summary)?;
-        lashsim::output::write_atomic(path, (json + "\n").as_bytes(), &inputs)?;
+        lashsim_recording::output::write_atomic(path, (json + "\n").as_bytes(), &inputs)?;
         writeln!(o, "\nsummary written to {}", path.display())?;
     }
     Ok(())

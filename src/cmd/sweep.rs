@@ -31,7 +31,7 @@ pub struct Args {
 }
 
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    lashsim::output::write_atomic(path, text.as_bytes(), &[])
+    lashsim_recording::output::write_atomic(path, text.as_bytes(), &[])
 }
 
 /// Run.

@@ -83,7 +83,7 @@ pub fn gone_within(pattern: &str, within: std::time::Duration) -> bool {
 /// Wait until run `run` is live as `launch` sees it: its ship-motion publisher exists.
 pub fn wait_until_live(run: &str) {
     let start = std::time::Instant::now();
-    while !lashsim::cosim::run_is_live(run).unwrap() {
+    while !lashsim_bus::run_is_live(run).unwrap() {
         assert!(start.elapsed() < std::time::Duration::from_secs(10), "run {run} never went live");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
@@ -162,8 +162,8 @@ pub fn payloads(path: &std::path::Path) -> std::collections::BTreeMap<String, Ve
 /// a fixed sleep that a loaded machine can outrun.
 pub fn wait_for_step(run: &str, k: u64) {
     use iceoryx2::prelude::*;
-    let node = lashsim::cosim::make_node::<ipc::Service>("test-wait-step").unwrap();
-    let service = lashsim::cosim::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, run).unwrap();
+    let node = lashsim_bus::make_node::<ipc::Service>("test-wait-step").unwrap();
+    let service = lashsim_bus::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, run).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
     let start = std::time::Instant::now();
     loop {

@@ -20,6 +20,12 @@
 //! reader that reads a file without its summary.
 #![warn(missing_docs)]
 
+mod background;
+pub mod output;
+pub mod read;
+
+pub use background::*;
+
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context as _;
 use clap::Parser;
 use iceoryx2::prelude::*;
-use lashsim::node_cli::NodeArgs;
+use lashsim_bus::node::NodeArgs;
 
 /// Record one run to MCAP.
 #[derive(Debug, Parser)]
@@ -26,27 +26,32 @@ struct Args {
 }
 
 fn main() -> std::process::ExitCode {
-    lashsim::node_cli::main("recorder", || {
+    lashsim_bus::node::main("recorder", || {
         let a = Args::parse();
-        lashsim::cosim::install_stop_handler();
+        lashsim_bus::install_stop_handler();
         let loaded = a.common.load()?;
         // The run's inputs, the scenario's own files included: the recording replaces none.
-        let read: Vec<PathBuf> = a
-            .common
-            .scenario
+        let read: Vec<PathBuf> = loaded
+            .resolved
+            .file
             .iter()
             .cloned()
             .chain(loaded.scenario.input_files())
             .chain(a.input.iter().cloned())
             .collect();
         let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
-        let info =
-            lashsim::record::run_info(&loaded.built, &a.common.run, &loaded.scenario.name, &loaded.text, &a.common.set);
-        let mut rec = lashsim::record::start(&a.out, a.overwrite, &inputs, &info)?;
-        let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-recorder")?;
+        let info = lashsim_recording::run_info(
+            &loaded.built,
+            &a.common.run,
+            &loaded.scenario.name,
+            &loaded.text,
+            &loaded.resolved.overrides,
+        );
+        let mut rec = lashsim_recording::start(&a.out, a.overwrite, &inputs, &info)?;
+        let node = lashsim_bus::make_node::<ipc::Service>("lashsim-recorder")?;
         let decimation = loaded.scenario.output.decimation as u64;
         let steps = loaded.built.steps;
-        let result = lashsim::cosim::recorder_node(
+        let result = lashsim_recorder::recorder_node(
             &node,
             &a.common.run,
             steps,

@@ -2,7 +2,7 @@
 
 use clap::Parser;
 use iceoryx2::prelude::*;
-use lashsim::node_cli::NodeArgs;
+use lashsim_bus::node::NodeArgs;
 
 /// Publish the ship's motion for one run.
 #[derive(Debug, Parser)]
@@ -23,20 +23,21 @@ struct Args {
 }
 
 fn main() -> std::process::ExitCode {
-    lashsim::node_cli::main("ship-motion", || {
+    lashsim_bus::node::main("ship-motion", || {
         let a = Args::parse();
-        lashsim::cosim::install_stop_handler();
+        lashsim_bus::install_stop_handler();
         if let Some(f) = a.realtime {
-            lashsim::cosim::check_realtime(f)?;
+            lashsim_bus::check_realtime(f)?;
         }
         let loaded = a.common.load()?;
-        let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-ship-motion")?;
+        let node = lashsim_bus::make_node::<ipc::Service>("lashsim-ship-motion")?;
         let source = match &a.replay {
-            Some(path) => {
-                lashsim::cosim::ShipSource::Recorded(lashsim::cosim::recorded_ship_motion(path, &loaded.built)?)
-            }
-            None => lashsim::cosim::ShipSource::Scenario,
+            Some(path) => lashsim_ship_motion::ShipSource::Recorded(lashsim_ship_motion::recorded_ship_motion(
+                path,
+                &loaded.built,
+            )?),
+            None => lashsim_ship_motion::ShipSource::Scenario,
         };
-        lashsim::cosim::ship_motion_node(&node, &a.common.run, &loaded.built, a.realtime, a.subscribers, source)
+        lashsim_ship_motion::ship_motion_node(&node, &a.common.run, &loaded.built, a.realtime, a.subscribers, source)
     })
 }

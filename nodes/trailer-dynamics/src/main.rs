@@ -3,7 +3,7 @@
 
 use clap::Parser;
 use iceoryx2::prelude::*;
-use lashsim::node_cli::NodeArgs;
+use lashsim_bus::node::NodeArgs;
 
 /// Integrate the lashed trailer for one run.
 #[derive(Debug, Parser)]
@@ -17,11 +17,17 @@ struct Args {
 }
 
 fn main() -> std::process::ExitCode {
-    lashsim::node_cli::main("trailer-dynamics", || {
+    lashsim_bus::node::main("trailer-dynamics", || {
         let a = Args::parse();
-        lashsim::cosim::install_stop_handler();
+        lashsim_bus::install_stop_handler();
         let loaded = a.common.load()?;
-        let node = lashsim::cosim::make_node::<ipc::Service>("lashsim-trailer-dynamics")?;
-        lashsim::cosim::trailer_node(&node, &a.common.run, &loaded.scenario.name, &loaded.built, a.subscribers)
+        let node = lashsim_bus::make_node::<ipc::Service>("lashsim-trailer-dynamics")?;
+        lashsim_trailer_dynamics::trailer_node(
+            &node,
+            &a.common.run,
+            &loaded.scenario.name,
+            &loaded.built,
+            a.subscribers,
+        )
     })
 }

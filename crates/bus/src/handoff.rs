@@ -1,5 +1,5 @@
 //! Batches handed to a worker thread over a bounded channel, and handed back empty for reuse:
-//! the one mechanism behind [`crate::record::BackgroundRecorder`] (the MCAP writer's thread)
+//! the one mechanism behind `lashsim_recording::BackgroundRecorder` (the MCAP writer's thread)
 //! and the trailer node's publishing thread. A full channel makes [`Handoff::send`] wait, so
 //! a worker that falls behind slows its producer: backpressure, never loss.
 
@@ -9,7 +9,7 @@ use std::thread::JoinHandle;
 use anyhow::{Result, anyhow};
 
 /// The producer's end of a worker thread that takes batches `B` and ends with `R`.
-pub(crate) struct Handoff<B, R> {
+pub struct Handoff<B, R> {
     full: Option<SyncSender<B>>,
     empty: Receiver<B>,
     thread: Option<JoinHandle<Result<R>>>,
@@ -26,7 +26,7 @@ impl<B: Send + 'static, R: Send + 'static> Handoff<B, R> {
     /// Start thread `name`. `work` gets the batches in order and a channel to give each back
     /// on once done with it (`try_send`; a full one drops it), and returns what the thread
     /// ends with, or the error that stopped it. `depth` batches may wait in the channel.
-    pub(crate) fn spawn(
+    pub fn spawn(
         name: &'static str,
         depth: usize,
         work: impl FnOnce(Receiver<B>, SyncSender<B>) -> Result<R> + Send + 'static,
@@ -41,13 +41,13 @@ impl<B: Send + 'static, R: Send + 'static> Handoff<B, R> {
     }
 
     /// A batch the worker gave back, if one is waiting.
-    pub(crate) fn recycled(&self) -> Option<B> {
+    pub fn recycled(&self) -> Option<B> {
         self.empty.try_recv().ok()
     }
 
     /// Hand a batch over, waiting while the channel is full. If the worker has stopped, its
     /// error (or the fact that it stopped) is the result.
-    pub(crate) fn send(&mut self, batch: B) -> Result<()> {
+    pub fn send(&mut self, batch: B) -> Result<()> {
         if self.full.as_ref().is_some_and(|tx| tx.send(batch).is_ok()) {
             return Ok(());
         }
@@ -56,7 +56,7 @@ impl<B: Send + 'static, R: Send + 'static> Handoff<B, R> {
     }
 
     /// No more batches: wait for the worker and return what it ends with.
-    pub(crate) fn finish(mut self) -> Result<R> {
+    pub fn finish(mut self) -> Result<R> {
         self.finish_inner()?.ok_or_else(|| anyhow!("the {} thread already stopped", self.name))
     }
 
@@ -76,7 +76,7 @@ impl<B, R> Drop for Handoff<B, R> {
     /// is not dropped leaves its resources behind as a dead node).
     fn drop(&mut self) {
         if self.thread.is_some() {
-            crate::cosim::request_stop();
+            crate::request_stop();
             self.full = None;
             if let Some(t) = self.thread.take() {
                 let _ = t.join();

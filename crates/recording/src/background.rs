@@ -4,26 +4,18 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 
+use crate::{Peaks, Recorder, RunInfo};
 use anyhow::Result;
 use lashsim_messages::{CdrWriter, Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
-use lashsim_recording::{Peaks, Recorder, RunInfo};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::ShipMotion;
 
-use crate::handoff::Handoff;
+use lashsim_bus::handoff::Handoff;
 
 /// lashsim's version and git revision, for recordings.
 pub fn version() -> (String, String) {
     (env!("CARGO_PKG_VERSION").to_string(), env!("LASHSIM_GIT_REVISION").to_string())
-}
-
-/// Checks that `built` fits the messages' fixed capacities (lashings, supports, coordinates),
-/// which every recording and every co-simulation needs: the payloads would otherwise drop
-/// what does not fit.
-pub fn check_capacity(built: &Built) -> Result<(), String> {
-    let p = built.model.params();
-    lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
 }
 
 /// What a recording of `built` says about its run.

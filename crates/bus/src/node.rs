@@ -1,0 +1,170 @@
+//! The arguments every node binary takes, and loading its scenario the same way in each.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use lashsim_scenario::{Built, Scenario};
+
+/// Common node arguments.
+#[derive(Debug, Clone, clap::Args)]
+pub struct NodeArgs {
+    /// Scenario file (TOML); the embedded paper scenario if omitted.
+    #[arg(long, conflicts_with = "resolved_stdin")]
+    pub scenario: Option<PathBuf>,
+    /// Override a scenario field, as for `lashsim simulate`.
+    #[arg(long = "set", value_name = "FIELD=VALUE", conflicts_with = "resolved_stdin")]
+    pub set: Vec<String>,
+    /// Run id: the services live under `lashsim/<run>/`.
+    #[arg(long)]
+    pub run: String,
+    /// Read the run, resolved by `lashsim launch`, as JSON from standard input (see
+    /// [`ResolvedRun`]) instead of loading a scenario file.
+    #[arg(long, hide = true)]
+    pub resolved_stdin: bool,
+}
+
+/// A run resolved once, by `lashsim launch` or `lashsim replay --resimulate`, and handed to
+/// every node on its standard input: the scenario text as the launcher read it, the
+/// overrides, the directory its relative file names resolve against, and the run id. Every
+/// process builds its model once, from this one source, so that a scenario file edited while
+/// a run starts cannot give its nodes different models.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ResolvedRun {
+    /// Run id.
+    pub run: String,
+    /// The scenario's name in messages: its file, or the embedded scenario's name.
+    pub label: String,
+    /// The scenario file it was read from, if any (an input no output may replace).
+    pub file: Option<PathBuf>,
+    /// Its text, as read.
+    pub text: String,
+    /// The `--set` overrides, in order.
+    pub overrides: Vec<String>,
+    /// The directory the scenario's relative file names resolve against.
+    pub base_dir: Option<PathBuf>,
+}
+
+/// A node's loaded scenario.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The run as resolved.
+    pub resolved: ResolvedRun,
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its name in messages.
+    pub file: String,
+    /// Its text.
+    pub text: String,
+    /// Built and checked.
+    pub built: Built,
+}
+
+impl ResolvedRun {
+    /// Resolve run `run` of the scenario file `path` (or the embedded scenario) with
+    /// `overrides`: the file is read here, once.
+    pub fn from_file(run: &str, path: Option<&std::path::Path>, overrides: &[String]) -> Result<Self> {
+        let (scenario, label, text) = load_scenario(path, overrides)?;
+        Ok(Self {
+            run: run.to_string(),
+            label,
+            file: path.map(PathBuf::from),
+            text,
+            overrides: overrides.to_vec(),
+            base_dir: scenario.base_dir,
+        })
+    }
+    /// Parse and build it, and check that the messages can carry its model.
+    pub fn load(&self) -> Result<Loaded> {
+        crate::check_run_id(&self.run)?;
+        let mut scenario = Scenario::parse(&self.text, &self.label, &self.overrides)?;
+        scenario.base_dir = self.base_dir.clone();
+        let built = scenario.build(&self.label)?;
+        check_capacity(&built).map_err(|e| anyhow::anyhow!("{}: {e}", self.label))?;
+        Ok(Loaded { resolved: self.clone(), scenario, file: self.label.clone(), text: self.text.clone(), built })
+    }
+    /// As JSON, for a node's standard input.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("plain data serialises")
+    }
+}
+
+impl NodeArgs {
+    /// Load and build the scenario: the one the launcher resolved (`--resolved-stdin`), or
+    /// the file and overrides given.
+    pub fn load(&self) -> Result<Loaded> {
+        crate::check_run_id(&self.run)?;
+        let resolved = if self.resolved_stdin {
+            let mut text = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
+                .map_err(|e| anyhow::anyhow!("reading the resolved run from standard input: {e}"))?;
+            let r: ResolvedRun = serde_json::from_str(&text)
+                .map_err(|e| anyhow::anyhow!("standard input: not a resolved run from `lashsim launch`: {e}"))?;
+            if r.run != self.run {
+                anyhow::bail!("standard input resolves run `{}`, but this node was started for `{}`", r.run, self.run);
+            }
+            r
+        } else {
+            ResolvedRun::from_file(&self.run, self.scenario.as_deref(), &self.set)?
+        };
+        resolved.load()
+    }
+}
+
+/// Checks that the messages can carry `built`'s model.
+pub fn check_capacity(built: &Built) -> Result<(), String> {
+    let p = built.model.params();
+    lashsim_messages::check_capacity(p.lashings.len(), p.supports.len(), built.model.ndof())
+}
+
+/// Load the scenario at `path` (file paths in it resolve against its directory), or the
+/// embedded paper scenario; returns it with its name for messages and its text. The CLI and
+/// every node load scenarios through this one function, so that they build the same model.
+pub fn load_scenario(path: Option<&std::path::Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {
+    match path {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
+            let name = p.display().to_string();
+            let mut scenario = Scenario::parse(&text, &name, overrides)?;
+            scenario.base_dir = p.parent().map(|d| d.to_path_buf());
+            Ok((scenario, name, text))
+        }
+        None => Ok((
+            Scenario::parse(lashsim_scenario::PAPER_SCENARIO, lashsim_scenario::PAPER_SCENARIO_NAME, overrides)?,
+            lashsim_scenario::PAPER_SCENARIO_NAME.to_string(),
+            lashsim_scenario::PAPER_SCENARIO.to_string(),
+        )),
+    }
+}
+
+/// An error and its causes on one line, `a: b: c`, each said once: libraries that wrap an
+/// error in one that prints the same text (zstd's inside mcap's) would otherwise repeat it.
+pub fn chain(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for c in e.chain() {
+        let t = c.to_string();
+        // A context that already ends with its cause's text (`{0}` wrappers) says it twice.
+        if let Some(last) = parts.last_mut()
+            && let Some(head) = last.strip_suffix(&t)
+        {
+            *last = head.trim_end_matches([':', ' ']).to_string();
+        }
+        if !parts.contains(&t) {
+            parts.push(t);
+        }
+    }
+    parts.retain(|p| !p.is_empty());
+    parts.join(": ")
+}
+
+/// Run a node's main, printing the error chain and exiting non-zero on failure.
+pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCode {
+    match f() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // A closed stderr (the launcher has gone) must not turn an error into a panic.
+            crate::writeln_err(&format!("{label}: error: {}", chain(&e)));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,422 @@
+//! A run's services: their names, their quality of service (reliable, live and lossy,
+//! latched), the publishers that feed both copies of a channel ([`Outlet`]), and how a
+//! subscriber waits for samples ([`receive`], [`Arrivals`]).
+
+use std::time::{Duration, Instant};
+
+use anyhow::{Result, anyhow, bail};
+use iceoryx2::port::update_connections::UpdateConnections as _;
+use iceoryx2::prelude::*;
+use iceoryx2::service::port_factory::PortFactory as _;
+use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
+use lashsim_messages::{AnyMsg, BusName, Channel, DESCRIPTION_TOPIC, ForChannel, RunDescriptionMsg};
+
+use crate::{pause, request_stop, stopped, writeln_err};
+
+/// Samples a reliable subscriber can hold: the slack between publisher and subscriber.
+///
+/// About 25 ms of the trailer node's output at full speed on the current host (a step takes
+/// about 12 µs at 830× real time; `docs/performance.md`). With that much slack a publisher
+/// whose buffer is full and a subscriber that finds it empty can both sleep for
+/// [`PAUSE_LONG`] instead of spinning and yielding: on a machine with fewer cores than busy
+/// threads, every yield hands the core to one of the other nodes and every spin takes it
+/// from them. (It costs shared memory: about 50 MB per run, most of it never touched.)
+pub const BUFFER: usize = 2048;
+/// How long a publisher waits for its subscribers to connect.
+pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Full service name of a topic under a run id ([`BusName::reliable`]).
+pub fn service_name(run: &str, topic: &str) -> String {
+    BusName::reliable(run, topic).to_string()
+}
+
+/// The event the ship-motion node signals after each sample in real-time mode.
+pub const SHIP_PACED: &str = "ship/motion/sent";
+
+/// The event service on which a paced ship-motion node signals each sample it has sent
+/// ([`SHIP_PACED`]), so that the trailer node can sleep until the sample is there instead of
+/// polling: in real-time mode it waits about a step for each sample.
+pub fn ship_event<S: Service>(
+    node: &Node<S>,
+    run: &str,
+) -> Result<iceoryx2::service::port_factory::event::PortFactory<S>> {
+    let n = service_name(run, SHIP_PACED);
+    node.service_builder(&name(&n)?)
+        .event()
+        .open_or_create()
+        .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))
+}
+
+/// Live (lossy) copy of a topic ([`BusName::live`]).
+pub fn live_name(run: &str, topic: &str) -> String {
+    BusName::live(run, topic).to_string()
+}
+
+pub(crate) fn name(s: &str) -> Result<ServiceName> {
+    s.try_into().map_err(|e| anyhow!("service name `{s}`: {}", crate::error::describe(&e)))
+}
+
+/// Reliable subscribers of `ship/motion` in a run: the trailer-dynamics node and the recorder.
+pub const SHIP_SUBSCRIBERS: usize = 2;
+/// Reliable subscribers of each trailer output in a run: the recorder.
+pub const TRAILER_SUBSCRIBERS: usize = 1;
+
+/// Open (or create) a reliable service that admits exactly one publisher and `subscribers`
+/// subscribers: a run's reliable ports are its own nodes' only, so a process the run did not
+/// start cannot add a publisher (and feed the trailer foreign samples) or a subscriber that
+/// never reads (and stall the run). Monitors use the live copies ([`live`]).
+pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(
+    node: &Node<S>,
+    run: &str,
+    subscribers: usize,
+) -> Result<PortFactory<S, T, ()>> {
+    let n = service_name(run, T::TOPIC);
+    node.service_builder(&name(&n)?)
+        .publish_subscribe::<T>()
+        .enable_safe_overflow(false)
+        .subscriber_max_buffer_size(BUFFER)
+        .history_size(0)
+        .max_publishers(1)
+        .max_subscribers(subscribers.max(1))
+        .open_or_create()
+        .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))
+}
+
+/// Publishers on the live copies of run `run`'s services (0 if none exists): whether
+/// anything, a run or a replay, is publishing under that id. Opens the services that exist,
+/// and creates none.
+pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
+    struct One<'a, S: Service>(&'a Node<S>, &'a str);
+    impl<S: Service> ForChannel for One<'_, S> {
+        type Output = usize;
+        fn run<T: Channel>(&mut self) -> usize {
+            let Ok(n) = name(&live_name(self.1, T::TOPIC)) else { return 0 };
+            // Asking for one subscriber opens the service whatever its count; `live` makes it.
+            live_settings(self.0.service_builder(&n).publish_subscribe::<T>())
+                .max_subscribers(1)
+                .open()
+                .map_or(0, |s| s.dynamic_config().number_of_publishers())
+        }
+    }
+    lashsim_messages::each_channel(&mut One(node, run)).into_iter().sum()
+}
+
+/// The settings of every live, lossy service, but its subscriber count: safe overflow, a
+/// short buffer, the latest sample for a monitor that joins, and the run's one publisher.
+fn live_settings<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
+    b: iceoryx2::service::builder::publish_subscribe::Builder<T, (), S>,
+) -> iceoryx2::service::builder::publish_subscribe::Builder<T, (), S> {
+    b.enable_safe_overflow(true).subscriber_max_buffer_size(16).history_size(1).max_publishers(1)
+}
+
+/// Open (or create) a live, lossy service.
+pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(
+    node: &Node<S>,
+    run: &str,
+) -> Result<PortFactory<S, T, ()>> {
+    let n = live_name(run, T::TOPIC);
+    live_settings(node.service_builder(&name(&n)?).publish_subscribe::<T>())
+        .max_subscribers(32)
+        .open_or_create()
+        .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))
+}
+
+/// What a reliable publisher does while a subscriber's buffer is full: sleep for
+/// [`PAUSE_LONG`] at once, which lets the subscriber take a good part of its [`BUFFER`]
+/// (iceoryx2's own wait would yield in a loop and take a core from the very process it waits
+/// for); on a stop request, give up so that the node can end.
+///
+/// A subscriber that takes nothing for [`STALL_TIMEOUT`] has stalled (its process is stopped,
+/// or it is a program that subscribed and never reads): the publisher then gives up, naming
+/// the service, instead of waiting silently for ever.
+fn backoff(service: &str, info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::port::BackpressureAction {
+    if stopped() {
+        return iceoryx2::port::BackpressureAction::DiscardDataAndFail;
+    }
+    // `elapsed_time` runs from the first retry of this one delivery: a slow subscriber that
+    // takes samples restarts it with every sample; one that takes none lets it grow.
+    if info.elapsed_time > STALL_TIMEOUT {
+        writeln_err(&format!(
+            "{service}: a reliable subscriber has taken nothing for {} s (its process is stopped, or it is a \
+             program this run did not start that subscribed and never reads): stopping the run",
+            STALL_TIMEOUT.as_secs()
+        ));
+        request_stop();
+        return iceoryx2::port::BackpressureAction::DiscardDataAndFail;
+    }
+    std::thread::sleep(PAUSE_LONG);
+    iceoryx2::port::BackpressureAction::Retry
+}
+
+/// How long a reliable publisher waits for a subscriber that takes nothing before it names
+/// the stalled service and stops the run. A recorder on a healthy disk takes a buffer's worth
+/// ([`BUFFER`] samples) in milliseconds; 10 s is many thousand times that.
+pub const STALL_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// How long a publisher leaves its connected subscribers to look for samples once (see
+/// [`Outlet::wait_for_subscribers`]).
+pub const SUBSCRIBER_GRACE: Duration = Duration::from_millis(20);
+
+/// An [`Outlet`] of any channel, for code that handles every channel alike (replay).
+pub trait AnyOutlet<S: Service> {
+    /// Publish `m` if it is this outlet's channel's message (else nothing).
+    fn send_any(&self, m: &AnyMsg) -> Result<()>;
+    /// [`Outlet::wait_for_subscribers_quietly`].
+    fn wait_for_subscribers_quietly(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()>;
+    /// [`Outlet::wait_until_drained`].
+    fn wait_until_drained(&self, node: &Node<S>);
+}
+
+impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> AnyOutlet<S> for Outlet<S, T> {
+    fn send_any(&self, m: &AnyMsg) -> Result<()> {
+        T::from_any(m).map_or(Ok(()), |x| self.send(x))
+    }
+    fn wait_for_subscribers_quietly(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()> {
+        Outlet::wait_for_subscribers_quietly(self, node, n, who)
+    }
+    fn wait_until_drained(&self, node: &Node<S>) {
+        Outlet::wait_until_drained(self, node)
+    }
+}
+
+/// A reliable publisher and its live copy.
+#[allow(missing_debug_implementations)]
+pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> {
+    /// The reliable service.
+    pub service: PortFactory<S, T, ()>,
+    reliable: iceoryx2::port::publisher::Publisher<S, T, ()>,
+    live: iceoryx2::port::publisher::Publisher<S, T, ()>,
+    live_service: PortFactory<S, T, ()>,
+    expected: usize,
+}
+
+impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Outlet<S, T> {
+    /// Create both publishers.
+    pub fn new(node: &Node<S>, run: &str, subscribers: usize) -> Result<Self> {
+        let service = reliable::<S, T>(node, run, subscribers)?;
+        let topic = service_name(run, T::TOPIC);
+        let reliable = service
+            .publisher_builder()
+            .backpressure_strategy(BackpressureStrategy::RetryUntilDelivered)
+            .set_backpressure_handler(move |info| backoff(&topic, info))
+            .create()
+            .map_err(|e| {
+                anyhow!(
+                    "publisher on {}: {} (another process already publishes there: a run with this id, or a program it did not start)",
+                    service_name(run, T::TOPIC),
+                    crate::error::describe(&e)
+                )
+            })?;
+        let live_service = live::<S, T>(node, run)?;
+        let live = live_service
+            .publisher_builder()
+            .create()
+            .map_err(|e| anyhow!("live publisher: {}", crate::error::describe(&e)))?;
+        Ok(Self { service, reliable, live, live_service, expected: 0 })
+    }
+    /// Wait until `n` reliable subscribers are connected.
+    ///
+    /// A subscriber's end of a connection exists once it has looked for samples; until then a
+    /// full buffer would make iceoryx2 drop a sample rather than block. Subscribers therefore
+    /// look at once after they are created ([`connect`]), and the publisher leaves them a
+    /// moment to do so; [`Outlet::send`] then checks that every sample reached all of them.
+    pub fn wait_for_subscribers(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()> {
+        self.wait_for_subscribers_quietly(node, n, who)?;
+        std::thread::sleep(SUBSCRIBER_GRACE);
+        Ok(())
+    }
+    /// [`Outlet::wait_for_subscribers`] without the grace period, for a node that waits on
+    /// several outlets and then leaves one grace period for all.
+    pub fn wait_for_subscribers_quietly(&mut self, node: &Node<S>, n: usize, who: &str) -> Result<()> {
+        let start = Instant::now();
+        while self.service.dynamic_config().number_of_subscribers() < n {
+            if start.elapsed() > CONNECT_TIMEOUT {
+                bail!("{} did not connect to {} within {:?}", who, T::TOPIC, CONNECT_TIMEOUT);
+            }
+            if !pause(node, Duration::from_millis(1)) {
+                bail!("interrupted while waiting for {who}");
+            }
+        }
+        let _ = self.reliable.update_connections();
+        self.expected = n;
+        Ok(())
+    }
+    /// Wait until every reliable subscriber has gone (it has read everything it wanted).
+    pub fn wait_until_drained(&self, node: &Node<S>) {
+        while self.service.dynamic_config().number_of_subscribers() > 0 {
+            if !pause(node, Duration::from_millis(1)) {
+                return;
+            }
+        }
+    }
+    /// Send to both; a sample that does not reach every expected reliable subscriber is an
+    /// error, never a silent loss.
+    pub fn send(&self, value: &T) -> Result<()> {
+        let delivered = self
+            .reliable
+            .send_copy(*value)
+            .map_err(|e| anyhow!("sending {}: {}", T::TOPIC, crate::error::describe(&e)))?;
+        if delivered < self.expected {
+            bail!(
+                "{} step {} reached {delivered} of its {} subscribers: a subscriber has gone",
+                T::TOPIC,
+                value.step(),
+                self.expected
+            );
+        }
+        // A live copy nobody watches is not worth its copy.
+        if self.live_service.dynamic_config().number_of_subscribers() > 0 {
+            let _ = self.live.send_copy(*value);
+        }
+        Ok(())
+    }
+}
+
+/// Establish the subscriber's end of its connections now, so that a publisher that fills its
+/// buffer blocks instead of dropping.
+pub fn connect<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
+    sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
+) {
+    let _ = sub.has_samples();
+}
+
+/// How long the trailer node sleeps between looks for an unpaced ship's next sample, after
+/// spinning and yielding a while ([`Arrivals`]). A paced ship signals each sample instead.
+pub const PAUSE_SHORT: Duration = Duration::from_micros(50);
+/// How long the recorder sleeps between looks, at once: a run's speed is set by the trailer
+/// node, which has [`BUFFER`] samples of slack, and a recorder that spins or yields only
+/// takes a core from it. Also how long a reliable publisher sleeps while a buffer is full.
+pub const PAUSE_LONG: Duration = Duration::from_millis(1);
+
+/// Receive the next sample, waiting (with a termination check) until one arrives, sleeping
+/// `idle` between looks. While it waits it calls `keep` so that the caller can keep its other
+/// subscribers connected.
+pub fn receive<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
+    node: &Node<S>,
+    sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
+    idle: Duration,
+    keep: &dyn Fn(),
+) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
+    loop {
+        if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {}", crate::error::describe(&e)))? {
+            return Ok(Some(s));
+        }
+        keep();
+        if !pause(node, idle) {
+            return Ok(None);
+        }
+    }
+}
+
+/// How the trailer node waits for the ship's next sample.
+#[allow(missing_debug_implementations)] // iceoryx2's listener has no Debug.
+pub struct Arrivals<S: Service> {
+    /// Hears the ship-motion node's [`SHIP_PACED`] signals.
+    pub listener: iceoryx2::port::listener::Listener<S>,
+    /// Whether the ship has signalled a sample yet: then it signals every one.
+    pub paced: bool,
+}
+
+impl<S: Service> Arrivals<S> {
+    /// The longest a paced wait blocks before it looks at the termination flag again.
+    const PACED_WAIT: Duration = Duration::from_millis(20);
+    /// Unpaced, looks that spin before the first yield, and looks in all before the first
+    /// sleep.
+    const SPINS: u32 = 64;
+    const LOOKS_BEFORE_SLEEP: u32 = 256;
+    /// Unpaced, the yields between two sleeps.
+    const YIELDS_BETWEEN_SLEEPS: u32 = 56;
+
+    /// Receive the next sample. A paced ship signals each one, so that the wait blocks until
+    /// the signal (a stale one from a sample taken without waiting only costs one more look).
+    /// Otherwise spin, yield, then sleep [`PAUSE_SHORT`] at a time on the listener, so that
+    /// the first signal ends the sleep and the polling.
+    pub fn receive<T: std::fmt::Debug + ZeroCopySend + 'static>(
+        &mut self,
+        sub: &iceoryx2::port::subscriber::Subscriber<S, T, ()>,
+    ) -> Result<Option<iceoryx2::sample::Sample<S, T, ()>>> {
+        let mut spins = 0u32;
+        loop {
+            if let Some(s) = sub.receive().map_err(|e| anyhow!("receiving: {}", crate::error::describe(&e)))? {
+                return Ok(Some(s));
+            }
+            if stopped() {
+                return Ok(None);
+            }
+            spins += 1;
+            if !self.paced && spins < Self::SPINS {
+                std::hint::spin_loop();
+            } else if !self.paced && spins < Self::LOOKS_BEFORE_SLEEP {
+                std::thread::yield_now();
+            } else {
+                let wait = if self.paced { Self::PACED_WAIT } else { PAUSE_SHORT };
+                // An interrupted wait is a wait that ended: the loop looks again.
+                if let Ok(n) = self.listener.timed_wait(|_| (), wait) {
+                    self.paced |= n > 0;
+                }
+                if !self.paced {
+                    spins = Self::LOOKS_BEFORE_SLEEP - Self::YIELDS_BETWEEN_SLEEPS;
+                }
+            }
+        }
+    }
+}
+
+/// The latched run description `lashsim/<run>/run/description` ([`RunDescriptionMsg`]): one
+/// sample, kept as history, which iceoryx2 hands to each subscriber when the publisher next
+/// looks at its connections ([`Description::serve`]).
+pub struct Description<S: Service> {
+    publisher: iceoryx2::port::publisher::Publisher<S, RunDescriptionMsg, ()>,
+    _service: PortFactory<S, RunDescriptionMsg, ()>,
+}
+
+impl<S: Service> std::fmt::Debug for Description<S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Description").finish_non_exhaustive()
+    }
+}
+
+fn description_settings<S: Service>(
+    b: iceoryx2::service::builder::publish_subscribe::Builder<RunDescriptionMsg, (), S>,
+) -> iceoryx2::service::builder::publish_subscribe::Builder<RunDescriptionMsg, (), S> {
+    b.enable_safe_overflow(true).subscriber_max_buffer_size(1).history_size(1).max_publishers(1).max_subscribers(32)
+}
+
+impl<S: Service> Description<S> {
+    /// Create the service and publish `d` on it.
+    pub fn publish(node: &Node<S>, run: &str, d: &RunDescriptionMsg) -> Result<Self> {
+        let n = service_name(run, DESCRIPTION_TOPIC);
+        let service = description_settings(node.service_builder(&name(&n)?).publish_subscribe::<RunDescriptionMsg>())
+            .open_or_create()
+            .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))?;
+        let publisher = service
+            .publisher_builder()
+            .create()
+            .map_err(|e| anyhow!("publisher on {n}: {}", crate::error::describe(&e)))?;
+        publisher.send_copy(*d).map_err(|e| anyhow!("sending {n}: {}", crate::error::describe(&e)))?;
+        Ok(Self { publisher, _service: service })
+    }
+    /// Hand the description to subscribers that have joined since the last look.
+    pub fn serve(&self) {
+        let _ = self.publisher.update_connections();
+    }
+}
+
+/// The description of live run `run`, waiting up to `wait` for it (`None` if none is
+/// published: a run of an older lashsim, or a replay of a recording without a scenario).
+pub fn read_description<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<RunDescriptionMsg> {
+    let n = name(&service_name(run, DESCRIPTION_TOPIC)).ok()?;
+    let service =
+        description_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>()).open().ok()?;
+    let sub = service.subscriber_builder().create().ok()?;
+    let until = Instant::now() + wait;
+    loop {
+        if let Ok(Some(s)) = sub.receive() {
+            return Some(*s);
+        }
+        if Instant::now() >= until || stopped() {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
