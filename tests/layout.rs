@@ -8,20 +8,11 @@ use std::collections::BTreeMap;
 use std::mem::{align_of, offset_of, size_of};
 
 use lashsim_messages::def::MessageDef;
-use lashsim_messages::{Channel, ForChannel, LashingMsg, LashingsMsg, RunDescriptionMsg, each_channel, generate};
+use lashsim_messages::{LashingMsg, LashingsMsg, generate};
 
 /// Every payload's and nested message's definition, each once.
 fn defs() -> Vec<MessageDef> {
-    struct Defs;
-    impl ForChannel for Defs {
-        type Output = (MessageDef, &'static str);
-        fn run<T: Channel>(&mut self) -> Self::Output {
-            (T::def(), T::TOPIC)
-        }
-    }
-    let mut channels = each_channel(&mut Defs);
-    channels.push((RunDescriptionMsg::message_def(), lashsim_messages::DESCRIPTION_TOPIC));
-    generate::in_dependency_order(&channels).into_iter().map(|(d, _)| d).collect()
+    generate::in_dependency_order(&generate::payloads()).into_iter().map(|(d, _)| d).collect()
 }
 
 /// (C type, field or "", size or offset, alignment), from the Rust side: `size_of`,

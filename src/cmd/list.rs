@@ -102,6 +102,9 @@ fn counts(node: &Node<ipc::Service>, name: &str, topic: &str) -> Option<(usize, 
             open::<T>(self.0, self.1)
         }
     }
+    if topic == lashsim_messages::DESCRIPTION_TOPIC {
+        return open::<lashsim_messages::RunDescriptionMsg>(node, name);
+    }
     with_channel(lashsim_messages::channel_index(topic)?, &mut Open(node, name))?
 }
 

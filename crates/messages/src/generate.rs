@@ -301,8 +301,9 @@ pub fn python(channels: &[(MessageDef, &str)]) -> String {
     out
 }
 
-/// Every generated file of the product's channels: (path under the repository, contents).
-pub fn files() -> Vec<(String, String)> {
+/// The product's payloads with their topics: every channel of [`crate::CHANNELS`], then the
+/// run description.
+pub fn payloads() -> Vec<(MessageDef, &'static str)> {
     use crate::{Channel, ForChannel, each_channel};
     struct Defs;
     impl ForChannel for Defs {
@@ -313,6 +314,12 @@ pub fn files() -> Vec<(String, String)> {
     }
     let mut channels = each_channel(&mut Defs);
     channels.push((crate::RunDescriptionMsg::message_def(), crate::DESCRIPTION_TOPIC));
+    channels
+}
+
+/// Every generated file of the product's payloads: (path under the repository, contents).
+pub fn files() -> Vec<(String, String)> {
+    let channels = payloads();
     let mut files: Vec<(String, String)> =
         channels.iter().map(|(d, _)| (format!("schemas/{}.msg", d.name), ros2msg(d))).collect();
     files.push(("schemas/lashsim_messages.h".into(), c_header(&channels)));
