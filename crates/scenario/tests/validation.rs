@@ -232,3 +232,20 @@ fn motion_files_that_cannot_be_read_are_named() {
     let e = Scenario::parse(&text, "case.toml", &[]).unwrap().build("case.toml").unwrap_err();
     assert_eq!(e.field.as_deref(), Some("motion.irregular-sea.rao.file"));
 }
+
+/// A lashing id or support name longer than the run description can carry whole (31 bytes,
+/// `lashsim_messages::MAX_NAME_BYTES`) is refused, naming the field; one of exactly 31 bytes
+/// (multi-byte characters counted in bytes) is accepted.
+#[test]
+fn names_longer_than_the_bus_carries_are_refused() {
+    let long = "L".repeat(32);
+    let msg = refused(&edited("id = \"L1\"", &format!("id = \"{long}\""))).to_string();
+    assert!(msg.contains("lashings[0].id") && msg.contains("32 bytes long") && msg.contains("at most 31"), "{msg}");
+    let msg = refused(&edited("name = \"trestle\"\nkind", &format!("name = \"{}\"\nkind", "t".repeat(40)))).to_string();
+    assert!(msg.contains("trailer.supports[0].name") && msg.contains("40 bytes"), "{msg}");
+    // 'é' is two bytes in UTF-8: 15 of them and one letter make 31 bytes, which fit.
+    let fits = format!("L{}", "é".repeat(15));
+    assert_eq!(fits.len(), 31);
+    assert!(Scenario::parse(&edited("id = \"L1\"", &format!("id = \"{fits}\"")), "case.toml", &[]).is_ok());
+    assert_eq!(lashsim_scenario::MAX_NAME_BYTES, 31);
+}
