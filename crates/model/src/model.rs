@@ -2,6 +2,7 @@
 
 use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 
+use crate::equations::{eq12_lashing_length, eq13_15_point, eq22_24_lashing_force, eq25_36_inertial_force};
 use crate::laws::{friction_force, lashing_tension, slide_anchor, support_reaction};
 use crate::params::{Chassis, Side, TrailerParams};
 use crate::{ModelError, Outputs};
@@ -497,7 +498,7 @@ impl TrailerModel {
         if only.has(Only::Inertia) {
             for (j, sec) in self.params.sections.iter().enumerate() {
                 let (rot, _, cg, cg_vel) = section(j);
-                let f = load.specific_force(&cg, &cg_vel) * sec.mass;
+                let f = eq25_36_inertial_force(load, &cg, &cg_vel, sec.mass);
                 let s = &mut sec_f[SEC * j..SEC * (j + 1)];
                 s[0] += f.x;
                 s[1] += f.y;
@@ -514,17 +515,14 @@ impl TrailerModel {
             }
             let (rot, omega, cg, cg_vel) = section(l.section);
             let r = rot.apply(&l.body);
-            let p = cg + r;
-            let p_vel = cg_vel + omega.cross(&r);
-            let span = l.deck - p;
-            let length = span.norm();
-            let length_rate = -span.dot(&p_vel) / length;
+            let (p, p_vel) = eq13_15_point(&cg, &cg_vel, &omega, &r);
+            let (span, length, length_rate) = eq12_lashing_length(&l.deck, &p, &p_vel);
             let tension = match law {
                 LashingLaw::Spring => lashing_tension(l.k, l.c, l.rest_length, length, length_rate),
                 LashingLaw::Pretension => self.params.lashings[i].pretension,
                 LashingLaw::Bilateral => l.k * (length - l.rest_length) + l.c * length_rate,
             };
-            let force = span * (tension / length);
+            let force = eq22_24_lashing_force(&span, length, tension);
             apply(sec_f, l.section, &rot, &r, &force);
             if let Some(o) = out.as_deref_mut() {
                 o.set_lashing(i, tension, force, length, length - l.rest_length, r, cg);
@@ -538,8 +536,7 @@ impl TrailerModel {
             }
             let (rot, omega, cg, cg_vel) = section(c.section);
             let r = rot.apply(&c.body);
-            let p = cg + r;
-            let p_vel = cg_vel + omega.cross(&r);
+            let (p, p_vel) = eq13_15_point(&cg, &cg_vel, &omega, &r);
             let normal = support_reaction(c.k, c.c, c.nominal.z - p.z, -p_vel.z);
             let a = anchors[i];
             let stretch = [p.x - c.nominal.x - a[0], p.y - c.nominal.y - a[1]];
@@ -600,8 +597,8 @@ impl TrailerModel {
         let rot = SectionRotation::new(s[3], s[4], s[5]);
         let r = rot.apply(body);
         let omega = rot.e_roll * d[3] + rot.e_pitch * d[4] + Vector3::z() * d[5];
-        let p = self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]) + r;
-        (p, Vector3::new(d[0], d[1], d[2]) + omega.cross(&r))
+        let cg = self.cg_nominal[j] + Vector3::new(s[0], s[1], s[2]);
+        eq13_15_point(&cg, &Vector3::new(d[0], d[1], d[2]), &omega, &r)
     }
 
     /// Total mechanical energy, J, for a ship held still or at a constant attitude
