@@ -39,7 +39,7 @@ pub fn scenario(data: &[u8]) {
 pub fn cargo_unit(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else { return };
     if let Ok(unit) = lashsim_csm::parse_cargo_unit(text) {
-        for m in [lashsim_csm::Method::Advanced, lashsim_csm::Method::Alternative, lashsim_csm::Method::Paper] {
+        for m in lashsim_csm::Method::ALL {
             let _ = lashsim_csm::check(&unit, m);
         }
     }

@@ -214,12 +214,8 @@ impl Sweep {
             let t = std::fs::read_to_string(&p).with_context(|| format!("{f}: base: cannot read {}", p.display()))?;
             (t, p.display().to_string(), p.parent().map(Path::to_path_buf))
         };
-        let csm_method = match file.csm_method.as_str() {
-            "advanced" => lashsim_csm::Method::Advanced,
-            "alternative" => lashsim_csm::Method::Alternative,
-            "paper" => lashsim_csm::Method::Paper,
-            other => bail!("{f}: csm_method: `{other}` is not one of advanced, alternative, paper"),
-        };
+        let csm_method: lashsim_csm::Method =
+            file.csm_method.parse().map_err(|e: String| anyhow!("{f}: csm_method: {e}"))?;
         let mut axes: Vec<Vec<AxisValue>> = Vec::new();
         let mut axis_names = Vec::new();
         for (i, a) in file.axis.iter().enumerate() {
@@ -468,7 +464,7 @@ pub fn mean_of_highest(values: &[f64], n: usize) -> Option<f64> {
 
 /// The prescriptive check of a case's scenario, as `lashsim csm` computes it.
 pub fn csm(scenario: &Scenario, name: &str, method: lashsim_csm::Method) -> Result<CsmResult> {
-    let unit = scenario.cargo_unit(name, None, method == lashsim_csm::Method::Paper)?;
+    let unit = scenario.cargo_unit(name, None, method)?;
     let report = lashsim_csm::check(&unit, method).map_err(|e| anyhow!("{name}: {e}"))?;
     let balances: Vec<&lashsim_csm::Check> = report.checks.iter().filter(|c| c.check != "rule of thumb").collect();
     let worst = balances
@@ -476,7 +472,7 @@ pub fn csm(scenario: &Scenario, name: &str, method: lashsim_csm::Method) -> Resu
         .min_by(|a, b| (a.margin / a.demand.abs().max(1e-9)).total_cmp(&(b.margin / b.demand.abs().max(1e-9))))
         .ok_or_else(|| anyhow!("{name}: the check made no balances"))?;
     Ok(CsmResult {
-        method: format!("{:?}", method).to_lowercase(),
+        method: method.name().to_string(),
         pass: balances.iter().all(|c| c.ok),
         worst: format!("{} ({})", worst.check, worst.side),
         worst_margin: worst.margin,

@@ -4,7 +4,7 @@ use lashsim_csm::{CargoUnit, Check, CsmError, Method, Report, check, parse_cargo
 use lashsim_scenario::Scenario;
 
 fn paper(deck: &str) -> Report {
-    let unit = Scenario::paper().cargo_unit("paper", Some(deck), true).unwrap();
+    let unit = Scenario::paper().cargo_unit("paper", Some(deck), Method::Paper).unwrap();
     check(&unit, Method::Paper).unwrap()
 }
 
@@ -180,7 +180,7 @@ fn alternative_method_matches_a_hand_calculation() {
 #[test]
 fn advanced_method_on_the_papers_case_is_stricter_than_the_papers() {
     let s = Scenario::paper();
-    let adv = check(&s.cargo_unit("paper", Some("main"), false).unwrap(), Method::Advanced).unwrap();
+    let adv = check(&s.cargo_unit("paper", Some("main"), Method::Advanced).unwrap(), Method::Advanced).unwrap();
     let pap = paper("main");
     assert!(adv.forces_kn.y > 1.2 * pap.forces_kn.y, "{} vs {}", adv.forces_kn.y, pap.forces_kn.y);
     assert!(find(&adv, "transverse sliding", "port").ok);
@@ -278,7 +278,7 @@ fn wind_and_sloshing_follow_the_deck() {
     let advanced = |overrides: &[&str], deck: &str| {
         let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
         let s = Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &o).unwrap();
-        check(&s.cargo_unit("paper", Some(deck), false).unwrap(), Method::Advanced).unwrap()
+        check(&s.cargo_unit("paper", Some(deck), Method::Advanced).unwrap(), Method::Advanced).unwrap()
     };
     let enclosed = advanced(&[], "main");
     let sliding = find(&enclosed, "transverse sliding", "port");
@@ -300,7 +300,7 @@ fn wind_and_sloshing_follow_the_deck() {
     assert!(s.is_err());
     let text = lashsim_scenario::PAPER_SCENARIO.replace("weather_exposed = false\n", "");
     let s = Scenario::parse(&text, "paper", &[]).unwrap();
-    let err = s.cargo_unit("paper", Some("main"), false).unwrap_err();
+    let err = s.cargo_unit("paper", Some("main"), Method::Advanced).unwrap_err();
     assert_eq!(err.field.as_deref(), Some("ship.decks[0].weather_exposed"), "{err}");
 }
 
@@ -314,7 +314,8 @@ fn wind_and_sloshing_follow_the_deck() {
 fn the_check_reads_table_7_at_the_service_speed() {
     let unit = |o: &[&str]| {
         let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
-        Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &o).and_then(|s| s.cargo_unit("paper", None, false))
+        Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &o)
+            .and_then(|s| s.cargo_unit("paper", None, Method::Advanced))
     };
     let service = check(&unit(&["ship.speed_kn=0", "csm.service_speed_kn=24"]).unwrap(), Method::Advanced).unwrap();
     let paper = check(&unit(&[]).unwrap(), Method::Advanced).unwrap();
@@ -341,7 +342,7 @@ fn lashings_far_off_transverse_are_outside_the_advanced_method() {
         let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
         Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &o)
             .unwrap()
-            .cargo_unit("paper", None, false)
+            .cargo_unit("paper", None, Method::Advanced)
             .unwrap()
     };
     let u = unit(&[]);

@@ -15,8 +15,8 @@ pub struct Args {
     pub file: Option<PathBuf>,
     /// Which calculation: the Code's advanced (§7.2) or alternative (§7.3) method, or the
     /// paper's simplified convention (Tables 2–4).
-    #[arg(long, value_enum, default_value = "advanced")]
-    pub method: MethodArg,
+    #[arg(long, default_value = "advanced", value_parser = method_parser())]
+    pub method: Method,
     /// Check the trailer on another deck of the scenario's ship (scenario files only).
     #[arg(long)]
     pub deck: Option<String>,
@@ -25,25 +25,12 @@ pub struct Args {
     pub json: bool,
 }
 
-/// `--method`.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum MethodArg {
-    /// Annex 13 §7.2.
-    Advanced,
-    /// Annex 13 §7.3.
-    Alternative,
-    /// The paper's Tables 2–4.
-    Paper,
-}
-
-impl From<MethodArg> for Method {
-    fn from(m: MethodArg) -> Self {
-        match m {
-            MethodArg::Advanced => Method::Advanced,
-            MethodArg::Alternative => Method::Alternative,
-            MethodArg::Paper => Method::Paper,
-        }
-    }
+/// `--method`: one of the methods' names, listed in `--help` and in the error for another.
+fn method_parser() -> impl clap::builder::TypedValueParser<Value = Method> {
+    use clap::builder::TypedValueParser as _;
+    // The possible values are the methods' own names, so each one parses.
+    clap::builder::PossibleValuesParser::new(Method::ALL.map(Method::name))
+        .map(|s| s.parse::<Method>().unwrap_or(Method::Advanced))
 }
 
 /// Load the unit from a scenario or cargo-unit file.
@@ -58,7 +45,7 @@ pub fn load_unit(file: Option<&std::path::Path>, deck: Option<&str>, method: Met
     let table: toml::Table = toml::from_str(&text).map_err(|e| anyhow!("{name}: {}", e.message().trim()))?;
     if table.contains_key("trailer") {
         let scenario = Scenario::parse(&text, &name, &[])?;
-        Ok(scenario.cargo_unit(&name, deck, method == Method::Paper)?)
+        Ok(scenario.cargo_unit(&name, deck, method)?)
     } else if table.contains_key("cargo") {
         if deck.is_some() {
             return Err(anyhow!(
@@ -73,7 +60,7 @@ pub fn load_unit(file: Option<&std::path::Path>, deck: Option<&str>, method: Met
 
 /// Run the check and print it.
 pub fn run(args: Args) -> Result<()> {
-    let method: Method = args.method.into();
+    let method = args.method;
     let unit = load_unit(args.file.as_deref(), args.deck.as_deref(), method)?;
     let report = lashsim_csm::check(&unit, method).map_err(|e| anyhow!("{}: {e}", unit.name))?;
     let mut o = std::io::stdout().lock();
@@ -87,11 +74,7 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 fn print_report(o: &mut impl Write, u: &CargoUnit, r: &Report) -> std::io::Result<()> {
-    let clause = match r.method {
-        Method::Advanced => "advanced method, IMO CSS Code Annex 13 §7.2",
-        Method::Alternative => "alternative method, IMO CSS Code Annex 13 §7.3",
-        Method::Paper => "the paper's convention (its Tables 2–4)",
-    };
+    let clause = r.method.rules().title;
     writeln!(o, "Cargo Securing Manual check: {clause}")?;
     writeln!(
         o,
@@ -130,7 +113,7 @@ fn print_report(o: &mut impl Write, u: &CargoUnit, r: &Report) -> std::io::Resul
         o,
         "  × B/GM factor (Table 8)            {:>9.4} on y{}",
         l.b_gm_factor,
-        if r.method == Method::Paper { " and z" } else { "" }
+        if r.method.rules().accelerations == lashsim_csm::Accelerations::Paper { " and z" } else { "" }
     )?;
     writeln!(o, "{:<36} {:>9.3} {:>9.3} {:>9.3}", "  corrected", l.corrected[0], l.corrected[1], l.corrected[2])?;
     writeln!(o, "{:<36} {:>9} {:>9} {:>9}", "forces, kN", "F_x", "F_y", "F_z")?;

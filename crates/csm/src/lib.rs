@@ -51,15 +51,152 @@ pub enum Method {
 }
 
 impl Method {
-    /// Name as on the command line.
+    /// Every method, in the order the CLI lists them.
+    pub const ALL: [Method; 3] = [Method::Advanced, Method::Alternative, Method::Paper];
+
+    /// Name as on the command line, in scenario and sweep files and in reports.
     pub fn name(self) -> &'static str {
+        self.rules().name
+    }
+
+    /// The rules this method applies: [`check`] reads them, and nothing else tells the
+    /// methods apart.
+    pub const fn rules(self) -> &'static Rules {
         match self {
-            Method::Advanced => "advanced",
-            Method::Alternative => "alternative",
-            Method::Paper => "paper",
+            Method::Advanced => &ADVANCED,
+            Method::Alternative => &ALTERNATIVE,
+            Method::Paper => &PAPER,
         }
     }
 }
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("`{s}` is not a method: use {}", Method::ALL.map(Method::name).join(", ")))
+    }
+}
+
+/// Where a method's external accelerations come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Accelerations {
+    /// The Code's Table 6 basic accelerations with the length–speed factor (Table 7) and
+    /// the B/GM factor (Table 8), Annex 13 §7.1.
+    Code,
+    /// The paper's eq (1): a_y and a_z × the B/GM factor rounded to 0.01, a_x × the paper's
+    /// factor [`PAPER_A_X_FACTOR`], no length–speed factor.
+    Paper,
+}
+
+/// How a method credits a lashing in a sliding balance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SlidingFactor {
+    /// Annex 13 §7.2: `f = μ·sin α + cos α` both ways; a lashing steeper than 60° is not
+    /// counted.
+    Advanced,
+    /// Annex 13 §7.3: `f_y = μ·sin α + cos α·cos β`, `f_x = μ·sin α + cos α·sin β`.
+    Resolved,
+    /// The paper's Tables 2 and 4: `f = (μ·sin α + cos α)·cos β`.
+    Paper,
+}
+
+/// A method as one value: every rule that [`check`] applies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rules {
+    /// Its name.
+    pub name: &'static str,
+    /// What it is, in words, for a report's title.
+    pub title: &'static str,
+    /// Where its accelerations come from.
+    pub accelerations: Accelerations,
+    /// Whether it adds wind and sea sloshing on a weather-exposed unit (Annex 13 §7.1).
+    pub weather: bool,
+    /// CS = MSL / this, for a lashing without its own CS.
+    pub cs_divisor: f64,
+    /// Whether each column is rounded to 0.1 before the total, as the paper's tables add.
+    pub round_columns: bool,
+    /// How a lashing counts in a sliding balance.
+    pub sliding: SlidingFactor,
+    /// Whether the tipping lever of a lashing with a securing distance d is
+    /// `d·cos α·cos β` (the paper's Table 3) rather than the unit's own lever.
+    pub paper_lever: bool,
+    /// Factor on the lashings' tipping moment (0.9 in §7.3).
+    pub tipping_scale: f64,
+    /// Whether a unit built from a scenario takes the lashing angles the paper prints
+    /// (`csm.paper_angles_deg`) instead of those of the scenario's geometry.
+    pub paper_angles: bool,
+    /// The clauses of the transverse sliding, transverse tipping and longitudinal sliding
+    /// balances.
+    pub clauses: [&'static str; 3],
+    /// The largest deviation of a lashing from the transverse direction inside the method's
+    /// scope, degrees; `None` if it resolves every angle.
+    pub max_horizontal_angle_deg: Option<f64>,
+}
+
+/// Annex 13 §7.2, the advanced calculation method.
+pub const ADVANCED: Rules = Rules {
+    name: "advanced",
+    title: "advanced method, IMO CSS Code Annex 13 §7.2",
+    accelerations: Accelerations::Code,
+    weather: true,
+    cs_divisor: 1.5,
+    round_columns: false,
+    sliding: SlidingFactor::Advanced,
+    paper_lever: false,
+    tipping_scale: 1.0,
+    paper_angles: false,
+    clauses: [
+        "Annex 13 §7.2 (advanced): F_y ≤ μ·m·g + Σ CS·f",
+        "Annex 13 §7.2 (advanced): F_y·a ≤ b·m·g + Σ CS·c",
+        "Annex 13 §7.2 (advanced): F_x ≤ μ·(m·g − F_z) + Σ CS·f",
+    ],
+    max_horizontal_angle_deg: Some(ADVANCED_MAX_HORIZONTAL_ANGLE_DEG),
+};
+
+/// Annex 13 §7.3, the alternative method.
+pub const ALTERNATIVE: Rules = Rules {
+    name: "alternative",
+    title: "alternative method, IMO CSS Code Annex 13 §7.3",
+    accelerations: Accelerations::Code,
+    weather: true,
+    cs_divisor: 1.35,
+    round_columns: false,
+    sliding: SlidingFactor::Resolved,
+    paper_lever: false,
+    tipping_scale: 0.9,
+    paper_angles: false,
+    clauses: [
+        "Annex 13 §7.3 (alternative): F_y ≤ μ·m·g + Σ CS·f_y",
+        "Annex 13 §7.3 (alternative): F_y·a ≤ b·m·g + 0.9·Σ CS·c",
+        "Annex 13 §7.3 (alternative): F_x ≤ μ·(m·g − F_z) + Σ CS·f_x",
+    ],
+    max_horizontal_angle_deg: None,
+};
+
+/// The paper's simplified use of the Code (its Tables 2–4).
+pub const PAPER: Rules = Rules {
+    name: "paper",
+    title: "the paper's convention (its Tables 2–4)",
+    accelerations: Accelerations::Paper,
+    weather: false,
+    cs_divisor: 1.5,
+    round_columns: true,
+    sliding: SlidingFactor::Paper,
+    paper_lever: true,
+    tipping_scale: 1.0,
+    paper_angles: true,
+    clauses: ["paper eq (2), Table 2", "paper eq (3), Table 3", "paper eq (4), Table 4"],
+    max_horizontal_angle_deg: None,
+};
 
 /// Side of the cargo unit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -349,13 +486,13 @@ pub const ADVANCED_MAX_HORIZONTAL_ANGLE_DEG: f64 = 30.0;
 /// over. The alternative method (§7.3) resolves each lashing's horizontal angle β
 /// (`f_y = μ·sin α + cos α·cos β`, `f_x = μ·sin α + cos α·sin β`) and has no such limit.
 pub fn scope_warnings(u: &CargoUnit, method: Method) -> Vec<String> {
-    if method != Method::Advanced {
+    let Some(limit) = method.rules().max_horizontal_angle_deg else {
         return Vec::new();
-    }
+    };
     let wide: Vec<String> = u
         .lashings
         .iter()
-        .filter(|l| l.horizontal_angle_deg.abs() > ADVANCED_MAX_HORIZONTAL_ANGLE_DEG)
+        .filter(|l| l.horizontal_angle_deg.abs() > limit)
         .map(|l| format!("{} {:.1}°", l.id, l.horizontal_angle_deg.abs()))
         .collect();
     if wide.is_empty() {
@@ -363,7 +500,7 @@ pub fn scope_warnings(u: &CargoUnit, method: Method) -> Vec<String> {
     }
     vec![format!(
         "outside the advanced method's scope (Annex 13 §7.2, remarks on the balance of forces): {} of {} lashings deviate \
-         more than {ADVANCED_MAX_HORIZONTAL_ANGLE_DEG}° from the transverse direction ({}); the Code would consider \
+         more than {limit}° from the transverse direction ({}); the Code would consider \
          excluding them from transverse sliding, and the method credits each of them in full both transversely and \
          longitudinally. The alternative method (§7.3, --method alternative) resolves every lashing's angle: check \
          this arrangement with it",
@@ -462,6 +599,7 @@ fn round1(x: f64) -> f64 {
 
 /// Check a cargo unit by one method.
 pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
+    let rules = method.rules();
     validate(u)?;
     let mut interpolations = Vec::new();
     let mut notes = Vec::new();
@@ -475,13 +613,13 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
     let weight = m * G;
 
     // Accelerations and external forces: Annex 13 §7.1 (its Tables 6–8) and eq (1) of the paper.
-    let (f_ls, f_bgm, corrected) = match method {
-        Method::Advanced | Method::Alternative => {
+    let (f_ls, f_bgm, corrected) = match rules.accelerations {
+        Accelerations::Code => {
             let (f_ls, steps) = tables::length_speed_factor(u.ship.length_m, u.ship.speed_kn, u.extrapolate)?;
             interpolations.extend(steps);
             (Some(f_ls), f_bgm_table, [ax * f_ls, ay * f_ls * f_bgm_table, az * f_ls])
         }
-        Method::Paper => {
+        Accelerations::Paper => {
             let f = (f_bgm_table * 100.0).round() / 100.0;
             notes.push(format!(
                 "paper convention: a_y and a_z × the B/GM factor rounded to {f:.2}; a_x × {PAPER_A_X_FACTOR} (the paper's factor, which \
@@ -491,7 +629,7 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
             (None, f, [ax * PAPER_A_X_FACTOR, ay * f, az * f])
         }
     };
-    let exposed = u.stowage.weather_exposed && method != Method::Paper;
+    let exposed = u.stowage.weather_exposed && rules.weather;
     let a = &u.cargo.areas;
     let wind =
         if exposed { [WIND_PRESSURE_KN_M2 * a.wind_front_m2, WIND_PRESSURE_KN_M2 * a.wind_side_m2] } else { [0.0; 2] };
@@ -502,43 +640,27 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
     };
     let inertia = [m * corrected[0], m * corrected[1], m * corrected[2]];
     let forces = Forces { x: inertia[0] + wind[0] + slosh[0], y: inertia[1] + wind[1] + slosh[1], z: inertia[2] };
-    if u.stowage.weather_exposed && method == Method::Paper {
+    if u.stowage.weather_exposed && !rules.weather {
         notes.push("the paper's tables leave out wind and sea sloshing".into());
     }
 
-    let cs_factor = match method {
-        Method::Alternative => 1.35,
-        _ => 1.5,
-    };
-    let cs = |l: &Lashing| l.cs_kn.unwrap_or(l.msl_kn / cs_factor);
-    let rnd = |x: f64| if method == Method::Paper { round1(x) } else { x };
-    let (clause_slide, clause_tip, clause_long) = match method {
-        Method::Advanced => (
-            "Annex 13 §7.2 (advanced): F_y ≤ μ·m·g + Σ CS·f",
-            "Annex 13 §7.2 (advanced): F_y·a ≤ b·m·g + Σ CS·c",
-            "Annex 13 §7.2 (advanced): F_x ≤ μ·(m·g − F_z) + Σ CS·f",
-        ),
-        Method::Alternative => (
-            "Annex 13 §7.3 (alternative): F_y ≤ μ·m·g + Σ CS·f_y",
-            "Annex 13 §7.3 (alternative): F_y·a ≤ b·m·g + 0.9·Σ CS·c",
-            "Annex 13 §7.3 (alternative): F_x ≤ μ·(m·g − F_z) + Σ CS·f_x",
-        ),
-        Method::Paper => ("paper eq (2), Table 2", "paper eq (3), Table 3", "paper eq (4), Table 4"),
-    };
+    let cs = |l: &Lashing| l.cs_kn.unwrap_or(l.msl_kn / rules.cs_divisor);
+    let rnd = |x: f64| if rules.round_columns { round1(x) } else { x };
+    let [clause_slide, clause_tip, clause_long] = rules.clauses;
 
     let sliding_factor = |l: &Lashing, transverse: bool| -> (&'static str, f64, Option<String>) {
         let (al, be) = (l.vertical_angle_deg.to_radians(), l.horizontal_angle_deg.to_radians());
-        match method {
-            Method::Advanced => {
+        match rules.sliding {
+            SlidingFactor::Advanced => {
                 let f = mu * al.sin() + al.cos();
                 let why = (l.vertical_angle_deg.abs() > 60.0).then(|| {
                     format!("vertical angle {:.1}° is steeper than 60° (Annex 13 §7.2)", l.vertical_angle_deg)
                 });
                 ("f", f, why)
             }
-            Method::Alternative if transverse => ("f_y", mu * al.sin() + al.cos() * be.cos(), None),
-            Method::Alternative => ("f_x", mu * al.sin() + al.cos() * be.sin().abs(), None),
-            Method::Paper => ("f", (mu * al.sin() + al.cos()) * be.cos(), None),
+            SlidingFactor::Resolved if transverse => ("f_y", mu * al.sin() + al.cos() * be.cos(), None),
+            SlidingFactor::Resolved => ("f_x", mu * al.sin() + al.cos() * be.sin().abs(), None),
+            SlidingFactor::Paper => ("f", (mu * al.sin() + al.cos()) * be.cos(), None),
         }
     };
     let term = |l: &Lashing, name: &'static str, factor: f64, why: Option<String>| {
@@ -600,15 +722,15 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
     for side in [Side::Port, Side::Starboard] {
         let holding: Vec<&Lashing> = u.lashings.iter().filter(|l| l.side == side).collect();
         let terms = holding.iter().map(|l| {
-            let c = match (method, l.securing_distance_m) {
-                (Method::Paper, Some(d)) => {
+            let c = match (rules.paper_lever, l.securing_distance_m) {
+                (true, Some(d)) => {
                     d * l.vertical_angle_deg.to_radians().cos() * l.horizontal_angle_deg.to_radians().cos()
                 }
                 _ => l.tipping_lever_m,
             };
             term(l, "c", c, None)
         });
-        let scale = if method == Method::Alternative { 0.9 } else { 1.0 };
+        let scale = rules.tipping_scale;
         checks.push(balance(
             "transverse tipping",
             side.name().to_string(),
@@ -705,4 +827,22 @@ pub fn check(u: &CargoUnit, method: Method) -> Result<Report, CsmError> {
         notes,
         warnings: scope_warnings(u, method),
     })
+}
+
+#[cfg(test)]
+mod method_tests {
+    use super::*;
+
+    /// One name per method, the same on the command line, in files and in reports, and an
+    /// unknown one is refused naming every method.
+    #[test]
+    fn a_method_is_named_one_way() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+            assert_eq!(m.to_string(), m.name());
+            assert_eq!(serde_json::to_string(&m).unwrap(), format!("\"{}\"", m.name()));
+        }
+        let e = "bogus".parse::<Method>().unwrap_err();
+        assert!(e.contains("advanced, alternative, paper"), "{e}");
+    }
 }

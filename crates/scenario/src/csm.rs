@@ -1,6 +1,6 @@
 //! The prescriptive check's view of a scenario: the trailer as one cargo unit.
 
-use lashsim_csm::{Areas, Cargo, CargoUnit, Direction, Lashing, Ship, Side, Stowage};
+use lashsim_csm::{Areas, Cargo, CargoUnit, Direction, Lashing, Method, Ship, Side, Stowage};
 
 use crate::ScenarioError;
 use crate::schema::Scenario;
@@ -12,7 +12,8 @@ impl Scenario {
     /// angle α, horizontal angle β (from the transverse axis), side, direction, tipping lever
     /// c and deck-point distance d from the unloaded geometry; friction, the lever of
     /// stableness b and the exposed areas from `[csm]`.
-    pub fn cargo_unit(&self, file: &str, deck: Option<&str>, paper_angles: bool) -> Result<CargoUnit, ScenarioError> {
+    pub fn cargo_unit(&self, file: &str, deck: Option<&str>, method: Method) -> Result<CargoUnit, ScenarioError> {
+        let paper_angles = method.rules().paper_angles;
         let err = |field: &str, reason: String| ScenarioError {
             file: file.to_string(),
             position: crate::locate::find_in_file(file, field),
