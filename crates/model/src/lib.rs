@@ -10,6 +10,7 @@
 //! `docs/model.md` derives every equation and lists each departure from the printed paper.
 #![warn(missing_docs)]
 
+mod build;
 pub mod equations;
 mod equilibrium;
 mod error;
