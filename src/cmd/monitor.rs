@@ -39,8 +39,8 @@ pub struct MonitorArgs {
 /// Arguments of `lashsim echo`.
 #[derive(Debug, clap::Args)]
 pub struct EchoArgs {
-    /// The service: `ship/motion`, `trailer/state`, `trailer/lashings` or `trailer/supports`
-    /// (or its full name `lashsim/<run>/...`).
+    /// The service: `ship/motion`, `trailer/state`, `trailer/lashings`, `trailer/supports`
+    /// or `run/description` (or its full name `lashsim/<run>/...`).
     pub service: String,
     /// Run id (default: the one live run, or the one in the full service name).
     #[arg(long)]
@@ -285,8 +285,25 @@ pub fn echo(args: EchoArgs) -> Result<()> {
         Some(b) => (Some(b.run), b.topic),
         None => (args.run.clone(), args.service.trim_matches('/').to_string()),
     };
-    let index = lashsim_messages::channel_index(&topic)
-        .ok_or_else(|| anyhow!("`{}` is not a lashsim service: use one of {}", args.service, TOPICS.join(", ")))?;
+    if topic == lashsim_messages::DESCRIPTION_TOPIC {
+        let node = lashsim_bus::make_node::<ipc::Service>("lashsim-echo")?;
+        let run = choose_run(&node, run.or(args.run.clone()), args.wait)?;
+        let d = lashsim_bus::read_description(&node, &run, Duration::from_secs_f64(args.wait.max(0.1)))
+            .ok_or_else(|| anyhow!("run `{run}` publishes no description on lashsim/{run}/run/description"))?;
+        let mut out = std::io::stdout().lock();
+        for line in describe(&d) {
+            writeln!(out, "{line}")?;
+        }
+        return Ok(out.flush()?);
+    }
+    let index = lashsim_messages::channel_index(&topic).ok_or_else(|| {
+        anyhow!(
+            "`{}` is not a lashsim service: use one of {}, {}",
+            args.service,
+            TOPICS.join(", "),
+            lashsim_messages::DESCRIPTION_TOPIC
+        )
+    })?;
     let node = lashsim_bus::make_node::<ipc::Service>("lashsim-echo")?;
     let run = choose_run(&node, run.or(args.run.clone()), args.wait)?;
     struct Echo<'a>(&'a Node<ipc::Service>, &'a str, Option<u64>);
@@ -297,6 +314,42 @@ pub fn echo(args: EchoArgs) -> Result<()> {
         }
     }
     with_channel(index, &mut Echo(&node, &run, args.count)).expect("a channel index")
+}
+
+/// A run description as `echo` prints it: the run, then one line per lashing, support and
+/// coordinate, `field=value` in SI units.
+fn describe(d: &lashsim_messages::RunDescriptionMsg) -> Vec<String> {
+    // Text as it is, or quoted (JSON string rules) where a space or a quote would split it.
+    let text = |b: &[u8]| {
+        let t = lashsim_messages::def::text(b);
+        if t.is_empty() || t.contains(|c: char| c.is_whitespace() || c == '"' || c == '=') {
+            serde_json::to_string(t).unwrap_or_default()
+        } else {
+            t.to_string()
+        }
+    };
+    let mut lines = vec![format!(
+        "run_id={} scenario_name={} version={} step_s={}",
+        text(&d.run_id),
+        text(&d.scenario_name),
+        text(&d.version),
+        lashsim::fields::number(d.step_s)
+    )];
+    for l in &d.lashings[..d.n_lashings as usize] {
+        let side = if l.side == 1 { "starboard" } else { "port" };
+        lines.push(format!("lashing id={} side={side} msl_N={}", text(&l.id), lashsim::fields::number(l.msl)));
+    }
+    for s in &d.supports[..d.n_supports as usize] {
+        lines.push(format!("support name={}", text(&s.name)));
+    }
+    for (i, q) in d.dofs[..d.n_dof as usize].iter().enumerate() {
+        lines.push(format!(
+            "coordinate index={i} name={} unit={}",
+            text(&q.name),
+            if q.angle == 1 { "rad" } else { "m" }
+        ));
+    }
+    lines
 }
 
 fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64>) -> Result<()> {
