@@ -20,7 +20,10 @@ fn main() {
     let rec = lashsim_recording::read::Recording::open(std::path::Path::new(sample)).expect("the sample recording");
     let mut msgs: Vec<(usize, u64, f64, Vec<u8>)> = Vec::new();
     rec.for_each(0, u64::MAX, |m| {
-        msgs.push((m.index.expect("lashsim's channels"), m.sequence as u64, m.log_time as f64 * 1e-9, m.data));
+        // The per-step channels; the run description (one message) the recorder writes itself.
+        if let Some(i) = m.index {
+            msgs.push((i, m.sequence as u64, m.log_time as f64 * 1e-9, m.data));
+        }
         Ok(std::ops::ControlFlow::Continue(()))
     })
     .expect("reading the sample");

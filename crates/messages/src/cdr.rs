@@ -187,8 +187,13 @@ impl<'a> CdrReader<'a> {
     }
     /// `float64[N]` into `out`.
     pub fn f64s(&mut self, out: &mut [f64], field: &'static str) -> Result<(), CdrError> {
-        for x in out {
-            *x = self.f64(field)?;
+        if out.is_empty() {
+            return Ok(());
+        }
+        // Aligned once, the elements follow one another: one bounds check for all of them.
+        let bytes = self.take(8 * out.len(), 8, field)?;
+        for (x, b) in out.iter_mut().zip(bytes.chunks_exact(8)) {
+            *x = f64::from_le_bytes(b.try_into().expect("8 bytes"));
         }
         Ok(())
     }

@@ -179,12 +179,26 @@ pub trait Wire: Copy {
     fn read(&mut self, r: &mut CdrReader, field: &'static str) -> Result<(), CdrError>;
     /// Append its values, in column order (integers and flags as numbers).
     fn values(&self, out: &mut Vec<f64>);
+    /// Append the CDR encoding of consecutive values (an array, a sequence's entries): one
+    /// after another, or in one copy where the type allows it (`f64`).
+    fn write_all(xs: &[Self], w: &mut CdrWriter) {
+        for x in xs {
+            x.write(w);
+        }
+    }
+    /// Read consecutive values back, as [`Wire::write_all`] wrote them.
+    fn read_all(xs: &mut [Self], r: &mut CdrReader, field: &'static str) -> Result<(), CdrError> {
+        for x in xs {
+            x.read(r, field)?;
+        }
+        Ok(())
+    }
     /// Append its column names (a sequence in it sized as in `self`).
     fn columns(&self, c: Column, labels: &dyn Labels, out: &mut Vec<String>);
 }
 
 macro_rules! scalar {
-    ($t:ty, $ty:ident, $w:ident) => {
+    ($t:ty, $ty:ident, $w:ident $(, $all:ident)?) => {
         impl Wire for $t {
             const ZERO: Self = 0 as $t;
             fn ty() -> Ty {
@@ -203,13 +217,25 @@ macro_rules! scalar {
             fn columns(&self, c: Column, _: &dyn Labels, out: &mut Vec<String>) {
                 out.push(column_name(c.prefix, c.names.first().unwrap_or(&c.name), c.unit));
             }
+            scalar_all!($($all)?);
+        }
+    };
+}
+macro_rules! scalar_all {
+    () => {};
+    (f64) => {
+        fn write_all(xs: &[Self], w: &mut CdrWriter) {
+            w.f64s(xs);
+        }
+        fn read_all(xs: &mut [Self], r: &mut CdrReader, field: &'static str) -> Result<(), CdrError> {
+            r.f64s(xs, field)
         }
     };
 }
 scalar!(u8, U8, u8);
 scalar!(u32, U32, u32);
 scalar!(u64, U64, u64);
-scalar!(f64, F64, f64);
+scalar!(f64, F64, f64, f64);
 
 impl<T: Wire, const N: usize> Wire for [T; N] {
     const ZERO: Self = [T::ZERO; N];
@@ -217,15 +243,10 @@ impl<T: Wire, const N: usize> Wire for [T; N] {
         Ty::Array(Box::new(T::ty()), N, "")
     }
     fn write(&self, w: &mut CdrWriter) {
-        for x in self {
-            x.write(w);
-        }
+        T::write_all(self, w);
     }
     fn read(&mut self, r: &mut CdrReader, field: &'static str) -> Result<(), CdrError> {
-        for x in self {
-            x.read(r, field)?;
-        }
-        Ok(())
+        T::read_all(self, r, field)
     }
     fn values(&self, out: &mut Vec<f64>) {
         for x in self {
@@ -317,17 +338,23 @@ pub fn seq_columns<T: Wire>(
 #[doc(hidden)]
 #[derive(Debug, Default)]
 pub struct Lengths {
-    seen: Vec<(&'static str, usize)>,
+    // A message has few length fields: a fixed table, so that decoding allocates nothing.
+    seen: [(&'static str, usize); 8],
+    used: usize,
 }
 
 impl Lengths {
     /// Record that sequence `field` has `n` entries by length field `len`.
     pub fn check(&mut self, len: &'static str, n: usize, field: &'static str) -> Result<(), CdrError> {
-        match self.seen.iter().find(|(l, _)| *l == len) {
+        match self.seen[..self.used].iter().find(|(l, _)| *l == len) {
             Some(&(_, m)) if m != n => Err(CdrError::LengthMismatch { field, n, expected: m }),
             Some(_) => Ok(()),
             None => {
-                self.seen.push((len, n));
+                // More length fields than the table holds are not checked against each other.
+                if self.used < self.seen.len() {
+                    self.seen[self.used] = (len, n);
+                    self.used += 1;
+                }
                 Ok(())
             }
         }
@@ -528,9 +555,7 @@ macro_rules! message {
     (@write seq ($len:ident) $s:ident $w:ident $f:ident) => {{
         let n = ($s.$len as usize).min($s.$f.len());
         $w.u32(n as u32);
-        for x in &$s.$f[..n] {
-            $crate::Wire::write(x, $w);
-        }
+        $crate::Wire::write_all(&$s.$f[..n], $w);
     }};
 
     (@read data $s:ident $r:ident $l:ident $f:ident) => { $crate::Wire::read(&mut $s.$f, $r, stringify!($f))? };
@@ -542,9 +567,7 @@ macro_rules! message {
         let n = $r.len($s.$f.len(), stringify!($f))?;
         $l.check(stringify!($len), n, stringify!($f))?;
         $s.$len = n as _;
-        for x in &mut $s.$f[..n] {
-            $crate::Wire::read(x, $r, stringify!($f))?;
-        }
+        $crate::Wire::read_all(&mut $s.$f[..n], $r, stringify!($f))?;
     }};
 
     (@values data $s:ident $o:ident $f:ident) => { $crate::Wire::values(&$s.$f, $o) };
