@@ -6,6 +6,7 @@
 use lashsim_seakeeping::ShipMotion;
 use nalgebra::{DMatrix, Rotation3, Vector3};
 
+use crate::elements::LinearLashing;
 use crate::model::*;
 use crate::params::{Chassis, Side, TrailerParams};
 use crate::{ModelError, State};
@@ -30,9 +31,7 @@ impl TrailerModel {
                 section: l.section,
                 body: Vector3::new(0.0, l.side.sign() * l.spar_half_width, -(zg + l.spar_below_spine)),
                 deck: Vector3::from(l.deck_point),
-                k: l.stiffness,
-                c: l.damping,
-                rest_length: f64::NAN, // set once the trailer has settled
+                law: LinearLashing::new(l.stiffness, l.damping), // set up once the trailer has settled
             })
             .collect();
         let mut contacts = Vec::new();
@@ -238,7 +237,7 @@ impl TrailerModel {
             let g = &self.lashings[i];
             let (p, _) = self.point_motion(&ws, g.section, &g.body);
             let length = (g.deck - p).norm();
-            self.lashings[i].rest_length = length - l.pretension / l.stiffness;
+            self.lashings[i].law.set_up(length, l.pretension);
         }
         self.equilibrium = State { t: 0.0, q, v: vec![0.0; self.ndof], anchors };
         Ok(())

@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 mod build;
+pub mod elements;
 pub mod equations;
 mod equilibrium;
 mod error;

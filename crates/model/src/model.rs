@@ -4,7 +4,7 @@ use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 
 use crate::Outputs;
 use crate::equations::{eq12_lashing_length, eq13_15_point, eq22_24_lashing_force, eq25_36_inertial_force};
-use crate::laws::{friction_force, lashing_tension, slide_anchor, support_reaction};
+use crate::laws::{friction_force, slide_anchor, support_reaction};
 use crate::params::{Chassis, TrailerParams};
 use lashsim_seakeeping::{ShipKinematics, ShipMotion};
 
@@ -59,9 +59,8 @@ pub(crate) struct LashGeom {
     /// Spar end relative to the section's centre of mass, section axes.
     pub(crate) body: Vector3<f64>,
     pub(crate) deck: Vector3<f64>,
-    pub(crate) k: f64,
-    pub(crate) c: f64,
-    pub(crate) rest_length: f64,
+    /// Its law, energy and set-up.
+    pub(crate) law: crate::elements::LinearLashing,
 }
 
 /// One side of a support with its geometry resolved.
@@ -183,7 +182,7 @@ impl TrailerModel {
     }
     /// Rest length L₀ of each lashing after set-up, m.
     pub fn rest_lengths(&self) -> Vec<f64> {
-        self.lashings.iter().map(|l| l.rest_length).collect()
+        self.lashings.iter().map(|l| l.law.rest_length).collect()
     }
     /// A fresh workspace for [`Self::accelerations`].
     pub fn workspace(&self) -> Workspace {
@@ -417,14 +416,14 @@ impl TrailerModel {
             let (p, p_vel) = eq13_15_point(&cg, &cg_vel, &omega, &r);
             let (span, length, length_rate) = eq12_lashing_length(&l.deck, &p, &p_vel);
             let tension = match law {
-                LashingLaw::Spring => lashing_tension(l.k, l.c, l.rest_length, length, length_rate),
+                LashingLaw::Spring => l.law.tension(length, length_rate),
                 LashingLaw::Pretension => self.params.lashings[i].pretension,
-                LashingLaw::Bilateral => l.k * (length - l.rest_length) + l.c * length_rate,
+                LashingLaw::Bilateral => l.law.bilateral_tension(length, length_rate),
             };
             let force = eq22_24_lashing_force(&span, length, tension);
             apply(sec_f, l.section, &rot, &r, &force);
             if let Some(o) = out.as_deref_mut() {
-                o.set_lashing(i, tension, force, length, length - l.rest_length, r, cg);
+                o.set_lashing(i, tension, force, length, l.law.elongation(length), r, cg);
             }
         }
 
@@ -517,10 +516,7 @@ impl TrailerModel {
         }
         for l in &self.lashings {
             let (p, _) = self.point_motion(&ws, l.section, &l.body);
-            let stretch = (l.deck - p).norm() - l.rest_length;
-            if stretch > 0.0 {
-                e += 0.5 * l.k * stretch * stretch;
-            }
+            e += l.law.potential_energy((l.deck - p).norm());
         }
         for (i, c) in self.contacts.iter().enumerate() {
             let (p, _) = self.point_motion(&ws, c.section, &c.body);
