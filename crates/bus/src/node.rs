@@ -63,21 +63,27 @@ impl ResolvedRun {
     /// Resolve run `run` of the scenario file `path` (or the embedded scenario) with
     /// `overrides`: the file is read here, once.
     pub fn from_file(run: &str, path: Option<&std::path::Path>, overrides: &[String]) -> Result<Self> {
-        let (scenario, label, text) = load_scenario(path, overrides)?;
+        // Read, not parsed: [`ResolvedRun::load`] parses it, once.
+        let (label, text, base_dir) = read_scenario(path)?;
         Ok(Self {
             run: run.to_string(),
             label,
             file: path.map(PathBuf::from),
             text,
             overrides: overrides.to_vec(),
-            base_dir: scenario.base_dir,
+            base_dir,
         })
+    }
+    /// Its scenario, parsed with its overrides, its file names resolving against `base_dir`.
+    pub fn scenario(&self) -> Result<Scenario> {
+        let mut scenario = Scenario::parse(&self.text, &self.label, &self.overrides)?;
+        scenario.base_dir = self.base_dir.clone();
+        Ok(scenario)
     }
     /// Parse and build it, and check that the messages can carry its model.
     pub fn load(&self) -> Result<Loaded> {
         crate::check_run_id(&self.run)?;
-        let mut scenario = Scenario::parse(&self.text, &self.label, &self.overrides)?;
-        scenario.base_dir = self.base_dir.clone();
+        let scenario = self.scenario()?;
         let built = scenario.build(&self.label)?;
         check_capacity(&built).map_err(|e| anyhow::anyhow!("{}: {e}", self.label))?;
         Ok(Loaded { resolved: self.clone(), scenario, file: self.label.clone(), text: self.text.clone(), built })
@@ -120,20 +126,22 @@ pub fn check_capacity(built: &Built) -> Result<(), String> {
 /// embedded paper scenario; returns it with its name for messages and its text. The CLI and
 /// every node load scenarios through this one function, so that they build the same model.
 pub fn load_scenario(path: Option<&std::path::Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {
+    let r = ResolvedRun::from_file("", path, overrides)?;
+    Ok((r.scenario()?, r.label, r.text))
+}
+
+/// The scenario file at `path` (or the embedded one): its name in messages, its text, and
+/// the directory its relative file names resolve against.
+fn read_scenario(path: Option<&std::path::Path>) -> Result<(String, String, Option<PathBuf>)> {
     match path {
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
-            let name = p.display().to_string();
-            let mut scenario = Scenario::parse(&text, &name, overrides)?;
-            scenario.base_dir = p.parent().map(|d| d.to_path_buf());
-            Ok((scenario, name, text))
+            Ok((p.display().to_string(), text, p.parent().map(|d| d.to_path_buf())))
         }
-        None => Ok((
-            Scenario::parse(lashsim_scenario::PAPER_SCENARIO, lashsim_scenario::PAPER_SCENARIO_NAME, overrides)?,
-            lashsim_scenario::PAPER_SCENARIO_NAME.to_string(),
-            lashsim_scenario::PAPER_SCENARIO.to_string(),
-        )),
+        None => {
+            Ok((lashsim_scenario::PAPER_SCENARIO_NAME.to_string(), lashsim_scenario::PAPER_SCENARIO.to_string(), None))
+        }
     }
 }
 

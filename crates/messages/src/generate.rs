@@ -117,8 +117,7 @@ pub fn ros2msg(def: &MessageDef) -> String {
 }
 
 /// An array length as C or Python spells it: `MAX_DOF` → `LASHSIM_MAX_DOF` (C).
-fn len_expr(f: &FieldDef, n: usize, expr: &str, prefix: &str) -> String {
-    let _ = f;
+fn len_expr(n: usize, expr: &str, prefix: &str) -> String {
     if expr.is_empty() {
         return n.to_string();
     }
@@ -150,9 +149,9 @@ fn c_elem(t: &Ty) -> String {
     }
 }
 
-fn c_dims(f: &FieldDef, t: &Ty) -> String {
+fn c_dims(t: &Ty) -> String {
     match t {
-        Ty::Array(e, n, expr) => format!("[{}]{}", len_expr(f, *n, expr, "LASHSIM_"), c_dims(f, e)),
+        Ty::Array(e, n, expr) => format!("[{}]{}", len_expr(*n, expr, "LASHSIM_"), c_dims(e)),
         _ => String::new(),
     }
 }
@@ -183,7 +182,7 @@ fn c_struct(def: &MessageDef, out: &mut String) {
             "    {} {}{}; /* {}{} */\n",
             if f.kind == Kind::Text { "char".into() } else { c_elem(&f.ty) },
             f.name,
-            c_dims(f, &f.ty),
+            c_dims(&f.ty),
             comment(f).replace("*/", "* /"),
             seq_note(f)
         ));
@@ -236,7 +235,7 @@ pub fn c_header(channels: &[(MessageDef, &str)]) -> String {
     out
 }
 
-fn py_type(f: &FieldDef, t: &Ty) -> String {
+fn py_type(t: &Ty) -> String {
     match t {
         Ty::U8 => "ctypes.c_uint8".into(),
         Ty::U32 => "ctypes.c_uint32".into(),
@@ -244,9 +243,9 @@ fn py_type(f: &FieldDef, t: &Ty) -> String {
         Ty::F64 => "ctypes.c_double".into(),
         Ty::Struct(d) => d.name.into(),
         Ty::Array(e, n, expr) => {
-            let len = len_expr(f, *n, expr, "");
+            let len = len_expr(*n, expr, "");
             let len = if len.contains(' ') { format!("({len})") } else { len };
-            format!("{} * {len}", py_type(f, e))
+            format!("{} * {len}", py_type(e))
         }
     }
 }
@@ -259,8 +258,8 @@ fn py_class(def: &MessageDef, topic: Option<&str>, out: &mut String) {
     out.push_str("    _fields_ = [\n");
     for f in &def.fields {
         let ty = match (&f.kind, &f.ty) {
-            (Kind::Text, Ty::Array(_, n, expr)) => format!("ctypes.c_char * {}", len_expr(f, *n, expr, "")),
-            _ => py_type(f, &f.ty),
+            (Kind::Text, Ty::Array(_, n, expr)) => format!("ctypes.c_char * {}", len_expr(*n, expr, "")),
+            _ => py_type(&f.ty),
         };
         out.push_str(&format!("        (\"{}\", {ty}),  # {}{}\n", f.name, comment(f), seq_note(f)));
     }

@@ -67,20 +67,6 @@ pub fn is_description(topic: &str) -> bool {
     lashsim_messages::BusName::parse(topic).is_some_and(|b| !b.live && b.topic == lashsim_messages::DESCRIPTION_TOPIC)
 }
 
-/// The run description a recording holds, if it has one that decodes.
-pub fn description(rec: &Recording) -> Option<lashsim_messages::RunDescriptionMsg> {
-    use lashsim_messages::Message;
-    let mut found = None;
-    let _ = rec.for_each(0, 0, |m| {
-        if is_description(&m.topic) {
-            found = lashsim_messages::RunDescriptionMsg::read_cdr(&m.data).ok();
-            return Ok(ControlFlow::Break(()));
-        }
-        Ok(ControlFlow::Continue(()))
-    });
-    found
-}
-
 /// The index in [`lashsim_messages::CHANNELS`] of a recorded channel `lashsim/<run>/<topic>`.
 pub fn topic_index(topic: &str) -> Option<usize> {
     lashsim_messages::BusName::parse(topic).filter(|b| !b.live)?.channel()
