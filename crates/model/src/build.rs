@@ -6,7 +6,7 @@
 use lashsim_seakeeping::ShipMotion;
 use nalgebra::{DMatrix, Rotation3, Vector3};
 
-use crate::elements::LinearLashing;
+use crate::elements::{SpineCoupling, SupportContact};
 use crate::model::*;
 use crate::params::{Chassis, Side, TrailerParams};
 use crate::{ModelError, State};
@@ -31,7 +31,7 @@ impl TrailerModel {
                 section: l.section,
                 body: Vector3::new(0.0, l.side.sign() * l.spar_half_width, -(zg + l.spar_below_spine)),
                 deck: Vector3::from(l.deck_point),
-                law: LinearLashing::new(l.stiffness, l.damping), // set up once the trailer has settled
+                element: l.law.clone(), // set up once the trailer has settled
             })
             .collect();
         let mut contacts = Vec::new();
@@ -43,11 +43,13 @@ impl TrailerModel {
                     section: s.section,
                     body,
                     nominal: cg_nominal[s.section] + body,
-                    k: s.stiffness,
-                    c: s.damping,
-                    kt: s.tangential_stiffness,
-                    ct: s.tangential_damping,
-                    mu: s.friction,
+                    element: SupportContact {
+                        stiffness: s.stiffness,
+                        damping: s.damping,
+                        tangential_stiffness: s.tangential_stiffness,
+                        tangential_damping: s.tangential_damping,
+                        friction: s.friction,
+                    },
                 });
             }
         }
@@ -206,7 +208,12 @@ impl TrailerModel {
             .flat_map(|r| (0..nd).map(move |c| (r, c)))
             .filter_map(|(r, c)| {
                 let (vt, vb) = (kt[(r, c)], kb[(r, c)]);
-                (vt.abs() + vb.abs() > 1e-13 * scale).then_some((r, c, vt + vb, beta_t * vt + beta_b * vb))
+                (vt.abs() + vb.abs() > 1e-13 * scale).then_some(SpineCoupling {
+                    row: r,
+                    col: c,
+                    stiffness: vt + vb,
+                    damping: beta_t * vt + beta_b * vb,
+                })
             })
             .collect();
         if self.params.chassis == Chassis::Rigid {
@@ -221,7 +228,7 @@ impl TrailerModel {
     fn set_up_lashings(&mut self) -> Result<(), ModelError> {
         let still = self.frame_load_of(&ShipMotion::still(0.0));
         // Start with every support compressed, so that Newton sees the loaded stiffness.
-        let k_total: f64 = self.contacts.iter().map(|c| c.k).sum();
+        let k_total: f64 = self.contacts.iter().map(|c| c.element.stiffness).sum();
         let mut q = vec![0.0; self.ndof];
         let drop = -self.params.total_mass() * self.params.gravity / k_total;
         match self.params.chassis {
@@ -237,7 +244,7 @@ impl TrailerModel {
             let g = &self.lashings[i];
             let (p, _) = self.point_motion(&ws, g.section, &g.body);
             let length = (g.deck - p).norm();
-            self.lashings[i].law.set_up(length, l.pretension);
+            self.lashings[i].element.set_up(length, l.pretension);
         }
         self.equilibrium = State { t: 0.0, q, v: vec![0.0; self.ndof], anchors };
         Ok(())

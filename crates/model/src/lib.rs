@@ -20,7 +20,7 @@ pub mod laws;
 mod model;
 mod outputs;
 pub mod params;
-mod validate;
+pub mod validate;
 
 pub use equilibrium::{Linearised, RK4_IMAGINARY_LIMIT, Stability};
 pub use error::{DynamicsError, ModelError};

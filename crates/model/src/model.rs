@@ -4,7 +4,6 @@ use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 
 use crate::Outputs;
 use crate::equations::{eq12_lashing_length, eq13_15_point, eq22_24_lashing_force, eq25_36_inertial_force};
-use crate::laws::{friction_force, slide_anchor, support_reaction};
 use crate::params::{Chassis, TrailerParams};
 use lashsim_seakeeping::{ShipKinematics, ShipMotion};
 
@@ -60,7 +59,7 @@ pub(crate) struct LashGeom {
     pub(crate) body: Vector3<f64>,
     pub(crate) deck: Vector3<f64>,
     /// Its law, energy and set-up.
-    pub(crate) law: crate::elements::LinearLashing,
+    pub(crate) element: crate::elements::LashingElement,
 }
 
 /// One side of a support with its geometry resolved.
@@ -70,11 +69,8 @@ pub(crate) struct ContactGeom {
     pub(crate) section: usize,
     pub(crate) body: Vector3<f64>,
     pub(crate) nominal: Vector3<f64>,
-    pub(crate) k: f64,
-    pub(crate) c: f64,
-    pub(crate) kt: f64,
-    pub(crate) ct: f64,
-    pub(crate) mu: f64,
+    /// Its reaction, friction and energy.
+    pub(crate) element: crate::elements::SupportContact,
 }
 
 /// How lashings act while [`TrailerModel::generalised_forces`] runs.
@@ -155,9 +151,9 @@ pub struct TrailerModel {
     /// the chassis yaw for the rigid chassis, the slope of the spine's lateral line at the
     /// section's node for the flexible one.
     pub(crate) yaw_map: Vec<Vec<(usize, f64)>>,
-    /// Spine stiffness and damping in generalised coordinates, as (row, col, stiffness,
-    /// damping) entries.
-    pub(crate) spine: Vec<(usize, usize, f64, f64)>,
+    /// Spine stiffness and damping in generalised coordinates, one element per non-zero
+    /// entry of its matrices.
+    pub(crate) spine: Vec<crate::elements::SpineCoupling>,
     pub(crate) trailer_from_ship: Rotation3<f64>,
     pub(crate) origin_in_trailer: Vector3<f64>,
     pub(crate) equilibrium: State,
@@ -182,7 +178,7 @@ impl TrailerModel {
     }
     /// Rest length L₀ of each lashing after set-up, m.
     pub fn rest_lengths(&self) -> Vec<f64> {
-        self.lashings.iter().map(|l| l.law.rest_length).collect()
+        self.lashings.iter().map(|l| l.element.rest_length()).collect()
     }
     /// A fresh workspace for [`Self::accelerations`].
     pub fn workspace(&self) -> Workspace {
@@ -416,14 +412,14 @@ impl TrailerModel {
             let (p, p_vel) = eq13_15_point(&cg, &cg_vel, &omega, &r);
             let (span, length, length_rate) = eq12_lashing_length(&l.deck, &p, &p_vel);
             let tension = match law {
-                LashingLaw::Spring => l.law.tension(length, length_rate),
+                LashingLaw::Spring => l.element.tension(length, length_rate),
                 LashingLaw::Pretension => self.params.lashings[i].pretension,
-                LashingLaw::Bilateral => l.law.bilateral_tension(length, length_rate),
+                LashingLaw::Bilateral => l.element.bilateral_tension(length, length_rate),
             };
             let force = eq22_24_lashing_force(&span, length, tension);
             apply(sec_f, l.section, &rot, &r, &force);
             if let Some(o) = out.as_deref_mut() {
-                o.set_lashing(i, tension, force, length, l.law.elongation(length), r, cg);
+                o.set_lashing(i, tension, force, length, l.element.elongation(length), r, cg);
             }
         }
 
@@ -435,10 +431,10 @@ impl TrailerModel {
             let (rot, omega, cg, cg_vel) = section(c.section);
             let r = rot.apply(&c.body);
             let (p, p_vel) = eq13_15_point(&cg, &cg_vel, &omega, &r);
-            let normal = support_reaction(c.k, c.c, c.nominal.z - p.z, -p_vel.z);
+            let normal = c.element.reaction(c.nominal.z - p.z, -p_vel.z);
             let a = anchors[i];
             let stretch = [p.x - c.nominal.x - a[0], p.y - c.nominal.y - a[1]];
-            let [fx, fy] = friction_force(c.kt, c.ct, c.mu, normal, stretch, [p_vel.x, p_vel.y]);
+            let [fx, fy] = c.element.friction_force(normal, stretch, [p_vel.x, p_vel.y]);
             let force = Vector3::new(fx, fy, normal);
             apply(sec_f, c.section, &rot, &r, &force);
             if let Some(o) = out.as_deref_mut() {
@@ -450,8 +446,8 @@ impl TrailerModel {
         // The spine: torsion between sections (S_K), and for the flexible chassis bending and
         // axial stiffness, with stiffness-proportional damping.
         if only.has(Only::Spine) {
-            for &(r, c, k, damping) in &self.spine {
-                red[r] -= k * q[c] + damping * v[c];
+            for s in &self.spine {
+                red[s.row] += s.force(q, v);
             }
         }
     }
@@ -475,16 +471,16 @@ impl TrailerModel {
 
     /// Slide the friction anchors after a completed step (see `laws::slide_anchor`).
     pub fn update_anchors(&self, state: &mut State, ws: &mut Workspace) {
-        if self.contacts.iter().all(|c| c.mu == 0.0) {
+        if !self.contacts.iter().any(|c| c.element.has_friction()) {
             return;
         }
         self.expand(&state.q, &mut ws.sec_q);
         self.expand(&state.v, &mut ws.sec_v);
         for (i, c) in self.contacts.iter().enumerate() {
             let (p, p_vel) = self.point_motion(ws, c.section, &c.body);
-            let normal = support_reaction(c.k, c.c, c.nominal.z - p.z, -p_vel.z);
+            let normal = c.element.reaction(c.nominal.z - p.z, -p_vel.z);
             let disp = [p.x - c.nominal.x, p.y - c.nominal.y];
-            state.anchors[i] = slide_anchor(c.kt, c.mu, normal, disp, state.anchors[i]);
+            state.anchors[i] = c.element.slide(normal, disp, state.anchors[i]);
         }
     }
 
@@ -516,22 +512,16 @@ impl TrailerModel {
         }
         for l in &self.lashings {
             let (p, _) = self.point_motion(&ws, l.section, &l.body);
-            e += l.law.potential_energy((l.deck - p).norm());
+            e += l.element.potential_energy((l.deck - p).norm());
         }
         for (i, c) in self.contacts.iter().enumerate() {
             let (p, _) = self.point_motion(&ws, c.section, &c.body);
-            let compression = c.nominal.z - p.z;
-            if compression > 0.0 {
-                e += 0.5 * c.k * compression * compression;
-            }
-            if c.mu > 0.0 {
-                let a = state.anchors[i];
-                let (sx, sy) = (p.x - c.nominal.x - a[0], p.y - c.nominal.y - a[1]);
-                e += 0.5 * c.kt * (sx * sx + sy * sy);
-            }
+            let a = state.anchors[i];
+            let stretch = [p.x - c.nominal.x - a[0], p.y - c.nominal.y - a[1]];
+            e += c.element.potential_energy(c.nominal.z - p.z, stretch);
         }
-        for &(r, c, k, _) in &self.spine {
-            e += 0.5 * state.q[r] * k * state.q[c];
+        for s in &self.spine {
+            e += s.potential_energy(&state.q);
         }
         e
     }

@@ -99,7 +99,7 @@ pub struct Support {
     pub friction: f64,
 }
 
-/// One lashing: a tension-only spring from a spar end on the trailer to a deck point.
+/// One lashing: a tension-only element from a spar end on the trailer to a deck point.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Lashing {
     /// Identifier used in messages and outputs, e.g. "L1".
@@ -114,10 +114,8 @@ pub struct Lashing {
     pub spar_below_spine: f64,
     /// Deck point in the trailer frame, m.
     pub deck_point: [f64; 3],
-    /// Axial stiffness (K_L), N/m.
-    pub stiffness: f64,
-    /// Axial damping while taut, N·s/m.
-    pub damping: f64,
+    /// Its load–elongation law and damping: linear (K_L, the paper's) or tabulated.
+    pub law: crate::elements::LashingElement,
     /// Maximum securing load, N.
     pub msl: f64,
     /// Tension set after the trailer has settled, N.

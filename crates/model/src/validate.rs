@@ -1,5 +1,10 @@
 //! Guards that keep a library user from building a model that would panic or be meaningless.
-//! The scenario layer checks the same things first, with file, line and field.
+//!
+//! The rules on the trailer's shape are written once, here, as the `pub fn`s below that return
+//! the reason a value is refused: [`check`] applies them to a [`TrailerParams`], and the
+//! scenario layer applies the same functions to the file's fields, so that it can name the
+//! file, the line and the field. The scenario adds only what a file needs on top: units, the
+//! plausible range of each value, and names that must resolve.
 
 use crate::ModelError;
 use crate::params::TrailerParams;
@@ -20,19 +25,72 @@ fn non_negative(what: String, x: f64) -> Result<(), ModelError> {
     }
 }
 
-pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
-    if p.sections.len() < 2 {
-        return Err(invalid("sections", "the trailer needs at least two sections"));
+/// Shortest lashing, m: a lashing between a deck fitting and a spar end closer than this
+/// cannot be built (a shackle and a tensioner alone are longer).
+pub const LASHING_MIN_LENGTH_M: f64 = 0.05;
+
+/// The trailer needs two sections: one chassis has a front and a back.
+pub fn section_count(n: usize) -> Result<(), String> {
+    if n < 2 { Err("the trailer needs at least two sections".into()) } else { Ok(()) }
+}
+
+/// Stations increase along the spine (a NaN station is refused too).
+pub fn station_follows(previous: f64, station: f64) -> Result<(), String> {
+    if station.partial_cmp(&previous) == Some(std::cmp::Ordering::Greater) {
+        Ok(())
+    } else {
+        Err("stations must increase along the spine".into())
     }
+}
+
+/// The trailer stands on something.
+pub fn support_count(n: usize) -> Result<(), String> {
+    if n == 0 { Err("the trailer needs a trestle or suspension to stand on".into()) } else { Ok(()) }
+}
+
+/// A support's contact is above the deck.
+pub fn contact_above_deck(below_spine: f64, spine_height: f64) -> Result<(), String> {
+    if below_spine.is_finite() && below_spine < spine_height {
+        Ok(())
+    } else {
+        Err(format!("puts the contact at or below the deck (the spine is {spine_height} m up)"))
+    }
+}
+
+/// A lashing's spar end, at height `spar_z` above the deck, is above the deck.
+pub fn spar_above_deck(spar_z: f64) -> Result<(), String> {
+    if spar_z > 0.0 {
+        Ok(())
+    } else {
+        Err("puts the spar end at or below the deck: the lashing cannot be built".into())
+    }
+}
+
+/// A lashing `length` m long between its spar end and its deck point can be built.
+pub fn lashing_length(length: f64) -> Result<(), String> {
+    if length >= LASHING_MIN_LENGTH_M {
+        Ok(())
+    } else {
+        Err(format!(
+            "is {length:.3} m from the spar end: the lashing cannot be built (at least {LASHING_MIN_LENGTH_M} m)"
+        ))
+    }
+}
+
+/// The pretension stretches a lashing of `length` m by `stretch` m: at most half its length.
+pub fn pretension_stretch(stretch: f64, length: f64) -> Result<(), String> {
+    if stretch <= 0.5 * length { Ok(()) } else { Err("would stretch the lashing by more than half its length".into()) }
+}
+
+pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
+    section_count(p.sections.len()).map_err(|r| invalid("sections", r))?;
     positive("gravity".into(), p.gravity)?;
     positive("runaway displacement".into(), p.runaway_displacement)?;
     positive("spine height".into(), p.spine_height)?;
     non_negative("height of the masses above the spine".into(), p.cg_above_spine)?;
     for w in p.sections.windows(2) {
-        // Not greater, NaN included.
-        if w[1].station.partial_cmp(&w[0].station) != Some(std::cmp::Ordering::Greater) {
-            return Err(invalid(format!("section '{}' station", w[1].name), "stations must increase along the spine"));
-        }
+        station_follows(w[0].station, w[1].station)
+            .map_err(|r| invalid(format!("section '{}' station", w[1].name), r))?;
     }
     for s in &p.sections {
         positive(format!("section '{}' mass", s.name), s.mass)?;
@@ -46,9 +104,7 @@ pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
     positive("spine bending stiffness".into(), p.spine.bending_stiffness)?;
     positive("spine axial stiffness".into(), p.spine.axial_stiffness)?;
     non_negative("spine damping ratio".into(), p.spine.damping_ratio)?;
-    if p.supports.is_empty() {
-        return Err(invalid("supports", "the trailer needs a trestle or suspension to stand on"));
-    }
+    support_count(p.supports.len()).map_err(|r| invalid("supports", r))?;
     for s in &p.supports {
         let w = |f: &str| format!("support '{}' {f}", s.name);
         if s.section >= p.sections.len() {
@@ -62,18 +118,15 @@ pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
         if s.friction > 0.0 {
             positive(w("tangential stiffness"), s.tangential_stiffness)?;
         }
-        if !s.below_spine.is_finite() || s.below_spine >= p.spine_height {
-            return Err(invalid(w("depth below the spine"), "must be finite and leave the contact above the deck"));
-        }
+        contact_above_deck(s.below_spine, p.spine_height).map_err(|r| invalid(w("depth below the spine"), r))?;
     }
     for l in &p.lashings {
         let w = |f: &str| format!("lashing '{}' {f}", l.id);
         if l.section >= p.sections.len() {
             return Err(invalid(w("section"), format!("section index {} does not exist", l.section)));
         }
-        positive(w("stiffness"), l.stiffness)?;
+        l.law.check().map_err(|(what, reason)| invalid(w(what), reason))?;
         positive(w("MSL"), l.msl)?;
-        non_negative(w("damping"), l.damping)?;
         non_negative(w("pretension"), l.pretension)?;
         if !(l.spar_half_width.is_finite()
             && l.spar_below_spine.is_finite()
@@ -84,18 +137,9 @@ pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
         let spar =
             [p.sections[l.section].station, l.side.sign() * l.spar_half_width, p.spine_height - l.spar_below_spine];
         let d: f64 = (0..3).map(|i| (l.deck_point[i] - spar[i]).powi(2)).sum::<f64>().sqrt();
-        if d < 0.05 {
-            return Err(invalid(
-                w("geometry"),
-                format!("the deck point is {d:.3} m from the spar end; a lashing needs at least 0.05 m"),
-            ));
-        }
-        if spar[2] <= 0.0 {
-            return Err(invalid(w("geometry"), "the spar end is at or below the deck"));
-        }
-        if l.pretension / l.stiffness > 0.5 * d {
-            return Err(invalid(w("pretension"), "stretches the lashing by more than half its length"));
-        }
+        spar_above_deck(spar[2]).map_err(|r| invalid(w("spar depth below the spine"), r))?;
+        lashing_length(d).map_err(|r| invalid(w("deck point"), r))?;
+        pretension_stretch(l.law.pretension_stretch(d, l.pretension), d).map_err(|r| invalid(w("pretension"), r))?;
     }
     if !p.placement.origin_in_ship.iter().all(|x| x.is_finite()) || !p.placement.yaw.is_finite() {
         return Err(invalid("placement", "must be finite"));

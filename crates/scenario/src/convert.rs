@@ -52,6 +52,23 @@ impl StatisticsWindow {
     }
 }
 
+impl Lashing {
+    /// Its force element in SI units: linear from `stiffness_mn_per_m`, or tabulated from
+    /// `load_elongation` (validation makes sure exactly one is given).
+    pub fn element(&self) -> model::elements::LashingElement {
+        use model::elements::{LashingElement, TabulatedLashing};
+        let damping = self.damping_kn_s_per_m * KN;
+        match (&self.load_elongation, self.stiffness_mn_per_m) {
+            (Some(c), _) => LashingElement::Tabulated(TabulatedLashing::new(
+                c.elongation_percent.iter().map(|e| e / 100.0).collect(),
+                c.force_kn.iter().map(|f| f * KN).collect(),
+                damping,
+            )),
+            (None, k) => LashingElement::linear(k.unwrap_or(f64::NAN) * MN, damping),
+        }
+    }
+}
+
 impl Scenario {
     fn section_index(&self, name: &str) -> usize {
         self.trailer.sections.iter().position(|s| s.name == name).expect("validated")
@@ -125,8 +142,7 @@ impl Scenario {
                     spar_half_width: l.spar_half_width_m,
                     spar_below_spine: l.spar_below_spine_m,
                     deck_point: l.deck_point_m,
-                    stiffness: l.stiffness_mn_per_m * MN,
-                    damping: l.damping_kn_s_per_m * KN,
+                    law: l.element(),
                     msl: l.msl_kn * KN,
                     pretension: l.pretension_kn * KN,
                 })

@@ -269,8 +269,14 @@ pub struct Lashing {
     pub spar_below_spine_m: f64,
     /// Deck point in the trailer frame [x, y, z], m.
     pub deck_point_m: [f64; 3],
-    /// Axial stiffness (K_L), MN/m.
-    pub stiffness_mn_per_m: f64,
+    /// Axial stiffness (K_L), MN/m: a linear lashing, such as the paper's chains. Give this
+    /// or `load_elongation`.
+    #[serde(default)]
+    pub stiffness_mn_per_m: Option<f64>,
+    /// A lashing with a measured load–elongation curve, such as a web lashing, instead of a
+    /// stiffness.
+    #[serde(default)]
+    pub load_elongation: Option<LoadElongation>,
     /// Axial damping while taut, kN·s/m.
     #[serde(default)]
     pub damping_kn_s_per_m: f64,
@@ -279,6 +285,19 @@ pub struct Lashing {
     /// Tension set after the trailer has settled, kN.
     #[serde(default)]
     pub pretension_kn: f64,
+}
+
+/// A load–elongation curve, `[lashings.load_elongation]`: the force at each elongation, in
+/// percent of the rest length, interpolated linearly, starting at (0, 0) and increasing. A
+/// manufacturer's test certificate gives it for a web lashing (EN 12195-2 asks that the
+/// elongation at the lashing capacity be stated; polyester webbing stretches about 5 to 7 %).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadElongation {
+    /// Elongation at each point, % of the rest length.
+    pub elongation_percent: Vec<f64>,
+    /// Force at each point, kN.
+    pub force_kn: Vec<f64>,
 }
 
 /// Where the ship's motion comes from.

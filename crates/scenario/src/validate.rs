@@ -4,6 +4,7 @@ use std::collections::HashSet;
 
 use crate::schema::*;
 use crate::{check_file_name, num};
+use lashsim_model::validate as rules;
 
 /// Shortest and longest period of a ship's motion, or of a wave that drives it, s: roll
 /// periods run from about 4 s (a stiff barge) to about 40 s, waves from about 1 s to 30 s.
@@ -60,6 +61,11 @@ pub const LASHING_MAX_LENGTH_M: f64 = 15.0;
 pub const MAX_SUBSTEPS: usize = 10_000;
 /// Most RK4 substeps in a whole run (steps × substeps): about three hours of one core.
 pub const MAX_TOTAL_SUBSTEPS: f64 = 1e10;
+
+/// A rule of the model's (`lashsim_model::validate`, written once there) applied to a field.
+fn rule(path: &str, verdict: Result<(), String>) -> Check {
+    verdict.map_err(|reason| Violation { path: path.into(), reason })
+}
 
 fn name_unique<'a>(seen: &mut HashSet<&'a str>, path: &str, name: &'a str) -> Check {
     if name.trim().is_empty() {
@@ -146,16 +152,14 @@ pub(crate) fn check(s: &Scenario) -> Check {
     let t = &s.trailer;
     within("trailer.spine_height_m", t.spine_height_m, 0.1, 6.0, "m")?;
     within("trailer.cg_above_spine_m", t.cg_above_spine_m, 0.0, 6.0, "m")?;
-    if t.sections.len() < 2 {
-        return fail("trailer.sections", "the trailer needs at least two sections");
-    }
+    rule("trailer.sections", rules::section_count(t.sections.len()))?;
     let mut sections = HashSet::new();
     for (i, sec) in t.sections.iter().enumerate() {
         let f = |n: &str| format!("trailer.sections[{i}].{n}");
         name_unique(&mut sections, &f("name"), &sec.name)?;
         within(&f("station_m"), sec.station_m, -50.0, 50.0, "m")?;
-        if i > 0 && sec.station_m <= t.sections[i - 1].station_m {
-            return fail(f("station_m"), "stations must increase along the spine");
+        if i > 0 {
+            rule(&f("station_m"), rules::station_follows(t.sections[i - 1].station_m, sec.station_m))?;
         }
         within(&f("mass_t"), sec.mass_t, 1e-3, 500.0, "t")?;
         within(&f("roll_inertia_t_m2"), sec.roll_inertia_t_m2, 1e-6, 1e5, "t·m²")?;
@@ -172,9 +176,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
     within("trailer.spine.bending_stiffness_mn_m2", sp.bending_stiffness_mn_m2, 1e-2, 1e7, "MN·m²")?;
     within("trailer.spine.axial_stiffness_mn", sp.axial_stiffness_mn, 1.0, 1e7, "MN")?;
     within("trailer.spine.damping_ratio", sp.damping_ratio, 0.0, 1.0, "")?;
-    if t.supports.is_empty() {
-        return fail("trailer.supports", "the trailer needs a trestle or suspension to stand on");
-    }
+    rule("trailer.supports", rules::support_count(t.supports.len()))?;
     let mut supports = HashSet::new();
     for (i, sup) in t.supports.iter().enumerate() {
         let f = |n: &str| format!("trailer.supports[{i}].{n}");
@@ -183,12 +185,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
         section_ref(&sections, &f("section"), &sup.section)?;
         within(&f("half_width_m"), sup.half_width_m, 0.0, 5.0, "m")?;
         finite(&f("below_spine_m"), sup.below_spine_m)?;
-        if sup.below_spine_m >= t.spine_height_m {
-            return fail(
-                f("below_spine_m"),
-                format!("puts the contact at or below the deck (the spine is {} m up)", t.spine_height_m),
-            );
-        }
+        rule(&f("below_spine_m"), rules::contact_above_deck(sup.below_spine_m, t.spine_height_m))?;
         within(&f("stiffness_mn_per_m"), sup.stiffness_mn_per_m, 1e-3, 1e5, "MN/m")?;
         within(&f("damping_kn_s_per_m"), sup.damping_kn_s_per_m, 0.0, 1e5, "kN·s/m")?;
         within(&f("tangential_damping_kn_s_per_m"), sup.tangential_damping_kn_s_per_m, 0.0, 1e5, "kN·s/m")?;
@@ -222,19 +219,42 @@ pub(crate) fn check(s: &Scenario) -> Check {
                 ),
             );
         }
-        within(&f("stiffness_mn_per_m"), l.stiffness_mn_per_m, 1e-4, 1e4, "MN/m")?;
+        match (l.stiffness_mn_per_m, &l.load_elongation) {
+            (Some(k), None) => within(&f("stiffness_mn_per_m"), k, 1e-4, 1e4, "MN/m")?,
+            (None, Some(c)) => {
+                let g = |n: &str| format!("lashings[{i}].load_elongation.{n}");
+                for (k, e) in c.elongation_percent.iter().enumerate() {
+                    // Webbing stretches a few per cent, fibre rope up to some tens.
+                    within(&format!("{}[{k}]", g("elongation_percent")), *e, 0.0, 100.0, "%")?;
+                }
+                for (k, x) in c.force_kn.iter().enumerate() {
+                    within(&format!("{}[{k}]", g("force_kn")), *x, 0.0, 1e4, "kN")?;
+                }
+                if let Err((_, reason)) = l.element().check() {
+                    return fail(format!("lashings[{i}].load_elongation"), reason);
+                }
+            }
+            (None, None) => {
+                return fail(
+                    f("stiffness_mn_per_m"),
+                    "is missing: give `stiffness_mn_per_m` (a linear lashing, such as a chain) or \
+                     `[lashings.load_elongation]` (a load–elongation curve, such as a web lashing's)",
+                );
+            }
+            (Some(_), Some(_)) => {
+                return fail(
+                    f("load_elongation"),
+                    "is given beside `stiffness_mn_per_m`: a lashing has one law, give one",
+                );
+            }
+        }
         within(&f("damping_kn_s_per_m"), l.damping_kn_s_per_m, 0.0, 1e4, "kN·s/m")?;
         within(&f("msl_kn"), l.msl_kn, 0.1, 1e4, "kN")?;
         non_negative(&f("pretension_kn"), l.pretension_kn)?;
         // Geometry: the spar end must be above the deck and clear of the deck point.
         let sec = t.sections.iter().find(|x| x.name == l.section).expect("checked above");
         let spar = [sec.station_m, l.side.sign() * l.spar_half_width_m, t.spine_height_m - l.spar_below_spine_m];
-        if spar[2] <= 0.0 {
-            return fail(
-                f("spar_below_spine_m"),
-                "puts the spar end at or below the deck: the lashing cannot be built",
-            );
-        }
+        rule(&f("spar_below_spine_m"), rules::spar_above_deck(spar[2]))?;
         let d = (0..3).map(|k| (l.deck_point_m[k] - spar[k]).powi(2)).sum::<f64>().sqrt();
         if d > LASHING_MAX_LENGTH_M {
             return fail(
@@ -245,15 +265,9 @@ pub(crate) fn check(s: &Scenario) -> Check {
                 ),
             );
         }
-        if d < 0.05 {
-            return fail(
-                f("deck_point_m"),
-                format!("is {d:.3} m from the spar end {spar:?}: the lashing cannot be built (at least 0.05 m)"),
-            );
-        }
-        if l.pretension_kn / (1e3 * l.stiffness_mn_per_m) > 0.5 * d {
-            return fail(f("pretension_kn"), "would stretch the lashing by more than half its length");
-        }
+        rule(&f("deck_point_m"), rules::lashing_length(d))?;
+        let stretch = l.element().pretension_stretch(d, l.pretension_kn * 1e3);
+        rule(&f("pretension_kn"), rules::pretension_stretch(stretch, d))?;
         if l.pretension_kn > l.msl_kn {
             return fail(f("pretension_kn"), format!("exceeds the lashing's MSL of {} kN", l.msl_kn));
         }

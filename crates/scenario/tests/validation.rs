@@ -57,9 +57,26 @@ fn unknown_key_names_line_and_key() {
 #[test]
 fn missing_field_is_named() {
     let text = edited("stiffness_mn_per_m = 8.0\n", "");
-    let msg = refused(&text).to_string();
-    assert!(msg.contains("missing field `stiffness_mn_per_m`"), "{msg}");
-    assert!(msg.starts_with("case.toml:"), "{msg}");
+    let e = refused(&text);
+    let msg = e.to_string();
+    assert_eq!(e.field.as_deref(), Some("lashings[0].stiffness_mn_per_m"), "{msg}");
+    assert!(msg.contains("is missing") && msg.contains("load_elongation"), "{msg}");
+    assert!(msg.starts_with("case.toml"), "{msg}");
+    // Both laws at once is refused too: a lashing has one.
+    let both = edited(
+        "pretension_kn = 0.0\n",
+        "pretension_kn = 0.0\n[lashings.load_elongation]\nelongation_percent = [0, 5]\nforce_kn = [0, 20]\n",
+    );
+    let e = refused(&both);
+    assert_eq!(e.field.as_deref(), Some("lashings[0].load_elongation"), "{e}");
+    // A curve that does not increase names the point.
+    let bent = edited(
+        "stiffness_mn_per_m = 8.0\ndamping_kn_s_per_m = 0.0\nmsl_kn = 98.1\npretension_kn = 0.0\n",
+        "damping_kn_s_per_m = 0.0\nmsl_kn = 98.1\npretension_kn = 0.0\n[lashings.load_elongation]\nelongation_percent = [0, 5, 4]\nforce_kn = [0, 20, 30]\n",
+    );
+    let e = refused(&bent);
+    assert_eq!(e.field.as_deref(), Some("lashings[0].load_elongation"), "{e}");
+    assert!(e.reason.contains("point 2"), "{e}");
 }
 
 #[test]
