@@ -14,3 +14,4 @@ pub mod fuzzing;
 pub mod plot;
 pub mod run;
 pub mod sweep;
+pub mod verdict;

@@ -44,9 +44,22 @@ enum Command {
     List(cmd::list::Args),
 }
 
+impl Command {
+    /// Whether `--check` was given: the exit status is then the verdict (0, 1) or 2.
+    fn checks(&self) -> bool {
+        match self {
+            Command::Simulate(a) => a.check,
+            Command::Csm(a) => a.check,
+            _ => false,
+        }
+    }
+}
+
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command.unwrap_or(Command::Launch(cmd::launch::Args::default())) {
+    let command = cli.command.unwrap_or(Command::Launch(cmd::launch::Args::default()));
+    let checking = command.checks();
+    let result = match command {
         Command::Launch(a) => cmd::launch::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Scenario(a) => cmd::scenario::run(a),
@@ -69,13 +82,18 @@ fn main() -> std::process::ExitCode {
         // A closed pipe (`lashsim csm | head`) is not a failure of the command: exit quietly,
         // as ripgrep and the other Unix tools do.
         Err(e) if io_kind(&e) == Some(std::io::ErrorKind::BrokenPipe) => std::process::ExitCode::SUCCESS,
+        // `--check` and the verdict fails: it has been printed; the status says it.
+        Err(e) if e.downcast_ref::<cmd::Fails>().is_some() => {
+            let _ = writeln!(std::io::stderr(), "{e}");
+            std::process::ExitCode::from(1)
+        }
         Err(e) => {
             // stderr may be closed too; nothing is left to tell then.
             // A bare I/O error, with no file named by any context, came from printing.
             let what =
                 if e.chain().count() == 1 && io_kind(&e).is_some() { "writing to standard output: " } else { "" };
             let _ = writeln!(std::io::stderr(), "error: {what}{}", lashsim_bus::node::chain(&e));
-            std::process::ExitCode::FAILURE
+            if checking { std::process::ExitCode::from(2) } else { std::process::ExitCode::FAILURE }
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The in-process run loop: ship-motion samples in, trailer outputs out, statistics kept.
 
-use lashsim_model::{DynamicsError, Outputs, Simulator};
+use lashsim_model::{DynamicsError, Outcome, Outputs, Simulator, Watch};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::{MotionError, ShipMotion};
 use serde::Serialize;
@@ -84,6 +84,8 @@ pub struct Summary {
     pub lashings: Vec<LashingSummary>,
     /// Per support.
     pub supports: Vec<SupportSummary>,
+    /// The run's verdict.
+    pub verdict: crate::verdict::Verdict,
 }
 
 /// Statistics gathered step by step.
@@ -96,6 +98,10 @@ pub struct SummaryBuilder {
     window: lashsim_scenario::StatisticsWindow,
     steps: u64,
     t: f64,
+    /// Per lashing, the load the verdict's criterion judges it against, N.
+    limit: Vec<f64>,
+    /// Per lashing, when its tension first exceeded `limit` in the window.
+    first_over: Vec<Option<f64>>,
 }
 
 impl SummaryBuilder {
@@ -110,15 +116,24 @@ impl SummaryBuilder {
             window: built.statistics.clone(),
             steps: 0,
             t: 0.0,
+            limit: p
+                .lashings
+                .iter()
+                .map(|l| crate::verdict::Verdict::limit(built.criterion, l.msl, l.breaking_load))
+                .collect(),
+            first_over: vec![None; p.lashings.len()],
         }
     }
     /// Add one step's outputs.
     pub fn push(&mut self, out: &Outputs) {
         let inside = self.window.holds(out.t);
-        for ((s, m), l) in self.lashing.iter_mut().zip(&mut self.lashing_max).zip(&out.lashings) {
+        for (i, ((s, m), l)) in self.lashing.iter_mut().zip(&mut self.lashing_max).zip(&out.lashings).enumerate() {
             *m = m.max(l.tension);
             if inside {
                 s.push(l.tension);
+                if l.tension > self.limit[i] && self.first_over[i].is_none() {
+                    self.first_over[i] = Some(out.t);
+                }
             }
         }
         for (i, (s, m)) in self.support.iter_mut().zip(&mut self.support_max).enumerate() {
@@ -131,10 +146,12 @@ impl SummaryBuilder {
         self.steps += 1;
         self.t = out.t;
     }
-    /// The summary, in kN.
-    pub fn finish(&self, name: &str, built: &Built) -> Summary {
+    /// The summary, in kN, with the verdict on the run's `outcome`.
+    pub fn finish(&self, name: &str, built: &Built, outcome: &Outcome) -> Summary {
         let p = built.model.params();
+        let peaks: Vec<f64> = self.lashing.iter().map(|s| s.peak).collect();
         Summary {
+            verdict: crate::verdict::Verdict::new(p, built.criterion, &peaks, &self.first_over, outcome),
             scenario: name.to_string(),
             duration_s: self.t,
             // The first sample is the settled start, not a step.
@@ -195,6 +212,25 @@ pub enum RunError {
     Dynamics(#[from] DynamicsError),
 }
 
+/// How an in-process run ended.
+#[derive(Debug)]
+pub struct Finished {
+    /// The simulator, at the last step taken.
+    pub sim: Simulator,
+    /// The last step taken.
+    pub last: u64,
+    /// What happened to the cargo: events, slip, lift-off, displacement and tilt.
+    pub outcome: Outcome,
+}
+
+impl Finished {
+    /// Whether the run ended as it should: at its last step, or where its cargo was lost
+    /// (the model does not hold past that point, so the run stops there).
+    pub fn completed(&self, steps: u64) -> bool {
+        self.last == steps || self.outcome.lost.is_some()
+    }
+}
+
 /// Run `steps` exchange steps in process, calling `on_step` with each step's index, ship
 /// sample and outputs (step 0 is the settled start). Ship motion is sampled at `k·step`,
 /// never by accumulating time, so that every process computes the same instants.
@@ -207,31 +243,35 @@ pub fn run(
         on_step(k, m, s, o);
         ControlFlow::Continue(())
     })
-    .map(|(sim, _)| sim)
+    .map(|f| f.sim)
 }
 
-/// As [`run`], but `on_step` may stop the run early; returns the simulator and the last step.
+/// As [`run`], but `on_step` may stop the run early, and the run stops by itself where its
+/// cargo is lost (after `on_step` has seen that step).
 pub fn run_until(
     built: &Built,
     steps: u64,
     mut on_step: impl FnMut(u64, &ShipMotion, &Simulator, &Outputs) -> ControlFlow<()>,
-) -> Result<(Simulator, u64), RunError> {
+) -> Result<Finished, RunError> {
     let mut motion = built.motion.generator(built.step)?;
     let mut sim = Simulator::new(built.model.clone());
+    let mut watch = Watch::new(&built.model, built.limits);
     let mut out = Outputs::new(&built.model);
     let mut prev = motion.sample(0)?;
     sim.outputs(&prev, &mut out);
+    let _ = watch.observe(&sim, &out);
     if on_step(0, &prev, &sim, &out).is_break() {
-        return Ok((sim, 0));
+        return Ok(Finished { sim, last: 0, outcome: watch.outcome().clone() });
     }
     for k in 1..=steps {
         let next = motion.sample(k)?;
         sim.advance(&prev, &next, built.substeps)?;
         sim.outputs(&next, &mut out);
-        if on_step(k, &next, &sim, &out).is_break() {
-            return Ok((sim, k));
+        let lost = watch.observe(&sim, &out).is_break();
+        if on_step(k, &next, &sim, &out).is_break() || lost {
+            return Ok(Finished { sim, last: k, outcome: watch.outcome().clone() });
         }
         prev = next;
     }
-    Ok((sim, steps))
+    Ok(Finished { sim, last: steps, outcome: watch.outcome().clone() })
 }

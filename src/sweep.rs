@@ -527,7 +527,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     if let Some(e) = failed {
         return Err(e);
     }
-    let completed = matches!(result, Ok((_, k)) if k == built.steps);
+    let completed = matches!(&result, Ok(f) if f.completed(built.steps));
     if let Some(r) = recorder {
         r.finish(completed)?;
     }

@@ -99,24 +99,36 @@ fn bad_input_is_a_clear_error_not_a_panic() {
 #[test]
 fn a_trailer_that_breaks_loose_stops_with_the_time_and_coordinate() {
     // No lashings, little friction and a 15° heel: the trailer slides off to starboard.
-    let out = lashsim()
-        .args([
-            "simulate",
-            "--duration",
-            "60",
-            "--set",
-            "lashings=[]",
-            "--set",
-            "motion={ static = { heel_deg = 15.0, ramp_s = 2.0 } }",
-        ])
-        .args([
-            "--set",
-            "trailer.supports[0].friction_coefficient=0.05",
-            "--set",
-            "trailer.supports[1].friction_coefficient=0.05",
-        ])
-        .output()
-        .unwrap();
+    let loose = |extra: &[&str]| {
+        lashsim()
+            .args([
+                "simulate",
+                "--duration",
+                "60",
+                "--set",
+                "lashings=[]",
+                "--set",
+                "motion={ static = { heel_deg = 15.0, ramp_s = 2.0 } }",
+            ])
+            .args([
+                "--set",
+                "trailer.supports[0].friction_coefficient=0.05",
+                "--set",
+                "trailer.supports[1].friction_coefficient=0.05",
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    // By default the cargo counts as lost once it has moved 0.2 m: the run stops there, and
+    // says so in its verdict.
+    let out = loose(&["--check"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("the cargo was lost at"), "{stdout}");
+    assert!(stdout.contains("FAILS: msl criterion, cargo lost: it moved 0.2"), "{stdout}");
+    // With the cargo's limit at the runaway limit, the runaway check stops it, as an error.
+    let out = loose(&["--set", "verdict.max_displacement_m=1.0"]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("ran away at t ="), "{err}");

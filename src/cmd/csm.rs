@@ -23,6 +23,10 @@ pub struct Args {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Make the verdict the exit status: 0 when every balance holds, 1 when one fails, 2 for
+    /// bad input. Without it the exit status is 0 whenever the check could be made.
+    #[arg(long)]
+    pub check: bool,
 }
 
 /// `--method`: one of the methods' names, listed in `--help` and in the error for another.
@@ -69,6 +73,12 @@ pub fn run(args: Args) -> Result<()> {
         writeln!(o)?;
     } else {
         print_report(&mut o, &unit, &report)?;
+    }
+    drop(o);
+    if args.check && !report.all_ok() {
+        let failing: Vec<String> =
+            report.checks.iter().filter(|c| !c.ok).map(|c| format!("{} ({})", c.check, c.side)).collect();
+        return Err(super::Fails(format!("FAILS: {}", failing.join(", "))).into());
     }
     Ok(())
 }

@@ -60,3 +60,32 @@ pub fn inputs_of(path: Option<&Path>, scenario: &Scenario) -> Vec<std::path::Pat
 pub fn load_scenario(path: Option<&Path>, overrides: &[String]) -> Result<(Scenario, String, String)> {
     lashsim_bus::node::load_scenario(path, overrides)
 }
+
+/// The error a command returns under `--check` when its verdict fails: `main` makes it exit
+/// status 1, where every other error under `--check` is 2 (bad input, a run not made).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Fails(pub String);
+
+/// Under `--check`, a failing verdict is the error [`Fails`].
+pub fn check_verdict(check: bool, verdict: &lashsim::verdict::Verdict) -> anyhow::Result<()> {
+    if check && !verdict.holds { Err(Fails(verdict.line.clone()).into()) } else { Ok(()) }
+}
+
+/// The prescriptive verdict for the scenario's trailer (the Code's advanced method), or why
+/// there is none.
+pub fn write_prescriptive_for(
+    o: &mut impl std::io::Write,
+    scenario: &lashsim_scenario::Scenario,
+    file: &str,
+) -> std::io::Result<()> {
+    let method = lashsim_csm::Method::Advanced;
+    match scenario
+        .cargo_unit(file, None, method)
+        .map_err(|e| e.to_string())
+        .and_then(|u| lashsim_csm::check(&u, method).map_err(|e| e.to_string()))
+    {
+        Ok(report) => lashsim::verdict::write_prescriptive(o, &report),
+        Err(e) => writeln!(o, "prescriptive check: not made: {e}"),
+    }
+}

@@ -30,6 +30,11 @@ pub struct Args {
     /// version make the same file byte for byte (the sample recording is made so).
     #[arg(long)]
     pub reproducible: bool,
+    /// Make the verdict the exit status: 0 when the lashings hold and the cargo stays, 1 when
+    /// something fails, 2 for bad input or a run that could not be made. Without it the exit
+    /// status is 0 for any run that completes.
+    #[arg(long)]
+    pub check: bool,
 }
 
 /// Run and print the summary.
@@ -96,15 +101,15 @@ pub fn run(args: Args) -> Result<()> {
         }
         return Err(e);
     }
-    let completed = matches!(result, Ok((_, k)) if k == built.steps);
+    let completed = matches!(&result, Ok(f) if f.completed(built.steps));
     if let (Some(rec), Some(path)) = (recorder.take(), &args.out) {
         rec.finish(completed).with_context(|| format!("{}: finishing the recording", path.display()))?;
     }
-    result.with_context(|| format!("{file}: the simulation stopped"))?;
+    let finished = result.with_context(|| format!("{file}: the simulation stopped"))?;
     if !completed {
         anyhow::bail!("interrupted: the recording holds the run up to the interruption");
     }
-    let summary = stats.finish(&scenario.name, &built);
+    let summary = stats.finish(&scenario.name, &built, &finished.outcome);
 
     let mut o = std::io::stdout().lock();
     writeln!(o, "scenario  {} ({file})", scenario.name)?;
@@ -161,6 +166,16 @@ pub fn run(args: Args) -> Result<()> {
             s.name, s.reaction_kn.peak, s.reaction_kn.mean, s.reaction_kn.last, s.run_max_kn
         )?;
     }
+    writeln!(o)?;
+    if let Some(e) = finished.outcome.lost {
+        writeln!(
+            o,
+            "stopped   the cargo was lost at {:.3} s: the run stops there, since the model no longer holds",
+            e.t
+        )?;
+    }
+    summary.verdict.write(&mut o)?;
+    super::write_prescriptive_for(&mut o, &scenario, &file)?;
     if let Some(path) = &args.out {
         writeln!(o, "\nrecording written to {}", path.display())?;
     }
@@ -169,5 +184,6 @@ pub fn run(args: Args) -> Result<()> {
         lashsim_recording::output::write_atomic(path, (json + "\n").as_bytes(), &inputs)?;
         writeln!(o, "\nsummary written to {}", path.display())?;
     }
-    Ok(())
+    drop(o);
+    super::check_verdict(args.check, &summary.verdict)
 }

@@ -32,6 +32,8 @@ impl TrailerModel {
                 body: Vector3::new(0.0, l.side.sign() * l.spar_half_width, -(zg + l.spar_below_spine)),
                 deck: Vector3::from(l.deck_point),
                 element: l.law.clone(), // set up once the trailer has settled
+                breaking_load: l.breaking_load,
+                parted: false,
             })
             .collect();
         let mut contacts = Vec::new();

@@ -21,6 +21,7 @@ mod model;
 mod outputs;
 pub mod params;
 pub mod validate;
+mod watch;
 
 pub use equilibrium::{Linearised, RK4_IMAGINARY_LIMIT, Stability};
 pub use error::{DynamicsError, ModelError};
@@ -28,3 +29,4 @@ pub use integrate::Simulator;
 pub use model::{CHASSIS_DOF_NAMES, FrameLoad, SECTION_DOF, SECTION_DOF_NAMES, State, TrailerModel, Workspace, modes};
 pub use outputs::{ContactOutput, LashingOutput, Outputs, Wrench};
 pub use params::{Chassis, Lashing, Placement, Section, Side, Spine, Support, SupportKind, TrailerParams};
+pub use watch::{Event, EventKind, Limits, Outcome, Watch};

@@ -13,7 +13,7 @@ pub const SECTION_DOF: usize = 5;
 pub const SECTION_DOF_NAMES: [&str; 5] = ["x", "y", "z", "roll", "pitch"];
 /// Stride of the internal per-section arrays: the five coordinates and the section's yaw,
 /// which is not a coordinate of its own but follows from the spine (see `yaw_map`).
-const SEC: usize = 6;
+pub(crate) const SEC: usize = 6;
 /// Names of the rigid chassis' own coordinates (followed by one roll per section).
 pub const CHASSIS_DOF_NAMES: [&str; 5] = ["x", "y", "z", "pitch", "yaw"];
 
@@ -60,6 +60,10 @@ pub(crate) struct LashGeom {
     pub(crate) deck: Vector3<f64>,
     /// Its law, energy and set-up.
     pub(crate) element: crate::elements::LashingElement,
+    /// Tension at which it parts, N.
+    pub(crate) breaking_load: f64,
+    /// Whether it has parted: from then on it carries nothing.
+    pub(crate) parted: bool,
 }
 
 /// One side of a support with its geometry resolved.
@@ -114,6 +118,9 @@ pub struct Workspace {
     pub(crate) sec_f: Vec<f64>,
     pub(crate) red: Vec<f64>,
     kin: Vec<SectionKin>,
+    /// The largest tension over breaking load any intact lashing has had in an evaluation
+    /// since the integrator last reset it: a cheap sign that one may part in this step.
+    pub(crate) break_ratio: f64,
 }
 
 /// A section's orientation, angular velocity, and centre of mass position and velocity.
@@ -195,6 +202,35 @@ impl TrailerModel {
             sec_f: vec![0.0; n],
             red: vec![0.0; self.ndof],
             kin: vec![still; self.n_sec],
+            break_ratio: 0.0,
+        }
+    }
+
+    /// Whether lashing `i` has parted.
+    pub fn is_parted(&self, i: usize) -> bool {
+        self.lashings[i].parted
+    }
+
+    /// Part lashing `i`: from now on it carries nothing. The integrator calls this at the
+    /// instant its tension reaches its breaking load; a caller may too, to study a lashing
+    /// lost by other means.
+    pub fn part(&mut self, i: usize) {
+        self.lashings[i].parted = true;
+    }
+
+    /// Each intact lashing's tension over its breaking load at `state`, with the ship still
+    /// (a lashing's tension depends on the state alone), into `ratios`; 0 for a parted one.
+    pub(crate) fn break_ratios(&self, state: &State, ws: &mut Workspace, ratios: &mut [f64]) {
+        self.expand(&state.q, &mut ws.sec_q);
+        self.expand(&state.v, &mut ws.sec_v);
+        for (r, l) in ratios.iter_mut().zip(&self.lashings) {
+            *r = if l.parted {
+                0.0
+            } else {
+                let (p, p_vel) = self.point_motion(ws, l.section, &l.body);
+                let (_, length, length_rate) = eq12_lashing_length(&l.deck, &p, &p_vel);
+                l.element.tension(length, length_rate) / l.breaking_load
+            };
         }
     }
 
@@ -348,7 +384,7 @@ impl TrailerModel {
         ws: &mut Workspace,
         mut out: Option<&mut Outputs>,
     ) {
-        let Workspace { sec_q, sec_v, sec_f, red, kin } = ws;
+        let Workspace { sec_q, sec_v, sec_f, red, kin, break_ratio } = ws;
         self.expand(q, sec_q);
         self.expand(v, sec_v);
         sec_f.fill(0.0);
@@ -404,6 +440,12 @@ impl TrailerModel {
 
         // Lashings, eqs (11)–(24).
         for (i, l) in self.lashings.iter().enumerate() {
+            if l.parted {
+                if let Some(o) = out.as_deref_mut() {
+                    o.set_parted(i);
+                }
+                continue;
+            }
             if !only.lashing(i) {
                 continue;
             }
@@ -412,7 +454,11 @@ impl TrailerModel {
             let (p, p_vel) = eq13_15_point(&cg, &cg_vel, &omega, &r);
             let (span, length, length_rate) = eq12_lashing_length(&l.deck, &p, &p_vel);
             let tension = match law {
-                LashingLaw::Spring => l.element.tension(length, length_rate),
+                LashingLaw::Spring => {
+                    let t = l.element.tension(length, length_rate);
+                    *break_ratio = break_ratio.max(t / l.breaking_load);
+                    t
+                }
                 LashingLaw::Pretension => self.params.lashings[i].pretension,
                 LashingLaw::Bilateral => l.element.bilateral_tension(length, length_rate),
             };
@@ -510,7 +556,7 @@ impl TrailerModel {
             let (p, _) = self.point_motion(&ws, j, &Vector3::zeros());
             e -= m[0] * load.c.dot(&p);
         }
-        for l in &self.lashings {
+        for l in self.lashings.iter().filter(|l| !l.parted) {
             let (p, _) = self.point_motion(&ws, l.section, &l.body);
             e += l.element.potential_energy((l.deck - p).norm());
         }
@@ -606,6 +652,20 @@ impl TrailerModel {
     /// Number of support contacts (two per support).
     pub fn n_contacts(&self) -> usize {
         self.contacts.len()
+    }
+
+    /// Where each support contact (the trailer's footprint on the deck) is at `state`, x and y
+    /// in the trailer frame, m, into `xy`; and each section's roll, rad, into `roll`.
+    pub fn footprint(&self, state: &State, ws: &mut Workspace, xy: &mut [[f64; 2]], roll: &mut [f64]) {
+        self.expand(&state.q, &mut ws.sec_q);
+        ws.sec_v.fill(0.0);
+        for (c, p) in self.contacts.iter().zip(xy.iter_mut()) {
+            let (at, _) = self.point_motion(ws, c.section, &c.body);
+            *p = [at.x, at.y];
+        }
+        for (j, r) in roll.iter_mut().enumerate() {
+            *r = ws.sec_q[SEC * j + 3];
+        }
     }
 }
 

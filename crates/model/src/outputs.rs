@@ -18,6 +18,8 @@ pub struct LashingOutput {
     pub elongation: f64,
     /// Whether the lashing is slack (carries no load).
     pub slack: bool,
+    /// Whether it has parted (it is then slack too, for the rest of the run).
+    pub parted: bool,
     /// Tension divided by the maximum securing load.
     pub utilisation: f64,
 }
@@ -111,10 +113,16 @@ impl Outputs {
             length,
             elongation,
             slack: tension == 0.0,
+            parted: false,
             utilisation: tension / self.msl[i],
         };
         self.lashing_wrenches[i] = Wrench::default();
         self.lashing_wrenches[i].add(f, m);
+    }
+
+    pub(crate) fn set_parted(&mut self, i: usize) {
+        self.lashings[i] = LashingOutput { slack: true, parted: true, ..LashingOutput::default() };
+        self.lashing_wrenches[i] = Wrench::default();
     }
 
     pub(crate) fn set_contact(&mut self, i: usize, force: Vector3<f64>, r: Vector3<f64>, cg: Vector3<f64>) {

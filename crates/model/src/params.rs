@@ -118,6 +118,9 @@ pub struct Lashing {
     pub law: crate::elements::LashingElement,
     /// Maximum securing load, N.
     pub msl: f64,
+    /// Breaking load, N: at this tension the lashing parts, and carries nothing for the rest
+    /// of the run. `f64::INFINITY` for a lashing that never parts.
+    pub breaking_load: f64,
     /// Tension set after the trailer has settled, N.
     pub pretension: f64,
 }

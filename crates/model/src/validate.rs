@@ -82,6 +82,18 @@ pub fn pretension_stretch(stretch: f64, length: f64) -> Result<(), String> {
     if stretch <= 0.5 * length { Ok(()) } else { Err("would stretch the lashing by more than half its length".into()) }
 }
 
+/// A lashing's breaking load lies above its MSL (the Code's MSL is a fraction of the breaking
+/// load, CSS Code Annex 13 Table 1) and above its pretension; infinite for one that never parts.
+pub fn breaking_load(breaking_load: f64, msl: f64, pretension: f64) -> Result<(), String> {
+    if breaking_load.is_nan() || breaking_load < msl {
+        Err(format!("must be at least the MSL of {} kN, got {} kN", msl / 1e3, breaking_load / 1e3))
+    } else if breaking_load <= pretension {
+        Err(format!("must be above the pretension of {} kN", pretension / 1e3))
+    } else {
+        Ok(())
+    }
+}
+
 pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
     section_count(p.sections.len()).map_err(|r| invalid("sections", r))?;
     positive("gravity".into(), p.gravity)?;
@@ -127,6 +139,7 @@ pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
         }
         l.law.check().map_err(|(what, reason)| invalid(w(what), reason))?;
         positive(w("MSL"), l.msl)?;
+        breaking_load(l.breaking_load, l.msl, l.pretension).map_err(|r| invalid(w("breaking load"), r))?;
         non_negative(w("pretension"), l.pretension)?;
         if !(l.spar_half_width.is_finite()
             && l.spar_below_spine.is_finite()

@@ -31,6 +31,10 @@ pub struct Built {
     pub stability: model::Stability,
     /// The part of the run that peaks, means and utilisation are taken over.
     pub statistics: StatisticsWindow,
+    /// What a lashing's peak is judged against.
+    pub criterion: Criterion,
+    /// When the cargo counts as lost.
+    pub limits: model::Limits,
 }
 
 /// The part of a run that statistics are taken over: from `from_s` to the end.
@@ -144,6 +148,7 @@ impl Scenario {
                     deck_point: l.deck_point_m,
                     law: l.element(),
                     msl: l.msl_kn * KN,
+                    breaking_load: l.breaking_load_kn() * KN,
                     pretension: l.pretension_kn * KN,
                 })
                 .collect(),
@@ -403,6 +408,11 @@ impl Scenario {
             steps: self.steps(),
             stability,
             statistics,
+            criterion: self.verdict.criterion,
+            limits: model::Limits {
+                displacement: self.verdict.max_displacement_m,
+                tilt: self.verdict.max_tilt_deg.to_radians(),
+            },
         })
     }
 }

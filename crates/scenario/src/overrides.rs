@@ -35,6 +35,13 @@ pub(crate) fn apply(root: &mut Table, assignment: &str) -> Result<String, String
                 table.insert(key.to_string(), value);
                 return Ok(path.to_string());
             }
+            if index.is_none() {
+                // An optional table the file leaves out (`[verdict]`): a new one, which
+                // deserialisation refuses if the schema has no such table.
+                table.insert(key.to_string(), Value::Table(Table::new()));
+                table = table.get_mut(key).and_then(Value::as_table_mut).expect("just inserted");
+                continue;
+            }
             return Err(format!("`{}` has no field `{key}`", if here.is_empty() { "the scenario" } else { &here }));
         }
         let slot = table.get_mut(key).expect("checked");

@@ -32,9 +32,84 @@ pub struct Scenario {
     pub output: Output,
     /// What the prescriptive check needs beyond the dynamic model.
     pub csm: Option<Csm>,
+    /// How a run's verdict is reached: the criterion for the lashings, and when the cargo is lost.
+    #[serde(default, skip_serializing_if = "Verdict::is_default")]
+    pub verdict: Verdict,
     /// Directory of the scenario file, against which file paths in it are resolved.
     #[serde(skip)]
     pub base_dir: Option<std::path::PathBuf>,
+}
+
+/// `[verdict]`: how a run's verdict is reached (`docs/verdict.md`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Verdict {
+    /// What a lashing's peak tension is judged against. Default `msl`: the Code defines the MSL
+    /// as the allowable load of a securing device (CSS Code Annex 13 §2.1), and a dynamic
+    /// simulation of the design sea state computes the loads that the Code's CS = MSL/1.5
+    /// keeps its margin for; `cs` applies that margin too, `breaking-load` only asks that
+    /// nothing parts.
+    #[serde(default)]
+    pub criterion: Criterion,
+    /// The trailer counts as lost when any section moves this far over the deck from where it
+    /// settled, m. Default 0.2 m: a Ro/Ro lane is about 2.9–3.0 m wide for a unit of at most
+    /// 2.55 m (the EU's width limit, Directive 96/53/EC), so 0.2 m sideways reaches the next
+    /// lane's unit.
+    #[serde(default = "default_max_displacement")]
+    pub max_displacement_m: f64,
+    /// The trailer counts as lost when any section rolls this far relative to the deck from
+    /// where it settled, degrees. Default 5°: a lashed trailer rolls on its suspension by well
+    /// under 1° in the paper's case; at 5° the upper side of a 1.8 m track is 0.16 m up, past
+    /// the travel of its springs, and it is tipping, not rolling.
+    #[serde(default = "default_max_tilt")]
+    pub max_tilt_deg: f64,
+}
+
+fn default_max_displacement() -> f64 {
+    0.2
+}
+fn default_max_tilt() -> f64 {
+    5.0
+}
+
+impl Default for Verdict {
+    fn default() -> Self {
+        Self {
+            criterion: Criterion::default(),
+            max_displacement_m: default_max_displacement(),
+            max_tilt_deg: default_max_tilt(),
+        }
+    }
+}
+
+impl Verdict {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// What a lashing's peak tension is judged against.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Criterion {
+    /// The maximum securing load.
+    #[default]
+    Msl,
+    /// The Code's calculated strength, CS = MSL/1.5 (CSS Code Annex 13 §5.2).
+    Cs,
+    /// The breaking load: only a parted lashing fails.
+    BreakingLoad,
+}
+
+impl Criterion {
+    /// Its name, as written in a scenario.
+    pub fn name(self) -> &'static str {
+        match self {
+            Criterion::Msl => "msl",
+            Criterion::Cs => "cs",
+            Criterion::BreakingLoad => "breaking-load",
+        }
+    }
 }
 
 /// `[csm]`: inputs of the prescriptive Cargo Securing Manual check that the dynamic model
@@ -282,9 +357,63 @@ pub struct Lashing {
     pub damping_kn_s_per_m: f64,
     /// Maximum securing load, kN.
     pub msl_kn: f64,
+    /// What it is made of: sets its breaking load from its MSL when `breaking_load_kn` is not
+    /// given (CSS Code Annex 13 Table 1). Default `chain`, the paper's lashings.
+    #[serde(default)]
+    pub material: Material,
+    /// Breaking load, kN: at this tension the lashing parts. Unset, MSL over the material's
+    /// MSL fraction (a chain's MSL is 50 % of its breaking load, so 2 × MSL).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub breaking_load_kn: Option<f64>,
     /// Tension set after the trailer has settled, kN.
     #[serde(default)]
     pub pretension_kn: f64,
+}
+
+/// What a lashing is made of, for its breaking load: the CSS Code, Annex 13, Table 1
+/// ("Determination of MSL from breaking strength") gives each material's MSL as a fraction of
+/// its breaking strength.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Material {
+    /// Chain: MSL 50 % of the breaking strength.
+    #[default]
+    Chain,
+    /// Shackles, rings, deck eyes and turnbuckles of mild steel: 50 %.
+    MildSteelFitting,
+    /// Fibre rope: 33 %.
+    FibreRope,
+    /// Web lashing, single use: 75 %.
+    WebLashingSingleUse,
+    /// Web lashing, reusable: 50 %.
+    WebLashingReusable,
+    /// Wire rope, single use: 80 %.
+    WireRopeSingleUse,
+    /// Wire rope, reusable: 30 %.
+    WireRopeReusable,
+    /// Steel band, single use: 70 %.
+    SteelBand,
+}
+
+impl Material {
+    /// MSL as a fraction of the breaking strength, CSS Code Annex 13 Table 1.
+    pub fn msl_fraction(self) -> f64 {
+        match self {
+            Material::Chain | Material::MildSteelFitting | Material::WebLashingReusable => 0.5,
+            Material::FibreRope => 0.33,
+            Material::WebLashingSingleUse => 0.75,
+            Material::WireRopeSingleUse => 0.8,
+            Material::WireRopeReusable => 0.3,
+            Material::SteelBand => 0.7,
+        }
+    }
+}
+
+impl Lashing {
+    /// Its breaking load, kN: as given, or its MSL over its material's MSL fraction.
+    pub fn breaking_load_kn(&self) -> f64 {
+        self.breaking_load_kn.unwrap_or(self.msl_kn / self.material.msl_fraction())
+    }
 }
 
 /// A load–elongation curve, `[lashings.load_elongation]`: the force at each elongation, in

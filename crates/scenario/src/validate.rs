@@ -251,6 +251,13 @@ pub(crate) fn check(s: &Scenario) -> Check {
         within(&f("damping_kn_s_per_m"), l.damping_kn_s_per_m, 0.0, 1e4, "kN·s/m")?;
         within(&f("msl_kn"), l.msl_kn, 0.1, 1e4, "kN")?;
         non_negative(&f("pretension_kn"), l.pretension_kn)?;
+        if let Some(b) = l.breaking_load_kn {
+            within(&f("breaking_load_kn"), b, 0.1, 1e5, "kN")?;
+        }
+        rule(
+            &f("breaking_load_kn"),
+            rules::breaking_load(l.breaking_load_kn() * 1e3, l.msl_kn * 1e3, l.pretension_kn * 1e3),
+        )?;
         // Geometry: the spar end must be above the deck and clear of the deck point.
         let sec = t.sections.iter().find(|x| x.name == l.section).expect("checked above");
         let spar = [sec.station_m, l.side.sign() * l.spar_half_width_m, t.spine_height_m - l.spar_below_spine_m];
@@ -272,6 +279,10 @@ pub(crate) fn check(s: &Scenario) -> Check {
             return fail(f("pretension_kn"), format!("exceeds the lashing's MSL of {} kN", l.msl_kn));
         }
     }
+
+    // The runaway limit stops a run as an error; the cargo limits must come first.
+    within("verdict.max_displacement_m", s.verdict.max_displacement_m, 1e-3, s.solver.runaway_limit.min(10.0), "m")?;
+    within("verdict.max_tilt_deg", s.verdict.max_tilt_deg, 0.01, 45.0, "°")?;
 
     match &s.motion {
         Motion::Still => {}
