@@ -1,4 +1,4 @@
-# lashsim/msg/RunDescription v1: What a run is: its id and scenario, and the names of its lashings, supports and
+# lashsim/msg/RunDescription v2: What a run is: its id and scenario, and the names of its lashings, supports and
 # coordinates in the order the other messages carry them. Published once, latched, on
 # `lashsim/<run>/run/description` (a late subscriber gets it), so that any monitor can
 # name a lashing `L1` without the scenario file.
@@ -13,9 +13,10 @@ lashsim/DofInfo[] dofs          # The coordinates, in the order of `TrailerState
 ================================================================================
 MSG: lashsim/LashingInfo
 # One lashing of a run, as the scenario names it.
-string id    # Its id (`L1`): the name every command, file and monitor gives it.
-uint8 side   # 0 on the trailer's port side, 1 on its starboard side.
-float64 msl  # Maximum securing load. [N]
+string id              # Its id (`L1`): the name every command, file and monitor gives it.
+uint8 side             # 0 on the trailer's port side, 1 on its starboard side.
+float64 msl            # Maximum securing load. [N]
+float64 breaking_load  # Breaking load: at this tension it parts (infinite for one that never does). [N]
 ================================================================================
 MSG: lashsim/SupportInfo
 # One support of a run.

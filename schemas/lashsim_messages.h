@@ -6,7 +6,8 @@
  *   lashsim/<run>/trailer/state        lashsim_TrailerState     "lashsim::TrailerState::v2"
  *   lashsim/<run>/trailer/lashings     lashsim_Lashings         "lashsim::Lashings::v2"
  *   lashsim/<run>/trailer/supports     lashsim_Supports         "lashsim::Supports::v1"
- *   lashsim/<run>/run/description      lashsim_RunDescription   "lashsim::RunDescription::v1"
+ *   lashsim/<run>/run/description      lashsim_RunDescription   "lashsim::RunDescription::v2"
+ *   lashsim/<run>/trailer/events       lashsim_TrailerEvent     "lashsim::TrailerEvent::v1"
  *
  * and their lossy live copies under lashsim/<run>/live/..., which is where a monitor should
  * subscribe (it can then neither slow the run nor take samples from the recorder). The
@@ -35,8 +36,10 @@
 #define LASHSIM_LASHINGS_TOPIC "trailer/lashings"
 #define LASHSIM_SUPPORTS_TYPE_NAME "lashsim::Supports::v1"
 #define LASHSIM_SUPPORTS_TOPIC "trailer/supports"
-#define LASHSIM_RUN_DESCRIPTION_TYPE_NAME "lashsim::RunDescription::v1"
+#define LASHSIM_RUN_DESCRIPTION_TYPE_NAME "lashsim::RunDescription::v2"
 #define LASHSIM_RUN_DESCRIPTION_TOPIC "run/description"
+#define LASHSIM_TRAILER_EVENT_TYPE_NAME "lashsim::TrailerEvent::v1"
+#define LASHSIM_TRAILER_EVENT_TOPIC "trailer/events"
 
 #ifdef __cplusplus
 #define LASHSIM_TYPE_NAME(name) static constexpr const char* IOX2_TYPE_NAME = name;
@@ -130,12 +133,13 @@ typedef struct lashsim_Supports {
 } lashsim_Supports;
 
 /* One lashing of a run, as the scenario names it.
- * 48 bytes, aligned to 8. */
+ * 56 bytes, aligned to 8. */
 typedef struct lashsim_LashingInfo {
     char id[32]; /* Its id (`L1`): the name every command, file and monitor gives it. (UTF-8, NUL-padded; a string on the wire.) */
     uint8_t side; /* 0 on the trailer's port side, 1 on its starboard side. */
     uint8_t reserved[7]; /* Padding, zero. (Not on the wire.) */
     double msl; /* Maximum securing load. [N] */
+    double breaking_load; /* Breaking load: at this tension it parts (infinite for one that never does). [N] */
 } lashsim_LashingInfo;
 
 /* One support of a run.
@@ -156,7 +160,7 @@ typedef struct lashsim_DofInfo {
  * coordinates in the order the other messages carry them. Published once, latched, on
  * `lashsim/<run>/run/description` (a late subscriber gets it), so that any monitor can
  * name a lashing `L1` without the scenario file.
- * 7424 bytes, aligned to 8. */
+ * 7680 bytes, aligned to 8. */
 typedef struct lashsim_RunDescription {
     LASHSIM_TYPE_NAME(LASHSIM_RUN_DESCRIPTION_TYPE_NAME)
     char run_id[72]; /* Run id. (UTF-8, NUL-padded; a string on the wire.) */
@@ -171,5 +175,19 @@ typedef struct lashsim_RunDescription {
     lashsim_SupportInfo supports[LASHSIM_MAX_SUPPORTS]; /* The supports, in message order. The first `n_supports` are used. */
     lashsim_DofInfo dofs[LASHSIM_MAX_DOF]; /* The coordinates, in the order of `TrailerState.q`. The first `n_dof` are used. */
 } lashsim_RunDescription;
+
+/* One event of a run, published when it happens on the reliable `trailer/events`: a
+ * lashing parted, a support side lifted off or landed, a support started or stopped
+ * sliding, the cargo was lost (`docs/verdict.md`).
+ * 80 bytes, aligned to 8. */
+typedef struct lashsim_TrailerEvent {
+    LASHSIM_TYPE_NAME(LASHSIM_TRAILER_EVENT_TYPE_NAME)
+    uint64_t step; /* Exchange step in which it was seen. */
+    double t; /* When it happened (a parting is located within its step). [s] */
+    uint32_t kind; /* What: 0 lashing-parted, 1 lifted-off, 2 landed, 3 sliding-started, 4 sliding-stopped, 5 cargo-lost. */
+    uint32_t index; /* Of which lashing, support side (support i: 2i port, 2i + 1 starboard) or support; for cargo-lost, 0 by displacement and 1 by tilt. */
+    double value; /* The figure with it: a tension (N), a reaction (N), a slide (m), a displacement (m) or a tilt (rad). [N, m or rad] */
+    char subject[48]; /* Its subject by name: a lashing id, a support side (`trestle port`), a support, or `displacement` / `tilt`. (UTF-8, NUL-padded; a string on the wire.) */
+} lashsim_TrailerEvent;
 
 #endif /* LASHSIM_MESSAGES_H */

@@ -239,11 +239,26 @@ pub fn run(
     steps: u64,
     mut on_step: impl FnMut(u64, &ShipMotion, &Simulator, &Outputs),
 ) -> Result<Simulator, RunError> {
-    run_until(built, steps, |k, m, s, o| {
-        on_step(k, m, s, o);
+    run_until(built, steps, |s| {
+        on_step(s.k, s.ship, s.sim, s.out);
         ControlFlow::Continue(())
     })
     .map(|f| f.sim)
+}
+
+/// One step of an in-process run, as [`run_until`] hands it over.
+#[derive(Debug)]
+pub struct Step<'a> {
+    /// Its index (0 is the settled start).
+    pub k: u64,
+    /// The ship's motion at its end.
+    pub ship: &'a ShipMotion,
+    /// The simulator at its end.
+    pub sim: &'a Simulator,
+    /// Its outputs.
+    pub out: &'a Outputs,
+    /// The events seen in it, in order.
+    pub events: &'a [lashsim_model::Event],
 }
 
 /// As [`run`], but `on_step` may stop the run early, and the run stops by itself where its
@@ -251,7 +266,7 @@ pub fn run(
 pub fn run_until(
     built: &Built,
     steps: u64,
-    mut on_step: impl FnMut(u64, &ShipMotion, &Simulator, &Outputs) -> ControlFlow<()>,
+    mut on_step: impl FnMut(&Step) -> ControlFlow<()>,
 ) -> Result<Finished, RunError> {
     let mut motion = built.motion.generator(built.step)?;
     let mut sim = Simulator::new(built.model.clone());
@@ -260,15 +275,18 @@ pub fn run_until(
     let mut prev = motion.sample(0)?;
     sim.outputs(&prev, &mut out);
     let _ = watch.observe(&sim, &out);
-    if on_step(0, &prev, &sim, &out).is_break() {
+    let events = &watch.outcome().events[..];
+    if on_step(&Step { k: 0, ship: &prev, sim: &sim, out: &out, events }).is_break() {
         return Ok(Finished { sim, last: 0, outcome: watch.outcome().clone() });
     }
     for k in 1..=steps {
         let next = motion.sample(k)?;
         sim.advance(&prev, &next, built.substeps)?;
         sim.outputs(&next, &mut out);
+        let seen = watch.outcome().events.len();
         let lost = watch.observe(&sim, &out).is_break();
-        if on_step(k, &next, &sim, &out).is_break() || lost {
+        let events = &watch.outcome().events[seen..];
+        if on_step(&Step { k, ship: &next, sim: &sim, out: &out, events }).is_break() || lost {
             return Ok(Finished { sim, last: k, outcome: watch.outcome().clone() });
         }
         prev = next;

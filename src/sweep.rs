@@ -503,7 +503,8 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     };
     let mut failed = None;
     let mut maxima = vec![0.0f64; p.lashings.len()];
-    let result = crate::run::run_until(&built, built.steps, |k, ship, sim, out| {
+    let result = crate::run::run_until(&built, built.steps, |step| {
+        let (k, ship, sim, out) = (step.k, step.ship, step.sim, step.out);
         let inside = built.statistics.holds(out.t);
         for ((s, m), l) in series.iter_mut().zip(&mut maxima).zip(&out.lashings) {
             *m = m.max(l.tension);

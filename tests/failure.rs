@@ -24,7 +24,8 @@ fn scenario(overrides: &[&str], edit: impl FnOnce(&mut Scenario)) -> Built {
 /// Every step's lashing tensions and the run's end.
 fn tensions(built: &Built) -> (Vec<f64>, Vec<Vec<f64>>, Finished) {
     let (mut t, mut v) = (Vec::new(), Vec::new());
-    let f = run_until(built, built.steps, |_, _, _, out| {
+    let f = run_until(built, built.steps, |s| {
+        let out = s.out;
         t.push(out.t);
         v.push(out.lashings.iter().map(|l| l.tension).collect());
         ControlFlow::Continue(())
@@ -154,7 +155,8 @@ fn heeled(
     let mut normals = Vec::new();
     let mut sideways = Vec::new();
     let y0 = built.model.initial_state().q[1];
-    let f = run_until(&built, built.steps, |_, ship, sim, out| {
+    let f = run_until(&built, built.steps, |s| {
+        let (ship, sim, out) = (s.ship, s.sim, s.out);
         heel.push(ship.disp[3].abs().to_degrees());
         // The rigid chassis's sideways displacement over the deck.
         sideways.push((sim.state().q[1] - y0).abs());
@@ -250,7 +252,7 @@ fn failure_progresses_and_check_makes_the_verdict_the_exit_status() {
         format!("lashings[1].breaking_load_kn={}", 1.3 * max[1] / 1e3),
     ];
     let refs: Vec<&str> = sets.iter().map(String::as_str).collect();
-    let f = run_until(&paper(&refs), 14_000, |_, _, _, _| ControlFlow::Continue(())).unwrap();
+    let f = run_until(&paper(&refs), 14_000, |_| ControlFlow::Continue(())).unwrap();
     let parted: Vec<(usize, f64)> =
         f.outcome.events.iter().filter(|e| e.kind == EventKind::LashingParted).map(|e| (e.index, e.t)).collect();
     eprintln!("parted (lashing, s): {parted:?}");
@@ -293,4 +295,45 @@ fn failure_progresses_and_check_makes_the_verdict_the_exit_status() {
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stdout));
     assert!(String::from_utf8_lossy(&out.stderr).contains("FAILS"));
     assert_eq!(common::lashsim().arg("csm").arg(&weak).output().unwrap().status.code(), Some(0), "without --check");
+}
+
+/// Acceptance 7: a recording holds the events on `lashsim/<run>/trailer/events`, one message
+/// per event, and the third-party Python readers (`mcap`, `mcap-ros2-support`) decode them from
+/// the recorded `ros2msg` schema alone, with the values the run reported. `info` lists them.
+#[test]
+fn events_are_recorded_and_third_party_readers_decode_them() {
+    let base = ["solver.duration_s=60", "lashings[2].msl_kn=10"];
+    let max = run_maxima(&base);
+    let sets = [
+        "solver.duration_s=60".to_string(),
+        "lashings[2].msl_kn=10".into(),
+        format!("lashings[2].breaking_load_kn={}", 0.97 * max[2] / 1e3),
+    ];
+    let refs: Vec<&str> = sets.iter().map(String::as_str).collect();
+    let f = run_until(&paper(&refs), 6000, |_| ControlFlow::Continue(())).unwrap();
+    assert!(!f.outcome.events.is_empty());
+    let path = common::tmp_in("failure", "events.mcap");
+    let mut cmd = common::lashsim();
+    cmd.args(["simulate", "--run", "ev", "--overwrite", "--out"]).arg(&path);
+    for s in &sets {
+        cmd.arg("--set").arg(s);
+    }
+    let out = cmd.output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let d = common::decode_with_python(&path);
+    let events = d["messages"]["lashsim/ev/trailer/events"].as_array().expect("the events channel").clone();
+    assert_eq!(events.len(), f.outcome.events.len(), "{events:?}");
+    let kinds: Vec<&str> = lashsim_model::EventKind::ALL.iter().map(|k| k.name()).collect();
+    for (got, want) in events.iter().zip(&f.outcome.events) {
+        assert_eq!(got["t"].as_f64().unwrap(), want.t, "bit for bit");
+        assert_eq!(got["value"].as_f64().unwrap(), want.value);
+        assert_eq!(kinds[got["kind"].as_u64().unwrap() as usize], want.kind.name());
+        assert_eq!(got["index"].as_u64().unwrap() as usize, want.index);
+    }
+    let parted = events.iter().find(|e| e["kind"] == 0).expect("the parting");
+    assert_eq!(parted["subject"], "L3");
+    assert!(d["schemas"]["lashsim/ev/trailer/events"][2].as_str().unwrap().contains("float64 value"));
+    let info = common::lashsim().arg("info").arg(&path).output().unwrap();
+    let text = String::from_utf8_lossy(&info.stdout);
+    assert!(text.contains("lashing-parted   L3"), "{text}");
 }

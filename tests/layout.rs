@@ -128,6 +128,7 @@ fn memory_order_is_wire_order() {
         ("Lashings.msg", "lashsim_Lashings"),
         ("Supports.msg", "lashsim_Supports"),
         ("RunDescription.msg", "lashsim_RunDescription"),
+        ("TrailerEvent.msg", "lashsim_TrailerEvent"),
     ] {
         let text = std::fs::read_to_string(format!("{dir}/{file}")).unwrap();
         let mut sections: Vec<(String, Vec<String>)> = vec![(top.to_string(), Vec::new())];

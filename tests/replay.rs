@@ -238,7 +238,8 @@ fn info_export_and_plot_read_whole_truncated_and_foreign_files() {
             .build("paper")
             .unwrap();
     let mut direct = Vec::new();
-    lashsim::run::run_until(&built, built.steps, |_, _, _, out| {
+    lashsim::run::run_until(&built, built.steps, |s| {
+        let out = s.out;
         direct.push(out.lashings[3].tension);
         std::ops::ControlFlow::Continue(())
     })

@@ -178,7 +178,7 @@ class Supports(ctypes.Structure):
 class LashingInfo(ctypes.Structure):
     """One lashing of a run, as the scenario names it.
 
-    48 bytes, aligned to 8.
+    56 bytes, aligned to 8.
     """
 
     _fields_ = [
@@ -186,6 +186,7 @@ class LashingInfo(ctypes.Structure):
         ("side", ctypes.c_uint8),  # 0 on the trailer's port side, 1 on its starboard side.
         ("reserved", ctypes.c_uint8 * 7),  # Padding, zero. (Not on the wire.)
         ("msl", ctypes.c_double),  # Maximum securing load. [N]
+        ("breaking_load", ctypes.c_double),  # Breaking load: at this tension it parts (infinite for one that never does). [N]
     ]
 
 
@@ -219,7 +220,7 @@ class RunDescription(ctypes.Structure):
     `lashsim/<run>/run/description` (a late subscriber gets it), so that any monitor can
     name a lashing `L1` without the scenario file.
 
-    7424 bytes, aligned to 8.
+    7680 bytes, aligned to 8.
     """
 
     _fields_ = [
@@ -240,11 +241,39 @@ class RunDescription(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        return "lashsim::RunDescription::v1"
+        return "lashsim::RunDescription::v2"
 
     @classmethod
     def service_name(cls, run: str, live: bool = True) -> str:
         return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
 
 
-CHANNELS = [ShipMotion, TrailerState, Lashings, Supports, RunDescription]
+class TrailerEvent(ctypes.Structure):
+    """One event of a run, published when it happens on the reliable `trailer/events`: a
+    lashing parted, a support side lifted off or landed, a support started or stopped
+    sliding, the cargo was lost (`docs/verdict.md`).
+
+    80 bytes, aligned to 8.
+    """
+
+    _fields_ = [
+        ("step", ctypes.c_uint64),  # Exchange step in which it was seen.
+        ("t", ctypes.c_double),  # When it happened (a parting is located within its step). [s]
+        ("kind", ctypes.c_uint32),  # What: 0 lashing-parted, 1 lifted-off, 2 landed, 3 sliding-started, 4 sliding-stopped, 5 cargo-lost.
+        ("index", ctypes.c_uint32),  # Of which lashing, support side (support i: 2i port, 2i + 1 starboard) or support; for cargo-lost, 0 by displacement and 1 by tilt.
+        ("value", ctypes.c_double),  # The figure with it: a tension (N), a reaction (N), a slide (m), a displacement (m) or a tilt (rad). [N, m or rad]
+        ("subject", ctypes.c_char * 48),  # Its subject by name: a lashing id, a support side (`trestle port`), a support, or `displacement` / `tilt`. (UTF-8, NUL-padded; a string on the wire.)
+    ]
+
+    TOPIC = "trailer/events"
+
+    @staticmethod
+    def type_name() -> str:
+        return "lashsim::TrailerEvent::v1"
+
+    @classmethod
+    def service_name(cls, run: str, live: bool = True) -> str:
+        return f"lashsim/{run}/{'live/' if live else ''}{cls.TOPIC}"
+
+
+CHANNELS = [ShipMotion, TrailerState, Lashings, Supports, RunDescription, TrailerEvent]

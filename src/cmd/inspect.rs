@@ -197,6 +197,19 @@ pub fn info(args: InfoArgs) -> Result<()> {
             if util.is_some_and(|u| u > 1.0) { "  over MSL" } else { "" }
         )?;
     }
+    let (events, bad) = rec.events()?;
+    writeln!(o)?;
+    if events.is_empty() {
+        writeln!(o, "events    none")?;
+    } else {
+        writeln!(o, "events    {}", events.len())?;
+        for e in &events {
+            writeln!(o, "  {:>10.4} s  {:<16} {} ({})", e.t, e.kind_name(), e.subject(), e.value)?;
+        }
+    }
+    for b in bad.iter().filter(|b| b.contains("event")) {
+        writeln!(o, "warning: {b}")?;
+    }
     if !rec.warnings.is_empty() {
         writeln!(o, "\nwarning: the file is not whole; the figures above are of what could be read")?;
     }
@@ -226,7 +239,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
         let Some(decoded) = m.decode() else {
             // The run's description names the columns (its scenario does too); the rest is
             // some other program's.
-            if !lashsim_recording::read::is_description(&m.topic) {
+            if !lashsim_recording::read::is_description(&m.topic) && !lashsim_recording::read::is_events(&m.topic) {
                 *foreign.entry(m.topic.clone()).or_default() += 1;
             }
             return Ok(ControlFlow::Continue(()));

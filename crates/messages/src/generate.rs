@@ -313,6 +313,7 @@ pub fn payloads() -> Vec<(MessageDef, &'static str)> {
     }
     let mut channels = each_channel(&mut Defs);
     channels.push((crate::RunDescriptionMsg::message_def(), crate::DESCRIPTION_TOPIC));
+    channels.push((crate::TrailerEventMsg::message_def(), crate::EVENTS_TOPIC));
     channels
 }
 

@@ -282,6 +282,8 @@ message! {
         pub reserved: [u8; 7] => pad,
         /// Maximum securing load.
         pub msl: f64 => data["N"],
+        /// Breaking load: at this tension it parts (infinite for one that never does).
+        pub breaking_load: f64 => data["N"],
     }
 }
 
@@ -312,7 +314,7 @@ message! {
     /// coordinates in the order the other messages carry them. Published once, latched, on
     /// `lashsim/<run>/run/description` (a late subscriber gets it), so that any monitor can
     /// name a lashing `L1` without the scenario file.
-    #[message(name = "RunDescription", type_name = "lashsim::RunDescription::v1")]
+    #[message(name = "RunDescription", type_name = "lashsim::RunDescription::v2")]
     pub struct RunDescriptionMsg {
         /// Run id.
         pub run_id: [u8; 72] => text,
@@ -342,6 +344,69 @@ message! {
 /// The topic of the run description, under the run.
 pub const DESCRIPTION_TOPIC: &str = "run/description";
 
+/// The topic of the run's events, under the run.
+pub const EVENTS_TOPIC: &str = "trailer/events";
+
+message! {
+    /// One event of a run, published when it happens on the reliable `trailer/events`: a
+    /// lashing parted, a support side lifted off or landed, a support started or stopped
+    /// sliding, the cargo was lost (`docs/verdict.md`).
+    #[message(name = "TrailerEvent", type_name = "lashsim::TrailerEvent::v1")]
+    pub struct TrailerEventMsg {
+        /// Exchange step in which it was seen.
+        pub step: u64 => data,
+        /// When it happened (a parting is located within its step).
+        pub t: f64 => data["s", names = &["time"]],
+        /// What: 0 lashing-parted, 1 lifted-off, 2 landed, 3 sliding-started,
+        /// 4 sliding-stopped, 5 cargo-lost.
+        pub kind: u32 => data,
+        /// Of which lashing, support side (support i: 2i port, 2i + 1 starboard) or support;
+        /// for cargo-lost, 0 by displacement and 1 by tilt.
+        pub index: u32 => data,
+        /// The figure with it: a tension (N), a reaction (N), a slide (m), a displacement (m)
+        /// or a tilt (rad).
+        pub value: f64 => data["N, m or rad"],
+        /// Its subject by name: a lashing id, a support side (`trestle port`), a support, or
+        /// `displacement` / `tilt`.
+        pub subject: [u8; 48] => text,
+    }
+}
+
+impl TrailerEventMsg {
+    /// The message of `e`, seen in step `step` of a run of a trailer with `params`.
+    pub fn new(step: u64, e: &lashsim_model::Event, params: &lashsim_model::TrailerParams) -> Self {
+        use lashsim_model::EventKind;
+        let mut m = <Self as Wire>::ZERO;
+        m.step = step;
+        m.t = e.t;
+        m.kind = EventKind::ALL.iter().position(|k| *k == e.kind).unwrap_or(0) as u32;
+        m.index = e.index as u32;
+        m.value = e.value;
+        let side = |c: usize| {
+            let s = params.supports.get(c / 2).map_or("?", |s| s.name.as_str());
+            format!("{s} {}", lashsim_model::Outputs::contact_side(c).name())
+        };
+        let subject = match e.kind {
+            EventKind::LashingParted => params.lashings.get(e.index).map_or("?".into(), |l| l.id.clone()),
+            EventKind::LiftedOff | EventKind::Landed => side(e.index),
+            EventKind::SlidingStarted | EventKind::SlidingStopped => {
+                params.supports.get(e.index).map_or("?".into(), |s| s.name.clone())
+            }
+            EventKind::CargoLost => if e.index == 0 { "displacement" } else { "tilt" }.into(),
+        };
+        def::set_text(&mut m.subject, &subject);
+        m
+    }
+    /// Its kind's name (`lashing-parted`, …), or `unknown` for a code this version does not know.
+    pub fn kind_name(&self) -> &'static str {
+        lashsim_model::EventKind::ALL.get(self.kind as usize).map_or("unknown", |k| k.name())
+    }
+    /// Its subject's name.
+    pub fn subject(&self) -> &str {
+        def::text(&self.subject)
+    }
+}
+
 impl RunDescriptionMsg {
     /// The description of a run of `model`.
     pub fn new(
@@ -362,6 +427,7 @@ impl RunDescriptionMsg {
             def::set_text(&mut m.id, &l.id);
             m.side = matches!(l.side, lashsim_model::Side::Starboard) as u8;
             m.msl = l.msl;
+            m.breaking_load = l.breaking_load;
         }
         d.n_supports = p.supports.len().min(MAX_SUPPORTS) as u32;
         for (m, s) in d.supports.iter_mut().zip(&p.supports) {

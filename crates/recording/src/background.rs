@@ -85,6 +85,9 @@ struct Batch {
     bytes: Vec<u8>,
     /// Per step: its index, time, and where each channel's payload ends in `bytes`.
     steps: Vec<(u64, f64, [usize; 4])>,
+    /// Events: how many steps of `steps` come before each, its step, time and where its
+    /// payload ends in `bytes` (it starts where the step before it ends).
+    events: Vec<(usize, u64, f64, usize)>,
     /// The lashings' peaks over the batch.
     peaks: Peaks,
 }
@@ -123,17 +126,31 @@ impl BackgroundRecorder {
             };
             for mut batch in batches {
                 let mut start = 0;
-                for &(step, t, ends) in &batch.steps {
+                let mut events = batch.events.iter().peekable();
+                // Events of the last step of the batch before (queued after it was sent).
+                while let Some(&&(_, step, t, end)) = events.peek().filter(|e| e.0 == 0) {
+                    rec.event_encoded(step, t, &batch.bytes[start..end]).map_err(|e| failed(e.into(), step))?;
+                    start = end;
+                    events.next();
+                }
+                for (i, &(step, t, ends)) in batch.steps.iter().enumerate() {
                     for (channel, end) in ends.into_iter().enumerate() {
                         rec.write_encoded(channel, step, t, &batch.bytes[start..end])
                             .map_err(|e| failed(e.into(), step))?;
                         start = end;
+                    }
+                    // The step's events, after its messages.
+                    while let Some(&&(_, step, t, end)) = events.peek().filter(|e| e.0 == i + 1) {
+                        rec.event_encoded(step, t, &batch.bytes[start..end]).map_err(|e| failed(e.into(), step))?;
+                        start = end;
+                        events.next();
                     }
                     rec.end_step(step).map_err(|e| failed(e.into(), step))?;
                 }
                 rec.merge_peaks(&batch.peaks);
                 batch.bytes.clear();
                 batch.steps.clear();
+                batch.events.clear();
                 batch.peaks.clear();
                 let _ = give_back.try_send(batch);
             }
@@ -154,6 +171,15 @@ impl BackgroundRecorder {
         let r = self.push_messages(&ShipMotionMsg::new(k, ship), &m.0, &m.1, &m.2);
         self.messages = Some(m);
         r
+    }
+
+    /// Queue an event seen in the step queued last (by [`BackgroundRecorder::push`]).
+    pub fn push_event(&mut self, e: &lashsim_messages::TrailerEventMsg) {
+        self.cdr.clear();
+        lashsim_messages::Message::write_cdr(e, &mut self.cdr);
+        self.batch.bytes.extend_from_slice(self.cdr.as_bytes());
+        let b = &mut self.batch;
+        b.events.push((b.steps.len(), e.step, e.t, b.bytes.len()));
     }
 
     /// Queue one step's four messages.

@@ -30,8 +30,8 @@ use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
 use lashsim_messages::{
-    BusName, CdrWriter, Channel, DESCRIPTION_TOPIC, LashingsMsg, Message, RunDescriptionMsg, ShipMotionMsg,
-    SupportsMsg, TrailerStateMsg,
+    BusName, CdrWriter, Channel, DESCRIPTION_TOPIC, EVENTS_TOPIC, LashingsMsg, Message, RunDescriptionMsg,
+    ShipMotionMsg, SupportsMsg, TrailerEventMsg, TrailerStateMsg,
 };
 
 /// A failure to write the recording.
@@ -144,6 +144,8 @@ pub struct Recorder<W: Write + Seek> {
     lashing_ids: Vec<String>,
     last_flush_step: u64,
     cdr: CdrWriter,
+    events_channel: u16,
+    events: u64,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for Recorder<W> {
@@ -208,7 +210,15 @@ impl<W: Write + Seek> Recorder<W> {
                 mcap::records::MessageHeader { channel_id: channel, sequence: 0, log_time: 0, publish_time: 0 };
             writer.write_to_known_channel(&header, &d.to_cdr())?;
         }
+        // The run's events: always there, so that a reader finds the channel and its schema,
+        // with a message only for each event.
+        let schema =
+            writer.add_schema(TrailerEventMsg::SCHEMA_NAME, "ros2msg", TrailerEventMsg::schema().as_bytes())?;
+        let topic = BusName::reliable(&info.run_id, EVENTS_TOPIC).to_string();
+        let events_channel = writer.add_channel(schema, &topic, "cdr", &BTreeMap::new())?;
         Ok(Self {
+            events_channel,
+            events: 0,
             writer,
             channels,
             counts: [0; N],
@@ -243,6 +253,30 @@ impl<W: Write + Seek> Recorder<W> {
         self.writer.write_to_known_channel(&header, cdr)?;
         self.counts[index] += 1;
         Ok(())
+    }
+
+    /// Record one event already encoded as CDR, at its time `t` (s), seen in step `step`.
+    pub fn event_encoded(&mut self, step: u64, t: f64, cdr: &[u8]) -> Result<(), RecordingError> {
+        let time = (t * 1e9).round().max(0.0) as u64;
+        let header = mcap::records::MessageHeader {
+            channel_id: self.events_channel,
+            sequence: step as u32,
+            log_time: time,
+            publish_time: time,
+        };
+        self.writer.write_to_known_channel(&header, cdr)?;
+        self.events += 1;
+        Ok(())
+    }
+
+    /// Record one event.
+    pub fn event(&mut self, e: &TrailerEventMsg) -> Result<(), RecordingError> {
+        let mut cdr = std::mem::take(&mut self.cdr);
+        cdr.clear();
+        e.write_cdr(&mut cdr);
+        let r = self.event_encoded(e.step, e.t, cdr.as_bytes());
+        self.cdr = cdr;
+        r
     }
 
     /// Keep the peak of every lashing's tension at time `t` (s), for the summary: in the
@@ -305,6 +339,7 @@ impl<W: Write + Seek> Recorder<W> {
         for (c, n) in CHANNELS.iter().zip(self.counts) {
             meta.insert(format!("messages.{c}"), n.to_string());
         }
+        meta.insert(format!("messages.{EVENTS_TOPIC}"), self.events.to_string());
         meta.insert("statistics_from_s".to_string(), format!("{}", self.statistics_from));
         for ((id, p), m) in self.lashing_ids.iter().zip(&self.peaks.window).zip(&self.peaks.run) {
             // The peak in the statistics window; the whole run's maximum under its own name.

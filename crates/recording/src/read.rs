@@ -67,6 +67,12 @@ pub fn is_description(topic: &str) -> bool {
     lashsim_messages::BusName::parse(topic).is_some_and(|b| !b.live && b.topic == lashsim_messages::DESCRIPTION_TOPIC)
 }
 
+/// Whether a recorded channel is the run's events (`lashsim/<run>/trailer/events`):
+/// lashsim's own, a message per event, not a per-step channel.
+pub fn is_events(topic: &str) -> bool {
+    lashsim_messages::BusName::parse(topic).is_some_and(|b| !b.live && b.topic == lashsim_messages::EVENTS_TOPIC)
+}
+
 /// The index in [`lashsim_messages::CHANNELS`] of a recorded channel `lashsim/<run>/<topic>`.
 pub fn topic_index(topic: &str) -> Option<usize> {
     lashsim_messages::BusName::parse(topic).filter(|b| !b.live)?.channel()
@@ -237,6 +243,24 @@ impl Recording {
     pub fn indexed_span(&self) -> Option<(u64, u64)> {
         let st = self.summary.as_ref()?.stats.as_ref()?;
         Some((st.message_start_time, st.message_end_time))
+    }
+
+    /// The run's events, in order, with what could not be read (as warnings).
+    pub fn events(&self) -> Result<(Vec<lashsim_messages::TrailerEventMsg>, Vec<String>)> {
+        use lashsim_messages::Message as _;
+        let mut events = Vec::new();
+        let mut bad = Vec::new();
+        let warnings = self.for_each(0, u64::MAX, |m| {
+            if is_events(&m.topic) {
+                match lashsim_messages::TrailerEventMsg::read_cdr(&m.data) {
+                    Ok(e) => events.push(e),
+                    Err(e) => bad.push(format!("{} sequence {}: cannot decode the event: {e}", m.topic, m.sequence)),
+                }
+            }
+            Ok(ControlFlow::Continue(()))
+        })?;
+        bad.extend(warnings);
+        Ok((events, bad))
     }
 
     /// Call `f` with every message whose log time is in `[from, to]` (ns), in file order
