@@ -5,7 +5,7 @@ mod common;
 
 use std::process::Command;
 
-use lashsim_messages::{Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{LashingsMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerStateMsg};
 use serde_json::Value;
 
 fn tmp(name: &str) -> std::path::PathBuf {

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
 use iceoryx2::prelude::*;
-use lashsim_messages::{BusName, Channel, ForChannel, ShipMotionMsg, with_channel};
+use lashsim_messages::{BusName, Channel, ForChannel, ShipMotionMsg, Topic, with_channel};
 use serde::Serialize;
 
 /// Arguments of `lashsim list`.

@@ -9,7 +9,7 @@ use anyhow::{Result, anyhow, bail};
 use iceoryx2::prelude::*;
 use lashsim::fields::{Labels, header, values};
 use lashsim_messages::{
-    BusName, Channel, ForChannel, LashingsMsg, ShipMotionMsg, SupportsMsg, TOPICS, TrailerStateMsg, with_channel,
+    BusName, Channel, ForChannel, LashingsMsg, ShipMotionMsg, SupportsMsg, TOPICS, Topic, TrailerStateMsg, with_channel,
 };
 
 /// Arguments of `lashsim monitor`.

@@ -4,7 +4,7 @@
 use anyhow::{Context, Result, anyhow, bail};
 use iceoryx2::prelude::*;
 
-use lashsim_messages::{Channel, ShipMotionMsg};
+use lashsim_messages::{ShipMotionMsg, Topic};
 
 use crate::{name, service_name};
 

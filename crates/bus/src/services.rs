@@ -9,7 +9,7 @@ use iceoryx2::port::update_connections::UpdateConnections as _;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::PortFactory as _;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
-use lashsim_messages::{AnyMsg, BusName, Channel, DESCRIPTION_TOPIC, ForChannel, RunDescriptionMsg};
+use lashsim_messages::{AnyMsg, BusName, Channel, DESCRIPTION_TOPIC, ForChannel, RunDescriptionMsg, Topic};
 
 use crate::{pause, request_stop, stopped, writeln_err};
 
@@ -65,7 +65,7 @@ pub const TRAILER_SUBSCRIBERS: usize = 1;
 /// subscribers: a run's reliable ports are its own nodes' only, so a process the run did not
 /// start cannot add a publisher (and feed the trailer foreign samples) or a subscriber that
 /// never reads (and stall the run). Monitors use the live copies ([`live`]).
-pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(
+pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>(
     node: &Node<S>,
     run: &str,
     subscribers: usize,
@@ -110,7 +110,7 @@ fn live_settings<S: Service, T: std::fmt::Debug + ZeroCopySend + 'static>(
 }
 
 /// Open (or create) a live, lossy service.
-pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + 'static>(
+pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>(
     node: &Node<S>,
     run: &str,
 ) -> Result<PortFactory<S, T, ()>> {
@@ -181,7 +181,7 @@ impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> A
 
 /// A reliable publisher and its live copy.
 #[allow(missing_debug_implementations)]
-pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> {
+pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> {
     /// The reliable service.
     pub service: PortFactory<S, T, ()>,
     reliable: iceoryx2::port::publisher::Publisher<S, T, ()>,
@@ -190,7 +190,7 @@ pub struct Outlet<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy
     expected: usize,
 }
 
-impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Outlet<S, T> {
+impl<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> Outlet<S, T> {
     /// Create both publishers.
     pub fn new(node: &Node<S>, run: &str, subscribers: usize) -> Result<Self> {
         let service = reliable::<S, T>(node, run, subscribers)?;

@@ -453,19 +453,34 @@ impl RunDescriptionMsg {
 /// A channel of a run: a topic and the message it carries. [`CHANNELS`] lists them, and
 /// [`each_channel`] and [`with_channel`] walk them generically, so that the recorder, replay,
 /// export, echo, monitor, info and the tests iterate one list instead of naming four.
-pub trait Channel: Message + ZeroCopySend {
-    /// Topic under the run, e.g. `trailer/lashings`.
-    const TOPIC: &'static str;
+pub trait Channel: Topic {
     /// Its index in [`CHANNELS`].
     const INDEX: usize;
     /// As an [`AnyMsg`].
     fn any(self) -> AnyMsg;
     /// This channel's message in `m`, if `m` is one.
     fn from_any(m: &AnyMsg) -> Option<&Self>;
+}
+
+/// A message with a service of its own under the run: every [`Channel`] (one message per
+/// step), the run's events (one per event) and its description.
+pub trait Topic: Message + ZeroCopySend {
+    /// Topic under the run, e.g. `trailer/lashings`.
+    const TOPIC: &'static str;
     /// Step index.
     fn step(&self) -> u64;
     /// Simulated time, s.
     fn time(&self) -> f64;
+}
+
+impl Topic for TrailerEventMsg {
+    const TOPIC: &'static str = EVENTS_TOPIC;
+    fn step(&self) -> u64 {
+        self.step
+    }
+    fn time(&self) -> f64 {
+        self.t
+    }
 }
 
 /// Something done for one channel's message type: see [`each_channel`] and [`with_channel`].
@@ -491,8 +506,16 @@ pub struct ChannelInfo {
 
 macro_rules! channels {
     ($($variant:ident($msg:ident) = $index:literal, $topic:literal;)*) => {
-        $(impl Channel for $msg {
+        $(impl Topic for $msg {
             const TOPIC: &'static str = $topic;
+            fn step(&self) -> u64 {
+                self.step
+            }
+            fn time(&self) -> f64 {
+                self.t
+            }
+        }
+        impl Channel for $msg {
             const INDEX: usize = $index;
             fn any(self) -> AnyMsg {
                 AnyMsg::$variant(self)
@@ -502,12 +525,6 @@ macro_rules! channels {
                     AnyMsg::$variant(x) => Some(x),
                     _ => None,
                 }
-            }
-            fn step(&self) -> u64 {
-                self.step
-            }
-            fn time(&self) -> f64 {
-                self.t
             }
         })*
 

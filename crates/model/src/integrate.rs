@@ -20,10 +20,6 @@ pub struct Simulator {
     ratios: Vec<f64>,
     /// Lashings parted so far: (lashing, time s, tension N), in order.
     parted: Vec<(usize, f64, f64)>,
-    /// Per support side, the distance its friction anchor has travelled: how far it slid, m.
-    slip: Vec<f64>,
-    /// The anchors before they last slid (scratch).
-    anchors_before: Vec<[f64; 2]>,
 }
 
 /// A lashing parts where its tension, tracked from below, first reaches the breaking load;
@@ -62,8 +58,6 @@ impl Simulator {
             start: state.clone(),
             ratios: vec![0.0; model.params().lashings.len()],
             parted: Vec::new(),
-            slip: vec![0.0; state.anchors.len()],
-            anchors_before: state.anchors.clone(),
             model,
             state,
             ws,
@@ -86,11 +80,6 @@ impl Simulator {
     pub fn parted(&self) -> &[(usize, f64, f64)] {
         &self.parted
     }
-    /// Per support side (support `i` has sides `2i` and `2i + 1`), how far it has slid over
-    /// the deck so far: the path length of its friction anchor, m.
-    pub fn slip(&self) -> &[f64] {
-        &self.slip
-    }
 
     /// Advance from sample `a` to sample `b` (`a.t` must be the current time) in `substeps`
     /// equal RK4 steps. Between the two samples every component of the ship's motion is
@@ -110,7 +99,7 @@ impl Simulator {
         }
         let substeps = substeps.max(1);
         let h = span / substeps as f64;
-        let Self { model, state, ws, scratch, start: saved, ratios, parted, slip, anchors_before } = &mut *self;
+        let Self { model, state, ws, scratch, start: saved, ratios, parted } = &mut *self;
         let load_at = |model: &TrailerModel, frac: f64| model.frame_load_of(&ShipMotion::lerp(a, b, frac));
         let mut start = load_at(model, 0.0);
         for i in 0..substeps {
@@ -125,7 +114,7 @@ impl Simulator {
             if ws.break_ratio >= PARTING_WATCH {
                 part_within(model, state, saved, ws, scratch, ratios, parted, &load_at, [a.t, span], [f0, f1]);
             }
-            slide(model, state, ws, anchors_before, slip);
+            model.update_anchors(state, ws);
             check(model, state)?;
             start = end;
         }
@@ -163,15 +152,6 @@ fn rk4_step(
     for i in 0..n {
         state.q[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
         state.v[i] += h / 6.0 * (kv[0][i] + 2.0 * kv[1][i] + 2.0 * kv[2][i] + kv[3][i]);
-    }
-}
-
-/// Slide the friction anchors after a step, adding how far each moved to its slip.
-fn slide(model: &TrailerModel, state: &mut State, ws: &mut Workspace, before: &mut Vec<[f64; 2]>, slip: &mut [f64]) {
-    before.clone_from(&state.anchors);
-    model.update_anchors(state, ws);
-    for ((s, a), b) in slip.iter_mut().zip(&state.anchors).zip(before.iter()) {
-        *s += (a[0] - b[0]).hypot(a[1] - b[1]);
     }
 }
 

@@ -1,7 +1,9 @@
 //! What happens to the cargo over a run, step by step: lashings that part, supports that lift
 //! off and land, supports that slide, how far the trailer moves and tilts on the deck, and
 //! whether the cargo is lost. The integrator parts lashings ([`Simulator::parted`]); the rest
-//! is read from each exchange step's state and outputs.
+//! is read from each exchange step's state and outputs, so that a recording or a subscriber
+//! sees the same ([`Watch::observe_state`]): slip is the path of the friction anchors from one
+//! exchange step to the next.
 
 use std::ops::ControlFlow;
 
@@ -117,6 +119,9 @@ pub struct Watch {
     t_before: f64,
     t_before_step: f64,
     ws: crate::Workspace,
+    normals: Vec<f64>,
+    contact_slip: Vec<f64>,
+    anchors_before: Vec<[f64; 2]>,
     feet: Vec<[f64; 2]>,
     settled_feet: Vec<[f64; 2]>,
     roll: Vec<f64>,
@@ -148,6 +153,9 @@ impl Watch {
             t_before: 0.0,
             t_before_step: 0.0,
             ws,
+            normals: Vec::new(),
+            contact_slip: vec![0.0; contacts],
+            anchors_before: settled.anchors.clone(),
             feet: settled_feet.clone(),
             settled_feet,
             roll: settled_roll.clone(),
@@ -163,32 +171,53 @@ impl Watch {
     /// Look at the step that `sim` has just taken, with its `out`puts. Breaks when the cargo
     /// is lost: the run should stop there, because the model does not hold past that point.
     pub fn observe(&mut self, sim: &Simulator, out: &Outputs) -> ControlFlow<()> {
-        let model = sim.model();
-        let state = sim.state();
+        self.normals.clear();
+        self.normals.extend(out.contacts.iter().map(|c| c.normal));
+        let normals = std::mem::take(&mut self.normals);
+        let r = self.observe_state(sim.model(), sim.state(), &normals, sim.parted());
+        self.normals = normals;
+        r
+    }
+
+    /// [`Watch::observe`] from what a recording or a subscriber has: the state at the end of
+    /// the step, each support side's vertical reaction (N), and the lashings parted so far
+    /// (lashing, time s, tension N), in order.
+    pub fn observe_state(
+        &mut self,
+        model: &TrailerModel,
+        state: &crate::State,
+        normals: &[f64],
+        parted: &[(usize, f64, f64)],
+    ) -> ControlFlow<()> {
         let t = state.t;
         let dt = t - self.t_before;
         self.t_before_step = self.t_before;
         self.t_before = t;
         let o = &mut self.outcome;
-        for &(i, tp, tension) in &sim.parted()[self.parted_seen..] {
+        for &(i, tp, tension) in parted.get(self.parted_seen..).unwrap_or_default() {
             o.events.push(Event { t: tp, kind: EventKind::LashingParted, index: i, value: tension });
         }
-        self.parted_seen = sim.parted().len();
-        for (i, c) in out.contacts.iter().enumerate() {
-            let off = c.normal == 0.0;
+        self.parted_seen = self.parted_seen.max(parted.len());
+        for (i, &n) in normals.iter().enumerate().take(self.lifted.len()) {
+            let off = n == 0.0;
             if off {
                 o.lifted_for[i] += dt;
             }
             if off != self.lifted[i] {
                 let kind = if off { EventKind::LiftedOff } else { EventKind::Landed };
-                o.events.push(Event { t, kind, index: i, value: c.normal });
+                o.events.push(Event { t, kind, index: i, value: n });
                 self.lifted[i] = off;
             }
         }
-        for (low, c) in o.lowest_reaction.iter_mut().zip(&out.contacts) {
-            *low = low.min(c.normal);
+        for (low, &n) in o.lowest_reaction.iter_mut().zip(normals) {
+            *low = low.min(n);
         }
-        let slip = sim.slip();
+        // Each side's slip: how far its friction anchor moved in the step.
+        for ((s, a), b) in self.contact_slip.iter_mut().zip(&state.anchors).zip(&self.anchors_before) {
+            *s += (a[0] - b[0]).hypot(a[1] - b[1]);
+        }
+        self.anchors_before.clone_from(&state.anchors);
+        let slip = &self.contact_slip;
         for s in 0..o.slip.len() {
             let moved = (2 * s..2 * s + 2).map(|c| slip[c] - self.slip_before[c]).fold(0.0, f64::max);
             o.slip[s] = o.slip[s].max(slip[2 * s]).max(slip[2 * s + 1]);
@@ -210,7 +239,7 @@ impl Watch {
                 (None, false) => {}
             }
         }
-        self.slip_before.copy_from_slice(slip);
+        self.slip_before.clone_from(&self.contact_slip);
         model.footprint(state, &mut self.ws, &mut self.feet, &mut self.roll);
         let disp =
             self.feet.iter().zip(&self.settled_feet).map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1])).fold(0.0, f64::max);

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::{Peaks, Recorder, RunInfo};
 use anyhow::Result;
-use lashsim_messages::{CdrWriter, Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{CdrWriter, Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::ShipMotion;

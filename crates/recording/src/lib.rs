@@ -31,7 +31,7 @@ use std::io::{Seek, Write};
 
 use lashsim_messages::{
     BusName, CdrWriter, Channel, DESCRIPTION_TOPIC, EVENTS_TOPIC, LashingsMsg, Message, RunDescriptionMsg,
-    ShipMotionMsg, SupportsMsg, TrailerEventMsg, TrailerStateMsg,
+    ShipMotionMsg, SupportsMsg, Topic, TrailerEventMsg, TrailerStateMsg,
 };
 
 /// A failure to write the recording.

@@ -4,7 +4,7 @@
 use anyhow::{Result, anyhow, bail};
 use iceoryx2::prelude::*;
 use lashsim_bus::{BUFFER, PAUSE_LONG, SHIP_SUBSCRIBERS, TRAILER_SUBSCRIBERS, check_peers, connect, receive, reliable};
-use lashsim_messages::{Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{LashingsMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerStateMsg};
 
 /// The recorder node's loop: receive every channel's sample of each step in order and hand
 /// them to `write`; `progress` hears every 1000th step. Returns the last step recorded and

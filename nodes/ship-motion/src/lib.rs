@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, anyhow, bail};
 use iceoryx2::prelude::*;
 use lashsim_bus::{Outlet, SHIP_PACED, Timing, check_peers, ship_event, stopped, writeln_err};
-use lashsim_messages::{Channel, Message, ShipMotionMsg};
+use lashsim_messages::{Message, ShipMotionMsg, Topic};
 use lashsim_scenario::Built;
 
 /// Where the ship-motion node's samples come from.

@@ -8,7 +8,7 @@ use lashsim_bus::{
     Arrivals, BUFFER, Description, Outlet, SHIP_PACED, SHIP_SUBSCRIBERS, SUBSCRIBER_GRACE, Timing, check_peers,
     connect, make_node, reliable, ship_event, stopped,
 };
-use lashsim_messages::{Channel, LashingsMsg, RunDescriptionMsg, ShipMotionMsg, SupportsMsg, TrailerStateMsg};
+use lashsim_messages::{LashingsMsg, RunDescriptionMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerStateMsg};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_scenario::Built;
 
