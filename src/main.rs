@@ -50,6 +50,8 @@ impl Command {
         match self {
             Command::Simulate(a) => a.check,
             Command::Csm(a) => a.check,
+            Command::Launch(a) => a.check,
+            Command::Replay(a) => a.check,
             _ => false,
         }
     }

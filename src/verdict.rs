@@ -231,3 +231,82 @@ pub fn write_prescriptive(o: &mut impl Write, report: &lashsim_csm::Report) -> s
          simulation this sea state's loads: the two can differ (docs/verdict.md, \"Why they differ\")"
     )
 }
+
+/// The verdict of a recorded run of `built`: the peaks in the statistics window and the first
+/// exceedance of the criterion from the recorded lashings, the outcome figures by the same
+/// [`lashsim_model::Watch`] the run used, over the recorded states and reactions, and the events
+/// as recorded. For a decimated recording the figures are those of the recorded steps.
+pub fn from_recording(
+    rec: &lashsim_recording::read::Recording,
+    built: &lashsim_scenario::Built,
+) -> anyhow::Result<Verdict> {
+    use lashsim_messages::AnyMsg;
+    use lashsim_model::{Event, State, Watch};
+    let p = built.model.params();
+    let n = p.lashings.len();
+    let limits: Vec<f64> = p.lashings.iter().map(|l| Verdict::limit(built.criterion, l.msl, l.breaking_load)).collect();
+    let mut peaks = vec![0.0f64; n];
+    let mut first_over: Vec<Option<f64>> = vec![None; n];
+    let mut watch = Watch::new(&built.model, built.limits);
+    let mut state: Option<State> = None;
+    let mut events: Vec<Event> = Vec::new();
+    let mut parted: Vec<(usize, f64, f64)> = Vec::new();
+    let mut normals = Vec::new();
+    rec.for_each(0, u64::MAX, |m| {
+        if lashsim_recording::read::is_events(&m.topic) {
+            use lashsim_messages::Message as _;
+            if let Ok(e) = lashsim_messages::TrailerEventMsg::read_cdr(&m.data) {
+                let kind = lashsim_model::EventKind::ALL.get(e.kind as usize).copied();
+                if let Some(kind) = kind {
+                    events.push(Event { t: e.t, kind, index: e.index as usize, value: e.value });
+                    if kind == lashsim_model::EventKind::LashingParted {
+                        parted.push((e.index as usize, e.t, e.value));
+                    }
+                }
+            }
+            return Ok(std::ops::ControlFlow::Continue(()));
+        }
+        let Some(Ok(d)) = m.decode() else { return Ok(std::ops::ControlFlow::Continue(())) };
+        match d {
+            AnyMsg::State(s) => {
+                let n_dof = s.n_dof as usize;
+                state = Some(State {
+                    t: s.t,
+                    q: s.q[..n_dof].to_vec(),
+                    v: s.v[..n_dof].to_vec(),
+                    anchors: s.anchors[..s.n_anchors as usize].iter().map(|a| [a.x, a.y]).collect(),
+                });
+            }
+            AnyMsg::Lashings(l) => {
+                let inside = built.statistics.holds(l.t);
+                for (i, x) in l.used().iter().enumerate().take(n) {
+                    if inside {
+                        peaks[i] = peaks[i].max(x.tension);
+                        if x.tension > limits[i] && first_over[i].is_none() {
+                            first_over[i] = Some(l.t);
+                        }
+                    }
+                }
+            }
+            AnyMsg::Supports(s) => {
+                normals.clear();
+                for x in s.used() {
+                    normals.push(x.port_normal);
+                    normals.push(x.starboard_normal);
+                }
+                // Supports come last in a step: the step is whole.
+                if let Some(st) = &state {
+                    let _ = watch.observe_state(&built.model, st, &normals, &parted);
+                }
+            }
+            AnyMsg::Ship(_) => {}
+        }
+        Ok(std::ops::ControlFlow::Continue(()))
+    })?;
+    let mut outcome = watch.outcome().clone();
+    // The events as the run recorded them; the watch's own (the same, on an undecimated
+    // recording) only for what the events do not carry.
+    outcome.events = events;
+    outcome.lost = outcome.events.iter().copied().find(|e| e.kind == lashsim_model::EventKind::CargoLost);
+    Ok(Verdict::new(p, built.criterion, &peaks, &first_over, &outcome))
+}

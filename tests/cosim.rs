@@ -303,7 +303,7 @@ fn node_loops_run_in_one_process_over_local_services() {
             &node,
             &r1,
             b1.steps,
-            |_, a, _, c, _| {
+            |_, (a, _, c, _, _)| {
                 got.push((*a, *c));
                 Ok(())
             },

@@ -337,3 +337,82 @@ fn events_are_recorded_and_third_party_readers_decode_them() {
     let text = String::from_utf8_lossy(&info.stdout);
     assert!(text.contains("lashing-parted   L3"), "{text}");
 }
+
+/// The verdict block of a command's output: from `verdict` to the prescriptive line.
+fn verdict_block(stdout: &[u8]) -> String {
+    let text = String::from_utf8_lossy(stdout);
+    let start = text.find("verdict   criterion").unwrap_or_else(|| panic!("no verdict in:\n{text}"));
+    let end = text[start..].find("prescriptive").map_or(text.len(), |e| start + e);
+    text[start..end].to_string()
+}
+
+/// One verdict everywhere: `simulate`, `launch` (three processes over iceoryx2, the verdict
+/// from its recording) and `replay --resimulate` print the same block for the same run, and
+/// `--check` makes it the exit status of each. A run whose cargo is lost ends there in the
+/// co-simulation too, with a complete recording.
+#[test]
+fn one_verdict_in_every_command() {
+    let _serial = common::serial();
+    let base = ["solver.duration_s=60", "lashings[1].msl_kn=10", "lashings[2].msl_kn=10"];
+    let max = run_maxima(&base);
+    let mut sets: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+    sets.push("verdict.criterion=breaking-load".into());
+    sets.push(format!("lashings[2].breaking_load_kn={}", 0.97 * max[2] / 1e3));
+    let with_sets = |cmd: &mut std::process::Command| {
+        for s in &sets {
+            cmd.arg("--set").arg(s);
+        }
+    };
+    let mut sim = common::lashsim();
+    sim.args(["simulate", "--check"]);
+    with_sets(&mut sim);
+    let s = sim.output().unwrap();
+    assert_eq!(s.status.code(), Some(1));
+    let run = format!("verdict-{}", std::process::id());
+    let rec = common::tmp_in("failure", "launch.mcap");
+    let mut launch = common::lashsim();
+    launch.args(["launch", "--check", "--overwrite", "--run", &run, "--out"]).arg(&rec);
+    with_sets(&mut launch);
+    let l = launch.output().unwrap();
+    assert_eq!(l.status.code(), Some(1), "{}", String::from_utf8_lossy(&l.stderr));
+    assert_eq!(verdict_block(&l.stdout), verdict_block(&s.stdout), "launch and simulate disagree");
+    assert!(verdict_block(&l.stdout).contains("FAILS: breaking-load criterion, lashing L3 parted"));
+    let again = common::tmp_in("failure", "resimulated.mcap");
+    let r = common::lashsim()
+        .arg("replay")
+        .arg(&rec)
+        .args(["--resimulate", "--check", "--overwrite", "--out"])
+        .arg(&again)
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(1), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(verdict_block(&r.stdout), verdict_block(&s.stdout), "replay --resimulate and simulate disagree");
+    // A holding run exits 0, bad input 2.
+    let ok = common::lashsim()
+        .args(["launch", "--check", "--overwrite", "--run", &run, "--set", "solver.duration_s=20", "--out"])
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert_eq!(ok.status.code(), Some(0), "{}", String::from_utf8_lossy(&ok.stderr));
+    let bad = common::lashsim()
+        .args(["launch", "--check", "--run", &run, "--set", "lashings[0].msl_kn=-1", "--out"])
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    // The cargo lost in the co-simulation: the run ends there, the recording is complete.
+    let lost = common::lashsim()
+        .args(["launch", "--overwrite", "--run", &run, "--out"])
+        .arg(&rec)
+        .args(["--set", "lashings=[]", "--set", "motion={ static = { heel_deg = 15.0, ramp_s = 2.0 } }"])
+        .args(["--set", "trailer.supports[0].friction_coefficient=0.05"])
+        .args(["--set", "trailer.supports[1].friction_coefficient=0.05", "--set", "solver.duration_s=30"])
+        .output()
+        .unwrap();
+    assert_eq!(lost.status.code(), Some(0), "{}", String::from_utf8_lossy(&lost.stderr));
+    assert!(String::from_utf8_lossy(&lost.stdout).contains("the cargo was lost at"));
+    let info = common::lashsim().arg("info").arg(&rec).output().unwrap();
+    let text = String::from_utf8_lossy(&info.stdout);
+    assert!(text.contains("complete  yes"), "{text}");
+    assert!(text.contains("cargo-lost"), "{text}");
+}

@@ -31,6 +31,11 @@ pub struct Args {
     /// Override a scenario field, as for `simulate`.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
+    /// Make the verdict the exit status: 0 when the lashings hold and the cargo stays, 1 when
+    /// something fails, 2 for bad input or a run that could not be made. Without it the exit
+    /// status is 0 for any run that completes.
+    #[arg(long)]
+    pub check: bool,
     /// Directory of the node binaries (default: beside this executable).
     #[arg(long, hide = true)]
     pub nodes_dir: Option<PathBuf>,
@@ -165,7 +170,22 @@ pub fn run(args: Args) -> Result<()> {
                 out.display()
             );
             print_peaks(&out, &built)?;
-            Ok(())
+            let rec = lashsim_recording::read::Recording::open(&out)?;
+            let verdict = lashsim::verdict::from_recording(&rec, &built)?;
+            let mut o = std::io::stdout().lock();
+            use std::io::Write as _;
+            writeln!(o)?;
+            if let Some(e) = verdict.events.iter().find(|e| e.kind == "cargo-lost") {
+                writeln!(
+                    o,
+                    "stopped   the cargo was lost at {:.3} s: the run stopped there, since the model no longer holds",
+                    e.t
+                )?;
+            }
+            verdict.write(&mut o)?;
+            super::write_prescriptive_for(&mut o, &scenario, &resolved.label)?;
+            drop(o);
+            super::check_verdict(args.check, &verdict)
         }
         Err(e) => Err(e.context(format!("run `{run_id}`; whatever was recorded is in {}", out.display()))),
     }

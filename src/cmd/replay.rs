@@ -59,6 +59,10 @@ pub struct Args {
     /// Override a field of the scenario (with `--resimulate`).
     #[arg(long = "set", value_name = "FIELD=VALUE", requires = "resimulate")]
     pub set: Vec<String>,
+    /// With `--resimulate`: make the new run's verdict the exit status (0 holds, 1 fails, 2 bad
+    /// input or a run not made). Without it the exit status is 0 for any run that completes.
+    #[arg(long, requires = "resimulate")]
+    pub check: bool,
 }
 
 /// Run.
@@ -285,6 +289,7 @@ fn resimulate(args: Args) -> Result<()> {
         nodes_dir: None,
         ship_from: Some(args.file.clone()),
         resolved: Some(resolved),
+        check: args.check,
         ..Default::default()
     })
 }

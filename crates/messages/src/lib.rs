@@ -405,6 +405,10 @@ impl TrailerEventMsg {
     pub fn subject(&self) -> &str {
         def::text(&self.subject)
     }
+    /// Whether it is the loss of the cargo: the run ends at its step.
+    pub fn is_cargo_lost(&self) -> bool {
+        lashsim_model::EventKind::ALL.get(self.kind as usize) == Some(&lashsim_model::EventKind::CargoLost)
+    }
 }
 
 impl RunDescriptionMsg {

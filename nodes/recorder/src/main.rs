@@ -55,9 +55,13 @@ fn main() -> std::process::ExitCode {
             &node,
             &a.common.run,
             steps,
-            |k, ship, state, lashings, supports| {
-                if k % decimation == 0 {
+            |k, (ship, state, lashings, supports, events)| {
+                // Every event is recorded, whatever the decimation, after the step it was seen in.
+                if k % decimation == 0 || !events.is_empty() {
                     rec.push_messages(ship, state, lashings, supports)?;
+                }
+                for e in events {
+                    rec.push_event(e);
                 }
                 Ok(())
             },

@@ -8,8 +8,10 @@ use lashsim_bus::{
     Arrivals, BUFFER, Description, Outlet, SHIP_PACED, SHIP_SUBSCRIBERS, SUBSCRIBER_GRACE, Timing, check_peers,
     connect, make_node, reliable, ship_event, stopped,
 };
-use lashsim_messages::{LashingsMsg, RunDescriptionMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerStateMsg};
-use lashsim_model::{Outputs, Simulator};
+use lashsim_messages::{
+    LashingsMsg, RunDescriptionMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerEventMsg, TrailerStateMsg,
+};
+use lashsim_model::{Outputs, Simulator, Watch};
 use lashsim_scenario::Built;
 
 /// Check a ship-motion sample before the trailer integrates it: the step it is due at, the
@@ -42,6 +44,8 @@ const PUBLISH_BATCH: usize = 64;
 struct StepBatch {
     items: Vec<TrailerStep>,
     len: usize,
+    /// Events, each after the step it was seen in: (index of that step in `items`, event).
+    events: Vec<(usize, TrailerEventMsg)>,
 }
 
 /// The trailer node's publishers, on a thread of their own: iceoryx2's per-sample work
@@ -69,6 +73,7 @@ impl Publishing {
             let mut state = Outlet::<S, TrailerStateMsg>::new(&node, &run, subscribers)?;
             let mut lashings = Outlet::<S, LashingsMsg>::new(&node, &run, subscribers)?;
             let mut supports = Outlet::<S, SupportsMsg>::new(&node, &run, subscribers)?;
+            let mut events = Outlet::<S, TrailerEventMsg>::new(&node, &run, subscribers)?;
             // The publishers exist (a run with this id is not live): the dynamics can
             // subscribe to the ship while this waits for the recorder. Their first steps wait
             // in the channel.
@@ -76,12 +81,20 @@ impl Publishing {
             state.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
             lashings.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
             supports.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
+            events.wait_for_subscribers_quietly(&node, subscribers, "the recorder")?;
             check_peers(&state.service, TrailerStateMsg::TOPIC)?;
             check_peers(&lashings.service, LashingsMsg::TOPIC)?;
             check_peers(&supports.service, SupportsMsg::TOPIC)?;
+            check_peers(&events.service, TrailerEventMsg::TOPIC)?;
             std::thread::sleep(SUBSCRIBER_GRACE);
             for b in batches {
-                for (st, la, su) in &b.items[..b.len] {
+                let mut pending = b.events.iter().peekable();
+                for (i, (st, la, su)) in b.items[..b.len].iter().enumerate() {
+                    // A step's events go before its state, so that a subscriber that has
+                    // the state of step k has every event up to step k.
+                    while let Some((_, e)) = pending.next_if(|(at, _)| *at == i) {
+                        events.send(e)?;
+                    }
                     state.send(st)?;
                     lashings.send(la)?;
                     supports.send(su)?;
@@ -91,6 +104,7 @@ impl Publishing {
             state.wait_until_drained(&node);
             lashings.wait_until_drained(&node);
             supports.wait_until_drained(&node);
+            events.wait_until_drained(&node);
             Ok(())
         })?;
         if ready.recv().is_err() {
@@ -98,13 +112,19 @@ impl Publishing {
             thread.finish()?;
             bail!("the publishing thread stopped before its publishers existed");
         }
-        Ok(Self { batch: Some(StepBatch { items: vec![*first; PUBLISH_BATCH], len: 0 }), thread })
+        Ok(Self { batch: Some(StepBatch { items: vec![*first; PUBLISH_BATCH], len: 0, events: Vec::new() }), thread })
     }
 
     /// The next step's slot.
     fn slot(&mut self) -> &mut TrailerStep {
         let b = self.batch.as_mut().expect("a batch between sends");
         &mut b.items[b.len]
+    }
+
+    /// Queue an event seen in the step whose slot is next (before [`Publishing::commit`]).
+    fn event(&mut self, e: TrailerEventMsg) {
+        let b = self.batch.as_mut().expect("a batch between sends");
+        b.events.push((b.len, e));
     }
 
     /// The slot from [`Publishing::slot`] is set: queue it, and send the batch if it is full.
@@ -123,9 +143,10 @@ impl Publishing {
         let next = match self.thread.recycled() {
             Some(mut e) => {
                 e.len = 0;
+                e.events.clear();
                 e
             }
-            None => StepBatch { items: b.items.clone(), len: 0 },
+            None => StepBatch { items: b.items.clone(), len: 0, events: Vec::new() },
         };
         self.batch = Some(next);
         self.thread.send(b)
@@ -175,6 +196,12 @@ pub fn trailer_node<S: Service>(
     };
     let mut prev: Option<ShipMotionMsg> = None;
     let mut timing = Timing::new("TRAILER");
+    let mut watch = Watch::new(&built.model, built.limits);
+    let params = built.model.params().clone();
+    // Once the cargo is lost the model no longer holds: the node stops integrating and
+    // publishing, and only takes the ship's samples to the end of the run, so that the ship
+    // node is not held up. The recorder ends its recording at the cargo-lost event.
+    let mut lost = false;
     for k in 0..=built.steps {
         let m = match sub.receive().map_err(|e| anyhow!("receiving: {}", lashsim_bus::error::describe(&e)))? {
             Some(m) => m,
@@ -192,11 +219,25 @@ pub fn trailer_node<S: Service>(
         }
         check_ship_sample(&m, k, built.step)?;
         let m = *m;
+        if lost {
+            if k % DESCRIPTION_EVERY_STEPS == 0 {
+                description.serve();
+            }
+            if stopped() {
+                bail!("interrupted at step {k}");
+            }
+            continue;
+        }
         let next = m.motion();
         if let Some(p) = prev {
             sim.advance(&p.motion(), &next, built.substeps)?;
         }
         sim.outputs(&next, &mut out);
+        let seen = watch.outcome().events.len();
+        lost = watch.observe(&sim, &out).is_break();
+        for e in &watch.outcome().events[seen..] {
+            publishing.event(TrailerEventMsg::new(k, e, &params));
+        }
         let slot = publishing.slot();
         slot.0.set(k, sim.state());
         slot.1.set(k, &out);
