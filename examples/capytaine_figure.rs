@@ -39,6 +39,7 @@ fn main() -> anyhow::Result<()> {
                     Series { label: "Capytaine".into(), points: c },
                 ],
                 hlines: Vec::new(),
+                vlines: Vec::new(),
             })
             .collect();
         let path = out.join(format!("capytaine-beta-{beta:.0}.png"));

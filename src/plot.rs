@@ -66,6 +66,8 @@ pub struct Panel<'a> {
     pub series: Vec<Series<'a>>,
     /// Horizontal reference lines (value, label), e.g. an MSL.
     pub hlines: Vec<(f64, String)>,
+    /// Vertical markers (time, label), e.g. the instant a lashing parted.
+    pub vlines: Vec<(f64, String)>,
 }
 
 const COLOURS: [RGBColor; 6] = [
@@ -157,6 +159,15 @@ where
                 .map_err(e)?
                 .label(label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1)));
+        }
+        for (x, label) in p.vlines.iter().filter(|(x, _)| drawable(*x)) {
+            let c = RGBColor(200, 0, 0);
+            let (lo, hi) = (y0 - pad, y1 + pad);
+            chart
+                .draw_series(DashedLineSeries::new([(*x, lo), (*x, hi)], 6, 4, c.stroke_width(2)))
+                .map_err(e)?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         }
         legend(&mut chart).map_err(e)?;
     }

@@ -336,6 +336,25 @@ fn events_are_recorded_and_third_party_readers_decode_them() {
     let info = common::lashsim().arg("info").arg(&path).output().unwrap();
     let text = String::from_utf8_lossy(&info.stdout);
     assert!(text.contains("lashing-parted   L3"), "{text}");
+    // `plot` marks the parting on L3's tension.
+    let figs = common::tmp_in("failure", "figs");
+    let out = common::lashsim().arg("plot").arg(&path).arg("--out").arg(&figs).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(figs.join("lashing-tensions.svg")).unwrap();
+    assert!(svg.contains("lashing-parted at"), "no marker in the figure");
+    // `replay` republishes the events, and `echo trailer/events` prints them as they come.
+    let _serial = common::serial();
+    let run = format!("ev-replay-{}", std::process::id());
+    let echo = common::lashsim()
+        .args(["echo", "trailer/events", "--run", &run, "--wait", "20"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let replay = common::lashsim().arg("replay").arg(&path).args(["--run", &run, "--speed", "20"]).output().unwrap();
+    assert!(replay.status.success(), "{}", String::from_utf8_lossy(&replay.stderr));
+    let printed = echo.wait_with_output().unwrap();
+    let lines = String::from_utf8_lossy(&printed.stdout);
+    assert!(lines.contains("kind=lashing-parted subject=\"L3\""), "{lines}");
 }
 
 /// The verdict block of a command's output: from `verdict` to the prescriptive line.

@@ -359,13 +359,14 @@ fn rust_monitors_receive_live_data() {
     }
     assert!(!text.contains("lashing0"), "{text}");
     // The description itself, as echo prints it: one line per lashing with its side and MSL
-    // from the scenario (eight chains of MSL 10 t·g = 98.1 kN, L on port, R on starboard).
+    // from the scenario (eight chains of MSL 10 t·g = 98.1 kN, L on port, R on starboard),
+    // and its breaking load (a chain's MSL is half of it, CSS Code Annex 13 Table 1).
     let d = lashsim().args(["echo", "run/description", "--run", &run]).output().unwrap();
     assert!(d.status.success(), "{}", String::from_utf8_lossy(&d.stderr));
     let d = String::from_utf8(d.stdout).unwrap();
     assert!(d.starts_with(&format!("run_id={run} scenario_name=paper-0.9L-main-deck ")), "{d}");
-    assert!(d.contains("lashing id=L1 side=port msl_N=98100\n"), "{d}");
-    assert!(d.contains("lashing id=R4 side=starboard msl_N=98100\n"), "{d}");
+    assert!(d.contains("lashing id=L1 side=port msl_N=98100 breaking_load_N=196200\n"), "{d}");
+    assert!(d.contains("lashing id=R4 side=starboard msl_N=98100 breaking_load_N=196200\n"), "{d}");
     assert!(
         d.contains("support name=trestle\n") && d.contains("coordinate index=0 name=\"chassis x\" unit=m\n"),
         "{d}"

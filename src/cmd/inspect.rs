@@ -197,18 +197,33 @@ pub fn info(args: InfoArgs) -> Result<()> {
             if util.is_some_and(|u| u > 1.0) { "  over MSL" } else { "" }
         )?;
     }
-    let (events, bad) = rec.events()?;
+    // The recording's verdict, as the run printed it, when its scenario builds here; else its
+    // events alone.
+    let built = rec.scenario().map(|sc| (sc.build("recorded scenario"), sc));
     writeln!(o)?;
-    if events.is_empty() {
-        writeln!(o, "events    none")?;
-    } else {
-        writeln!(o, "events    {}", events.len())?;
-        for e in &events {
-            writeln!(o, "  {:>10.4} s  {:<16} {} ({})", e.t, e.kind_name(), e.subject(), e.value)?;
+    match built {
+        Some((Ok(built), scenario)) => {
+            let verdict = lashsim::verdict::from_recording(&rec, &built)?;
+            verdict.write(&mut o)?;
+            super::write_prescriptive_for(&mut o, &scenario, "recorded scenario")?;
         }
-    }
-    for b in bad.iter().filter(|b| b.contains("event")) {
-        writeln!(o, "warning: {b}")?;
+        other => {
+            if let Some((Err(e), _)) = other {
+                writeln!(o, "verdict   not made: the recorded scenario does not build here: {e}")?;
+            }
+            let (events, bad) = rec.events()?;
+            if events.is_empty() {
+                writeln!(o, "events    none")?;
+            } else {
+                writeln!(o, "events    {}", events.len())?;
+                for e in &events {
+                    writeln!(o, "  {:>10.4} s  {:<16} {} ({})", e.t, e.kind_name(), e.subject(), e.value)?;
+                }
+            }
+            for b in bad.iter().filter(|b| b.contains("event")) {
+                writeln!(o, "warning: {b}")?;
+            }
+        }
     }
     if !rec.warnings.is_empty() {
         writeln!(o, "\nwarning: the file is not whole; the figures above are of what could be read")?;
@@ -295,6 +310,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create the directory", args.out.display()))?;
     let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
+    let (events, _) = rec.events()?;
     let mut roll = Vec::new();
     let mut pitch = Vec::new();
     let mut tension: Vec<Vec<(f64, f64)>> = Vec::new();
@@ -354,6 +370,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                     y_label: "roll (deg)".into(),
                     series: vec![Series { label: "roll".into(), points: &roll }],
                     hlines: vec![],
+                    vlines: vec![],
                 },
                 Panel {
                     title: "Pitch".into(),
@@ -361,6 +378,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                     y_label: "pitch (deg)".into(),
                     series: vec![Series { label: "pitch".into(), points: &pitch }],
                     hlines: vec![],
+                    vlines: vec![],
                 },
             ],
         )
@@ -381,6 +399,13 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                     .get(i)
                     .map(|m| vec![(m / 1e3, format!("MSL {:.1} kN", m / 1e3))])
                     .unwrap_or_default(),
+                // The run's events that concern this lashing (it parted) or the whole trailer
+                // (its cargo was lost).
+                vlines: events
+                    .iter()
+                    .filter(|e| (e.kind == 0 && e.index as usize == i) || e.is_cargo_lost())
+                    .map(|e| (e.t, format!("{} at {:.2} s", e.kind_name(), e.t)))
+                    .collect(),
             })
             .collect();
         lashsim::plot::line_panels(p, &panels)
@@ -400,6 +425,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                     Series { label: "starboard".into(), points: b },
                 ],
                 hlines: vec![],
+                vlines: vec![],
             })
             .collect();
         lashsim::plot::line_panels(p, &panels)

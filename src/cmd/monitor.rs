@@ -111,7 +111,7 @@ fn choose_run(node: &Node<ipc::Service>, run: Option<String>, wait: f64) -> Resu
 
 type Sub<T> = iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>;
 
-struct Live<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> {
+struct Live<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> {
     service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
     sub: Sub<T>,
     latest: Option<T>,
@@ -121,7 +121,7 @@ struct Live<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> {
     speed: f64,
 }
 
-impl<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Live<T> {
+impl<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
         let service = lashsim_bus::live::<ipc::Service, T>(node, run)?;
         let sub = service
@@ -129,6 +129,16 @@ impl<T: std::fmt::Debug + ZeroCopySend + Channel + Copy + 'static> Live<T> {
             .create()
             .map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?;
         Ok(Self { service, sub, latest: None, mark: None, rate: 0.0, speed: 0.0 })
+    }
+    /// Take everything waiting, each to `f`.
+    fn drain_each(&mut self, mut f: impl FnMut(&T)) -> Result<()> {
+        while let Some(s) =
+            self.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?
+        {
+            f(&s);
+            self.latest = Some(*s);
+        }
+        Ok(())
     }
     /// Take everything waiting; the latest stays.
     fn drain(&mut self) -> Result<u64> {
@@ -182,6 +192,10 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
     let mut state = Live::<TrailerStateMsg>::new(&node, &run)?;
     let mut lashings = Live::<LashingsMsg>::new(&node, &run)?;
     let mut supports = Live::<SupportsMsg>::new(&node, &run)?;
+    // The live copy of the events is lossy like every live copy: a monitor that falls far
+    // behind can miss one (the recording has them all).
+    let mut events_live = Live::<lashsim_messages::TrailerEventMsg>::new(&node, &run)?;
+    let mut events: Vec<lashsim_messages::TrailerEventMsg> = Vec::new();
     let tty = std::io::IsTerminal::is_terminal(&std::io::stdout());
     let started = Instant::now();
     let mut last_draw = Instant::now() - Duration::from_secs(1);
@@ -192,6 +206,7 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
         state.drain()?;
         lashings.drain()?;
         supports.drain()?;
+        events_live.drain_each(|e| events.push(*e))?;
         let now = Instant::now();
         if let Some(l) = &lashings.latest {
             alarms.resize(l.count as usize, 0);
@@ -258,6 +273,20 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
                     ));
                 }
             }
+            if !events.is_empty() {
+                o.push_str(&format!("\nevents ({}; the last 5)\n", events.len()));
+                for e in events.iter().rev().take(5).rev() {
+                    let serious = matches!(e.kind_name(), "lashing-parted" | "cargo-lost");
+                    let flag = if serious { if tty { "\x1b[31mALARM\x1b[0m" } else { "ALARM" } } else { "" };
+                    o.push_str(&format!(
+                        "  {:>10.3} s  {:<16} {:<20} {:>12.4}  {flag}\n",
+                        e.t,
+                        e.kind_name(),
+                        e.subject(),
+                        e.value
+                    ));
+                }
+            }
             let mut out = std::io::stdout().lock();
             out.write_all(o.as_bytes())?;
             if !tty {
@@ -296,11 +325,17 @@ pub fn echo(args: EchoArgs) -> Result<()> {
         }
         return Ok(out.flush()?);
     }
+    if topic == lashsim_messages::EVENTS_TOPIC {
+        let node = lashsim_bus::make_node::<ipc::Service>("lashsim-echo")?;
+        let run = choose_run(&node, run.or(args.run.clone()), args.wait)?;
+        return echo_events(&node, &run, args.count);
+    }
     let index = lashsim_messages::channel_index(&topic).ok_or_else(|| {
         anyhow!(
-            "`{}` is not a lashsim service: use one of {}, {}",
+            "`{}` is not a lashsim service: use one of {}, {}, {}",
             args.service,
             TOPICS.join(", "),
+            lashsim_messages::EVENTS_TOPIC,
             lashsim_messages::DESCRIPTION_TOPIC
         )
     })?;
@@ -337,7 +372,12 @@ fn describe(d: &lashsim_messages::RunDescriptionMsg) -> Vec<String> {
     )];
     for l in &d.lashings[..d.n_lashings as usize] {
         let side = if l.side == 1 { "starboard" } else { "port" };
-        lines.push(format!("lashing id={} side={side} msl_N={}", text(&l.id), lashsim::fields::number(l.msl)));
+        lines.push(format!(
+            "lashing id={} side={side} msl_N={} breaking_load_N={}",
+            text(&l.id),
+            lashsim::fields::number(l.msl),
+            lashsim::fields::number(l.breaking_load)
+        ));
     }
     for s in &d.supports[..d.n_supports as usize] {
         lines.push(format!("support name={}", text(&s.name)));
@@ -350,6 +390,46 @@ fn describe(d: &lashsim_messages::RunDescriptionMsg) -> Vec<String> {
         ));
     }
     lines
+}
+
+/// `echo trailer/events`: one line per event as it arrives, `field=value`.
+fn echo_events(node: &Node<ipc::Service>, run: &str, count: Option<u64>) -> Result<()> {
+    let mut live = Live::<lashsim_messages::TrailerEventMsg>::new(node, run)?;
+    let mut printed = 0u64;
+    let mut seen_publisher = false;
+    let mut out = std::io::stdout().lock();
+    loop {
+        let mut lines = Vec::new();
+        live.drain_each(|e| {
+            lines.push(format!(
+                "step={} time_s={} kind={} subject={} index={} value={}",
+                e.step,
+                lashsim::fields::number(e.t),
+                e.kind_name(),
+                serde_json::to_string(e.subject()).unwrap_or_default(),
+                e.index,
+                lashsim::fields::number(e.value)
+            ))
+        })?;
+        let got = !lines.is_empty();
+        for l in lines {
+            writeln!(out, "{l}")?;
+            printed += 1;
+            if count.is_some_and(|c| printed >= c) {
+                out.flush()?;
+                return Ok(());
+            }
+        }
+        out.flush()?;
+        let publishers = live.publishers();
+        seen_publisher |= publishers > 0;
+        if lashsim_bus::stopped() || (seen_publisher && publishers == 0 && !got) {
+            return Ok(());
+        }
+        if !got {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
 }
 
 fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64>) -> Result<()> {

@@ -130,6 +130,7 @@ pub fn run(args: Args) -> Result<()> {
                 y_label: y.to_string(),
                 series: s,
                 hlines: vec![],
+                vlines: vec![],
             }
         }
         lashsim::plot::line_panels(

@@ -42,8 +42,9 @@ pub struct Args {
     /// Start again from the beginning at the end, until interrupted.
     #[arg(long = "loop")]
     pub repeat: bool,
-    /// Wait for this many reliable subscribers on each topic before the first message (they
-    /// then receive every message: backpressure, as in a live run).
+    /// Wait for this many reliable subscribers on each per-step topic before the first message
+    /// (they then receive every message: backpressure, as in a live run). The run's events
+    /// (`trailer/events`) are republished too, to whoever subscribes, without waiting.
     #[arg(long, default_value_t = 0)]
     pub subscribers: usize,
     /// Feed the recorded ship motion to a fresh trailer-dynamics node and recorder, with this
@@ -134,6 +135,18 @@ pub fn run(args: Args) -> Result<()> {
         let started = Instant::now();
         let mut t0: Option<u64> = None;
         let warnings = rec.for_each(from, to, |m| {
+            if lashsim_recording::read::is_events(&m.topic) {
+                // The run's events, republished in their place among the steps.
+                use lashsim_messages::Message as _;
+                match lashsim_messages::TrailerEventMsg::read_cdr(&m.data) {
+                    Ok(e) => {
+                        outlets.1.send(&e)?;
+                        sent += 1;
+                    }
+                    Err(e) => eprintln!("warning: {}: {}: {e}: event skipped", args.file.display(), m.topic),
+                }
+                return Ok(ControlFlow::Continue(()));
+            }
             let Some(i) = m.index else { return Ok(ControlFlow::Continue(())) };
             if !selected[i] {
                 return Ok(ControlFlow::Continue(()));
@@ -209,8 +222,8 @@ fn wait_until(started: Instant, due: f64) -> bool {
     }
 }
 
-/// A publisher per selected channel, in channel order.
-struct Outlets(Vec<Option<Box<dyn AnyOutlet<ipc::Service>>>>);
+/// A publisher per selected channel, in channel order, and one for the run's events.
+struct Outlets(Vec<Option<Box<dyn AnyOutlet<ipc::Service>>>>, Outlet<ipc::Service, lashsim_messages::TrailerEventMsg>);
 
 impl Outlets {
     fn new(node: &Node<ipc::Service>, run: &str, selected: [bool; CHANNELS.len()], subscribers: usize) -> Result<Self> {
@@ -225,7 +238,7 @@ impl Outlets {
         let outlets = (0..CHANNELS.len())
             .map(|i| selected[i].then(|| with_channel(i, &mut make).expect("a channel index")).transpose())
             .collect::<Result<_>>()?;
-        Ok(Self(outlets))
+        Ok(Self(outlets, Outlet::new(node, run, subscribers)?))
     }
     fn wait(&mut self, node: &Node<ipc::Service>, n: usize) -> Result<()> {
         if n == 0 {
@@ -234,6 +247,8 @@ impl Outlets {
         for o in self.0.iter_mut().flatten() {
             o.wait_for_subscribers_quietly(node, n, "the subscribers (--subscribers)")?;
         }
+        // The events are not waited for: `--subscribers` counts the per-step channels' readers,
+        // and a run's events go to whoever subscribes to them (a monitor, `echo`).
         std::thread::sleep(Duration::from_millis(20));
         Ok(())
     }
@@ -244,6 +259,7 @@ impl Outlets {
         for o in self.0.iter().flatten() {
             o.wait_until_drained(node);
         }
+        self.1.wait_until_drained(node);
     }
 }
 

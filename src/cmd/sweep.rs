@@ -279,6 +279,7 @@ fn plot(sweep: &Sweep, results: &[CaseResult], dir: &Path) -> Result<()> {
                 .map(|s| Series { label: s.0.clone(), points: &s.2 })
                 .collect(),
             hlines: msl.map(|m| vec![(m, format!("MSL {m:.1} kN"))]).unwrap_or_default(),
+            vlines: vec![],
         };
         let slug: String = axis.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '-' }).collect();
         for ext in ["png", "svg"] {
