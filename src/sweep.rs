@@ -431,6 +431,63 @@ pub struct CaseResult {
     pub suspension_peak_kn: f64,
     /// The prescriptive check.
     pub csm: CsmResult,
+    /// The run's dynamic verdict.
+    #[serde(default)]
+    pub verdict: CaseVerdict,
+}
+
+/// A case's dynamic verdict, as `simulate` prints it (`docs/verdict.md`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CaseVerdict {
+    /// The lashings hold and the cargo stays.
+    pub holds: bool,
+    /// `lashings hold` or `FAILS: ...`.
+    pub line: String,
+    /// What the peaks were judged against.
+    pub criterion: String,
+    /// Events in the run.
+    pub events: usize,
+    /// When the first failure happened, s.
+    pub first_failure_s: Option<f64>,
+    /// `holds`, `over-criterion`, `lashing-parted` or `cargo-lost`: the worst outcome.
+    pub outcome: String,
+    /// A lashing parted.
+    pub parted: bool,
+    /// The cargo was lost.
+    pub lost: bool,
+}
+
+impl CaseVerdict {
+    fn of(v: &crate::verdict::Verdict) -> Self {
+        let parted = v.lashings.iter().any(|l| l.parted_s.is_some());
+        let lost = v.events.iter().any(|e| e.kind == "cargo-lost");
+        let first_failure_s = v
+            .lashings
+            .iter()
+            .flat_map(|l| [l.parted_s, l.first_over_s])
+            .flatten()
+            .chain(v.events.iter().filter(|e| e.kind == "cargo-lost").map(|e| e.t))
+            .fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.min(t))));
+        let outcome = if lost {
+            "cargo-lost"
+        } else if parted {
+            "lashing-parted"
+        } else if !v.holds {
+            "over-criterion"
+        } else {
+            "holds"
+        };
+        Self {
+            holds: v.holds,
+            line: v.line.clone(),
+            criterion: v.criterion.to_string(),
+            events: v.events.len(),
+            first_failure_s,
+            outcome: outcome.into(),
+            parted,
+            lost,
+        }
+    }
 }
 
 /// Peaks of a series: the maximum between successive up-crossings of `mean` (the
@@ -503,8 +560,10 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     };
     let mut failed = None;
     let mut maxima = vec![0.0f64; p.lashings.len()];
+    let mut summary = crate::run::SummaryBuilder::new(&built);
     let result = crate::run::run_until(&built, built.steps, |step| {
         let (k, ship, sim, out) = (step.k, step.ship, step.sim, step.out);
+        summary.push(out);
         let inside = built.statistics.holds(out.t);
         for ((s, m), l) in series.iter_mut().zip(&mut maxima).zip(&out.lashings) {
             *m = m.max(l.tension);
@@ -532,7 +591,8 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     if let Some(r) = recorder {
         r.finish(completed)?;
     }
-    result.with_context(|| format!("case {} ({})", case.index, case.describe()))?;
+    let finished = result.with_context(|| format!("case {} ({})", case.index, case.describe()))?;
+    let verdict = CaseVerdict::of(&summary.finish(&case.id, &built, &finished.outcome).verdict);
     let lashings = p
         .lashings
         .iter()
@@ -566,6 +626,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
         trestle_peak_kn: peak_of(lashsim_model::SupportKind::Trestle),
         suspension_peak_kn: peak_of(lashsim_model::SupportKind::Suspension),
         csm,
+        verdict,
     };
     Ok((result, scenario))
 }
@@ -583,6 +644,8 @@ pub struct SeaStateStats {
     pub duration_s: f64,
     /// Per lashing.
     pub lashings: Vec<LashingStats>,
+    /// The probability per simulated hour that a lashing parts and that the cargo is lost.
+    pub risk: GroupRisk,
 }
 
 /// One lashing's statistics over seeds.
@@ -605,6 +668,84 @@ pub struct LashingStats {
     /// Probability of exceeding MSL in the duration, from Rayleigh-distributed peak
     /// amplitudes above the mean fitted to the observed ones.
     pub p_exceed_rayleigh: f64,
+}
+
+/// The probability per simulated hour that something happens, from `k` of `n` seeds of
+/// `duration_s` each in which it happened, with a 95 % interval.
+///
+/// Method: the fraction k/n of seeds estimates the probability within one run; its exact
+/// binomial (Clopper–Pearson) 95 % interval bounds it; each is turned into a probability per
+/// hour assuming the event comes at a constant rate (a Poisson process: `P_T = 1 − e^{−λT}`,
+/// so `P_hour = 1 − (1 − P_T)^{3600/T}`). The runs' start-up transients count as exposure.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PerHour {
+    /// Seeds in which it happened.
+    pub k: usize,
+    /// Seeds.
+    pub n: usize,
+    /// Probability per simulated hour.
+    pub p: f64,
+    /// 95 % interval, lower bound.
+    pub low: f64,
+    /// 95 % interval, upper bound.
+    pub high: f64,
+}
+
+/// `P(X ≤ k)` for X binomial(n, p).
+fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
+    if p <= 0.0 {
+        return 1.0;
+    }
+    if p >= 1.0 {
+        return if k >= n { 1.0 } else { 0.0 };
+    }
+    let (lp, lq) = (p.ln(), (-p).ln_1p());
+    let mut log_c = 0.0f64; // ln C(n, 0)
+    let mut sum = 0.0;
+    for i in 0..=k.min(n) {
+        if i > 0 {
+            log_c += ((n - i + 1) as f64).ln() - (i as f64).ln();
+        }
+        sum += (log_c + i as f64 * lp + (n - i) as f64 * lq).exp();
+    }
+    sum.min(1.0)
+}
+
+/// The Clopper–Pearson interval of a binomial proportion, k of n, at confidence 1 − alpha:
+/// each bound by bisection on the binomial distribution (exact, no tables).
+pub fn clopper_pearson(k: usize, n: usize, alpha: f64) -> (f64, f64) {
+    let solve = |f: &dyn Fn(f64) -> f64| {
+        // f increases in p from negative to positive.
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 { lo = mid } else { hi = mid }
+        }
+        0.5 * (lo + hi)
+    };
+    let low = if k == 0 { 0.0 } else { solve(&|p| (1.0 - binomial_cdf(k - 1, n, p)) - alpha / 2.0) };
+    let high = if k == n { 1.0 } else { solve(&|p| alpha / 2.0 - binomial_cdf(k, n, p)) };
+    (low, high)
+}
+
+impl PerHour {
+    /// From `k` of `n` runs of `duration_s` each.
+    pub fn new(k: usize, n: usize, duration_s: f64) -> Self {
+        let per_hour = |p_run: f64| {
+            if p_run >= 1.0 { 1.0 } else { -(3600.0 / duration_s * (-p_run).ln_1p()).exp_m1() }
+        };
+        let (low, high) = clopper_pearson(k, n, 0.05);
+        Self { k, n, p: per_hour(k as f64 / n as f64), low: per_hour(low), high: per_hour(high) }
+    }
+}
+
+/// The probabilities per simulated hour for a group of seeds: a lashing parts, the cargo is lost.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GroupRisk {
+    /// Any lashing parts.
+    pub lashing_parts: PerHour,
+    /// The cargo is lost.
+    pub cargo_lost: PerHour,
 }
 
 /// The probability that the largest of `n` peaks exceeds `threshold`, for peak amplitudes
@@ -656,7 +797,12 @@ pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateS
                     }
                 })
                 .collect();
-            SeaStateStats { group, seeds: rs.len(), duration_s: rs[0].duration_s, lashings }
+            let duration = rs[0].duration_s;
+            let risk = GroupRisk {
+                lashing_parts: PerHour::new(rs.iter().filter(|r| r.verdict.parted).count(), rs.len(), duration),
+                cargo_lost: PerHour::new(rs.iter().filter(|r| r.verdict.lost).count(), rs.len(), duration),
+            };
+            SeaStateStats { group, seeds: rs.len(), duration_s: duration, lashings, risk }
         })
         .collect()
 }
@@ -689,6 +835,23 @@ mod tests {
         assert_eq!(rayleigh_exceedance(&peaks, 2.0, 2.0, 10.0), 1.0);
         // Far out it stays positive rather than rounding to zero.
         assert!(rayleigh_exceedance(&peaks, 2.0, 14.0, 1000.0) > 0.0);
+    }
+
+    /// Against published values of the exact (Clopper–Pearson) interval: 0 of 10 gives
+    /// [0, 0.3085], 5 of 10 gives [0.1871, 0.8129], 10 of 10 gives [0.6915, 1]
+    /// (Clopper and Pearson 1934; the same figures as R's `binom.test`).
+    #[test]
+    fn clopper_pearson_matches_its_published_values() {
+        let close = |a: f64, b: f64| (a - b).abs() < 5e-5;
+        let (l, h) = clopper_pearson(0, 10, 0.05);
+        assert!(l == 0.0 && close(h, 0.3085), "{l} {h}");
+        let (l, h) = clopper_pearson(5, 10, 0.05);
+        assert!(close(l, 0.1871) && close(h, 0.8129), "{l} {h}");
+        let (l, h) = clopper_pearson(10, 10, 0.05);
+        assert!(close(l, 0.6915) && h == 1.0, "{l} {h}");
+        // Per hour from runs of an hour is the fraction itself; from half-hour runs, 1 − (1 − p)².
+        assert!((PerHour::new(5, 10, 3600.0).p - 0.5).abs() < 1e-12);
+        assert!((PerHour::new(5, 10, 1800.0).p - 0.75).abs() < 1e-12);
     }
 
     #[test]

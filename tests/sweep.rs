@@ -38,7 +38,9 @@ fn sweep(file: &str) -> Vec<Value> {
     // which the window's peak cannot exceed; the CSV carries the same start.
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    assert_eq!(head.last(), Some(&"statistics_from_s"));
+    assert!(
+        head.contains(&"statistics_from_s") && head.ends_with(&["verdict", "outcome", "events", "first_failure_s"])
+    );
     for r in &rows {
         let from = r["statistics_from_s"].as_f64().unwrap();
         assert!(from >= 0.0 && from < r["duration_s"].as_f64().unwrap(), "{from}");
@@ -482,4 +484,78 @@ fn a_model_the_messages_cannot_carry_is_refused_before_anything_runs_or_records(
         }
         assert!(!rec.exists(), "{args:?} wrote {}", rec.display());
     }
+}
+
+/// Issue 17: every case carries its dynamic verdict; a seed axis gives the probability per
+/// simulated hour that a lashing parts, with its exact 95 % interval, from the fraction of seeds
+/// in which one did; `--check` makes the verdict over all cases the exit status; the sweep
+/// ends with a table of its worst cases and its failures.
+#[test]
+fn a_sweep_carries_each_case_verdict_and_the_risk_per_hour() {
+    let dir = tmp("risk");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("risk.toml");
+    std::fs::write(
+        &file,
+        r#"name = "risk"
+base = "paper"
+set = [
+  'motion={ irregular-sea = { spectrum = "jonswap", hs_m = 6.0, tp_s = 10.0, heading_deg = 90.0, components = 50, ramp_s = 10.0 } }',
+  "solver.duration_s=120",
+  "lashings[3].msl_kn=10",
+  "lashings[3].breaking_load_kn=42",
+]
+
+[[axis]]
+field = "motion.irregular-sea.seed"
+values = [1, 2, 3, 4, 5, 6]
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run = |check: bool| {
+        let mut c = lashsim();
+        c.arg("sweep").arg(&file).arg("--out").arg(&out).arg("--fresh");
+        if check {
+            c.arg("--check");
+        }
+        c.output().unwrap()
+    };
+    let o = run(false);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("the worst cases") && table.contains("cases fail dynamically"), "{table}");
+    let rows: Vec<Value> = serde_json::from_str::<Value>(&std::fs::read_to_string(out.join("results.json")).unwrap())
+        .unwrap()
+        .as_array()
+        .unwrap()
+        .clone();
+    let parted = rows.iter().filter(|r| r["verdict"]["parted"] == true).count();
+    eprintln!("{parted} of {} seeds part a lashing", rows.len());
+    assert!(parted > 0 && parted < rows.len(), "the test needs some seeds to part and some not: {parted}");
+    for r in &rows {
+        let v = &r["verdict"];
+        if v["parted"] == true {
+            assert_eq!(v["outcome"], "lashing-parted");
+            assert!(v["line"].as_str().unwrap().starts_with("FAILS"));
+            assert!(v["events"].as_u64().unwrap() >= 1);
+        }
+    }
+    // The probability per hour from k of n two-minute runs: 1 − (1 − k/n)^30.
+    let stats = std::fs::read_to_string(out.join("statistics.csv")).unwrap();
+    let head: Vec<&str> = stats.lines().next().unwrap().split(',').collect();
+    let line: Vec<&str> = stats.lines().nth(1).unwrap().rsplitn(7, ',').collect::<Vec<_>>().into_iter().rev().collect();
+    let col = |name: &str| -> f64 {
+        let i = head.iter().position(|h| *h == name).unwrap() - (head.len() - 7);
+        line[i].parse().unwrap()
+    };
+    let want = 1.0 - (1.0 - parted as f64 / rows.len() as f64).powf(3600.0 / 120.0);
+    assert!((col("p_part_per_hour") - want).abs() < 1e-12, "{} against {want}", col("p_part_per_hour"));
+    assert!(
+        col("p_part_per_hour_low95") < col("p_part_per_hour")
+            && col("p_part_per_hour") <= col("p_part_per_hour_high95")
+    );
+    assert_eq!(col("p_lost_per_hour"), 0.0);
+    let c = run(true);
+    assert_eq!(c.status.code(), Some(1), "{}", String::from_utf8_lossy(&c.stderr));
 }

@@ -28,6 +28,11 @@ pub struct Args {
     /// `--fresh` runs every case again.
     #[arg(long)]
     pub fresh: bool,
+    /// Make the verdict over all cases the exit status: 0 when every case's lashings hold and
+    /// its cargo stays, 1 when any case fails (its dynamic verdict), 2 for bad input or a case
+    /// that could not be run. Without it the exit status is 0 whenever every case ran.
+    #[arg(long)]
+    pub check: bool,
 }
 
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
@@ -126,6 +131,75 @@ pub fn run(args: Args) -> Result<()> {
     if args.plot {
         plot(&sweep, &results, &out.join("plots"))?;
     }
+    print_table(&results)?;
+    let failing = results.iter().filter(|r| !r.verdict.holds).count();
+    if args.check && failing > 0 {
+        return Err(
+            super::Fails(format!("FAILS: {failing} of {} cases (results.csv, column verdict)", results.len())).into()
+        );
+    }
+    Ok(())
+}
+
+/// The end of a sweep: the worst cases by utilisation, each with its dynamic and prescriptive
+/// verdict, and every failing case.
+fn print_table(results: &[CaseResult]) -> Result<()> {
+    let mut o = std::io::stdout().lock();
+    let worst = |r: &CaseResult| r.lashings.iter().map(|l| l.utilisation).fold(0.0, f64::max);
+    // The worst first: a lost cargo, then a parted lashing, then a peak over the criterion,
+    // then by the highest utilisation.
+    let severity = |r: &CaseResult| match r.verdict.outcome.as_str() {
+        "cargo-lost" => 3,
+        "lashing-parted" => 2,
+        "over-criterion" => 1,
+        _ => 0,
+    };
+    let mut order: Vec<&CaseResult> = results.iter().collect();
+    order.sort_by(|a, b| severity(b).cmp(&severity(a)).then(worst(b).total_cmp(&worst(a))));
+    let row = |o: &mut dyn Write, r: &CaseResult| -> std::io::Result<()> {
+        let l = r.lashings.iter().max_by(|a, b| a.utilisation.total_cmp(&b.utilisation));
+        writeln!(
+            o,
+            "{:<8} {:<44} {:<8} {:>6} {:<15} {:<6} {}",
+            r.case.index,
+            r.case.describe(),
+            l.map_or("-", |l| l.id.as_str()),
+            l.map_or("-".into(), |l| format!("{:.0}%", 100.0 * l.utilisation)),
+            r.verdict.outcome,
+            if r.csm.pass { "holds" } else { "FAILS" },
+            r.verdict.line
+        )
+    };
+    writeln!(
+        o,
+        "\nthe worst cases (a lost cargo, a parted lashing, a peak over the criterion, then the highest utilisation of any lashing against its MSL)"
+    )?;
+    writeln!(
+        o,
+        "{:<8} {:<44} {:<8} {:>6} {:<15} {:<6} verdict",
+        "case", "axes", "lashing", "util", "dynamic", "Code"
+    )?;
+    for r in order.iter().take(5) {
+        row(&mut o, r)?;
+    }
+    let failing: Vec<&&CaseResult> = order.iter().filter(|r| !r.verdict.holds).collect();
+    let code_failing = results.iter().filter(|r| !r.csm.pass).count();
+    writeln!(
+        o,
+        "\n{} of {} cases fail dynamically, {} by the prescriptive check (docs/verdict.md: why they can differ)",
+        failing.len(),
+        results.len(),
+        code_failing
+    )?;
+    if !failing.is_empty() {
+        writeln!(o, "failing cases")?;
+        for r in failing.iter().take(50) {
+            row(&mut o, r)?;
+        }
+        if failing.len() > 50 {
+            writeln!(o, "... and {} more (results.csv)", failing.len() - 50)?;
+        }
+    }
     Ok(())
 }
 
@@ -159,6 +233,10 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
             "csm_worst_margin",
             "csm_unit",
             "statistics_from_s",
+            "verdict",
+            "outcome",
+            "events",
+            "first_failure_s",
         ]
         .map(String::from),
     );
@@ -186,6 +264,10 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
         row.push(format!("{}", r.csm.worst_margin));
         row.push(r.csm.worst_unit.clone());
         row.push(format!("{}", r.statistics_from_s));
+        row.push(if r.verdict.holds { "holds".into() } else { "fails".into() });
+        row.push(r.verdict.outcome.clone());
+        row.push(r.verdict.events.to_string());
+        row.push(r.verdict.first_failure_s.map_or(String::new(), |t| format!("{t}")));
         csv.push_str(&row.join(","));
         csv.push('\n');
     }
@@ -197,12 +279,12 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
     if let Some(seed_axis) = sweep.axis_names.iter().find(|a| a.ends_with("seed")) {
         let stats = sea_state_stats(results, seed_axis);
         let mut s = String::from(
-            "group,seeds,duration_s,lashing,peaks,max_kN,mean_highest_third_kN,mean_highest_thousandth_kN,msl_kN,p_exceed_observed,p_exceed_rayleigh\n",
+            "group,seeds,duration_s,lashing,peaks,max_kN,mean_highest_third_kN,mean_highest_thousandth_kN,msl_kN,p_exceed_observed,p_exceed_rayleigh,p_part_per_hour,p_part_per_hour_low95,p_part_per_hour_high95,p_lost_per_hour,p_lost_per_hour_low95,p_lost_per_hour_high95\n",
         );
         for g in &stats {
             for l in &g.lashings {
                 s.push_str(&format!(
-                    "\"{}\",{},{},{},{},{},{},{},{},{},{:e}\n",
+                    "\"{}\",{},{},{},{},{},{},{},{},{},{:e},{},{},{},{},{},{}\n",
                     g.group,
                     g.seeds,
                     g.duration_s,
@@ -213,7 +295,13 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
                     l.mean_highest_thousandth_kn,
                     l.msl_kn,
                     l.p_exceed_observed,
-                    l.p_exceed_rayleigh
+                    l.p_exceed_rayleigh,
+                    g.risk.lashing_parts.p,
+                    g.risk.lashing_parts.low,
+                    g.risk.lashing_parts.high,
+                    g.risk.cargo_lost.p,
+                    g.risk.cargo_lost.low,
+                    g.risk.cargo_lost.high
                 ));
             }
         }
