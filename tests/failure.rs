@@ -295,6 +295,11 @@ fn failure_progresses_and_check_makes_the_verdict_the_exit_status() {
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stdout));
     assert!(String::from_utf8_lossy(&out.stderr).contains("FAILS"));
     assert_eq!(common::lashsim().arg("csm").arg(&weak).output().unwrap().status.code(), Some(0), "without --check");
+    // And a sweep: bad input is 2 (a sweep whose holding cases' --check is 0 is in
+    // tests/sweep.rs beside the failing one).
+    let bad_sweep = common::tmp_in("failure", "bad-sweep.toml");
+    std::fs::write(&bad_sweep, "name = \"bad\"\n[[axis]]\nfield = \"solver.duration_s\"\nvalues = [-1.0]\n").unwrap();
+    assert_eq!(code(&["sweep", "--check", bad_sweep.to_str().unwrap()]), Some(2), "bad sweep input");
 }
 
 /// Acceptance 7: a recording holds the events on `lashsim/<run>/trailer/events`, one message

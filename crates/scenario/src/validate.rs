@@ -57,6 +57,8 @@ pub const DECK_POINT_MAX_HEIGHT_M: f64 = 0.3;
 /// lashing point is a few metres long (CSS Code Annex 13 §5: lashings from the deck to the
 /// unit); more than this is a typing error, not a lashing.
 pub const LASHING_MAX_LENGTH_M: f64 = 15.0;
+/// Most points of a lashing's load–elongation curve.
+pub const MAX_CURVE_POINTS: usize = 1000;
 /// Most RK4 substeps per exchange step.
 pub const MAX_SUBSTEPS: usize = 10_000;
 /// Most RK4 substeps in a whole run (steps × substeps): about three hours of one core.
@@ -223,6 +225,13 @@ pub(crate) fn check(s: &Scenario) -> Check {
             (Some(k), None) => within(&f("stiffness_mn_per_m"), k, 1e-4, 1e4, "MN/m")?,
             (None, Some(c)) => {
                 let g = |n: &str| format!("lashings[{i}].load_elongation.{n}");
+                // A test certificate gives some tens of points; more is not a measured curve.
+                if c.elongation_percent.len() > MAX_CURVE_POINTS {
+                    return fail(
+                        g("elongation_percent"),
+                        format!("has {} points; a curve has at most {MAX_CURVE_POINTS}", c.elongation_percent.len()),
+                    );
+                }
                 for (k, e) in c.elongation_percent.iter().enumerate() {
                     // Webbing stretches a few per cent, fibre rope up to some tens.
                     within(&format!("{}[{k}]", g("elongation_percent")), *e, 0.0, 100.0, "%")?;
