@@ -561,7 +561,24 @@ values = [1, 2, 3, 4, 5, 6]
     // The same sweep with the paper's lashings holds in every case: --check gives 0.
     let holding = dir.join("holding.toml");
     let text = std::fs::read_to_string(&file).unwrap();
-    std::fs::write(&holding, text.replace("  \"lashings[3].msl_kn=10\",\n", "").replace("  \"lashings[3].breaking_load_kn=42\",\n", "")).unwrap();
-    let h = lashsim().arg("sweep").arg(&holding).arg("--out").arg(dir.join("out-holding")).args(["--fresh", "--check"]).output().unwrap();
-    assert_eq!(h.status.code(), Some(0), "{}\n{}", String::from_utf8_lossy(&h.stdout), String::from_utf8_lossy(&h.stderr));
+    std::fs::write(
+        &holding,
+        text.replace("  \"lashings[3].msl_kn=10\",\n", "").replace("  \"lashings[3].breaking_load_kn=42\",\n", ""),
+    )
+    .unwrap();
+    let h = lashsim()
+        .arg("sweep")
+        .arg(&holding)
+        .arg("--out")
+        .arg(dir.join("out-holding"))
+        .args(["--fresh", "--check"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        h.status.code(),
+        Some(0),
+        "{}\n{}",
+        String::from_utf8_lossy(&h.stdout),
+        String::from_utf8_lossy(&h.stderr)
+    );
 }

@@ -394,51 +394,42 @@ fn describe(d: &lashsim_messages::RunDescriptionMsg) -> Vec<String> {
 
 /// `echo trailer/events`: one line per event as it arrives, `field=value`.
 fn echo_events(node: &Node<ipc::Service>, run: &str, count: Option<u64>) -> Result<()> {
-    let mut live = Live::<lashsim_messages::TrailerEventMsg>::new(node, run)?;
-    let mut printed = 0u64;
-    let mut seen_publisher = false;
-    let mut out = std::io::stdout().lock();
-    loop {
-        let mut lines = Vec::new();
-        live.drain_each(|e| {
-            lines.push(format!(
-                "step={} time_s={} kind={} subject={} index={} value={}",
-                e.step,
-                lashsim::fields::number(e.t),
-                e.kind_name(),
-                serde_json::to_string(e.subject()).unwrap_or_default(),
-                e.index,
-                lashsim::fields::number(e.value)
-            ))
-        })?;
-        let got = !lines.is_empty();
-        for l in lines {
-            writeln!(out, "{l}")?;
-            printed += 1;
-            if count.is_some_and(|c| printed >= c) {
-                out.flush()?;
-                return Ok(());
-            }
-        }
-        out.flush()?;
-        let publishers = live.publishers();
-        seen_publisher |= publishers > 0;
-        if lashsim_bus::stopped() || (seen_publisher && publishers == 0 && !got) {
-            return Ok(());
-        }
-        if !got {
-            std::thread::sleep(Duration::from_millis(1));
-        }
-    }
+    echo_lines::<lashsim_messages::TrailerEventMsg>(node, run, count, |e| {
+        format!(
+            "step={} time_s={} kind={} subject={} index={} value={}",
+            e.step,
+            lashsim::fields::number(e.t),
+            e.kind_name(),
+            serde_json::to_string(e.subject()).unwrap_or_default(),
+            e.index,
+            lashsim::fields::number(e.value)
+        )
+    })
 }
 
 fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64>) -> Result<()> {
-    let live = Live::<T>::new(node, run)?;
     let labels = lashsim_bus::read_description(node, run, DESCRIPTION_WAIT)
         .map(|d| Labels::from_description(&d))
         .unwrap_or_default();
     let mut names: Option<Vec<String>> = None;
     let mut row = Vec::new();
+    echo_lines::<T>(node, run, count, |s| {
+        let m = s.any();
+        let h = names.get_or_insert_with(|| header(&m, &labels));
+        values(&m, &mut row);
+        lashsim::fields::echo_line(h, &row)
+    })
+}
+
+/// Print `line` of each message of `T`'s live copy as it arrives, until `count` are printed,
+/// the publisher has gone, or a stop.
+fn echo_lines<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static>(
+    node: &Node<ipc::Service>,
+    run: &str,
+    count: Option<u64>,
+    mut line: impl FnMut(&T) -> String,
+) -> Result<()> {
+    let live = Live::<T>::new(node, run)?;
     let mut printed = 0u64;
     let mut seen_publisher = false;
     let mut out = std::io::stdout().lock();
@@ -448,11 +439,7 @@ fn echo_loop<T: Channel>(node: &Node<ipc::Service>, run: &str, count: Option<u64
             live.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?
         {
             got = true;
-            let m = s.any();
-            let h = names.get_or_insert_with(|| header(&m, &labels));
-            values(&m, &mut row);
-            let line = lashsim::fields::echo_line(h, &row);
-            writeln!(out, "{line}")?;
+            writeln!(out, "{}", line(&s))?;
             printed += 1;
             if count.is_some_and(|c| printed >= c) {
                 out.flush()?;

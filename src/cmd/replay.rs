@@ -86,14 +86,21 @@ pub fn run(args: Args) -> Result<()> {
     let run = args.run.clone().or_else(|| rec.run_id().map(String::from)).unwrap_or_else(|| "replay".into());
     lashsim_bus::check_run_id(&run)?;
     let mut selected = [true; 4];
+    let mut events_selected = true;
     if !args.topics.is_empty() {
         selected = [false; 4];
+        events_selected = false;
+        let events = lashsim_messages::EVENTS_TOPIC;
         for t in &args.topics {
             let t = t.trim_start_matches('/');
+            if t == events || t.ends_with(&format!("/{events}")) {
+                events_selected = true;
+                continue;
+            }
             let i = TOPICS
                 .iter()
                 .position(|x| t == *x || t.ends_with(&format!("/{x}")))
-                .ok_or_else(|| anyhow!("--topics: `{t}` is not one of {}", TOPICS.join(", ")))?;
+                .ok_or_else(|| anyhow!("--topics: `{t}` is not one of {}, {events}", TOPICS.join(", ")))?;
             selected[i] = true;
         }
     }
@@ -135,7 +142,10 @@ pub fn run(args: Args) -> Result<()> {
         let started = Instant::now();
         let mut t0: Option<u64> = None;
         let warnings = rec.for_each(from, to, |m| {
-            if lashsim_recording::read::is_events(&m.topic) {
+            if m.index.is_none() && lashsim_recording::read::is_events(&m.topic) {
+                if !events_selected {
+                    return Ok(ControlFlow::Continue(()));
+                }
                 // The run's events, republished in their place among the steps.
                 use lashsim_messages::Message as _;
                 match lashsim_messages::TrailerEventMsg::read_cdr(&m.data) {

@@ -174,11 +174,7 @@ fn print_table(results: &[CaseResult]) -> Result<()> {
         o,
         "\nthe worst cases (a lost cargo, a parted lashing, a peak over the criterion, then the highest utilisation of any lashing against its MSL)"
     )?;
-    writeln!(
-        o,
-        "{:<8} {:<44} {:<8} {:>6} {:<15} {:<6} verdict",
-        "case", "axes", "lashing", "util", "dynamic", "Code"
-    )?;
+    writeln!(o, "{:<8} {:<44} {:<8} {:>6} {:<15} {:<6} verdict", "case", "axes", "lashing", "util", "dynamic", "Code")?;
     for r in order.iter().take(5) {
         row(&mut o, r)?;
     }
