@@ -53,6 +53,8 @@ pub struct Verdict {
     pub lashings: Vec<LashingVerdict>,
     /// Per support side, its lowest vertical reaction over the run, kN (0: it lifted off).
     pub lowest_reaction_kn: Vec<(String, f64)>,
+    /// Per support side that lifted off, how long it was off in all, s.
+    pub lifted_s: Vec<(String, f64)>,
     /// Per support, how far it slid over the deck, m.
     pub slip_m: Vec<(String, f64)>,
     /// Largest horizontal displacement of the trailer's footprint over the deck, m.
@@ -155,6 +157,13 @@ impl Verdict {
             criterion: criterion.name(),
             lashings,
             lowest_reaction_kn: outcome.lowest_reaction.iter().enumerate().map(|(c, r)| (side(c), r * 1e-3)).collect(),
+            lifted_s: outcome
+                .lifted_for
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| **t > 0.0)
+                .map(|(c, t)| (side(c), *t))
+                .collect(),
             slip_m: p.supports.iter().zip(&outcome.slip).map(|(s, x)| (s.name.clone(), *x)).collect(),
             max_displacement_m: outcome.max_displacement,
             max_tilt_deg: outcome.max_tilt.to_degrees(),
@@ -194,6 +203,9 @@ impl Verdict {
             v.iter().map(|(n, x)| format!("{n} {x:.digits$} {unit}")).collect::<Vec<_>>().join(", ")
         };
         writeln!(o, "lowest support reaction: {}", list(&self.lowest_reaction_kn, "kN", 1))?;
+        if !self.lifted_s.is_empty() {
+            writeln!(o, "lifted off: {}", list(&self.lifted_s, "s", 2))?;
+        }
         writeln!(o, "slip over the deck: {}", list(&self.slip_m, "m", 4))?;
         writeln!(
             o,

@@ -226,6 +226,9 @@ fn an_unlashed_trailer_tips_at_the_lever_rule_angle() {
     let lost = f.outcome.lost.expect("the cargo tips over");
     assert_eq!(lost.index, 1, "lost by tipping: {lost:?}");
     assert!(f.outcome.events.iter().any(|e| e.kind == EventKind::LiftedOff));
+    // How long each upper side was off: from its lift-off to the end of the run.
+    let off = f.outcome.events.iter().find(|e| e.kind == EventKind::LiftedOff && e.index == 0).unwrap().t;
+    assert!((f.outcome.lifted_for[0] - (lost.t - off)).abs() < 0.011, "{:?}", f.outcome.lifted_for);
 }
 
 /// The unbroken run's largest tension of each lashing, N.
