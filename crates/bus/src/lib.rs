@@ -8,8 +8,10 @@
 //! overflow, and publishers retry until delivered, so the trailer node and the recorder never
 //! lose a sample and a slow recorder slows the run. Each also has a **live** copy,
 //! `lashsim/<run>/live/...`, with safe overflow: monitors subscribe there, lossy, and can
-//! neither slow the run nor take samples from the recorder. The run's description,
-//! `lashsim/<run>/run/description`, is latched ([`Description`]).
+//! neither slow the run nor take samples from the recorder. The run's events,
+//! `lashsim/<run>/trailer/events`, are reliable too, one message per event, each sent before
+//! the state of the step it was seen in; a run whose cargo is lost ends at that step. The
+//! run's description, `lashsim/<run>/run/description`, is latched ([`Description`]).
 //!
 //! # Start and end
 //! A publisher waits until its expected subscribers are connected before its first sample,
