@@ -4,7 +4,8 @@
 //! - the cost of one evaluation of the equations of motion (rigid and flexible chassis);
 //! - simulated seconds per wall-clock second for the default scenario (the paper's regular
 //!   wave) and for a 200-component irregular sea, ship motion included, and the wall time one
-//!   simulated hour would take.
+//!   simulated hour would take; and for the flexible chassis at the paper's assumed spine
+//!   stiffness and at a real semi-trailer's (EI 200 MN·m², EA 4000 MN).
 //!
 //! Each figure is the median of several repetitions; the machine is shared, so compare
 //! figures measured side by side in one run.
@@ -96,4 +97,13 @@ fn main() {
     ]);
     realtime("irregular", &irregular, 120.0);
     realtime("flexible", &flexible, 20.0);
+    // The flexible chassis at a real semi-trailer's stiffness (two steel main rails: EI of the
+    // order of 200 MN·m², EA of 4000 MN; issue 18), the baseline for a stiff-spine integrator.
+    let realistic = built(&[
+        "trailer.chassis=flexible",
+        "trailer.spine.bending_stiffness_mn_m2=200",
+        "trailer.spine.axial_stiffness_mn=4000",
+        "solver.substeps=12",
+    ]);
+    realtime("flexible-realistic", &realistic, 20.0);
 }
