@@ -126,32 +126,46 @@ impl SummaryBuilder {
     }
     /// Add one step's outputs.
     pub fn push(&mut self, out: &Outputs) {
-        let inside = self.window.holds(out.t);
-        for (i, ((s, m), l)) in self.lashing.iter_mut().zip(&mut self.lashing_max).zip(&out.lashings).enumerate() {
-            *m = m.max(l.tension);
+        let supports = self.support.len();
+        self.push_step(out.t, out.lashings.iter().map(|l| l.tension), (0..supports).map(|i| out.support_reaction(i)));
+    }
+    /// Add one step from its lashings' tensions and its supports' vertical reactions (both
+    /// sides), N, in scenario order: [`SummaryBuilder::push`] from what a recording holds.
+    pub fn push_step(
+        &mut self,
+        t: f64,
+        tensions: impl IntoIterator<Item = f64>,
+        reactions: impl IntoIterator<Item = f64>,
+    ) {
+        let inside = self.window.holds(t);
+        for (i, ((s, m), x)) in self.lashing.iter_mut().zip(&mut self.lashing_max).zip(tensions).enumerate() {
+            *m = m.max(x);
             if inside {
-                s.push(l.tension);
-                if l.tension > self.limit[i] && self.first_over[i].is_none() {
-                    self.first_over[i] = Some(out.t);
+                s.push(x);
+                if x > self.limit[i] && self.first_over[i].is_none() {
+                    self.first_over[i] = Some(t);
                 }
             }
         }
-        for (i, (s, m)) in self.support.iter_mut().zip(&mut self.support_max).enumerate() {
-            let r = out.support_reaction(i);
+        for ((s, m), r) in self.support.iter_mut().zip(&mut self.support_max).zip(reactions) {
             *m = m.max(r);
             if inside {
                 s.push(r);
             }
         }
         self.steps += 1;
-        self.t = out.t;
+        self.t = t;
+    }
+    /// The verdict on the run's `outcome`, with the peaks seen so far.
+    pub fn verdict(&self, built: &Built, outcome: &Outcome) -> crate::verdict::Verdict {
+        let peaks: Vec<f64> = self.lashing.iter().map(|s| s.peak).collect();
+        crate::verdict::Verdict::new(built.model.params(), built.criterion, &peaks, &self.first_over, outcome)
     }
     /// The summary, in kN, with the verdict on the run's `outcome`.
     pub fn finish(&self, name: &str, built: &Built, outcome: &Outcome) -> Summary {
         let p = built.model.params();
-        let peaks: Vec<f64> = self.lashing.iter().map(|s| s.peak).collect();
         Summary {
-            verdict: crate::verdict::Verdict::new(p, built.criterion, &peaks, &self.first_over, outcome),
+            verdict: self.verdict(built, outcome),
             scenario: name.to_string(),
             duration_s: self.t,
             // The first sample is the settled start, not a step.

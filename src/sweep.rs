@@ -460,13 +460,14 @@ pub struct CaseVerdict {
 impl CaseVerdict {
     fn of(v: &crate::verdict::Verdict) -> Self {
         let parted = v.lashings.iter().any(|l| l.parted_s.is_some());
-        let lost = v.events.iter().any(|e| e.kind == "cargo-lost");
+        let cargo_lost = lashsim_model::EventKind::CargoLost.name();
+        let lost = v.events.iter().any(|e| e.kind == cargo_lost);
         let first_failure_s = v
             .lashings
             .iter()
             .flat_map(|l| [l.parted_s, l.first_over_s])
             .flatten()
-            .chain(v.events.iter().filter(|e| e.kind == "cargo-lost").map(|e| e.t))
+            .chain(v.events.iter().filter(|e| e.kind == cargo_lost).map(|e| e.t))
             .fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.min(t))));
         let outcome = if lost {
             "cargo-lost"
@@ -577,7 +578,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
             }
         }
         if let Some(r) = recorder.as_mut()
-            && let Err(e) = r.push(k, ship, sim, out)
+            && let Err(e) = r.push(1, k, ship, sim, out, step.events)
         {
             failed = Some(e);
             return ControlFlow::Break(());
@@ -592,7 +593,7 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
         r.finish(completed)?;
     }
     let finished = result.with_context(|| format!("case {} ({})", case.index, case.describe()))?;
-    let verdict = CaseVerdict::of(&summary.finish(&case.id, &built, &finished.outcome).verdict);
+    let verdict = CaseVerdict::of(&summary.verdict(&built, &finished.outcome));
     let lashings = p
         .lashings
         .iter()

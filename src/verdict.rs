@@ -8,8 +8,9 @@ use lashsim_model::{EventKind, Outcome, TrailerParams};
 use lashsim_scenario::Criterion;
 use serde::Serialize;
 
-/// The CSS Code's calculated strength divides the MSL by this (Annex 13 §5.2: CS = MSL/1.5).
-pub const CS_DIVISOR: f64 = 1.5;
+/// The CSS Code's calculated strength divides the MSL by this (Annex 13 §5.2 and §7.2:
+/// CS = MSL/1.5), as the Code's advanced method applies it.
+pub const CS_DIVISOR: f64 = lashsim_csm::Method::Advanced.rules().cs_divisor;
 
 /// One lashing's peak against the three loads it can be judged by.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -87,21 +88,17 @@ impl Verdict {
         first_over: &[Option<f64>],
         outcome: &Outcome,
     ) -> Self {
-        let side = |c: usize| format!("{} {}", p.supports[c / 2].name, lashsim_model::Outputs::contact_side(c).name());
+        let side = |c: usize| p.contact_name(c);
         let events: Vec<EventLine> = outcome
             .events
             .iter()
             .map(|e| {
-                let (subject, value) = match e.kind {
-                    EventKind::LashingParted => (p.lashings[e.index].id.clone(), e.value * 1e-3),
-                    EventKind::LiftedOff | EventKind::Landed => (side(e.index), e.value * 1e-3),
-                    EventKind::SlidingStarted | EventKind::SlidingStopped => {
-                        (p.supports[e.index].name.clone(), e.value)
-                    }
-                    EventKind::CargoLost if e.index == 0 => ("displacement".to_string(), e.value),
-                    EventKind::CargoLost => ("tilt".to_string(), e.value.to_degrees()),
+                let value = match e.kind {
+                    EventKind::LashingParted | EventKind::LiftedOff | EventKind::Landed => e.value * 1e-3,
+                    EventKind::CargoLost if e.index == 1 => e.value.to_degrees(),
+                    _ => e.value,
                 };
-                EventLine { t: e.t, kind: e.kind.name(), subject, value }
+                EventLine { t: e.t, kind: e.kind.name(), subject: e.subject(p), value }
             })
             .collect();
         let lashings: Vec<LashingVerdict> = p
@@ -175,6 +172,13 @@ impl Verdict {
 
     /// The verdict block every command ends with.
     pub fn write(&self, o: &mut impl Write) -> std::io::Result<()> {
+        if let Some(e) = self.events.iter().find(|e| e.kind == EventKind::CargoLost.name()) {
+            writeln!(
+                o,
+                "stopped   the cargo was lost at {:.3} s: the run stops there, since the model no longer holds",
+                e.t
+            )?;
+        }
         writeln!(o, "verdict   criterion: {} (scenario field verdict.criterion; docs/verdict.md)", self.criterion)?;
         writeln!(
             o,
@@ -244,37 +248,30 @@ pub fn write_prescriptive(o: &mut impl Write, report: &lashsim_csm::Report) -> s
     )
 }
 
-/// The verdict of a recorded run of `built`: the peaks in the statistics window and the first
-/// exceedance of the criterion from the recorded lashings, the outcome figures by the same
-/// [`lashsim_model::Watch`] the run used, over the recorded states and reactions, and the events
-/// as recorded. For a decimated recording the figures are those of the recorded steps.
+/// The verdict of a recorded run of `built`: the peaks and first exceedances from the
+/// recorded lashings and reactions by the [`crate::run::SummaryBuilder`] the run used, the
+/// outcome figures by the same [`lashsim_model::Watch`], over the recorded states and reactions,
+/// and the events as recorded. For a decimated recording the figures are those of the recorded
+/// steps.
 pub fn from_recording(
     rec: &lashsim_recording::read::Recording,
     built: &lashsim_scenario::Built,
 ) -> anyhow::Result<Verdict> {
-    use lashsim_messages::AnyMsg;
-    use lashsim_model::{Event, State, Watch};
-    let p = built.model.params();
-    let n = p.lashings.len();
-    let limits: Vec<f64> = p.lashings.iter().map(|l| Verdict::limit(built.criterion, l.msl, l.breaking_load)).collect();
-    let mut peaks = vec![0.0f64; n];
-    let mut first_over: Vec<Option<f64>> = vec![None; n];
+    use lashsim_messages::{AnyMsg, LashingsMsg, Message as _, TrailerEventMsg};
+    use lashsim_model::{Event, EventKind, State, Watch};
+    let mut summary = crate::run::SummaryBuilder::new(built);
     let mut watch = Watch::new(&built.model, built.limits);
     let mut state: Option<State> = None;
+    let mut lashings: Option<LashingsMsg> = None;
     let mut events: Vec<Event> = Vec::new();
     let mut parted: Vec<(usize, f64, f64)> = Vec::new();
-    let mut normals = Vec::new();
     rec.for_each(0, u64::MAX, |m| {
         if lashsim_recording::read::is_events(&m.topic) {
-            use lashsim_messages::Message as _;
-            if let Ok(e) = lashsim_messages::TrailerEventMsg::read_cdr(&m.data) {
-                let kind = lashsim_model::EventKind::ALL.get(e.kind as usize).copied();
-                if let Some(kind) = kind {
-                    events.push(Event { t: e.t, kind, index: e.index as usize, value: e.value });
-                    if kind == lashsim_model::EventKind::LashingParted {
-                        parted.push((e.index as usize, e.t, e.value));
-                    }
+            if let Some(e) = TrailerEventMsg::read_cdr(&m.data).ok().and_then(|e| e.event()) {
+                if e.kind == EventKind::LashingParted {
+                    parted.push((e.index, e.t, e.value));
                 }
+                events.push(e);
             }
             return Ok(std::ops::ControlFlow::Continue(()));
         }
@@ -289,26 +286,16 @@ pub fn from_recording(
                     anchors: s.anchors[..s.n_anchors as usize].iter().map(|a| [a.x, a.y]).collect(),
                 });
             }
-            AnyMsg::Lashings(l) => {
-                let inside = built.statistics.holds(l.t);
-                for (i, x) in l.used().iter().enumerate().take(n) {
-                    if inside {
-                        peaks[i] = peaks[i].max(x.tension);
-                        if x.tension > limits[i] && first_over[i].is_none() {
-                            first_over[i] = Some(l.t);
-                        }
-                    }
-                }
-            }
+            AnyMsg::Lashings(l) => lashings = Some(l),
+            // Supports come last in a step: the step is whole.
             AnyMsg::Supports(s) => {
-                normals.clear();
-                for x in s.used() {
-                    normals.push(x.port_normal);
-                    normals.push(x.starboard_normal);
+                if let Some(l) = &lashings {
+                    let reactions = s.used().iter().map(|x| x.port_normal + x.starboard_normal);
+                    summary.push_step(s.t, l.used().iter().map(|x| x.tension), reactions);
                 }
-                // Supports come last in a step: the step is whole.
                 if let Some(st) = &state {
-                    let _ = watch.observe_state(&built.model, st, &normals, &parted);
+                    let normals = s.used().iter().flat_map(|x| [x.port_normal, x.starboard_normal]);
+                    let _ = watch.observe_state(&built.model, st, normals, &parted);
                 }
             }
             AnyMsg::Ship(_) => {}
@@ -319,6 +306,6 @@ pub fn from_recording(
     // The events as the run recorded them; the watch's own (the same, on an undecimated
     // recording) only for what the events do not carry.
     outcome.events = events;
-    outcome.lost = outcome.events.iter().copied().find(|e| e.kind == lashsim_model::EventKind::CargoLost);
-    Ok(Verdict::new(p, built.criterion, &peaks, &first_over, &outcome))
+    outcome.lost = outcome.events.iter().copied().find(|e| e.kind == EventKind::CargoLost);
+    Ok(summary.verdict(built, &outcome))
 }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{advance, paper, run_collect};
+use common::{advance, conservative, kicked, paper, run_collect};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_seakeeping::{Harmonic, HarmonicDof, MotionSource, Ramp, ShipKinematics, ShipMotion, StaticAttitude, dof};
 use nalgebra::Vector3;
@@ -113,38 +113,9 @@ fn static_heel_and_trim_balance_the_weight() {
     }
 }
 
-/// Overrides that turn every damper and friction off, with the lashings pretensioned so that
-/// they stay taut: a smooth conservative system.
-fn conservative(chassis: &str, substeps: usize, pretension_kn: f64) -> Vec<String> {
-    let mut o = vec![
-        format!("trailer.chassis={chassis}"),
-        format!("solver.substeps={substeps}"),
-        "trailer.spine.damping_ratio=0".into(),
-    ];
-    for i in 0..2 {
-        for f in ["damping_kn_s_per_m", "tangential_damping_kn_s_per_m", "friction_coefficient"] {
-            o.push(format!("trailer.supports[{i}].{f}=0"));
-        }
-    }
-    for i in 0..8 {
-        o.push(format!("lashings[{i}].damping_kn_s_per_m=0"));
-        o.push(format!("lashings[{i}].pretension_kn={pretension_kn}"));
-    }
-    o
-}
-
 fn built_from(o: &[String]) -> lashsim_scenario::Built {
     let refs: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
     paper(&refs)
-}
-
-/// A kick: every coordinate gets a small velocity.
-fn kicked(sim: &mut Simulator, scale: f64) {
-    let mut st = sim.state().clone();
-    for (i, v) in st.v.iter_mut().enumerate() {
-        *v = scale * (0.5 + 0.1 * i as f64) * if i % 2 == 0 { 1.0 } else { -1.0 };
-    }
-    sim.set_state(st);
 }
 
 /// Energy at every step of a still-ship run from a kicked state.

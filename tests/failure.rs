@@ -9,17 +9,8 @@ use std::ops::ControlFlow;
 use common::paper;
 use lashsim::run::{Finished, run_until};
 use lashsim_model::{EventKind, Simulator};
-use lashsim_scenario::{Built, Motion, PAPER_SCENARIO, Scenario, StaticMotion};
+use lashsim_scenario::{Built, Motion, StaticMotion};
 use lashsim_seakeeping::ShipMotion;
-
-/// The paper's case, changed by `edit` on the parsed scenario, written out and parsed again
-/// (so that it goes through the whole validation), and built.
-fn scenario(overrides: &[&str], edit: impl FnOnce(&mut Scenario)) -> Built {
-    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let mut s = Scenario::parse(PAPER_SCENARIO, "paper", &o).unwrap();
-    edit(&mut s);
-    Scenario::parse(&s.to_toml(), "case.toml", &[]).unwrap_or_else(|e| panic!("{e}")).build("case").expect("builds")
-}
 
 /// Every step's lashing tensions and the run's end.
 fn tensions(built: &Built) -> (Vec<f64>, Vec<Vec<f64>>, Finished) {
@@ -80,16 +71,8 @@ fn a_lashing_parts_at_its_first_crossing_of_the_breaking_load() {
 /// `T²/(2K)` at tension T = its breaking load, for a linear lashing of stiffness K.
 #[test]
 fn parting_releases_exactly_the_energy_the_lashing_stored() {
-    let mut o: Vec<String> =
-        vec!["trailer.spine.damping_ratio=0".into(), "solver.substeps=16".into(), "solver.duration_s=2".into()];
-    for i in 0..2 {
-        for f in ["damping_kn_s_per_m", "tangential_damping_kn_s_per_m", "friction_coefficient"] {
-            o.push(format!("trailer.supports[{i}].{f}=0"));
-        }
-    }
-    for i in 0..8 {
-        o.push(format!("lashings[{i}].pretension_kn=30"));
-    }
+    let mut o = common::conservative("rigid", 16, 30.0);
+    o.push("solver.duration_s=2".into());
     let probe = |extra: Option<f64>| {
         let mut o = o.clone();
         if let Some(b) = extra {
@@ -99,11 +82,7 @@ fn parting_releases_exactly_the_energy_the_lashing_stored() {
         let refs: Vec<&str> = o.iter().map(String::as_str).collect();
         let built = paper(&refs);
         let mut sim = Simulator::new(built.model.clone());
-        let mut st = sim.state().clone();
-        for (i, v) in st.v.iter_mut().enumerate() {
-            *v = 0.05 * (0.5 + 0.1 * i as f64) * if i % 2 == 0 { 1.0 } else { -1.0 };
-        }
-        sim.set_state(st);
+        common::kicked(&mut sim, 0.05);
         let still = ShipMotion::still(0.0);
         let mut energy = vec![sim.model().energy(sim.state(), &still)];
         let mut peak = 0.0f64;
@@ -143,7 +122,7 @@ fn heeled(
     ramp_s: f64,
     supports: impl Fn(&mut lashsim_scenario::Support),
 ) -> (Finished, Vec<f64>, Vec<[f64; 4]>, Vec<f64>) {
-    let built = scenario(&[], |s| {
+    let built = common::paper_edited(&[], |s| {
         s.lashings.clear();
         s.motion = Motion::Static(StaticMotion { heel_deg, trim_deg: 0.0, ramp_s });
         s.solver.duration_s = ramp_s;

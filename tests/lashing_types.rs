@@ -46,13 +46,11 @@ fn worked_example() -> WebLashing {
 /// The paper's case with every lashing's law replaced by `law(i, lashing)`, written out as a
 /// scenario file and parsed again, so that it goes through the whole validation.
 fn with_lashings(overrides: &[&str], law: impl Fn(usize, &mut Lashing)) -> Built {
-    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let mut s = Scenario::parse(PAPER_SCENARIO, "paper", &o).unwrap();
-    for (i, l) in s.lashings.iter_mut().enumerate() {
-        law(i, l);
-    }
-    let text = s.to_toml();
-    Scenario::parse(&text, "web.toml", &[]).unwrap_or_else(|e| panic!("{e}")).build("web").expect("builds")
+    common::paper_edited(overrides, |s| {
+        for (i, l) in s.lashings.iter_mut().enumerate() {
+            law(i, l);
+        }
+    })
 }
 
 fn web(overrides: &[&str]) -> Built {
@@ -155,15 +153,9 @@ fn a_straight_line_curve_is_the_linear_lashing() {
 /// per halving: the kicked lashings cross few kinks.
 #[test]
 fn web_lashings_conserve_energy() {
-    let mut o: Vec<String> = vec!["trailer.spine.damping_ratio=0".into()];
-    for i in 0..2 {
-        for f in ["damping_kn_s_per_m", "tangential_damping_kn_s_per_m", "friction_coefficient"] {
-            o.push(format!("trailer.supports[{i}].{f}=0"));
-        }
-    }
     let run = |substeps: usize| {
-        let mut o = o.clone();
-        o.push(format!("solver.substeps={substeps}"));
+        // The lashings' pretension is set below, on the curve.
+        let o = common::conservative("rigid", substeps, 30.0);
         let refs: Vec<&str> = o.iter().map(String::as_str).collect();
         let w = worked_example();
         let built = with_lashings(&refs, |_, l| {
@@ -175,11 +167,7 @@ fn web_lashings_conserve_energy() {
             l.damping_kn_s_per_m = 0.0;
         });
         let mut sim = Simulator::new(built.model.clone());
-        let mut st = sim.state().clone();
-        for (i, v) in st.v.iter_mut().enumerate() {
-            *v = 0.02 * (0.5 + 0.1 * i as f64) * if i % 2 == 0 { 1.0 } else { -1.0 };
-        }
-        sim.set_state(st);
+        common::kicked(&mut sim, 0.02);
         let still = ShipMotion::still(0.0);
         let e0 = built.model.energy(sim.state(), &still);
         let kick = e0 - built.model.energy(&built.model.initial_state(), &still);

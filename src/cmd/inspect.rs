@@ -403,7 +403,10 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                 // (its cargo was lost).
                 vlines: events
                     .iter()
-                    .filter(|e| (e.kind == 0 && e.index as usize == i) || e.is_cargo_lost())
+                    .filter(|e| {
+                        e.is_cargo_lost()
+                            || (e.kind() == Some(lashsim_model::EventKind::LashingParted) && e.index as usize == i)
+                    })
                     .map(|e| (e.t, format!("{} at {:.2} s", e.kind_name(), e.t)))
                     .collect(),
             })

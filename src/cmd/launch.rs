@@ -175,13 +175,6 @@ pub fn run(args: Args) -> Result<()> {
             let mut o = std::io::stdout().lock();
             use std::io::Write as _;
             writeln!(o)?;
-            if let Some(e) = verdict.events.iter().find(|e| e.kind == "cargo-lost") {
-                writeln!(
-                    o,
-                    "stopped   the cargo was lost at {:.3} s: the run stopped there, since the model no longer holds",
-                    e.t
-                )?;
-            }
             verdict.write(&mut o)?;
             super::write_prescriptive_for(&mut o, &scenario, &resolved.label)?;
             drop(o);

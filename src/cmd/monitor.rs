@@ -276,7 +276,8 @@ pub fn monitor(args: MonitorArgs) -> Result<()> {
             if !events.is_empty() {
                 o.push_str(&format!("\nevents ({}; the last 5)\n", events.len()));
                 for e in events.iter().rev().take(5).rev() {
-                    let serious = matches!(e.kind_name(), "lashing-parted" | "cargo-lost");
+                    use lashsim_model::EventKind;
+                    let serious = matches!(e.kind(), Some(EventKind::LashingParted | EventKind::CargoLost));
                     let flag = if serious { if tty { "\x1b[31mALARM\x1b[0m" } else { "ALARM" } } else { "" };
                     o.push_str(&format!(
                         "  {:>10.3} s  {:<16} {:<20} {:>12.4}  {flag}\n",

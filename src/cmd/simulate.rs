@@ -82,20 +82,13 @@ pub fn run(args: Args) -> Result<()> {
     let mut stats = SummaryBuilder::new(&built);
     let mut record_error = None;
     let started = Instant::now();
-    let params = built.model.params().clone();
     let result = run_until(&built, built.steps, |s| {
         stats.push(s.out);
-        if let Some(rec) = recorder.as_mut() {
-            // Every event is recorded, whatever the decimation, after the step it was seen in.
-            if (s.k % decimation == 0 || !s.events.is_empty())
-                && let Err(e) = rec.push(s.k, s.ship, s.sim, s.out)
-            {
-                record_error = Some(e);
-                return ControlFlow::Break(());
-            }
-            for e in s.events {
-                rec.push_event(&lashsim_messages::TrailerEventMsg::new(s.k, e, &params));
-            }
+        if let Some(rec) = recorder.as_mut()
+            && let Err(e) = rec.push(decimation, s.k, s.ship, s.sim, s.out, s.events)
+        {
+            record_error = Some(e);
+            return ControlFlow::Break(());
         }
         if stop.load(std::sync::atomic::Ordering::SeqCst) { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
     });

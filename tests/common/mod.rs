@@ -11,6 +11,47 @@ pub fn paper(overrides: &[&str]) -> Built {
     Scenario::parse(PAPER_SCENARIO, "paper", &o).expect("valid scenario").build("paper").expect("builds")
 }
 
+/// The paper's case with `overrides`, changed by `edit` on the parsed scenario, written out and
+/// parsed again (so that it goes through the whole validation), and built.
+#[allow(dead_code)] // not every test binary edits the scenario
+pub fn paper_edited(overrides: &[&str], edit: impl FnOnce(&mut Scenario)) -> Built {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let mut s = Scenario::parse(PAPER_SCENARIO, "paper", &o).expect("valid scenario");
+    edit(&mut s);
+    Scenario::parse(&s.to_toml(), "case.toml", &[]).unwrap_or_else(|e| panic!("{e}")).build("case").expect("builds")
+}
+
+/// Overrides that turn every damper and friction off, with the lashings pretensioned so that
+/// they stay taut: a smooth conservative system.
+#[allow(dead_code)] // not every test binary needs it
+pub fn conservative(chassis: &str, substeps: usize, pretension_kn: f64) -> Vec<String> {
+    let mut o = vec![
+        format!("trailer.chassis={chassis}"),
+        format!("solver.substeps={substeps}"),
+        "trailer.spine.damping_ratio=0".into(),
+    ];
+    for i in 0..2 {
+        for f in ["damping_kn_s_per_m", "tangential_damping_kn_s_per_m", "friction_coefficient"] {
+            o.push(format!("trailer.supports[{i}].{f}=0"));
+        }
+    }
+    for i in 0..8 {
+        o.push(format!("lashings[{i}].damping_kn_s_per_m=0"));
+        o.push(format!("lashings[{i}].pretension_kn={pretension_kn}"));
+    }
+    o
+}
+
+/// A kick: every coordinate gets a small velocity.
+#[allow(dead_code)] // not every test binary needs it
+pub fn kicked(sim: &mut lashsim_model::Simulator, scale: f64) {
+    let mut st = sim.state().clone();
+    for (i, v) in st.v.iter_mut().enumerate() {
+        *v = scale * (0.5 + 0.1 * i as f64) * if i % 2 == 0 { 1.0 } else { -1.0 };
+    }
+    sim.set_state(st);
+}
+
 /// Run a built scenario with a given source for `steps`, collecting the outputs of every step.
 pub fn run_collect(built: &Built, source: &MotionSource, steps: u64) -> (Simulator, Vec<Outputs>) {
     let mut motion = source.generator(built.step).unwrap();

@@ -375,31 +375,26 @@ message! {
 impl TrailerEventMsg {
     /// The message of `e`, seen in step `step` of a run of a trailer with `params`.
     pub fn new(step: u64, e: &lashsim_model::Event, params: &lashsim_model::TrailerParams) -> Self {
-        use lashsim_model::EventKind;
         let mut m = <Self as Wire>::ZERO;
         m.step = step;
         m.t = e.t;
-        m.kind = EventKind::ALL.iter().position(|k| *k == e.kind).unwrap_or(0) as u32;
+        m.kind = lashsim_model::EventKind::ALL.iter().position(|k| *k == e.kind).unwrap_or(0) as u32;
         m.index = e.index as u32;
         m.value = e.value;
-        let side = |c: usize| {
-            let s = params.supports.get(c / 2).map_or("?", |s| s.name.as_str());
-            format!("{s} {}", lashsim_model::Outputs::contact_side(c).name())
-        };
-        let subject = match e.kind {
-            EventKind::LashingParted => params.lashings.get(e.index).map_or("?".into(), |l| l.id.clone()),
-            EventKind::LiftedOff | EventKind::Landed => side(e.index),
-            EventKind::SlidingStarted | EventKind::SlidingStopped => {
-                params.supports.get(e.index).map_or("?".into(), |s| s.name.clone())
-            }
-            EventKind::CargoLost => if e.index == 0 { "displacement" } else { "tilt" }.into(),
-        };
-        def::set_text(&mut m.subject, &subject);
+        def::set_text(&mut m.subject, &e.subject(params));
         m
+    }
+    /// Its kind, if this version knows its code.
+    pub fn kind(&self) -> Option<lashsim_model::EventKind> {
+        lashsim_model::EventKind::ALL.get(self.kind as usize).copied()
+    }
+    /// The event it carries (`None` for a kind this version does not know).
+    pub fn event(&self) -> Option<lashsim_model::Event> {
+        Some(lashsim_model::Event { t: self.t, kind: self.kind()?, index: self.index as usize, value: self.value })
     }
     /// Its kind's name (`lashing-parted`, …), or `unknown` for a code this version does not know.
     pub fn kind_name(&self) -> &'static str {
-        lashsim_model::EventKind::ALL.get(self.kind as usize).map_or("unknown", |k| k.name())
+        self.kind().map_or("unknown", lashsim_model::EventKind::name)
     }
     /// Its subject's name.
     pub fn subject(&self) -> &str {
@@ -407,7 +402,7 @@ impl TrailerEventMsg {
     }
     /// Whether it is the loss of the cargo: the run ends at its step.
     pub fn is_cargo_lost(&self) -> bool {
-        lashsim_model::EventKind::ALL.get(self.kind as usize) == Some(&lashsim_model::EventKind::CargoLost)
+        self.kind() == Some(lashsim_model::EventKind::CargoLost)
     }
 }
 

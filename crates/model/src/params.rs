@@ -183,6 +183,11 @@ fn all_six() -> [bool; 6] {
 }
 
 impl TrailerParams {
+    /// The name of support side `c` (support `c / 2`, port for even `c`): `trestle port`.
+    pub fn contact_name(&self, c: usize) -> String {
+        let support = self.supports.get(c / 2).map_or("?", |s| s.name.as_str());
+        format!("{support} {}", crate::Outputs::contact_side(c).name())
+    }
     /// Total mass, kg.
     pub fn total_mass(&self) -> f64 {
         self.sections.iter().map(|s| s.mass).sum()

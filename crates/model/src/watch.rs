@@ -65,6 +65,22 @@ pub struct Event {
     pub value: f64,
 }
 
+impl Event {
+    /// What it happened to, by name: a lashing's id, a support side (`trestle port`), a
+    /// support, or `displacement` / `tilt` for a lost cargo.
+    pub fn subject(&self, p: &crate::TrailerParams) -> String {
+        let unknown = || "?".to_string();
+        match self.kind {
+            EventKind::LashingParted => p.lashings.get(self.index).map_or_else(unknown, |l| l.id.clone()),
+            EventKind::LiftedOff | EventKind::Landed => p.contact_name(self.index),
+            EventKind::SlidingStarted | EventKind::SlidingStopped => {
+                p.supports.get(self.index).map_or_else(unknown, |s| s.name.clone())
+            }
+            EventKind::CargoLost => if self.index == 0 { "displacement" } else { "tilt" }.into(),
+        }
+    }
+}
+
 /// When the cargo counts as lost.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
@@ -115,12 +131,12 @@ pub struct Watch {
     /// Per support, the episode it is sliding in: its start time, the slip at its start, and
     /// whether it has been reported.
     sliding: Vec<Option<(f64, f64, bool)>>,
-    slip_before: Vec<f64>,
     t_before: f64,
-    t_before_step: f64,
     ws: crate::Workspace,
-    normals: Vec<f64>,
+    /// Per support side, the slip: the path its friction anchor travelled, m.
     contact_slip: Vec<f64>,
+    /// Per support side, how far its anchor moved in the last step, m (scratch).
+    moved: Vec<f64>,
     anchors_before: Vec<[f64; 2]>,
     feet: Vec<[f64; 2]>,
     settled_feet: Vec<[f64; 2]>,
@@ -149,12 +165,10 @@ impl Watch {
             parted_seen: 0,
             lifted: vec![false; contacts],
             sliding: vec![None; supports],
-            slip_before: vec![0.0; contacts],
             t_before: 0.0,
-            t_before_step: 0.0,
             ws,
-            normals: Vec::new(),
             contact_slip: vec![0.0; contacts],
+            moved: vec![0.0; contacts],
             anchors_before: settled.anchors.clone(),
             feet: settled_feet.clone(),
             settled_feet,
@@ -171,12 +185,7 @@ impl Watch {
     /// Look at the step that `sim` has just taken, with its `out`puts. Breaks when the cargo
     /// is lost: the run should stop there, because the model does not hold past that point.
     pub fn observe(&mut self, sim: &Simulator, out: &Outputs) -> ControlFlow<()> {
-        self.normals.clear();
-        self.normals.extend(out.contacts.iter().map(|c| c.normal));
-        let normals = std::mem::take(&mut self.normals);
-        let r = self.observe_state(sim.model(), sim.state(), &normals, sim.parted());
-        self.normals = normals;
-        r
+        self.observe_state(sim.model(), sim.state(), out.contacts.iter().map(|c| c.normal), sim.parted())
     }
 
     /// [`Watch::observe`] from what a recording or a subscriber has: the state at the end of
@@ -186,19 +195,19 @@ impl Watch {
         &mut self,
         model: &TrailerModel,
         state: &crate::State,
-        normals: &[f64],
+        normals: impl IntoIterator<Item = f64>,
         parted: &[(usize, f64, f64)],
     ) -> ControlFlow<()> {
         let t = state.t;
-        let dt = t - self.t_before;
-        self.t_before_step = self.t_before;
-        self.t_before = t;
+        let t_before = std::mem::replace(&mut self.t_before, t);
+        let dt = t - t_before;
         let o = &mut self.outcome;
         for &(i, tp, tension) in parted.get(self.parted_seen..).unwrap_or_default() {
             o.events.push(Event { t: tp, kind: EventKind::LashingParted, index: i, value: tension });
         }
         self.parted_seen = self.parted_seen.max(parted.len());
-        for (i, &n) in normals.iter().enumerate().take(self.lifted.len()) {
+        for (i, n) in normals.into_iter().enumerate().take(self.lifted.len()) {
+            o.lowest_reaction[i] = o.lowest_reaction[i].min(n);
             let off = n == 0.0;
             if off {
                 o.lifted_for[i] += dt;
@@ -209,21 +218,19 @@ impl Watch {
                 self.lifted[i] = off;
             }
         }
-        for (low, &n) in o.lowest_reaction.iter_mut().zip(normals) {
-            *low = low.min(n);
-        }
         // Each side's slip: how far its friction anchor moved in the step.
-        for ((s, a), b) in self.contact_slip.iter_mut().zip(&state.anchors).zip(&self.anchors_before) {
-            *s += (a[0] - b[0]).hypot(a[1] - b[1]);
+        for (((s, m), a), b) in
+            self.contact_slip.iter_mut().zip(&mut self.moved).zip(&state.anchors).zip(&self.anchors_before)
+        {
+            *m = (a[0] - b[0]).hypot(a[1] - b[1]);
+            *s += *m;
         }
         self.anchors_before.clone_from(&state.anchors);
-        let slip = &self.contact_slip;
         for s in 0..o.slip.len() {
-            let moved = (2 * s..2 * s + 2).map(|c| slip[c] - self.slip_before[c]).fold(0.0, f64::max);
-            o.slip[s] = o.slip[s].max(slip[2 * s]).max(slip[2 * s + 1]);
-            let before = self.t_before_step;
+            let moved = self.moved[2 * s].max(self.moved[2 * s + 1]);
+            o.slip[s] = self.contact_slip[2 * s].max(self.contact_slip[2 * s + 1]);
             match (self.sliding[s], moved > SLIDING_MIN) {
-                (None, true) => self.sliding[s] = Some((before, o.slip[s] - moved, false)),
+                (None, true) => self.sliding[s] = Some((t_before, o.slip[s] - moved, false)),
                 (Some((t0, from, reported)), true) => {
                     if !reported && o.slip[s] - from >= SLIDE_REPORTED {
                         o.events.push(Event { t: t0, kind: EventKind::SlidingStarted, index: s, value: 0.0 });
@@ -239,7 +246,6 @@ impl Watch {
                 (None, false) => {}
             }
         }
-        self.slip_before.clone_from(&self.contact_slip);
         model.footprint(state, &mut self.ws, &mut self.feet, &mut self.roll);
         let disp =
             self.feet.iter().zip(&self.settled_feet).map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1])).fold(0.0, f64::max);

@@ -6,7 +6,9 @@ use std::path::Path;
 
 use crate::{Peaks, Recorder, RunInfo};
 use anyhow::Result;
-use lashsim_messages::{CdrWriter, Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerStateMsg};
+use lashsim_messages::{
+    CdrWriter, Channel, LashingsMsg, ShipMotionMsg, SupportsMsg, Topic, TrailerEventMsg, TrailerStateMsg,
+};
 use lashsim_model::{Outputs, Simulator};
 use lashsim_scenario::Built;
 use lashsim_seakeeping::ShipMotion;
@@ -85,11 +87,17 @@ struct Batch {
     bytes: Vec<u8>,
     /// Per step: its index, time, and where each channel's payload ends in `bytes`.
     steps: Vec<(u64, f64, [usize; 4])>,
-    /// Events: how many steps of `steps` come before each, its step, time and where its
-    /// payload ends in `bytes` (it starts where the step before it ends).
+    /// Events: how many steps of `steps` come before each (at least its own), its step, time
+    /// and where its payload ends in `bytes` (it starts where the payload before it ends).
     events: Vec<(usize, u64, f64, usize)>,
     /// The lashings' peaks over the batch.
     peaks: Peaks,
+}
+
+/// Whether step `k` is recorded: `decimation` keeps it, or events were seen in it (every event
+/// is recorded, after its step).
+fn recorded<E>(decimation: u64, k: u64, events: &[E]) -> bool {
+    k.is_multiple_of(decimation.max(1)) || !events.is_empty()
 }
 
 /// A [`Recorder`] on a thread of its own, so that the MCAP writer and zstd run beside the
@@ -127,12 +135,6 @@ impl BackgroundRecorder {
             for mut batch in batches {
                 let mut start = 0;
                 let mut events = batch.events.iter().peekable();
-                // Events of the last step of the batch before (queued after it was sent).
-                while let Some(&&(_, step, t, end)) = events.peek().filter(|e| e.0 == 0) {
-                    rec.event_encoded(step, t, &batch.bytes[start..end]).map_err(|e| failed(e.into(), step))?;
-                    start = end;
-                    events.next();
-                }
                 for (i, &(step, t, ends)) in batch.steps.iter().enumerate() {
                     for (channel, end) in ends.into_iter().enumerate() {
                         rec.write_encoded(channel, step, t, &batch.bytes[start..end])
@@ -159,8 +161,20 @@ impl BackgroundRecorder {
         Ok(Self { batch: Batch::default(), cdr: CdrWriter::new(), messages: None, statistics_from, writer })
     }
 
-    /// Queue step `k` of an in-process run.
-    pub fn push(&mut self, k: u64, ship: &ShipMotion, sim: &Simulator, out: &Outputs) -> Result<()> {
+    /// Queue step `k` of an in-process run, with the events seen in it: the step is recorded
+    /// when `decimation` keeps it or it has events, and every event after its step.
+    pub fn push(
+        &mut self,
+        decimation: u64,
+        k: u64,
+        ship: &ShipMotion,
+        sim: &Simulator,
+        out: &Outputs,
+        events: &[lashsim_model::Event],
+    ) -> Result<()> {
+        if !recorded(decimation, k, events) {
+            return Ok(());
+        }
         // One set of messages, overwritten each step, as the trailer node does.
         let mut m = self.messages.take().unwrap_or_else(|| {
             Box::new((TrailerStateMsg::new(k, sim.state()), LashingsMsg::new(k, out), SupportsMsg::new(k, out)))
@@ -168,36 +182,45 @@ impl BackgroundRecorder {
         m.0.set(k, sim.state());
         m.1.set(k, out);
         m.2.set(k, out);
-        let r = self.push_messages(&ShipMotionMsg::new(k, ship), &m.0, &m.1, &m.2);
+        let params = sim.model().params();
+        let events: Vec<TrailerEventMsg> = events.iter().map(|e| TrailerEventMsg::new(k, e, params)).collect();
+        let r = self.push_messages(decimation, &ShipMotionMsg::new(k, ship), &m.0, &m.1, &m.2, &events);
         self.messages = Some(m);
         r
     }
 
-    /// Queue an event seen in the step queued last (by [`BackgroundRecorder::push`]).
-    pub fn push_event(&mut self, e: &lashsim_messages::TrailerEventMsg) {
-        self.cdr.clear();
-        lashsim_messages::Message::write_cdr(e, &mut self.cdr);
-        self.batch.bytes.extend_from_slice(self.cdr.as_bytes());
-        let b = &mut self.batch;
-        b.events.push((b.steps.len(), e.step, e.t, b.bytes.len()));
-    }
-
-    /// Queue one step's four messages.
+    /// Queue one step's four messages and the events seen in it, by the rule of
+    /// [`BackgroundRecorder::push`].
     pub fn push_messages(
         &mut self,
+        decimation: u64,
         ship: &ShipMotionMsg,
         state: &TrailerStateMsg,
         lashings: &LashingsMsg,
         supports: &SupportsMsg,
+        events: &[TrailerEventMsg],
     ) -> Result<()> {
+        if !recorded(decimation, ship.step, events) {
+            return Ok(());
+        }
         let ends = [self.encode(ship), self.encode(state), self.encode(lashings), self.encode(supports)];
         let b = &mut self.batch;
         b.steps.push((ship.step, ship.time(), ends));
         b.peaks.note(ship.time(), self.statistics_from, lashings.used().iter().map(|l| l.tension));
-        if b.steps.len() == BATCH { self.send() } else { Ok(()) }
+        for e in events {
+            let end = self.encode_any(e);
+            let b = &mut self.batch;
+            b.events.push((b.steps.len(), e.step, e.t, end));
+        }
+        // A step and its events go in one batch.
+        if self.batch.steps.len() == BATCH { self.send() } else { Ok(()) }
     }
 
     fn encode(&mut self, m: &impl Channel) -> usize {
+        self.encode_any(m)
+    }
+
+    fn encode_any(&mut self, m: &impl lashsim_messages::Message) -> usize {
         self.cdr.clear();
         m.write_cdr(&mut self.cdr);
         self.batch.bytes.extend_from_slice(self.cdr.as_bytes());
@@ -217,5 +240,49 @@ impl BackgroundRecorder {
         }
         self.writer.finish()?.finish(completed)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lashsim_messages::Wire;
+
+    /// Every event reaches the file, also one seen in the step that fills a batch: a step and
+    /// its events go to the writer together (an event queued after its step's batch had gone
+    /// was left in a batch with no steps, which `finish` did not send).
+    #[test]
+    fn an_event_in_the_step_that_fills_a_batch_is_recorded() {
+        let path = std::env::temp_dir().join(format!("lashsim-background-{}.mcap", std::process::id()));
+        let info = RunInfo {
+            run_id: "t".into(),
+            scenario_name: "t".into(),
+            scenario_text: String::new(),
+            lashing_ids: Vec::new(),
+            overrides: Vec::new(),
+            version: "0".into(),
+            git_revision: "0".into(),
+            statistics_from_s: 0.0,
+            statistics_reason: String::new(),
+            description: None,
+        };
+        let mut rec = start(&path, true, &[], &info).unwrap();
+        let (state, lashings, supports) =
+            (<TrailerStateMsg as Wire>::ZERO, <LashingsMsg as Wire>::ZERO, <SupportsMsg as Wire>::ZERO);
+        for k in 0..BATCH as u64 {
+            let ship = ShipMotionMsg { step: k, t: k as f64 * 0.01, ..<ShipMotionMsg as Wire>::ZERO };
+            let mut event = <TrailerEventMsg as Wire>::ZERO;
+            (event.step, event.t) = (k, ship.t);
+            let events = if k + 1 == BATCH as u64 { vec![event] } else { Vec::new() };
+            rec.push_messages(1, &ship, &state, &lashings, &supports, &events).unwrap();
+        }
+        rec.finish(true).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        let topics: Vec<String> =
+            mcap::MessageStream::new(&bytes).unwrap().map(|m| m.unwrap().channel.topic.clone()).collect();
+        assert_eq!(topics.iter().filter(|t| t.ends_with("/ship/motion")).count(), BATCH);
+        assert_eq!(topics.iter().filter(|t| t.ends_with("/trailer/events")).count(), 1, "the event is recorded");
+        assert!(topics.last().unwrap().ends_with("/trailer/events"), "after its step");
     }
 }

@@ -243,40 +243,24 @@ impl<W: Write + Seek> Recorder<W> {
     /// `index` of [`CHANNELS`]. A lashings message written this way must also be passed to
     /// [`Recorder::note_peaks`] (or its peaks to [`Recorder::merge_peaks`]).
     pub fn write_encoded(&mut self, index: usize, step: u64, time: f64, cdr: &[u8]) -> Result<(), RecordingError> {
-        let time = (time * 1e9).round().max(0.0) as u64;
-        let header = mcap::records::MessageHeader {
-            channel_id: self.channels[index],
-            sequence: step as u32,
-            log_time: time,
-            publish_time: time,
-        };
-        self.writer.write_to_known_channel(&header, cdr)?;
+        self.write_on(self.channels[index], step, time, cdr)?;
         self.counts[index] += 1;
         Ok(())
     }
 
     /// Record one event already encoded as CDR, at its time `t` (s), seen in step `step`.
     pub fn event_encoded(&mut self, step: u64, t: f64, cdr: &[u8]) -> Result<(), RecordingError> {
-        let time = (t * 1e9).round().max(0.0) as u64;
-        let header = mcap::records::MessageHeader {
-            channel_id: self.events_channel,
-            sequence: step as u32,
-            log_time: time,
-            publish_time: time,
-        };
-        self.writer.write_to_known_channel(&header, cdr)?;
+        self.write_on(self.events_channel, step, t, cdr)?;
         self.events += 1;
         Ok(())
     }
 
-    /// Record one event.
-    pub fn event(&mut self, e: &TrailerEventMsg) -> Result<(), RecordingError> {
-        let mut cdr = std::mem::take(&mut self.cdr);
-        cdr.clear();
-        e.write_cdr(&mut cdr);
-        let r = self.event_encoded(e.step, e.t, cdr.as_bytes());
-        self.cdr = cdr;
-        r
+    /// One message on MCAP channel `channel_id`, logged at `time` (s), its step as sequence.
+    fn write_on(&mut self, channel_id: u16, step: u64, time: f64, cdr: &[u8]) -> Result<(), RecordingError> {
+        let time = (time * 1e9).round().max(0.0) as u64;
+        let header =
+            mcap::records::MessageHeader { channel_id, sequence: step as u32, log_time: time, publish_time: time };
+        Ok(self.writer.write_to_known_channel(&header, cdr)?)
     }
 
     /// Keep the peak of every lashing's tension at time `t` (s), for the summary: in the

@@ -55,15 +55,8 @@ fn main() -> std::process::ExitCode {
             &node,
             &a.common.run,
             steps,
-            |k, (ship, state, lashings, supports, events)| {
-                // Every event is recorded, whatever the decimation, after the step it was seen in.
-                if k % decimation == 0 || !events.is_empty() {
-                    rec.push_messages(ship, state, lashings, supports)?;
-                }
-                for e in events {
-                    rec.push_event(e);
-                }
-                Ok(())
+            |_, (ship, state, lashings, supports, events)| {
+                rec.push_messages(decimation, ship, state, lashings, supports, events)
             },
             // Progress for `lashsim launch`, on stdout: "progress <step> <steps>". A launcher
             // that has gone (a closed pipe) is no reason to stop recording: the parent-death
