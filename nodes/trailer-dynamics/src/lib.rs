@@ -197,7 +197,7 @@ pub fn trailer_node<S: Service>(
     let mut prev: Option<ShipMotionMsg> = None;
     let mut timing = Timing::new("TRAILER");
     let mut watch = Watch::new(&built.model, built.limits);
-    let params = built.model.params().clone();
+    let params = built.model.params();
     // Once the cargo is lost the model no longer holds: the node stops integrating and
     // publishing, and only takes the ship's samples to the end of the run, so that the ship
     // node is not held up. The recorder ends its recording at the cargo-lost event.
@@ -236,7 +236,7 @@ pub fn trailer_node<S: Service>(
         let seen = watch.outcome().events.len();
         lost = watch.observe(&sim, &out).is_break();
         for e in &watch.outcome().events[seen..] {
-            publishing.event(TrailerEventMsg::new(k, e, &params));
+            publishing.event(TrailerEventMsg::new(k, e, params));
         }
         let slot = publishing.slot();
         slot.0.set(k, sim.state());
