@@ -134,8 +134,10 @@ fn main() {
     let mut rounds = Vec::new();
     for i in 0..ROUNDS {
         let run = format!("bench{}-{i}", std::process::id());
-        let a = time(&["launch", "--run", &run, "--set", hour, "--out", fa.to_str().unwrap()]);
-        let b = time(&["simulate", "--set", hour, "--out", fb.to_str().unwrap()]);
+        // Each round writes over the last round's files (`--overwrite`: lashsim refuses to
+        // replace a file without it).
+        let a = time(&["launch", "--run", &run, "--set", hour, "--out", fa.to_str().unwrap(), "--overwrite"]);
+        let b = time(&["simulate", "--set", hour, "--out", fb.to_str().unwrap(), "--overwrite"]);
         let c = time(&["simulate", "--set", hour]);
         rounds.push([a, b, c]);
     }
@@ -187,6 +189,7 @@ fn main() {
             "solver.duration_s=30",
             "--out",
             fb.to_str().unwrap(),
+            "--overwrite",
         ])
         .env("LASHSIM_TIMING_SHIP", &ship)
         .env("LASHSIM_TIMING_TRAILER", &trailer)
