@@ -1,11 +1,13 @@
 //! Benchmark of the trailer dynamics: prints its figures.
 //!
 //! `cargo bench --bench dynamics` measures, on one core and in process with no output:
-//! - the cost of one evaluation of the equations of motion (rigid and flexible chassis);
-//! - simulated seconds per wall-clock second for the default scenario (the paper's regular
-//!   wave) and for a 200-component irregular sea, ship motion included, and the wall time one
-//!   simulated hour would take; and for the flexible chassis at the paper's assumed spine
-//!   stiffness and at a real semi-trailer's (EI 200 MN·m², EA 4000 MN).
+//! - the cost of one evaluation of the equations of motion (rigid chassis; flexible, modal;
+//!   flexible, nodal);
+//! - simulated seconds per wall-clock second, ship motion included, and the wall time one
+//!   simulated hour would take: the default scenario (the paper's regular wave, the flexible
+//!   chassis at the real frame's stiffness, modal, ETDRK4), the rigid chassis, a
+//!   200-component irregular sea, the flexible chassis at the paper's assumed stiff spine, and
+//!   the explicit integrator on the nodal flexible chassis at both stiffnesses.
 //!
 //! Each figure is the median of several repetitions; the machine is shared, so compare
 //! figures measured side by side in one run.
@@ -48,7 +50,7 @@ fn rhs_cost(name: &str, b: &lashsim_scenario::Built) {
         })
         .collect();
     println!(
-        "rhs/{name:<9} {:>8.1} ns per evaluation of the equations of motion ({} coordinates)",
+        "rhs/{name:<21} {:>8.1} ns per evaluation of the equations of motion ({} coordinates)",
         median(runs) * 1e9,
         model.ndof()
     );
@@ -76,7 +78,7 @@ fn realtime(name: &str, b: &lashsim_scenario::Built, simulated: f64) {
         .collect();
     let wall = median(runs);
     println!(
-        "run/{name:<9} {:>8.0}x real time ({simulated} s simulated in {:.3} s; one hour would take {:.2} s; step {} s x {} substeps)",
+        "run/{name:<21} {:>8.0}x real time ({simulated} s simulated in {:.3} s; one hour would take {:.2} s; step {} s x {} substeps)",
         simulated / wall,
         wall,
         wall * 3600.0 / simulated,
@@ -87,23 +89,29 @@ fn realtime(name: &str, b: &lashsim_scenario::Built, simulated: f64) {
 
 fn main() {
     // `cargo bench` passes `--bench`; a filter argument is not supported, all figures run.
-    let rigid = built(&[]);
-    let flexible = built(&["trailer.chassis=flexible", "solver.substeps=60"]);
+    // The default chassis is the flexible one, modal (the rigid chassis's coordinates and the
+    // spine's 19 elastic modes, ETDRK4), at the real frame's stiffness (two IPE 450 rails: EI
+    // 142 MN·m², EA 4150 MN); the others beside it, in one run (issue 18).
+    let flexible = built(&[]);
+    let rigid = built(&["trailer.chassis=rigid"]);
+    let nodal = built(&["trailer.spine.coordinates=nodal", "solver.substeps=12"]);
     rhs_cost("rigid", &rigid);
     rhs_cost("flexible", &flexible);
-    realtime("default", &rigid, 120.0);
+    rhs_cost("nodal", &nodal);
+    realtime("default", &flexible, 120.0);
+    realtime("rigid", &rigid, 120.0);
     let irregular = built(&[
         "motion={ irregular-sea = { spectrum = \"jonswap\", hs_m = 4.0, tp_s = 10.0, heading_deg = 90.0, components = 200 } }",
     ]);
     realtime("irregular", &irregular, 120.0);
-    realtime("flexible", &flexible, 20.0);
-    // The flexible chassis at a real semi-trailer's stiffness (two steel main rails: EI of the
-    // order of 200 MN·m², EA of 4000 MN; issue 18), the baseline for a stiff-spine integrator.
-    let realistic = built(&[
-        "trailer.chassis=flexible",
-        "trailer.spine.bending_stiffness_mn_m2=200",
-        "trailer.spine.axial_stiffness_mn=4000",
-        "solver.substeps=12",
-    ]);
-    realtime("flexible-realistic", &realistic, 20.0);
+    // The flexible chassis at the paper's assumed stiff spine (EI = EA = 20 000), modal.
+    let paper_spine = built(&["trailer.spine.preset=\"paper-assumed\""]);
+    realtime("flexible-paper-spine", &paper_spine, 120.0);
+    // The explicit integrator on the paper's 30 coordinates, at the frame's stiffness (where its
+    // step check asks for 12 substeps) and at the paper's assumed stiffness (55): the figures
+    // before issue 18.
+    realtime("nodal", &nodal, 20.0);
+    let nodal_paper =
+        built(&["trailer.spine.coordinates=nodal", "trailer.spine.preset=\"paper-assumed\"", "solver.substeps=55"]);
+    realtime("nodal-paper-spine", &nodal_paper, 20.0);
 }

@@ -1,7 +1,7 @@
 //! Benchmark of the recording writer: prints its figures, the zstd levels side by side.
 //!
 //! `cargo bench --bench recording` writes one simulated hour of the default scenario (the
-//! payloads of `recordings/paper-sample.mcap`, 45 s, written 80 times over with their steps
+//! payloads of `recordings/paper-sample.mcap`, 30 s, written 120 times over with their steps
 //! and times moved on) through [`lashsim_recording::Recorder`] to a file, at zstd level 1
 //! and at the fast levels, in alternated rounds. It prints the writer's CPU seconds (this
 //! thread's, from getrusage) and the file's size per simulated hour, for each level.
@@ -28,7 +28,7 @@ fn main() {
     })
     .expect("reading the sample");
     let steps_per_pass = msgs.len() as u64 / 4;
-    const PASSES: u64 = 80;
+    const PASSES: u64 = 120;
     let info = RunInfo {
         run_id: "bench".into(),
         scenario_name: "paper".into(),

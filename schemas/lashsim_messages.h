@@ -71,7 +71,10 @@ typedef struct lashsim_Anchor {
 
 /* The trailer's generalised coordinates relative to the deck.
  * Rigid chassis: x, y, z (m), pitch, yaw (rad), then one roll (rad) per section.
- * Flexible chassis: x, y, z (m), roll, pitch (rad) of each section in turn.
+ * Flexible chassis (modal, the default): the rigid chassis's, then the amplitude of each
+ * kept spine mode (its largest component's, m or rad), vertical modes before lateral.
+ * Flexible chassis (nodal): x, y, z (m), roll, pitch (rad) of each section in turn.
+ * The run description names every coordinate.
  * 1816 bytes, aligned to 8. */
 typedef struct lashsim_TrailerState {
     LASHSIM_TYPE_NAME(LASHSIM_TRAILER_STATE_TYPE_NAME)

@@ -11,8 +11,18 @@ use nalgebra::Vector3;
 
 const G: f64 = 9.81;
 
-fn both_chassis() -> [(&'static str, &'static str); 2] {
-    [("rigid", "solver.substeps=2"), ("flexible", "solver.substeps=60")]
+/// Every chassis model with the substeps its step check needs: the rigid chassis; the
+/// flexible one with its spine's modes (ETDRK4), the default; and the flexible one on the
+/// paper's 30 coordinates (classical RK4, the stiff spine needing many substeps).
+fn every_chassis() -> Vec<(&'static str, Vec<String>)> {
+    [("rigid", 2usize), ("flexible", 2), ("nodal", 60)]
+        .into_iter()
+        .map(|(c, substeps)| {
+            let mut o = common::chassis_overrides(c);
+            o.push(format!("solver.substeps={substeps}"));
+            (c, o)
+        })
+        .collect()
 }
 
 /// Acceptance 1: on a level still deck the trailer settles to the lever-rule reactions.
@@ -26,10 +36,9 @@ fn settles_to_the_lever_rule_on_a_level_deck() {
     let trestle_kn = total * G - suspension_kn;
     assert!((suspension_kn - 147.15).abs() < 1e-9 && (trestle_kn - 147.15).abs() < 1e-9);
 
-    for (chassis, substeps) in both_chassis() {
+    for (chassis, base) in every_chassis() {
         for pretension in [0.0, 15.0] {
-            let set_chassis = format!("trailer.chassis={chassis}");
-            let mut o = vec![set_chassis.as_str(), substeps];
+            let mut o: Vec<&str> = base.iter().map(String::as_str).collect();
             let pre: Vec<String> = (0..8).map(|i| format!("lashings[{i}].pretension_kn={pretension}")).collect();
             o.extend(pre.iter().map(|s| s.as_str()));
             let built = paper(&o);
@@ -82,9 +91,8 @@ fn balance(sim: &Simulator, out: &Outputs, heel: f64, trim: f64) -> (Vector3<f64
 /// Acceptance 2: at a static heel and trim the restraint forces balance the weight.
 #[test]
 fn static_heel_and_trim_balance_the_weight() {
-    for (chassis, substeps) in both_chassis() {
-        let set_chassis = format!("trailer.chassis={chassis}");
-        let built = paper(&[set_chassis.as_str(), substeps]);
+    for (chassis, base) in every_chassis() {
+        let built = built_from(&base);
         for (heel_deg, trim_deg) in [(5.0, 0.0), (10.0, 0.0), (20.0, 0.0), (0.0, 3.0), (10.0, 2.0)] {
             let (heel, trim) = (f64::to_radians(heel_deg), f64::to_radians(trim_deg));
             let src = MotionSource::Static(StaticAttitude { heel, trim, ramp: Ramp { duration: 5.0 } });
@@ -135,12 +143,11 @@ fn energy_history(built: &lashsim_scenario::Built, steps: u64, kick: f64) -> Vec
 /// Acceptance 3a: with damping on, the mechanical energy never increases after a kick.
 #[test]
 fn energy_never_increases_with_damping() {
-    for (chassis, substeps) in both_chassis() {
-        let set_chassis = format!("trailer.chassis={chassis}");
+    for (chassis, base) in every_chassis() {
         // Pretension keeps the lashings taut; friction stays on: the stick springs store
         // energy and sliding dissipates it.
         let pre: Vec<String> = (0..8).map(|i| format!("lashings[{i}].pretension_kn=20")).collect();
-        let mut o = vec![set_chassis.as_str(), substeps];
+        let mut o: Vec<&str> = base.iter().map(String::as_str).collect();
         o.extend(pre.iter().map(|s| s.as_str()));
         let built = paper(&o);
         let e = energy_history(&built, 1000, 0.05);
@@ -159,7 +166,8 @@ fn energy_never_increases_with_damping() {
 }
 
 /// Acceptance 3b: without damping and friction, energy is conserved to the integrator's
-/// error, and that error falls with the step at the method's order.
+/// error, and that error falls with the step at the method's order: classical RK4 for the
+/// rigid and the nodal chassis, ETDRK4 (fourth order, Cox & Matthews 2002) for the modal one.
 ///
 /// RK4 is fourth order in the state. Its energy error on a linear(ised) undamped system is
 /// one order higher: the amplification factor on an oscillator of frequency ω satisfies
@@ -167,9 +175,12 @@ fn energy_never_increases_with_damping() {
 /// The test measures both orders.
 #[test]
 fn energy_and_state_errors_fall_at_rk4_order() {
-    // Steps chosen so that ω_max·h is at most about 0.25 at the coarsest step: the asymptotic regime
-    // for every mode, including the flexible spine's stiffest (ω ≈ 1.4e4 rad/s).
-    for (chassis, base, steps) in [("rigid", 4usize, 200u64), ("flexible", 600, 30)] {
+    // Steps chosen so that ω_max·h is at most about 0.25 at the coarsest step: the asymptotic
+    // regime for every mode RK4 integrates, including the nodal spine's stiffest (ω ≈ 2800
+    // rad/s at the frame's stiffness). The modal chassis's ETDRK4 takes each spine mode's own
+    // stiffness exactly and RK4's stages for the rest; undamped, its stability limit (the
+    // step check, `TrailerModel::step_growth`) is 0.37 ms, so 32 substeps.
+    for (chassis, base, steps) in [("rigid", 4usize, 200u64), ("flexible", 32, 200), ("nodal", 120, 30)] {
         let run = |m: usize| {
             let built = built_from(&conservative(chassis, base * m, 30.0));
             let e = energy_history(&built, steps, 0.02);
@@ -199,7 +210,11 @@ fn energy_and_state_errors_fall_at_rk4_order() {
             assert!((o - 4.0).abs() < 0.3, "{chassis}: state error order {o} ({state:?})");
         }
         for o in &oe {
-            assert!((o - 5.0).abs() < 0.3, "{chassis}: energy error order {o} ({energy:?})");
+            // RK4's energy error is one order above its state error (above). ETDRK4's is not
+            // bound to be: its exact modal flow and explicit stages do not make up RK4's
+            // amplification factor, so only the method's order is asserted (4.8 measured).
+            let ok = if chassis == "flexible" { *o > 3.7 } else { (o - 5.0).abs() < 0.3 };
+            assert!(ok, "{chassis}: energy error order {o} ({energy:?})");
         }
     }
 }
@@ -272,7 +287,9 @@ fn small_roll_response_is_linear() {
 /// equilibria's hand calculations.
 #[test]
 fn free_vibration_matches_linearised_eigenvalues() {
-    for (chassis, substeps) in [("rigid", 10usize), ("flexible", 80)] {
+    // Undamped, the modal chassis's ETDRK4 is stable below 0.37 ms (the step check) and the
+    // nodal chassis's RK4 below 0.9 ms.
+    for (chassis, substeps) in [("rigid", 10usize), ("flexible", 40), ("nodal", 80)] {
         let built = built_from(&conservative(chassis, substeps, 30.0));
         let model = &built.model;
         let eq = model.initial_state();
@@ -315,7 +332,7 @@ fn free_vibration_matches_linearised_eigenvalues() {
 }
 
 /// Acceptance 6: as the spine stiffens, the flexible model's lashing forces converge to the
-/// rigid chassis'; at the default stiffness they agree within 1 %.
+/// rigid chassis'; at the paper's assumed stiffness (EI = EA = 20 000) they agree within 1 %.
 #[test]
 fn flexible_chassis_converges_to_rigid() {
     // Harmonic roll 12° and pitch 3° at the paper's encounter period, the loading the table
@@ -335,15 +352,16 @@ fn flexible_chassis_converges_to_rigid() {
         .unwrap();
         p
     };
-    let rigid = peaks(&[]);
+    let rigid = peaks(&["trailer.chassis=rigid", "solver.substeps=2"]);
     let mut devs = Vec::new();
-    for (ei, substeps) in [(200.0, 8), (2000.0, 20), (20000.0, 60), (200000.0, 185)] {
+    // Every elastic mode is kept and taken exactly, so one step length serves every stiffness.
+    for ei in [200.0, 2000.0, 20000.0, 200000.0] {
         let (a, b, c) = (
             format!("trailer.spine.bending_stiffness_mn_m2={ei}"),
+            format!("trailer.spine.lateral_bending_stiffness_mn_m2={ei}"),
             format!("trailer.spine.axial_stiffness_mn={ei}"),
-            format!("solver.substeps={substeps}"),
         );
-        let flex = peaks(&["trailer.chassis=flexible", &a, &b, &c]);
+        let flex = peaks(&["trailer.chassis=flexible", &a, &b, &c, "solver.substeps=2"]);
         let dev = flex.iter().zip(&rigid).map(|(f, r)| ((f - r) / r).abs()).fold(0.0, f64::max);
         eprintln!("EI = EA = {ei:>8} MN(m²): largest difference in peak lashing tension {:.2} %", 100.0 * dev);
         devs.push((ei, dev));

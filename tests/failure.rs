@@ -126,6 +126,8 @@ fn heeled(
         s.lashings.clear();
         s.motion = Motion::Static(StaticMotion { heel_deg, trim_deg: 0.0, ramp_s });
         s.solver.duration_s = ramp_s;
+        // The stiffer supports of the tipping case need a shorter step (the step check).
+        s.solver.substeps = 4;
         for sup in &mut s.trailer.supports {
             supports(sup);
         }
@@ -205,9 +207,19 @@ fn an_unlashed_trailer_tips_at_the_lever_rule_angle() {
     let lost = f.outcome.lost.expect("the cargo tips over");
     assert_eq!(lost.index, 1, "lost by tipping: {lost:?}");
     assert!(f.outcome.events.iter().any(|e| e.kind == EventKind::LiftedOff));
-    // How long each upper side was off: from its lift-off to the end of the run.
-    let off = f.outcome.events.iter().find(|e| e.kind == EventKind::LiftedOff && e.index == 0).unwrap().t;
-    assert!((f.outcome.lifted_for[0] - (lost.t - off)).abs() < 0.011, "{:?}", f.outcome.lifted_for);
+    // How long each upper side was off: the sum of its intervals between lifting off and
+    // landing (the flexible frame may touch down again before it tips), the last one to the
+    // end of the run, from the events.
+    let (mut off, mut since) = (0.0, None);
+    for e in f.outcome.events.iter().filter(|e| e.index == 0) {
+        match e.kind {
+            EventKind::LiftedOff => since = Some(e.t),
+            EventKind::Landed => off += e.t - since.take().expect("landed after lifting off"),
+            _ => {}
+        }
+    }
+    off += since.map_or(0.0, |t| lost.t - t);
+    assert!((f.outcome.lifted_for[0] - off).abs() < 0.011, "{:?} against {off} s", f.outcome.lifted_for);
 }
 
 /// The unbroken run's largest tension of each lashing, N.
@@ -218,20 +230,21 @@ fn run_maxima(overrides: &[&str]) -> Vec<f64> {
 
 /// Acceptance 5 and 6: progressive failure, and `--check`. L3's breaking load is just below
 /// its unbroken peak, and L2's is above its own unbroken peak but below what it carries once L3
-/// has gone (acceptance 1 measured 1.9 times): L3 parts first, then L2. The events come in that
+/// has gone (5 % above it: on the flexible chassis L2 takes more than that within 0.1 s of L3
+/// parting; on the rigid chassis 1.9 times): L3 parts first, then L2. The events come in that
 /// order, the verdict names L3, and `--check` makes the exit status 1. A holding run exits 0
 /// and bad input 2, for `simulate` and for `csm`.
 #[test]
 fn failure_progresses_and_check_makes_the_verdict_the_exit_status() {
-    let base = ["solver.duration_s=140", "lashings[1].msl_kn=10", "lashings[2].msl_kn=10"];
+    let base = ["solver.duration_s=140", "lashings[1].msl_kn=5", "lashings[2].msl_kn=5"];
     let max = run_maxima(&base);
     let sets = [
         "solver.duration_s=140".to_string(),
-        "lashings[1].msl_kn=10".into(),
-        "lashings[2].msl_kn=10".into(),
+        "lashings[1].msl_kn=5".into(),
+        "lashings[2].msl_kn=5".into(),
         "verdict.criterion=breaking-load".into(),
         format!("lashings[2].breaking_load_kn={}", 0.97 * max[2] / 1e3),
-        format!("lashings[1].breaking_load_kn={}", 1.3 * max[1] / 1e3),
+        format!("lashings[1].breaking_load_kn={}", 1.05 * max[1] / 1e3),
     ];
     let refs: Vec<&str> = sets.iter().map(String::as_str).collect();
     let f = run_until(&paper(&refs), 14_000, |_| ControlFlow::Continue(())).unwrap();

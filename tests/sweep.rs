@@ -388,7 +388,7 @@ fn the_sample_recording_regenerates_byte_for_byte() {
     // And the readers read it whole.
     let info = lashsim().arg("info").arg(&sample).output().unwrap();
     assert!(info.status.success() && info.stderr.is_empty(), "{}", String::from_utf8_lossy(&info.stderr));
-    assert!(String::from_utf8_lossy(&info.stdout).contains("4501"));
+    assert!(String::from_utf8_lossy(&info.stdout).contains("3001"));
     for (cmd, flag) in [("export", "--csv"), ("plot", "--out")] {
         let o = lashsim().arg(cmd).arg(&sample).arg(flag).arg(tmp(&format!("sample-{cmd}"))).output().unwrap();
         assert!(o.status.success() && o.stderr.is_empty(), "{cmd}: {}", String::from_utf8_lossy(&o.stderr));

@@ -114,21 +114,23 @@ pub fn run(args: Args) -> Result<()> {
     writeln!(o, "scenario  {} ({file})", scenario.name)?;
     writeln!(
         o,
-        "run       {:.1} s simulated in {} steps of {} s ({} RK4 substeps), {:.2} s wall, {:.0}x real time",
+        "run       {:.1} s simulated in {} steps of {} s ({} {} substep{} each), {:.2} s wall, {:.0}x real time",
         summary.duration_s,
         summary.steps,
         built.step,
         built.substeps,
+        built.model.integrator(),
+        if built.substeps == 1 { "" } else { "s" },
         wall,
         summary.duration_s / wall
     )?;
     writeln!(
         o,
-        "model     {:?} chassis, {} coordinates; stiffest mode {:.0} rad/s ({})",
-        built.model.params().chassis,
-        built.model.ndof(),
-        built.stability.omega_max,
-        built.stability.stiffest
+        "model     {}; largest stable step {:.1} ms, set by {} (ω {:.0} rad/s)",
+        built.model.describe(),
+        built.stability.max_step * 1e3,
+        built.stability.stiffest,
+        built.stability.omega_max
     )?;
     lashsim::run::write_window(&mut o, &summary.statistics, summary.duration_s)?;
     writeln!(o)?;

@@ -25,11 +25,9 @@ pub fn paper_edited(overrides: &[&str], edit: impl FnOnce(&mut Scenario)) -> Bui
 /// they stay taut: a smooth conservative system.
 #[allow(dead_code)] // not every test binary needs it
 pub fn conservative(chassis: &str, substeps: usize, pretension_kn: f64) -> Vec<String> {
-    let mut o = vec![
-        format!("trailer.chassis={chassis}"),
-        format!("solver.substeps={substeps}"),
-        "trailer.spine.damping_ratio=0".into(),
-    ];
+    let mut o = chassis_overrides(chassis);
+    o.push(format!("solver.substeps={substeps}"));
+    o.push("trailer.spine.damping_ratio=0".into());
     for i in 0..2 {
         for f in ["damping_kn_s_per_m", "tangential_damping_kn_s_per_m", "friction_coefficient"] {
             o.push(format!("trailer.supports[{i}].{f}=0"));
@@ -40,6 +38,17 @@ pub fn conservative(chassis: &str, substeps: usize, pretension_kn: f64) -> Vec<S
         o.push(format!("lashings[{i}].pretension_kn={pretension_kn}"));
     }
     o
+}
+
+/// The overrides that pick a chassis model: `rigid`, `flexible` (the modal chassis, every
+/// elastic mode of the spine kept, ETDRK4) or `nodal` (the flexible chassis on the paper's 30
+/// coordinates, classical RK4).
+#[allow(dead_code)] // not every test binary needs it
+pub fn chassis_overrides(chassis: &str) -> Vec<String> {
+    match chassis {
+        "nodal" => vec!["trailer.chassis=flexible".into(), "trailer.spine.coordinates=nodal".into()],
+        c => vec![format!("trailer.chassis={c}")],
+    }
 }
 
 /// A kick: every coordinate gets a small velocity.

@@ -81,7 +81,10 @@ message! {
 message! {
     /// The trailer's generalised coordinates relative to the deck.
     /// Rigid chassis: x, y, z (m), pitch, yaw (rad), then one roll (rad) per section.
-    /// Flexible chassis: x, y, z (m), roll, pitch (rad) of each section in turn.
+    /// Flexible chassis (modal, the default): the rigid chassis's, then the amplitude of each
+    /// kept spine mode (its largest component's, m or rad), vertical modes before lateral.
+    /// Flexible chassis (nodal): x, y, z (m), roll, pitch (rad) of each section in turn.
+    /// The run description names every coordinate.
     #[message(name = "TrailerState", type_name = "lashsim::TrailerState::v2")]
     pub struct TrailerStateMsg {
         /// Exchange step index.

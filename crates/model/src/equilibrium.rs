@@ -109,23 +109,23 @@ pub const RK4_IMAGINARY_LIMIT: f64 = 2.0 * std::f64::consts::SQRT_2;
 impl TrailerModel {
     /// Linearise about `state` with the ship still (friction anchors as in the state).
     pub fn linearise(&self, state: &State) -> Linearised {
-        self.linearise_with(state, LashingLaw::Spring)
+        self.linearise_with(state, LashingLaw::Spring, Only::All)
     }
 
-    fn linearise_with(&self, state: &State, law: LashingLaw) -> Linearised {
+    fn linearise_with(&self, state: &State, law: LashingLaw, only: Only) -> Linearised {
         let load = self.frame_load_of(&ShipMotion::still(0.0));
         let mut ws = self.workspace();
-        let stiffness = -jacobian(self, &state.q, &state.anchors, &load, law, Only::All, &mut ws);
+        let stiffness = -jacobian(self, &state.q, &state.anchors, &load, law, only, &mut ws);
         let n = self.ndof();
         let mut damping = DMatrix::zeros(n, n);
         let mut v = state.v.clone();
         let h = 1e-6;
         for k in 0..n {
             v[k] = state.v[k] + h;
-            self.generalised_forces(&state.q, &v, &state.anchors, &load, law, Only::All, &mut ws, None);
+            self.generalised_forces(&state.q, &v, &state.anchors, &load, law, only, &mut ws, None);
             let fp = ws_red(&ws);
             v[k] = state.v[k] - h;
-            self.generalised_forces(&state.q, &v, &state.anchors, &load, law, Only::All, &mut ws, None);
+            self.generalised_forces(&state.q, &v, &state.anchors, &load, law, only, &mut ws, None);
             let fm = ws_red(&ws);
             v[k] = state.v[k];
             for i in 0..n {
@@ -140,7 +140,10 @@ impl TrailerModel {
     /// pretension, since it is taut whenever it carries load.
     pub fn stability(&self) -> Stability {
         let state = self.initial_state();
-        let lin = self.linearise_with(&state, LashingLaw::Bilateral);
+        // With kept spine modes the integrator takes their own stiffness exactly
+        // (`integrate.rs`, ETDRK4): the step is limited by every other force.
+        let only = if self.modes.is_empty() { Only::All } else { Only::Explicit };
+        let lin = self.linearise_with(&state, LashingLaw::Bilateral, only);
         let Some((freqs, shapes)) = lin.modes() else {
             return Stability { omega_max: f64::INFINITY, stiffest: "the model".into(), max_step: 0.0 };
         };
@@ -165,7 +168,91 @@ impl TrailerModel {
                 best = (energy, name);
             }
         }
-        Stability { omega_max, stiffest: best.1, max_step: RK4_IMAGINARY_LIMIT / omega_max }
+        // RK4 on the stiffest mode; with kept modes this is a lower bound for ETDRK4, whose
+        // exact limit follows.
+        let rk4 = RK4_IMAGINARY_LIMIT / omega_max;
+        let max_step = if self.modes.is_empty() { rk4 } else { self.exponential_max_step(&lin, rk4) };
+        Stability { omega_max, stiffest: best.1, max_step }
+    }
+
+    /// The largest step at which ETDRK4 is stable on the linearised model (every lashing
+    /// taut): the largest `h` whose amplification matrix `R(h)`, the map of one step
+    /// `(q, v) ↦ (q', v')` built column by column from the very step the simulator takes, has
+    /// no eigenvalue outside the unit circle. Searched upwards from `h0` (where the explicit
+    /// forces alone are within RK4's limit) in steps of 25 % to the first unstable step, then
+    /// bisected to 0.5 %.
+    fn exponential_max_step(&self, lin: &Linearised, h0: f64) -> f64 {
+        let mut radius = self.amplification(lin);
+        let mut stable = |h: f64| radius(h) <= 1.0 + 1e-9;
+        let mut lo = h0;
+        while !stable(lo) {
+            lo *= 0.5;
+            if lo < 1e-9 * h0 {
+                return 0.0;
+            }
+        }
+        let mut hi = None;
+        for _ in 0..20 {
+            let h = lo * 1.25;
+            if stable(h) {
+                lo = h;
+            } else {
+                hi = Some(h);
+                break;
+            }
+        }
+        if let Some(mut hi) = hi {
+            while hi / lo > 1.005 {
+                let mid = (lo * hi).sqrt();
+                if stable(mid) { lo = mid } else { hi = mid }
+            }
+        }
+        lo
+    }
+
+    /// The spectral radius of ETDRK4's amplification matrix on the linearised model at the
+    /// settled state, every lashing taut, as a function of the step: the largest factor by
+    /// which one step can grow a small disturbance.
+    fn amplification(&self, lin: &Linearised) -> impl FnMut(f64) -> f64 + '_ {
+        let n = self.ndof();
+        let minv = lin.mass.clone().try_inverse().unwrap_or_else(|| DMatrix::from_element(n, n, f64::NAN));
+        let (ak, ac) = (-&minv * &lin.stiffness, -&minv * &lin.damping);
+        let modal = self.mode_coordinates();
+        let mut scratch = crate::integrate::Rk4Scratch::new(n);
+        move |h: f64| {
+            let c = crate::integrate::ExpCoeffs::new(self, h);
+            let mut r = DMatrix::<f64>::zeros(2 * n, 2 * n);
+            let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
+            for j in 0..2 * n {
+                q.fill(0.0);
+                v.fill(0.0);
+                if j < n {
+                    q[j] = 1.0
+                } else {
+                    v[j - n] = 1.0
+                }
+                crate::integrate::exp_rk4(modal.clone(), &c, h, &mut q, &mut v, &mut scratch, |_, q, v, acc| {
+                    let a = &ak * DVector::from_column_slice(q) + &ac * DVector::from_column_slice(v);
+                    acc.copy_from_slice(a.as_slice());
+                });
+                for i in 0..n {
+                    r[(i, j)] = q[i];
+                    r[(n + i, j)] = v[i];
+                }
+            }
+            r.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max)
+        }
+    }
+
+    /// The spectral radius of one step of `h` on the model linearised at its settled state
+    /// (every lashing taut), for a modal chassis (`None` for the others, integrated by RK4,
+    /// whose limit is `RK4_IMAGINARY_LIMIT` over the highest frequency).
+    pub fn step_growth(&self, h: f64) -> Option<f64> {
+        if self.modes.is_empty() {
+            return None;
+        }
+        let lin = self.linearise_with(&self.initial_state(), LashingLaw::Bilateral, Only::Explicit);
+        Some(self.amplification(&lin)(h))
     }
 }
 

@@ -28,5 +28,7 @@ pub use error::{DynamicsError, ModelError};
 pub use integrate::Simulator;
 pub use model::{CHASSIS_DOF_NAMES, FrameLoad, SECTION_DOF, SECTION_DOF_NAMES, State, TrailerModel, Workspace, modes};
 pub use outputs::{ContactOutput, LashingOutput, Outputs, Wrench};
-pub use params::{Chassis, Lashing, Placement, Section, Side, Spine, Support, SupportKind, TrailerParams};
+pub use params::{
+    Chassis, Lashing, Placement, Section, Side, Spine, SpineCoordinates, Support, SupportKind, TrailerParams,
+};
 pub use watch::{Event, EventKind, Limits, Outcome, Watch};

@@ -4,7 +4,7 @@ use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 
 use crate::Outputs;
 use crate::equations::{eq12_lashing_length, eq13_15_point, eq22_24_lashing_force, eq25_36_inertial_force};
-use crate::params::{Chassis, TrailerParams};
+use crate::params::TrailerParams;
 use lashsim_seakeeping::{ShipKinematics, ShipMotion};
 
 /// Coordinates per section: x, y, z of its centre of mass, roll θ, pitch α.
@@ -51,6 +51,125 @@ impl FrameLoad {
     }
 }
 
+/// The plane a spine mode bends in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Plane {
+    /// x, z and pitch (vertical bending with the axial stiffness).
+    Vertical,
+    /// y and roll, and the yaw they make (lateral bending).
+    Lateral,
+}
+
+impl Plane {
+    /// The section-array components (of `SEC`) a mode in this plane moves.
+    pub(crate) fn comps(self) -> [usize; 3] {
+        match self {
+            Plane::Vertical => [0, 2, 4],
+            Plane::Lateral => [1, 3, 5],
+        }
+    }
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Plane::Vertical => "vertical",
+            Plane::Lateral => "lateral",
+        }
+    }
+}
+
+/// Rows (or modes) taken at once by `ModalPlane`'s products: a fixed-size block the compiler
+/// keeps in registers and unrolls.
+pub(crate) const BLOCK: usize = 6;
+
+impl ModalPlane {
+    /// `sec[at[r]] += Σ_k Φ[r][k]·a[k]`: the modes' motion added to the section arrays. The
+    /// sums run over the modes for a block of rows at once, so that the additions of one row do
+    /// not wait on one another.
+    #[inline]
+    pub(crate) fn add_motion(&self, a: &[f64], sec: &mut [f64]) {
+        let rows = self.rows_padded;
+        for (b, at) in self.at.chunks(BLOCK).enumerate() {
+            let mut acc = [0.0; BLOCK];
+            for (k, &a) in a.iter().enumerate() {
+                let col: &[f64; BLOCK] = self.by_col[k * rows + BLOCK * b..][..BLOCK].try_into().expect("padded");
+                for (x, phi) in acc.iter_mut().zip(col) {
+                    *x += phi * a;
+                }
+            }
+            for (&i, x) in at.iter().zip(&acc) {
+                sec[i] += x;
+            }
+        }
+    }
+
+    /// `add_motion` of coordinates `a` into `sec_a` and rates `b` into `sec_b` at once.
+    #[inline]
+    pub(crate) fn add_motions(&self, a: &[f64], b: &[f64], sec_a: &mut [f64], sec_b: &mut [f64]) {
+        let rows = self.rows_padded;
+        for (blk, at) in self.at.chunks(BLOCK).enumerate() {
+            let (mut acc_a, mut acc_b) = ([0.0; BLOCK], [0.0; BLOCK]);
+            for (k, (&a, &b)) in a.iter().zip(b).enumerate() {
+                let col: &[f64; BLOCK] = self.by_col[k * rows + BLOCK * blk..][..BLOCK].try_into().expect("padded");
+                for ((x, y), phi) in acc_a.iter_mut().zip(acc_b.iter_mut()).zip(col) {
+                    *x += phi * a;
+                    *y += phi * b;
+                }
+            }
+            for ((&i, x), y) in at.iter().zip(&acc_a).zip(&acc_b) {
+                sec_a[i] += x;
+                sec_b[i] += y;
+            }
+        }
+    }
+
+    /// `out[k] = Σ_r Φ[r][k]·f[at[r]]`: the section forces projected on the modes, a block of
+    /// modes at once.
+    #[inline]
+    pub(crate) fn project(&self, sec_f: &[f64], out: &mut [f64]) {
+        let modes = self.modes_padded;
+        for (b, out) in out.chunks_mut(BLOCK).enumerate() {
+            let mut acc = [0.0; BLOCK];
+            for (r, &i) in self.at.iter().enumerate() {
+                let f = sec_f[i];
+                let row: &[f64; BLOCK] = self.by_row[r * modes + BLOCK * b..][..BLOCK].try_into().expect("padded");
+                for (x, phi) in acc.iter_mut().zip(row) {
+                    *x += phi * f;
+                }
+            }
+            out.copy_from_slice(&acc[..out.len()]);
+        }
+    }
+}
+
+/// One elastic mode of the spine kept by the modal flexible chassis.
+#[derive(Clone, Debug)]
+pub(crate) struct ElasticMode {
+    /// Natural frequency of the spine's bending and axial stiffness alone, rad/s.
+    pub(crate) omega: f64,
+    pub(crate) plane: Plane,
+    /// Its modal mass `φᵀ·M·φ`, kg (m or rad, per the scaling of the shape), and its inverse.
+    pub(crate) mass: f64,
+    pub(crate) inv_mass: f64,
+}
+
+/// The kept modes of one plane as a matrix: section-array component by mode, for `expand`
+/// (by rows) and `reduce` (by columns). A mode's shape is scaled so that its largest nodal
+/// component is 1 (m or rad): the mode's coordinate is that component's amplitude.
+#[derive(Clone, Debug)]
+pub(crate) struct ModalPlane {
+    /// Index of the section-array entry of each row (three per section).
+    pub(crate) at: Vec<usize>,
+    /// Coordinate of its first mode; its modes follow.
+    pub(crate) first: usize,
+    pub(crate) count: usize,
+    /// `at.len()` and `count` rounded up to whole blocks (`BLOCK`).
+    pub(crate) rows_padded: usize,
+    pub(crate) modes_padded: usize,
+    /// Row-major, `at.len() × modes_padded`, zero beyond `count`.
+    pub(crate) by_row: Vec<f64>,
+    /// Row-major, `count × rows_padded`, zero beyond `at.len()`.
+    pub(crate) by_col: Vec<f64>,
+}
+
 /// A lashing with its geometry resolved.
 #[derive(Clone, Debug)]
 pub(crate) struct LashGeom {
@@ -92,6 +211,9 @@ pub(crate) enum LashingLaw {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Only {
     All,
+    /// Everything but the kept modes' own stiffness and damping: the forces an exponential
+    /// integrator treats explicitly (`integrate.rs`).
+    Explicit,
     Inertia,
     Lashing(usize),
     Support(usize),
@@ -99,14 +221,22 @@ pub(crate) enum Only {
 }
 
 impl Only {
+    fn all(self) -> bool {
+        matches!(self, Only::All | Only::Explicit)
+    }
     fn lashing(self, i: usize) -> bool {
-        matches!(self, Only::All) || self == Only::Lashing(i)
+        self.all() || self == Only::Lashing(i)
     }
     fn support(self, i: usize) -> bool {
-        matches!(self, Only::All) || self == Only::Support(i)
+        self.all() || self == Only::Support(i)
     }
     fn has(self, other: Only) -> bool {
-        matches!(self, Only::All) || self == other
+        self.all() || self == other
+    }
+    /// The kept modes' own springs belong to the whole model only: `Spine` alone is the
+    /// torsion (and the nodal spine's matrices), what the step check attributes a mode to.
+    fn mode_springs(self) -> bool {
+        matches!(self, Only::All)
     }
 }
 
@@ -145,6 +275,14 @@ pub struct TrailerModel {
     pub(crate) params: TrailerParams,
     pub(crate) n_sec: usize,
     pub(crate) ndof: usize,
+    /// Whether the coordinates are the sections' own (the nodal flexible chassis); otherwise
+    /// they are the rigid chassis's, followed by the kept elastic modes' amplitudes.
+    pub(crate) nodal: bool,
+    /// The elastic modes the modal flexible chassis keeps (none for the rigid chassis), in
+    /// coordinate order: the vertical plane's, then the lateral's, each by frequency.
+    pub(crate) modes: Vec<ElasticMode>,
+    /// The same modes' shapes, one matrix per plane that keeps any.
+    pub(crate) planes: Vec<ModalPlane>,
     pub(crate) cg_nominal: Vec<Vector3<f64>>,
     pub(crate) lashings: Vec<LashGeom>,
     pub(crate) contacts: Vec<ContactGeom>,
@@ -152,7 +290,9 @@ pub struct TrailerModel {
     pub(crate) x_ref: f64,
     /// Diagonal mass matrix in section coordinates.
     pub(crate) sec_mass: Vec<f64>,
-    /// Inverse mass matrix of the rigid chassis, row-major, `ndof × ndof`.
+    /// Inverse mass matrix of the rigid chassis's coordinates (the first `5 + n` of a rigid
+    /// or modal chassis), row-major. The kept modes are mass-orthogonal to those coordinates
+    /// and to one another, so a modal chassis's mass matrix is this block and `ElasticMode::mass`.
     pub(crate) rigid_mass_inv: Vec<f64>,
     /// Per section, the yaw angle as a linear combination of generalised coordinates:
     /// the chassis yaw for the rigid chassis, the slope of the spine's lateral line at the
@@ -161,6 +301,12 @@ pub struct TrailerModel {
     /// Spine stiffness and damping in generalised coordinates, one element per non-zero
     /// entry of its matrices.
     pub(crate) spine: Vec<crate::elements::SpineCoupling>,
+    /// The kept modes' own stiffness `m_k·ω_k²` and modal damping `2ζ·ω_k·m_k`, one diagonal
+    /// entry each: the linear part an exponential integrator takes exactly.
+    pub(crate) mode_springs: Vec<crate::elements::SpineCoupling>,
+    /// Spine couplings acting in section coordinates (rows and columns index the section
+    /// arrays): the modal chassis's torsion between section rolls.
+    pub(crate) spine_sections: Vec<crate::elements::SpineCoupling>,
     pub(crate) trailer_from_ship: Rotation3<f64>,
     pub(crate) origin_in_trailer: Vector3<f64>,
     pub(crate) equilibrium: State,
@@ -236,25 +382,57 @@ impl TrailerModel {
 
     /// Name of generalised coordinate `i`, for messages.
     pub fn dof_name(&self, i: usize) -> String {
-        match self.params.chassis {
-            Chassis::Flexible => {
-                format!(
-                    "section '{}' {}",
-                    self.params.sections[i / SECTION_DOF].name,
-                    SECTION_DOF_NAMES[i % SECTION_DOF]
-                )
-            }
-            Chassis::Rigid if i < 5 => format!("chassis {}", CHASSIS_DOF_NAMES[i]),
-            Chassis::Rigid => format!("section '{}' roll", self.params.sections[i - 5].name),
+        let n = self.n_sec;
+        if self.nodal {
+            format!("section '{}' {}", self.params.sections[i / SECTION_DOF].name, SECTION_DOF_NAMES[i % SECTION_DOF])
+        } else if i < 5 {
+            format!("chassis {}", CHASSIS_DOF_NAMES[i])
+        } else if i < 5 + n {
+            format!("section '{}' roll", self.params.sections[i - 5].name)
+        } else {
+            let k = i - 5 - n;
+            let m = &self.modes[k];
+            let nth = self.modes[..=k].iter().filter(|o| o.plane == m.plane).count();
+            format!("spine {} mode {nth} ({:.1} Hz)", m.plane.name(), m.omega / std::f64::consts::TAU)
         }
     }
 
-    /// Whether coordinate `i` is an angle.
+    /// Whether coordinate `i` is an angle (a spine mode's amplitude is its largest component's,
+    /// counted as neither).
     pub fn dof_is_angle(&self, i: usize) -> bool {
-        match self.params.chassis {
-            Chassis::Flexible => i % SECTION_DOF >= 3,
-            Chassis::Rigid => i >= 3,
+        if self.nodal { i % SECTION_DOF >= 3 } else { (3..5 + self.n_sec).contains(&i) }
+    }
+
+    /// The integrator this model's chassis takes: classical RK4, or ETDRK4 with kept modes.
+    pub fn integrator(&self) -> &'static str {
+        if self.modes.is_empty() { "RK4" } else { "ETDRK4" }
+    }
+
+    /// The chassis model in words, for summaries: "flexible chassis (modal): 11 rigid
+    /// coordinates and 19 spine modes, 5.1 to 450.9 Hz".
+    pub fn describe(&self) -> String {
+        let n = self.ndof;
+        match (self.params.chassis, self.nodal, self.modes.len()) {
+            (crate::params::Chassis::Rigid, ..) => format!("rigid chassis: {n} coordinates"),
+            (_, true, _) => format!("flexible chassis (nodal): {n} coordinates"),
+            (_, false, 0) => {
+                format!("flexible chassis (modal) keeping no spine mode, the rigid chassis: {n} coordinates")
+            }
+            (_, false, m) => {
+                let hz: Vec<f64> = self.modes.iter().map(|m| m.omega / std::f64::consts::TAU).collect();
+                let (lo, hi) = hz.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+                format!(
+                    "flexible chassis (modal): {} rigid coordinates and {m} spine modes, {lo:.1} to {hi:.1} Hz",
+                    n - m
+                )
+            }
         }
+    }
+
+    /// Natural frequencies of the spine's elastic modes the chassis keeps as coordinates,
+    /// rad/s (empty for the rigid and the nodal flexible chassis).
+    pub fn kept_mode_frequencies(&self) -> Vec<f64> {
+        self.modes.iter().map(|m| m.omega).collect()
     }
 
     /// The ship's loading in the trailer frame.
@@ -284,13 +462,31 @@ impl TrailerModel {
     /// Section coordinates (x, y, z, θ, α and the derived yaw ψ per section) from
     /// generalised coordinates (or their rates: the map is linear).
     pub fn expand(&self, q: &[f64], sec: &mut [f64]) {
-        match self.params.chassis {
-            Chassis::Flexible => {
+        self.expand_rigid(q, sec);
+        for p in &self.planes {
+            p.add_motion(&q[p.first..p.first + p.count], sec);
+        }
+    }
+
+    /// `expand` of coordinates and rates at once: the modes' shapes are read once for both.
+    fn expand_both(&self, q: &[f64], v: &[f64], sec_q: &mut [f64], sec_v: &mut [f64]) {
+        self.expand_rigid(q, sec_q);
+        self.expand_rigid(v, sec_v);
+        for p in &self.planes {
+            let r = p.first..p.first + p.count;
+            p.add_motions(&q[r.clone()], &v[r], sec_q, sec_v);
+        }
+    }
+
+    /// `expand` but for the kept modes.
+    fn expand_rigid(&self, q: &[f64], sec: &mut [f64]) {
+        match self.nodal {
+            true => {
                 for j in 0..self.n_sec {
                     sec[SEC * j..SEC * j + SECTION_DOF].copy_from_slice(&q[SECTION_DOF * j..SECTION_DOF * (j + 1)]);
                 }
             }
-            Chassis::Rigid => {
+            false => {
                 let zg = self.params.cg_above_spine;
                 let (x, y, z, pitch, yaw) = (q[0], q[1], q[2], q[3], q[4]);
                 for j in 0..self.n_sec {
@@ -314,13 +510,13 @@ impl TrailerModel {
 
     /// Generalised forces from section forces: the transpose of [`Self::expand`].
     fn reduce(&self, sec_f: &[f64], out: &mut [f64]) {
-        match self.params.chassis {
-            Chassis::Flexible => {
+        match self.nodal {
+            true => {
                 for j in 0..self.n_sec {
                     out[SECTION_DOF * j..SECTION_DOF * (j + 1)].copy_from_slice(&sec_f[SEC * j..SEC * j + SECTION_DOF]);
                 }
             }
-            Chassis::Rigid => {
+            false => {
                 let zg = self.params.cg_above_spine;
                 out[..5].fill(0.0);
                 for j in 0..self.n_sec {
@@ -332,6 +528,9 @@ impl TrailerModel {
                     out[3] += zg * f[0] - arm * f[2] + f[4];
                     out[4] += arm * f[1];
                     out[5 + j] = -zg * f[1] + f[3];
+                }
+                for p in &self.planes {
+                    p.project(sec_f, &mut out[p.first..p.first + p.count]);
                 }
             }
         }
@@ -354,20 +553,51 @@ impl TrailerModel {
         acc: &mut [f64],
     ) {
         self.generalised_forces(q, v, anchors, load, LashingLaw::Spring, Only::All, ws, None);
-        match self.params.chassis {
-            Chassis::Flexible => {
-                for ((a, f), m) in acc.iter_mut().zip(&ws.red).zip(&self.sec_mass) {
+        let Workspace { red, .. } = ws;
+        self.solve_mass(red, acc);
+    }
+
+    /// The accelerations of every force but the kept modes' own stiffness and damping (which
+    /// `mode_springs` holds): the part of `accelerations` an exponential integrator takes
+    /// explicitly.
+    pub(crate) fn explicit_accelerations(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        anchors: &[[f64; 2]],
+        load: &FrameLoad,
+        ws: &mut Workspace,
+        acc: &mut [f64],
+    ) {
+        self.generalised_forces(q, v, anchors, load, LashingLaw::Spring, Only::Explicit, ws, None);
+        self.solve_mass(&ws.red, acc);
+    }
+
+    /// `acc = M⁻¹·f`.
+    fn solve_mass(&self, f: &[f64], acc: &mut [f64]) {
+        match self.nodal {
+            true => {
+                for ((a, f), m) in acc.iter_mut().zip(f).zip(&self.sec_mass) {
                     *a = f / m;
                 }
             }
-            Chassis::Rigid => {
-                let n = self.ndof;
-                for (i, a) in acc.iter_mut().enumerate() {
+            false => {
+                let n = 5 + self.n_sec;
+                let (rigid, elastic) = acc.split_at_mut(n);
+                for (i, a) in rigid.iter_mut().enumerate() {
                     let row = &self.rigid_mass_inv[i * n..(i + 1) * n];
-                    *a = row.iter().zip(&ws.red).map(|(m, f)| m * f).sum();
+                    *a = row.iter().zip(f).map(|(m, f)| m * f).sum();
+                }
+                for ((a, f), mode) in elastic.iter_mut().zip(&f[n..]).zip(&self.modes) {
+                    *a = f * mode.inv_mass;
                 }
             }
         }
+    }
+
+    /// The coordinates of the kept modes (empty for the rigid and the nodal chassis).
+    pub(crate) fn mode_coordinates(&self) -> std::ops::Range<usize> {
+        if self.nodal { self.ndof..self.ndof } else { 5 + self.n_sec..self.ndof }
     }
 
     /// Generalised forces on the trailer, left in `ws.red`; with `out`, also the per-element
@@ -385,8 +615,7 @@ impl TrailerModel {
         mut out: Option<&mut Outputs>,
     ) {
         let Workspace { sec_q, sec_v, sec_f, red, kin, break_ratio } = ws;
-        self.expand(q, sec_q);
-        self.expand(v, sec_v);
+        self.expand_both(q, v, sec_q, sec_v);
         sec_f.fill(0.0);
         let z_axis = Vector3::z();
 
@@ -394,11 +623,19 @@ impl TrailerModel {
         // section. R = Rz(ψ)·Ry(α)·Rx(θ): the section rolls about the spine, which pitches and yaws.
         // A rigid chassis's sections share one pitch (and often one yaw): each angle's sine
         // and cosine are reused while it repeats, bit for bit, from one section to the next.
+        // A modal chassis's sections pitch and yaw with the chassis and a little more, by its
+        // elastic modes: their sines and cosines come from the chassis's by the angle-addition
+        // formulas (`Near`).
         let mut angles = [SinCos::default(); 3];
+        let near = (!self.modes.is_empty()).then(|| [Near::new(q[3]), Near::new(q[4])]);
         for (j, k) in kin.iter_mut().enumerate() {
             let s = &sec_q[SEC * j..SEC * (j + 1)];
             let d = &sec_v[SEC * j..SEC * (j + 1)];
-            let rot = SectionRotation::from_sin_cos(angles[0].of(s[3]), angles[1].of(s[4]), angles[2].of(s[5]));
+            let (pitch, yaw) = match &near {
+                Some([pitch, yaw]) => (pitch.of(s[4]), yaw.of(s[5])),
+                None => (angles[1].of(s[4]), angles[2].of(s[5])),
+            };
+            let rot = SectionRotation::from_sin_cos(angles[0].of(s[3]), pitch, yaw);
             *k = SectionKin {
                 rot,
                 omega: rot.e_roll * d[3] + rot.e_pitch * d[4] + z_axis * d[5],
@@ -488,11 +725,21 @@ impl TrailerModel {
             }
         }
 
+        if only.has(Only::Spine) {
+            for s in &self.spine_sections {
+                sec_f[s.row] += s.force(sec_q, sec_v);
+            }
+        }
         self.reduce(sec_f, red);
         // The spine: torsion between sections (S_K), and for the flexible chassis bending and
         // axial stiffness, with stiffness-proportional damping.
         if only.has(Only::Spine) {
             for s in &self.spine {
+                red[s.row] += s.force(q, v);
+            }
+        }
+        if only.mode_springs() {
+            for s in &self.mode_springs {
                 red[s.row] += s.force(q, v);
             }
         }
@@ -568,6 +815,12 @@ impl TrailerModel {
         }
         for s in &self.spine {
             e += s.potential_energy(&state.q);
+        }
+        for s in &self.mode_springs {
+            e += s.potential_energy(&state.q);
+        }
+        for s in &self.spine_sections {
+            e += s.potential_energy(&ws.sec_q);
         }
         e
     }
@@ -731,6 +984,41 @@ impl SinCos {
             *self = Self { angle: angle.to_bits(), sin_cos: angle.sin_cos() };
         }
         self.sin_cos
+    }
+}
+
+/// `sin_cos` of angles near a base angle, `x = a + δ`, from the base's by
+/// `sin(a + δ) = sin a·cos δ + cos a·sin δ` and `cos(a + δ) = cos a·cos δ − sin a·sin δ`,
+/// with `sin δ` and `cos δ` from their Taylor series while `|δ| ≤ 0.01` (truncated after the
+/// δ⁷ and δ⁶ terms: the first omitted terms are below 3·10⁻²¹, far under an ulp), and from
+/// `sin_cos` itself beyond. Accurate to an ulp or two, not bit-equal to `sin_cos`; as
+/// deterministic.
+#[derive(Clone, Copy, Debug)]
+struct Near {
+    angle: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl Near {
+    fn new(angle: f64) -> Self {
+        let (sin, cos) = angle.sin_cos();
+        Self { angle, sin, cos }
+    }
+
+    #[inline]
+    fn of(&self, x: f64) -> (f64, f64) {
+        let d = x - self.angle;
+        if d == 0.0 {
+            return (self.sin, self.cos);
+        }
+        if d.abs() > 1e-2 {
+            return x.sin_cos();
+        }
+        let d2 = d * d;
+        let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+        let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+        (self.sin * cd + self.cos * sd, self.cos * cd - self.sin * sd)
     }
 }
 

@@ -11,11 +11,25 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Chassis {
-    /// The paper's 30-degree-of-freedom lumped model: every section has x, y, z, roll and
-    /// pitch, and a spine of finite (large) bending and axial stiffness joins them.
+    /// The paper's lumped masses on a spine of finite bending and axial stiffness: the
+    /// rigid chassis's coordinates plus the spine's elastic modes up to `Spine::mode_cutoff`
+    /// (with an infinite cutoff, the nodal model: x, y, z, roll and pitch per section).
     Flexible,
     /// The stiff limit: one chassis body in x, y, z, pitch and yaw, plus a roll per section.
     Rigid,
+}
+
+/// How the flexible chassis describes its spine.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpineCoordinates {
+    /// The rigid chassis's coordinates plus the spine's elastic modes up to
+    /// `Spine::mode_cutoff`, integrated by ETDRK4 with each mode's own stiffness taken exactly.
+    #[default]
+    Modal,
+    /// The paper's 30 coordinates, x, y, z, roll and pitch per section, integrated by classical
+    /// RK4: its stiff spine needs a small step. The reference the modal chassis is checked on.
+    Nodal,
 }
 
 /// Left or right side of the trailer (port or starboard with `yaw = 0`).
@@ -130,12 +144,20 @@ pub struct Lashing {
 pub struct Spine {
     /// Torsional stiffness between adjacent sections (S_K), N·m/rad.
     pub torsional_stiffness: f64,
-    /// Bending stiffness EI, vertical and lateral, N·m² (flexible chassis only).
+    /// Vertical bending stiffness EI, N·m² (flexible chassis only).
     pub bending_stiffness: f64,
+    /// Lateral (horizontal-plane) bending stiffness EI, N·m² (flexible chassis only).
+    pub lateral_bending_stiffness: f64,
     /// Axial stiffness EA, N (flexible chassis only).
     pub axial_stiffness: f64,
-    /// Damping ratio of the spine's stiffest mode, set through stiffness-proportional damping.
+    /// Damping ratio of every elastic mode of the spine's bending and axial stiffness (modal
+    /// damping), and of the stiffest torsion mode (stiffness-proportional).
     pub damping_ratio: f64,
+    /// How the flexible chassis describes the spine.
+    pub coordinates: SpineCoordinates,
+    /// The modal flexible chassis keeps the spine's elastic modes up to this natural frequency,
+    /// rad/s, and holds the stiffer ones rigid; infinite keeps them all.
+    pub mode_cutoff: f64,
 }
 
 /// Where the trailer stands on the ship.

@@ -114,7 +114,14 @@ pub(crate) fn check(p: &TrailerParams) -> Result<(), ModelError> {
     }
     positive("spine torsional stiffness".into(), p.spine.torsional_stiffness)?;
     positive("spine bending stiffness".into(), p.spine.bending_stiffness)?;
+    positive("spine lateral bending stiffness".into(), p.spine.lateral_bending_stiffness)?;
     positive("spine axial stiffness".into(), p.spine.axial_stiffness)?;
+    if p.spine.mode_cutoff.is_nan() || p.spine.mode_cutoff < 0.0 {
+        return Err(invalid(
+            "spine mode cutoff",
+            format!("must be zero or more (infinite keeps every mode), got {}", p.spine.mode_cutoff),
+        ));
+    }
     non_negative("spine damping ratio".into(), p.spine.damping_ratio)?;
     support_count(p.supports.len()).map_err(|r| invalid("supports", r))?;
     for s in &p.supports {

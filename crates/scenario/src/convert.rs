@@ -116,9 +116,13 @@ impl Scenario {
                 .collect(),
             spine: model::Spine {
                 torsional_stiffness: t.spine.torsional_stiffness_mn_m_per_rad * MN,
-                bending_stiffness: t.spine.bending_stiffness_mn_m2 * MN,
-                axial_stiffness: t.spine.axial_stiffness_mn * MN,
+                // Validation has checked that each is given or comes from the preset.
+                bending_stiffness: t.spine.bending_stiffness_mn_m2().unwrap_or(f64::NAN) * MN,
+                lateral_bending_stiffness: t.spine.lateral_bending_stiffness_mn_m2().unwrap_or(f64::NAN) * MN,
+                axial_stiffness: t.spine.axial_stiffness_mn().unwrap_or(f64::NAN) * MN,
                 damping_ratio: t.spine.damping_ratio,
+                coordinates: t.spine.coordinates,
+                mode_cutoff: t.spine.modes_below_hz() * std::f64::consts::TAU,
             },
             supports: t
                 .supports
@@ -381,11 +385,21 @@ impl Scenario {
         }
         if h > limit {
             let need = (self.solver.step_s / limit).ceil() as usize;
+            // ETDRK4 (the modal chassis) can be held below that spring's own limit when the
+            // spine's modes are barely damped: say so, or the figures look inconsistent.
+            let why = if model.integrator() == "ETDRK4"
+                && stability.max_step < 0.9 * model::RK4_IMAGINARY_LIMIT / stability.omega_max
+            {
+                " (ETDRK4 on this model: with the spine's modes this lightly damped, trailer.spine.damping_ratio, \
+                 its limit is below that spring's own; docs/model.md, \"Step check\")"
+            } else {
+                ""
+            };
             return Err(err(
                 "solver.substeps",
                 format!(
                     "the integration step of {:.3} ms (solver.step_s {} s / {} substeps) is too large for the stiffest \
-                     spring, {} (ω = {:.0} rad/s): the largest stable step is {:.3} ms; set solver.substeps to {need} or more",
+                     spring, {} (ω = {:.0} rad/s): the largest stable step is {:.3} ms{why}; set solver.substeps to {need} or more",
                     h * 1e3,
                     self.solver.step_s,
                     self.solver.substeps,

@@ -291,13 +291,82 @@ pub struct Section {
 pub struct Spine {
     /// Torsional stiffness between adjacent sections (S_K), MN·m/rad.
     pub torsional_stiffness_mn_m_per_rad: f64,
-    /// Bending stiffness EI (flexible chassis), MN·m².
-    pub bending_stiffness_mn_m2: f64,
-    /// Axial stiffness EA (flexible chassis), MN.
-    pub axial_stiffness_mn: f64,
-    /// Damping ratio of the spine's stiffest mode.
+    /// A documented chassis frame whose bending and axial stiffness the fields below default
+    /// to (docs/model.md, "The chassis's stiffness").
+    #[serde(default)]
+    pub preset: Option<SpinePreset>,
+    /// Vertical bending stiffness EI (flexible chassis), MN·m²; unset, the preset's.
+    #[serde(default)]
+    pub bending_stiffness_mn_m2: Option<f64>,
+    /// Lateral bending stiffness EI in the deck's plane (flexible chassis), MN·m²; unset, the
+    /// preset's, or without one the vertical.
+    #[serde(default)]
+    pub lateral_bending_stiffness_mn_m2: Option<f64>,
+    /// Axial stiffness EA (flexible chassis), MN; unset, the preset's.
+    #[serde(default)]
+    pub axial_stiffness_mn: Option<f64>,
+    /// Damping ratio of each elastic mode of the spine (and of its stiffest torsion mode).
     #[serde(default)]
     pub damping_ratio: f64,
+    /// How the flexible chassis describes the spine: `modal` (the rigid chassis's coordinates
+    /// and the spine's elastic modes, integrated with each mode's stiffness exact) or `nodal`
+    /// (the paper's 30 coordinates, explicit RK4 with a small step).
+    #[serde(default)]
+    pub coordinates: lashsim_model::SpineCoordinates,
+    /// The modal chassis keeps the spine's elastic modes up to this frequency, Hz, and holds
+    /// the stiffer ones rigid; unset (or `inf`), it keeps them all.
+    #[serde(default)]
+    pub modes_below_hz: Option<f64>,
+}
+
+/// A documented chassis frame (docs/model.md, "The chassis's stiffness").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpinePreset {
+    /// Two IPE 450 main rails 1 m apart, joined by cross-members and the deck: EI 142 MN·m²
+    /// vertical, 1044 MN·m² lateral, EA 4150 MN.
+    Ipe450Pair,
+    /// The paper's reading, "rigid in bending", as earlier lashsim assumed it: EI = EA = 20 000.
+    PaperAssumed,
+}
+
+impl SpinePreset {
+    /// (vertical EI MN·m², lateral EI MN·m², EA MN).
+    pub fn stiffness(self) -> (f64, f64, f64) {
+        match self {
+            // Section calculation in docs/model.md: E = 210 GPa; per IPE 450 rail
+            // I_y = 33 740 cm⁴, I_z = 1 676 cm⁴, A = 98.8 cm²; rails at ±0.5 m.
+            // 2·E·I_y = 141.7; 2·E·(I_z + A·0.5²) = 1044.4; 2·E·A = 4149.6.
+            SpinePreset::Ipe450Pair => (141.7, 1044.4, 4149.6),
+            SpinePreset::PaperAssumed => (20000.0, 20000.0, 20000.0),
+        }
+    }
+    /// The preset's name as a scenario spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpinePreset::Ipe450Pair => "ipe450-pair",
+            SpinePreset::PaperAssumed => "paper-assumed",
+        }
+    }
+}
+
+impl Spine {
+    /// The vertical bending stiffness in force, MN·m², or the reason there is none.
+    pub fn bending_stiffness_mn_m2(&self) -> Option<f64> {
+        self.bending_stiffness_mn_m2.or(self.preset.map(|p| p.stiffness().0))
+    }
+    /// The lateral bending stiffness in force, MN·m².
+    pub fn lateral_bending_stiffness_mn_m2(&self) -> Option<f64> {
+        self.lateral_bending_stiffness_mn_m2.or(self.preset.map(|p| p.stiffness().1)).or(self.bending_stiffness_mn_m2())
+    }
+    /// The axial stiffness in force, MN.
+    pub fn axial_stiffness_mn(&self) -> Option<f64> {
+        self.axial_stiffness_mn.or(self.preset.map(|p| p.stiffness().2))
+    }
+    /// The modal chassis's cutoff in force, Hz (infinite: every mode).
+    pub fn modes_below_hz(&self) -> f64 {
+        self.modes_below_hz.unwrap_or(f64::INFINITY)
+    }
 }
 
 /// A pair of supports (left and right).

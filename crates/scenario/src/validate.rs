@@ -175,8 +175,35 @@ pub(crate) fn check(s: &Scenario) -> Check {
         1e6,
         "MN·m/rad",
     )?;
-    within("trailer.spine.bending_stiffness_mn_m2", sp.bending_stiffness_mn_m2, 1e-2, 1e7, "MN·m²")?;
-    within("trailer.spine.axial_stiffness_mn", sp.axial_stiffness_mn, 1.0, 1e7, "MN")?;
+    let given = |field: &str, x: Option<f64>| {
+        match x {
+        Some(x) => Ok(x),
+        None => fail(
+            format!("trailer.spine.{field}"),
+            "is missing: give it, or a preset (trailer.spine.preset = \"ipe450-pair\", two steel main rails, or \"paper-assumed\")",
+        )
+        .map(|()| 0.0),
+    }
+    };
+    let bending = given("bending_stiffness_mn_m2", sp.bending_stiffness_mn_m2())?;
+    within("trailer.spine.bending_stiffness_mn_m2", bending, 1e-2, 1e7, "MN·m²")?;
+    let lateral = given("lateral_bending_stiffness_mn_m2", sp.lateral_bending_stiffness_mn_m2())?;
+    within("trailer.spine.lateral_bending_stiffness_mn_m2", lateral, 1e-2, 1e7, "MN·m²")?;
+    let axial = given("axial_stiffness_mn", sp.axial_stiffness_mn())?;
+    within("trailer.spine.axial_stiffness_mn", axial, 1.0, 1e7, "MN")?;
+    if let Some(hz) = sp.modes_below_hz {
+        // `inf` is allowed: it keeps every mode. Below 0.1 Hz no spine mode is kept, which the
+        // rigid chassis says more plainly.
+        if hz.is_nan() || hz < 0.1 {
+            return fail(
+                "trailer.spine.modes_below_hz",
+                format!(
+                    "must be at least 0.1 Hz (or inf, every mode), got {}; for no spine modes at all use trailer.chassis = \"rigid\"",
+                    num(hz)
+                ),
+            );
+        }
+    }
     within("trailer.spine.damping_ratio", sp.damping_ratio, 0.0, 1.0, "")?;
     rule("trailer.supports", rules::support_count(t.supports.len()))?;
     let mut supports = HashSet::new();

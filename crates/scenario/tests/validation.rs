@@ -266,3 +266,40 @@ fn names_longer_than_the_bus_carries_are_refused() {
     assert!(Scenario::parse(&edited("id = \"L1\"", &format!("id = \"{fits}\"")), "case.toml", &[]).is_ok());
     assert_eq!(lashsim_scenario::MAX_NAME_BYTES, 31);
 }
+
+/// The spine's new fields (issue 18): a preset that does not exist, a cutoff that is not a
+/// frequency, coordinates that are not a model, and a stiffness that is missing altogether.
+#[test]
+fn bad_spine_fields_are_refused_with_the_field_and_the_reason() {
+    let set = |o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+        Scenario::parse(PAPER_SCENARIO, "case.toml", &o)
+    };
+    let e = set(&["trailer.spine.preset=\"ipe-999\""]).unwrap_err();
+    assert!(e.reason.contains("ipe450-pair") && e.reason.contains("paper-assumed"), "{e}");
+    let e = set(&["trailer.spine.coordinates=\"finite-elements\""]).unwrap_err();
+    assert!(e.reason.contains("modal") && e.reason.contains("nodal"), "{e}");
+    for bad in ["-5", "0", "nan", "0.05"] {
+        let e = set(&[&format!("trailer.spine.modes_below_hz={bad}")]).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("trailer.spine.modes_below_hz"), "{bad}: {e}");
+        assert!(e.reason.contains("at least 0.1 Hz"), "{e}");
+    }
+    set(&["trailer.spine.modes_below_hz=inf"]).expect("inf keeps every mode");
+    for field in ["bending_stiffness_mn_m2", "lateral_bending_stiffness_mn_m2", "axial_stiffness_mn"] {
+        for bad in ["0", "-1", "nan", "1e12"] {
+            let e = set(&[&format!("trailer.spine.{field}={bad}")]).unwrap_err();
+            assert_eq!(e.field.as_deref(), Some(format!("trailer.spine.{field}").as_str()), "{field}={bad}: {e}");
+        }
+    }
+    // Without the preset, the stiffness must be given.
+    let e = refused(&edited("preset = \"ipe450-pair\"", ""));
+    assert_eq!(e.field.as_deref(), Some("trailer.spine.bending_stiffness_mn_m2"), "{e}");
+    assert!(e.reason.contains("preset"), "{e}");
+    // An explicit field wins over the preset; the lateral stiffness falls back to the vertical.
+    let s = set(&["trailer.spine.bending_stiffness_mn_m2=300"]).unwrap();
+    assert_eq!(s.trailer.spine.bending_stiffness_mn_m2(), Some(300.0));
+    assert_eq!(s.trailer.spine.lateral_bending_stiffness_mn_m2(), Some(1044.4), "the preset's lateral");
+    let no_preset = edited("preset = \"ipe450-pair\"", "bending_stiffness_mn_m2 = 300.0\naxial_stiffness_mn = 4000.0");
+    let s = Scenario::parse(&no_preset, "case.toml", &[]).unwrap();
+    assert_eq!(s.trailer.spine.lateral_bending_stiffness_mn_m2(), Some(300.0), "the vertical");
+}
