@@ -10,7 +10,7 @@
 //! - A support side is a [`SupportContact`]: the compression-only reaction of eqs (5)–(10)
 //!   and the stick–slip friction of eqs (38), (41)–(42).
 //! - A spine coupling is a [`SpineCoupling`]: one entry of the spine's stiffness matrix with
-//!   its stiffness-proportional damping.
+//!   the same entry of its damping matrix.
 
 use serde::{Deserialize, Serialize};
 
@@ -316,9 +316,9 @@ impl SupportContact {
     }
 }
 
-/// One entry of the spine's stiffness matrix, `K[row][col]`, with its stiffness-proportional
-/// damping `β·K[row][col]`: torsion between sections (S_K), and for the flexible chassis
-/// bending and axial stiffness.
+/// One entry of the spine's stiffness matrix, `K[row][col]`, with the same entry of its
+/// damping matrix (torsion's `β·K`, and the bending's modal damping): torsion between sections
+/// (S_K), and for the flexible chassis bending and axial stiffness.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpineCoupling {
     /// Row of the generalised force.

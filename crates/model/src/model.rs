@@ -731,8 +731,9 @@ impl TrailerModel {
             }
         }
         self.reduce(sec_f, red);
-        // The spine: torsion between sections (S_K), and for the flexible chassis bending and
-        // axial stiffness, with stiffness-proportional damping.
+        // The spine on the generalised coordinates: the rigid chassis's torsion (S_K), or the
+        // nodal chassis's torsion, bending and axial stiffness, with their damping; and the
+        // modal chassis's kept modes' own springs, which ETDRK4's explicit stages leave out.
         if only.has(Only::Spine) {
             for s in &self.spine {
                 red[s.row] += s.force(q, v);

@@ -172,7 +172,7 @@ pub struct Placement {
 /// Everything the model needs to know about the trailer and its securing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrailerParams {
-    /// Flexible (30 DOF) or rigid chassis.
+    /// Flexible (modal or nodal, `Spine::coordinates`) or rigid chassis.
     pub chassis: Chassis,
     /// Height of the spine above the deck (Z_T), m.
     pub spine_height: f64,
