@@ -220,6 +220,36 @@ struct ModeStep {
     b4: [f64; 2],
 }
 
+impl ModeStep {
+    /// The coefficients of one mode of natural frequency `omega` (rad/s) and damping ratio
+    /// `zeta` for a step of `h`.
+    fn new(omega: f64, zeta: f64, h: f64) -> Self {
+        let l = nalgebra::Matrix2::new(0.0, 1.0, -omega * omega, -2.0 * zeta * omega);
+        let phis = |a: nalgebra::Matrix2<f64>, p: usize| {
+            let n = 2 * (p + 1);
+            let mut b = nalgebra::DMatrix::<f64>::zeros(n, n);
+            b.view_mut((0, 0), (2, 2)).copy_from(&a);
+            for k in 0..p {
+                b.view_mut((2 * k, 2 * k + 2), (2, 2)).fill_with_identity();
+            }
+            let e = b.exp();
+            (0..=p).map(|k| e.fixed_view::<2, 2>(0, 2 * k).into_owned()).collect::<Vec<nalgebra::Matrix2<f64>>>()
+        };
+        let flat = |m: &nalgebra::Matrix2<f64>| [m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]];
+        let col = |m: nalgebra::Matrix2<f64>| [m[(0, 1)], m[(1, 1)]];
+        let half = phis(l * (0.5 * h), 1);
+        let full = phis(l * h, 3);
+        ModeStep {
+            half: flat(&half[0]),
+            full: flat(&full[0]),
+            kick: col(half[1] * (0.5 * h)),
+            b1: col((full[1] - full[2] * 3.0 + full[3] * 4.0) * h),
+            b23: col((full[2] * 2.0 - full[3] * 4.0) * h),
+            b4: col((full[3] * 4.0 - full[2]) * h),
+        }
+    }
+}
+
 /// `ModeStep`s for every kept mode at one step length.
 #[derive(Clone, Debug)]
 pub(crate) struct ExpCoeffs {
@@ -231,37 +261,7 @@ pub(crate) struct ExpCoeffs {
 impl ExpCoeffs {
     pub(crate) fn new(model: &TrailerModel, h: f64) -> Self {
         let zeta = model.params().spine.damping_ratio;
-        let modes = model
-            .modes
-            .iter()
-            .map(|m| {
-                let l = nalgebra::Matrix2::new(0.0, 1.0, -m.omega * m.omega, -2.0 * zeta * m.omega);
-                let phis = |a: nalgebra::Matrix2<f64>, p: usize| {
-                    let n = 2 * (p + 1);
-                    let mut b = nalgebra::DMatrix::<f64>::zeros(n, n);
-                    b.view_mut((0, 0), (2, 2)).copy_from(&a);
-                    for k in 0..p {
-                        b.view_mut((2 * k, 2 * k + 2), (2, 2)).fill_with_identity();
-                    }
-                    let e = b.exp();
-                    (0..=p)
-                        .map(|k| e.fixed_view::<2, 2>(0, 2 * k).into_owned())
-                        .collect::<Vec<nalgebra::Matrix2<f64>>>()
-                };
-                let flat = |m: &nalgebra::Matrix2<f64>| [m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]];
-                let col = |m: nalgebra::Matrix2<f64>| [m[(0, 1)], m[(1, 1)]];
-                let half = phis(l * (0.5 * h), 1);
-                let full = phis(l * h, 3);
-                ModeStep {
-                    half: flat(&half[0]),
-                    full: flat(&full[0]),
-                    kick: col(half[1] * (0.5 * h)),
-                    b1: col((full[1] - full[2] * 3.0 + full[3] * 4.0) * h),
-                    b23: col((full[2] * 2.0 - full[3] * 4.0) * h),
-                    b4: col((full[3] * 4.0 - full[2]) * h),
-                }
-            })
-            .collect();
+        let modes = model.modes.iter().map(|m| ModeStep::new(m.omega, zeta, h)).collect();
         Self { h, modes }
     }
 }
@@ -432,4 +432,67 @@ fn check(model: &TrailerModel, st: &State) -> Result<(), DynamicsError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One ETDRK4 step on a lone undamped mode `q̈ + ω²·q = f(t)` from `(q0, v0)`, with the
+    /// forcing a function of time alone (stages at 0, h/2, h/2, h).
+    fn one_step(omega: f64, zeta: f64, h: f64, (q0, v0): (f64, f64), f: impl Fn(f64) -> f64) -> (f64, f64) {
+        let c = ExpCoeffs { h, modes: vec![ModeStep::new(omega, zeta, h)] };
+        let (mut q, mut v) = (vec![q0], vec![v0]);
+        let mut scratch = Rk4Scratch::new(1);
+        let at = [0.0, 0.5 * h, 0.5 * h, h];
+        exp_rk4(0..1, &c, h, &mut q, &mut v, &mut scratch, |stage, _, _, acc| acc[0] = f(at[stage]));
+        (q[0], v[0])
+    }
+
+    /// The exact flow: `e^{hL}` of an undamped mode is the rotation
+    /// `[[cos ωh, sin ωh/ω], [−ω·sin ωh, cos ωh]]`, at a small and at a very large `ωh`.
+    #[test]
+    fn the_free_flow_is_the_closed_form_rotation() {
+        for (omega, h) in [(30.0, 1e-3), (2834.0, 0.01)] {
+            let m = ModeStep::new(omega, 0.0, h);
+            let (s, c) = (omega * h).sin_cos();
+            let want = [c, s / omega, -omega * s, c];
+            for (got, want) in m.full.iter().zip(want) {
+                assert!((got - want).abs() < 1e-12 * want.abs().max(1.0), "{:?} against {want:?}", m.full);
+            }
+        }
+    }
+
+    /// ETDRK4 is exact for a forcing quadratic in time when the mode's own stiffness is all
+    /// its state dependence: from rest, `q̈ + ω²·q = c0 + c1·t + c2·t²` has the closed form
+    /// `q = c0/ω² + c1·t/ω² + c2·(t²/ω² − 2/ω⁴) − A·cos ωt − B·sin ωt` with A and B from
+    /// q(0) = q̇(0) = 0; one step of 10 ms lands on it, at ωh = 0.3 and at ωh = 28.
+    #[test]
+    fn a_quadratic_forcing_is_integrated_exactly() {
+        let (c0, c1, c2) = (3.0, -20.0, 400.0);
+        let h = 0.01;
+        for omega in [30.0f64, 2834.0] {
+            let w2 = omega * omega;
+            let (a, b) = (c0 / w2 - 2.0 * c2 / (w2 * w2), c1 / (w2 * omega));
+            let q = c0 / w2 + c1 * h / w2 + c2 * (h * h / w2 - 2.0 / (w2 * w2))
+                - a * (omega * h).cos()
+                - b * (omega * h).sin();
+            let v = c1 / w2 + 2.0 * c2 * h / w2 + a * omega * (omega * h).sin() - b * omega * (omega * h).cos();
+            let (gq, gv) = one_step(omega, 0.0, h, (0.0, 0.0), |t| c0 + c1 * t + c2 * t * t);
+            assert!((gq - q).abs() < 1e-9 * q.abs().max(1e-12) + 1e-18, "ω {omega}: q {gq} against {q}");
+            assert!((gv - v).abs() < 1e-9 * v.abs().max(1e-12) + 1e-15, "ω {omega}: v {gv} against {v}");
+        }
+    }
+
+    /// With damping, a constant forcing from rest gives the damped step response
+    /// `q = a/ω²·(1 − e^{−ζωt}·(cos ω_d t + ζω/ω_d·sin ω_d t))`, `ω_d = ω·√(1 − ζ²)`.
+    #[test]
+    fn a_damped_mode_takes_a_constant_load_exactly() {
+        let (omega, zeta, h, acc) = (300.0f64, 0.2f64, 0.01f64, 5.0f64);
+        let wd = omega * (1.0 - zeta * zeta).sqrt();
+        let decay = (-zeta * omega * h).exp();
+        let q = acc / (omega * omega) * (1.0 - decay * ((wd * h).cos() + zeta * omega / wd * (wd * h).sin()));
+        let (gq, _) = one_step(omega, zeta, h, (0.0, 0.0), |_| acc);
+        assert!((gq - q).abs() < 1e-12 * q.abs(), "{gq} against {q}");
+    }
 }
