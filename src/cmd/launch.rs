@@ -163,15 +163,22 @@ pub fn run(args: Args) -> Result<()> {
     let step = built.step;
     let outcome = rt.block_on(supervise(&binaries, &per_node, &resolved.to_json(), steps, step));
     match outcome {
-        Ok(wall) => {
+        Ok((wall, verdict)) => {
             eprintln!(
                 "launch: run `{run_id}` complete: {steps} steps ({:.1} s simulated) in {wall:.2} s wall; recording {}",
                 steps as f64 * step,
                 out.display()
             );
             print_peaks(&out, &built)?;
-            let rec = lashsim_recording::read::Recording::open(&out)?;
-            let verdict = lashsim::verdict::from_recording(&rec, &built)?;
+            // The trailer node's verdict, made step by step as the run went; without it (a
+            // node that could not say it), the recording read back.
+            let verdict = match verdict.as_deref().map(serde_json::from_str::<lashsim::verdict::Verdict>) {
+                Some(Ok(v)) => v,
+                _ => {
+                    let rec = lashsim_recording::read::Recording::open(&out)?;
+                    lashsim::verdict::from_recording(&rec, &built)?
+                }
+            };
             let mut o = std::io::stdout().lock();
             use std::io::Write as _;
             writeln!(o)?;
@@ -184,7 +191,15 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
-async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], resolved: &str, steps: u64, step: f64) -> Result<f64> {
+/// Run the three nodes to their end; the run's wall time, and the verdict line the
+/// trailer-dynamics node gave at its end (its JSON), if it gave one.
+async fn supervise(
+    binaries: &[PathBuf],
+    args: &[Vec<String>],
+    resolved: &str,
+    steps: u64,
+    step: f64,
+) -> Result<(f64, Option<String>)> {
     let started = Instant::now();
     let bar = indicatif::ProgressBar::new(steps);
     if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
@@ -196,6 +211,7 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], resolved: &str, s
     }
     let mut children: Vec<Child> = Vec::new();
     let mut readers = Vec::new();
+    let verdict: std::sync::Arc<std::sync::Mutex<Option<String>>> = Default::default();
     // Each node's last error line, to say why a failed node failed.
     let last_error: std::sync::Arc<std::sync::Mutex<[Option<String>; 3]>> = Default::default();
     // SIGTERM and SIGHUP stop the run as Ctrl-C does.
@@ -227,10 +243,13 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], resolved: &str, s
         let out = child.stdout.take().expect("piped");
         let err = child.stderr.take().expect("piped");
         let bar_out = bar.clone();
+        let verdict_out = verdict.clone();
         readers.push(tokio::spawn(async move {
             let mut lines = BufReader::new(out).lines();
             while let Ok(Some(line)) = lines.next_line().await {
-                if let Some(rest) = line.strip_prefix("progress ") {
+                if let Some(json) = line.strip_prefix(lashsim_scenario::summary::VERDICT_LINE) {
+                    *verdict_out.lock().unwrap_or_else(|e| e.into_inner()) = Some(json.to_string());
+                } else if let Some(rest) = line.strip_prefix("progress ") {
                     if let Some(k) = rest.split(' ').next().and_then(|k| k.parse::<u64>().ok()) {
                         bar_out.set_position(k);
                         let wall = started.elapsed().as_secs_f64().max(1e-9);
@@ -338,7 +357,8 @@ async fn supervise(binaries: &[PathBuf], args: &[Vec<String>], resolved: &str, s
     if let Some(sig) = interrupted {
         bail!("interrupted by {sig}");
     }
-    Ok(started.elapsed().as_secs_f64())
+    let verdict = verdict.lock().unwrap_or_else(|e| e.into_inner()).take();
+    Ok((started.elapsed().as_secs_f64(), verdict))
 }
 
 /// Every lashing's peak tension (in the statistics window) against its MSL, and its

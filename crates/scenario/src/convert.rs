@@ -38,7 +38,7 @@ pub struct Built {
 }
 
 /// The part of a run that statistics are taken over: from `from_s` to the end.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StatisticsWindow {
     /// Start of the window, s.
     pub from_s: f64,

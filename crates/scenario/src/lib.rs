@@ -12,6 +12,7 @@ mod csm;
 mod locate;
 mod overrides;
 mod schema;
+pub mod summary;
 mod validate;
 pub use validate::{DECK_POINT_MAX_HEIGHT_M, LASHING_MAX_LENGTH_M, MAX_NAME_BYTES, MAX_SUBSTEPS, MAX_TOTAL_SUBSTEPS};
 

@@ -197,6 +197,9 @@ pub fn trailer_node<S: Service>(
     let mut prev: Option<ShipMotionMsg> = None;
     let mut timing = Timing::new("TRAILER");
     let mut watch = Watch::new(&built.model, built.limits);
+    // The run's statistics and verdict, step by step as `lashsim simulate` makes them: handed
+    // to `lashsim launch` at the end (`summary::VERDICT_LINE`), which then need not read the recording back.
+    let mut summary = lashsim_scenario::summary::SummaryBuilder::new(built);
     let params = built.model.params();
     // Once the cargo is lost the model no longer holds: the node stops integrating and
     // publishing, and only takes the ship's samples to the end of the run, so that the ship
@@ -233,6 +236,7 @@ pub fn trailer_node<S: Service>(
             sim.advance(&p.motion(), &next, built.substeps)?;
         }
         sim.outputs(&next, &mut out);
+        summary.push(&out);
         let seen = watch.outcome().events.len();
         lost = watch.observe(&sim, &out).is_break();
         for e in &watch.outcome().events[seen..] {
@@ -252,7 +256,16 @@ pub fn trailer_node<S: Service>(
         }
     }
     drop(sub);
-    publishing.finish()
+    publishing.finish()?;
+    // The verdict, on stdout, for the launcher: one line, "verdict " and its JSON. Nobody
+    // reading it (the node run by hand, a closed pipe) costs nothing: the launcher falls back
+    // to reading the recording.
+    if let Ok(json) = serde_json::to_string(&summary.verdict(built, watch.outcome())) {
+        use std::io::Write as _;
+        let mut o = std::io::stdout().lock();
+        let _ = writeln!(o, "{}{json}", lashsim_scenario::summary::VERDICT_LINE).and_then(|()| o.flush());
+    }
+    Ok(())
 }
 
 /// Steps between two looks for new subscribers of the run description, which then get it.
