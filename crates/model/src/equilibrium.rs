@@ -231,7 +231,7 @@ impl TrailerModel {
                 } else {
                     v[j - n] = 1.0
                 }
-                crate::integrate::exp_rk4(modal.clone(), &c, h, &mut q, &mut v, &mut scratch, |_, q, v, acc| {
+                crate::integrate::exp_rk4(modal.clone(), &c.modes, h, &mut q, &mut v, &mut scratch, |_, q, v, acc| {
                     let a = &ak * DVector::from_column_slice(q) + &ac * DVector::from_column_slice(v);
                     acc.copy_from_slice(a.as_slice());
                 });

@@ -1,6 +1,6 @@
 //! Fixed-step integration with the ship's motion interpolated linearly between exchanged
 //! samples: classical fourth-order Runge–Kutta, and for a modal flexible chassis the same
-//! scheme with the kept spine modes' own linear dynamics taken exactly (the exponential
+//! scheme, in the same function, with the kept spine modes' own linear dynamics taken exactly (the exponential
 //! Runge–Kutta method ETDRK4 of Cox & Matthews 2002, which is classical RK4 on every other
 //! coordinate).
 
@@ -143,34 +143,6 @@ impl Simulator {
     }
 }
 
-/// One classical RK4 step of `h` on `(q, q̇)`, with the ship's loading at the step's start,
-/// middle and end. Friction anchors are held for the step.
-fn rk4_step(
-    model: &TrailerModel,
-    state: &mut State,
-    ws: &mut Workspace,
-    scratch: &mut Rk4Scratch,
-    h: f64,
-    loads: [&FrameLoad; 3],
-) {
-    let n = model.ndof();
-    let Rk4Scratch { k, kv, q, v, .. } = scratch;
-    k[0].copy_from_slice(&state.v);
-    model.accelerations(&state.q, &state.v, &state.anchors, loads[0], ws, &mut kv[0]);
-    for (stage, (frac, load)) in [(0.5, loads[1]), (0.5, loads[1]), (1.0, loads[2])].into_iter().enumerate() {
-        for i in 0..n {
-            q[i] = state.q[i] + frac * h * k[stage][i];
-            v[i] = state.v[i] + frac * h * kv[stage][i];
-        }
-        k[stage + 1].copy_from_slice(v);
-        model.accelerations(q, v, &state.anchors, load, ws, &mut kv[stage + 1]);
-    }
-    for i in 0..n {
-        state.q[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
-        state.v[i] += h / 6.0 * (kv[0][i] + 2.0 * kv[1][i] + 2.0 * kv[2][i] + kv[3][i]);
-    }
-}
-
 /// One step of `h`: classical RK4, or with kept spine modes the exponential RK4 step.
 fn step(
     model: &TrailerModel,
@@ -182,7 +154,8 @@ fn step(
     loads: [&FrameLoad; 3],
 ) {
     if model.mode_coordinates().is_empty() {
-        return rk4_step(model, state, ws, scratch, h, loads);
+        // No kept mode: ETDRK4 is classical RK4, and needs no coefficients.
+        return exp_rk4_step(model, state, ws, scratch, &[], h, loads);
     }
     // The substep is the span between two samples' times over the substeps, which varies in
     // its last bits from one exchange step to the next: a step within 10⁻⁹ of a cached one
@@ -196,7 +169,7 @@ fn step(
             coeffs[slot].insert(ExpCoeffs::new(model, h))
         }
     };
-    exp_rk4_step(model, state, ws, scratch, c, h, loads);
+    exp_rk4_step(model, state, ws, scratch, &c.modes, h, loads);
 }
 
 /// The exact linear flow of one kept mode, `ü + 2ζω·u̇ + ω²·u = a(t)`, over one step `h`,
@@ -211,7 +184,7 @@ fn step(
 /// block matrix `[[hL, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]]`, whose first block
 /// row is `[e^{hL}, φ_1, φ_2, φ_3]` (Al-Mohy & Higham 2011): no cancellation for small `hω`.
 #[derive(Clone, Copy, Debug)]
-struct ModeStep {
+pub(crate) struct ModeStep {
     half: [f64; 4],
     full: [f64; 4],
     kick: [f64; 2],
@@ -255,7 +228,7 @@ impl ModeStep {
 pub(crate) struct ExpCoeffs {
     /// The step length, s.
     h: f64,
-    modes: Vec<ModeStep>,
+    pub(crate) modes: Vec<ModeStep>,
 }
 
 impl ExpCoeffs {
@@ -272,22 +245,24 @@ fn flow(m: &[f64; 4], u: f64, du: f64, kick: [f64; 2], a: f64) -> (f64, f64) {
     (m[0] * u + m[1] * du + kick[0] * a, m[2] * u + m[3] * du + kick[1] * a)
 }
 
-/// One ETDRK4 step (Cox & Matthews 2002) of `h`: classical RK4 on the rigid coordinates, and
-/// on each kept mode its own stiffness and damping taken exactly and every other force (the
-/// lashings, supports, inertia and torsion acting on it) by the same four stages. The modes'
-/// stiffness then sets no limit on `h`: only the other forces' does (`TrailerModel::stability`).
+/// One ETDRK4 step (Cox & Matthews 2002) of `h`, with the ship's loading at the step's start,
+/// middle and end and the friction anchors held: classical RK4 on the rigid coordinates (on
+/// every coordinate, for a chassis without kept modes: `modes` empty), and on each kept mode
+/// its own stiffness and damping taken exactly and every other force (the lashings, supports,
+/// inertia and torsion acting on it) by the same four stages. The modes' stiffness then sets
+/// no limit on `h`: only the other forces' does (`TrailerModel::stability`).
 fn exp_rk4_step(
     model: &TrailerModel,
     state: &mut State,
     ws: &mut Workspace,
     scratch: &mut Rk4Scratch,
-    c: &ExpCoeffs,
+    modes: &[ModeStep],
     h: f64,
     loads: [&FrameLoad; 3],
 ) {
     let anchors = &state.anchors;
     let stage_load = [loads[0], loads[1], loads[1], loads[2]];
-    exp_rk4(model.mode_coordinates(), c, h, &mut state.q, &mut state.v, scratch, |stage, q, v, acc| {
+    exp_rk4(model.mode_coordinates(), modes, h, &mut state.q, &mut state.v, scratch, |stage, q, v, acc| {
         model.explicit_accelerations(q, v, anchors, stage_load[stage], ws, acc)
     });
 }
@@ -297,7 +272,7 @@ fn exp_rk4_step(
 /// what the step check takes on the linearised model to find its amplification matrix.
 pub(crate) fn exp_rk4(
     modal: std::ops::Range<usize>,
-    c: &ExpCoeffs,
+    modes: &[ModeStep],
     h: f64,
     state_q: &mut [f64],
     state_v: &mut [f64],
@@ -314,7 +289,7 @@ pub(crate) fn exp_rk4(
             q[i] = state_q[i] + frac * h * k[stage][i];
             v[i] = state_v[i] + frac * h * kv[stage][i];
         }
-        for (m, i) in c.modes.iter().zip(modal.clone()) {
+        for (m, i) in modes.iter().zip(modal.clone()) {
             (q[i], v[i]) = match stage {
                 0 => {
                     let (u, du) = flow(&m.half, state_q[i], state_v[i], m.kick, kv[0][i]);
@@ -332,7 +307,7 @@ pub(crate) fn exp_rk4(
         state_q[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
         state_v[i] += h / 6.0 * (kv[0][i] + 2.0 * kv[1][i] + 2.0 * kv[2][i] + kv[3][i]);
     }
-    for (m, i) in c.modes.iter().zip(modal) {
+    for (m, i) in modes.iter().zip(modal) {
         let (u, du) = flow(&m.full, state_q[i], state_v[i], [0.0; 2], 0.0);
         let a = [kv[0][i], kv[1][i] + kv[2][i], kv[3][i]];
         state_q[i] = u + m.b1[0] * a[0] + m.b23[0] * a[1] + m.b4[0] * a[2];
@@ -441,11 +416,11 @@ mod tests {
     /// One ETDRK4 step on a lone undamped mode `q̈ + ω²·q = f(t)` from `(q0, v0)`, with the
     /// forcing a function of time alone (stages at 0, h/2, h/2, h).
     fn one_step(omega: f64, zeta: f64, h: f64, (q0, v0): (f64, f64), f: impl Fn(f64) -> f64) -> (f64, f64) {
-        let c = ExpCoeffs { h, modes: vec![ModeStep::new(omega, zeta, h)] };
+        let modes = [ModeStep::new(omega, zeta, h)];
         let (mut q, mut v) = (vec![q0], vec![v0]);
         let mut scratch = Rk4Scratch::new(1);
         let at = [0.0, 0.5 * h, 0.5 * h, h];
-        exp_rk4(0..1, &c, h, &mut q, &mut v, &mut scratch, |stage, _, _, acc| acc[0] = f(at[stage]));
+        exp_rk4(0..1, &modes, h, &mut q, &mut v, &mut scratch, |stage, _, _, acc| acc[0] = f(at[stage]));
         (q[0], v[0])
     }
 
