@@ -81,42 +81,28 @@ impl Plane {
 pub(crate) const BLOCK: usize = 6;
 
 impl ModalPlane {
-    /// `sec[at[r]] += Σ_k Φ[r][k]·a[k]`: the modes' motion added to the section arrays. The
-    /// sums run over the modes for a block of rows at once, so that the additions of one row do
-    /// not wait on one another.
+    /// `sec[j][at[r]] += Σ_k Φ[r][k]·a[j][k]` for each of the N vectors: the modes' motion
+    /// added to the section arrays, coordinates and rates at once so that the shapes are read
+    /// once for both. The sums run over the modes for a block of rows at once, so that the
+    /// additions of one row do not wait on one another.
     #[inline]
-    pub(crate) fn add_motion(&self, a: &[f64], sec: &mut [f64]) {
+    pub(crate) fn add_motions<const N: usize>(&self, a: [&[f64]; N], mut sec: [&mut [f64]; N]) {
         let rows = self.rows_padded;
         for (b, at) in self.at.chunks(BLOCK).enumerate() {
-            let mut acc = [0.0; BLOCK];
-            for (k, &a) in a.iter().enumerate() {
+            let mut acc = [[0.0; BLOCK]; N];
+            for k in 0..self.count {
                 let col: &[f64; BLOCK] = self.by_col[k * rows + BLOCK * b..][..BLOCK].try_into().expect("padded");
-                for (x, phi) in acc.iter_mut().zip(col) {
-                    *x += phi * a;
+                for (acc, a) in acc.iter_mut().zip(&a) {
+                    let a = a[k];
+                    for (x, phi) in acc.iter_mut().zip(col) {
+                        *x += phi * a;
+                    }
                 }
             }
-            for (&i, x) in at.iter().zip(&acc) {
-                sec[i] += x;
-            }
-        }
-    }
-
-    /// `add_motion` of coordinates `a` into `sec_a` and rates `b` into `sec_b` at once.
-    #[inline]
-    pub(crate) fn add_motions(&self, a: &[f64], b: &[f64], sec_a: &mut [f64], sec_b: &mut [f64]) {
-        let rows = self.rows_padded;
-        for (blk, at) in self.at.chunks(BLOCK).enumerate() {
-            let (mut acc_a, mut acc_b) = ([0.0; BLOCK], [0.0; BLOCK]);
-            for (k, (&a, &b)) in a.iter().zip(b).enumerate() {
-                let col: &[f64; BLOCK] = self.by_col[k * rows + BLOCK * blk..][..BLOCK].try_into().expect("padded");
-                for ((x, y), phi) in acc_a.iter_mut().zip(acc_b.iter_mut()).zip(col) {
-                    *x += phi * a;
-                    *y += phi * b;
+            for (sec, acc) in sec.iter_mut().zip(&acc) {
+                for (&i, x) in at.iter().zip(acc) {
+                    sec[i] += x;
                 }
-            }
-            for ((&i, x), y) in at.iter().zip(&acc_a).zip(&acc_b) {
-                sec_a[i] += x;
-                sec_b[i] += y;
             }
         }
     }
@@ -464,7 +450,7 @@ impl TrailerModel {
     pub fn expand(&self, q: &[f64], sec: &mut [f64]) {
         self.expand_rigid(q, sec);
         for p in &self.planes {
-            p.add_motion(&q[p.first..p.first + p.count], sec);
+            p.add_motions([&q[p.first..p.first + p.count]], [&mut *sec]);
         }
     }
 
@@ -474,7 +460,7 @@ impl TrailerModel {
         self.expand_rigid(v, sec_v);
         for p in &self.planes {
             let r = p.first..p.first + p.count;
-            p.add_motions(&q[r.clone()], &v[r], sec_q, sec_v);
+            p.add_motions([&q[r.clone()], &v[r]], [&mut *sec_q, &mut *sec_v]);
         }
     }
 
