@@ -254,19 +254,7 @@ mod tests {
     #[test]
     fn an_event_in_the_step_that_fills_a_batch_is_recorded() {
         let path = std::env::temp_dir().join(format!("lashsim-background-{}.mcap", std::process::id()));
-        let info = RunInfo {
-            run_id: "t".into(),
-            scenario_name: "t".into(),
-            scenario_text: String::new(),
-            lashing_ids: Vec::new(),
-            overrides: Vec::new(),
-            version: "0".into(),
-            git_revision: "0".into(),
-            statistics_from_s: 0.0,
-            statistics_reason: String::new(),
-            description: None,
-        };
-        let mut rec = start(&path, true, &[], &info).unwrap();
+        let mut rec = start(&path, true, &[], &crate::tests::info()).unwrap();
         let (state, lashings, supports) =
             (<TrailerStateMsg as Wire>::ZERO, <LashingsMsg as Wire>::ZERO, <SupportsMsg as Wire>::ZERO);
         for k in 0..BATCH as u64 {

@@ -342,7 +342,8 @@ impl<W: Write + Seek> Recorder<W> {
 mod tests {
     use super::*;
 
-    fn info() -> RunInfo {
+    /// A run description with nothing in it, for the tests of this crate.
+    pub(crate) fn info() -> RunInfo {
         RunInfo {
             run_id: "t".into(),
             scenario_name: "t".into(),
