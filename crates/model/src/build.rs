@@ -110,9 +110,9 @@ impl TrailerModel {
         }
     }
 
-    /// The spine's stiffness and damping on the model's coordinates: the nodal matrices
-    /// projected by the constant map T (`K = Tᵀ·K_nodal·T`), one `SpineCoupling` per non-zero
-    /// entry; and the inverse mass matrix of a rigid or modal chassis.
+    /// The spine's stiffness and damping on the model's coordinates: for the modal chassis each
+    /// kept mode's own and the torsion on the section rolls, otherwise the nodal matrices
+    /// projected (`projected_spine`); and the inverse mass matrix of a rigid or modal chassis.
     fn build_mass_and_spine(&mut self, spine: &NodalSpine) -> Result<(), ModelError> {
         let beta_t = self.torsion_beta(spine);
         let nr = 5 + self.n_sec;
@@ -144,13 +144,24 @@ impl TrailerModel {
                     })
                 })
                 .collect();
+        } else {
+            self.spine = self.projected_spine(spine, beta_t);
+        }
+        if !self.nodal {
+            // The rigid chassis's coordinates, the first `nr` of a rigid or modal chassis: the
+            // kept modes are mass-orthogonal to them and to one another (`solve_mass`).
             let m = self.mass_matrix().view((0, 0), (nr, nr)).into_owned();
             let inv = m.cholesky().ok_or(ModelError::SingularMass)?.inverse();
             self.rigid_mass_inv = inv.transpose().as_slice().to_vec();
-            return Ok(());
         }
+        Ok(())
+    }
+
+    /// The nodal spine's torsion (and, for the nodal chassis, its bending) projected on the
+    /// model's coordinates by the constant map T (`K = Tᵀ·K_nodal·T`), one coupling per
+    /// non-zero entry.
+    fn projected_spine(&self, spine: &NodalSpine, beta_t: f64) -> Vec<SpineCoupling> {
         let t = self.transform();
-        let m = self.mass_matrix();
         let to_gen = |k: &DMatrix<f64>| t.transpose() * k * &t;
         let kt = to_gen(&spine.torsion);
         let nd = self.ndof;
@@ -162,7 +173,7 @@ impl TrailerModel {
         };
         let scale = (&kt + &kb).amax();
         let c_scale = cb.amax();
-        self.spine = (0..nd)
+        (0..nd)
             .flat_map(|r| (0..nd).map(move |c| (r, c)))
             .filter_map(|(r, c)| {
                 let (vt, vb, vc) = (kt[(r, c)], kb[(r, c)], cb[(r, c)]);
@@ -175,13 +186,7 @@ impl TrailerModel {
                     damping: beta_t * vt + if damped { vc } else { 0.0 },
                 })
             })
-            .collect();
-        if !self.nodal {
-            // The rigid chassis (a modal one that keeps no mode is the same model).
-            let inv = m.clone().cholesky().ok_or(ModelError::SingularMass)?.inverse();
-            self.rigid_mass_inv = inv.transpose().as_slice().to_vec();
-        }
-        Ok(())
+            .collect()
     }
 
     /// Torsion is damped in proportion to its stiffness, β_t·K_torsion, with β_t set so that
