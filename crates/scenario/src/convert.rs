@@ -387,7 +387,7 @@ impl Scenario {
             let need = (self.solver.step_s / limit).ceil() as usize;
             // ETDRK4 (the modal chassis) can be held below that spring's own limit when the
             // spine's modes are barely damped: say so, or the figures look inconsistent.
-            let why = if model.integrator() == "ETDRK4"
+            let why = if !model.kept_mode_frequencies().is_empty()
                 && stability.max_step < 0.9 * model::RK4_IMAGINARY_LIMIT / stability.omega_max
             {
                 " (ETDRK4 on this model: with the spine's modes this lightly damped, trailer.spine.damping_ratio, \
