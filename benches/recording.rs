@@ -4,7 +4,8 @@
 //! payloads of `recordings/paper-sample.mcap`, 30 s, written 120 times over with their steps
 //! and times moved on) through [`lashsim_recording::Recorder`] to a file, at zstd level 1
 //! and at the fast levels, in alternated rounds. It prints the writer's CPU seconds (this
-//! thread's, from getrusage) and the file's size per simulated hour, for each level.
+//! thread's, from getrusage) and the file's size per simulated hour, for each level, with
+//! the 3D scene drawn as a recording draws it (`output.scene`, 10 Hz) and without it.
 
 use std::time::Instant;
 
@@ -40,24 +41,35 @@ fn main() {
         statistics_from_s: 0.0,
         statistics_reason: String::new(),
         description: None,
+        scene: None,
+    };
+    let built = lashsim_scenario::Scenario::parse(lashsim_scenario::PAPER_SCENARIO, "paper", &[])
+        .and_then(|s| s.build("paper"))
+        .expect("the paper's scenario");
+    let with_scene = RunInfo {
+        scene: Some(lashsim_recording::scene::SceneSpec::new(&built.model, built.step, 10.0, 1)),
+        ..info.clone()
     };
     let path = std::env::temp_dir().join(format!("lashsim-bench-recording-{}.mcap", std::process::id()));
-    let levels = [1, ZSTD_LEVEL, -10];
+    // (zstd level, with the scene)
+    let levels = [(1, false), (ZSTD_LEVEL, false), (-10, false), (ZSTD_LEVEL, true)];
     let mut cpu = vec![Vec::new(); levels.len()];
     let mut wall = vec![Vec::new(); levels.len()];
     let mut size = vec![0.0; levels.len()];
     for _round in 0..3 {
-        for (i, &level) in levels.iter().enumerate() {
+        for (i, &(level, scene)) in levels.iter().enumerate() {
             let file = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(&path).unwrap());
             let (c0, t0) = (thread_cpu(), Instant::now());
-            let mut r = Recorder::with_zstd_level(file, &info, level).unwrap();
+            let mut r = Recorder::with_zstd_level(file, if scene { &with_scene } else { &info }, level).unwrap();
             for pass in 0..PASSES {
                 let (dk, dt) = (pass * steps_per_pass, pass as f64 * steps_per_pass as f64 * 0.01);
-                for (channel, step, t, data) in &msgs {
-                    r.write_encoded(*channel, step + dk, t + dt, data).unwrap();
-                    if *channel == 3 {
-                        r.end_step(step + dk).unwrap();
+                for step in msgs.chunks(4) {
+                    for (channel, k, t, data) in step {
+                        r.write_encoded(*channel, k + dk, t + dt, data).unwrap();
                     }
+                    let k = step[0].1 + dk;
+                    r.scene_encoded(k, [&step[0].3, &step[1].3, &step[2].3, &step[3].3]).unwrap();
+                    r.end_step(k).unwrap();
                 }
             }
             drop(r.finish(true).unwrap());
@@ -76,8 +88,12 @@ fn main() {
         "recording writer, one simulated hour ({} messages), median of 3 alternated rounds:",
         msgs.len() as u64 * PASSES
     );
-    for (i, level) in levels.iter().enumerate() {
-        let mark = if *level == ZSTD_LEVEL { "  (lashsim's level)" } else { "" };
+    for (i, (level, scene)) in levels.iter().enumerate() {
+        let mark = match (*level == ZSTD_LEVEL, scene) {
+            (true, false) => "  (lashsim's level)",
+            (true, true) => "  (lashsim's level, with the 3D scene at 10 Hz)",
+            _ => "",
+        };
         println!(
             "  zstd level {level:>3}: {:5.2} s CPU, {:5.2} s wall, {:4.0} MB per simulated hour{mark}",
             median(&mut cpu[i]),

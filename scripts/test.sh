@@ -5,11 +5,17 @@ cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 
 # Third-party MCAP readers for the interoperability tests, in a virtual environment.
-if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import mcap, mcap_ros2, iceoryx2" 2>/dev/null; then
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import mcap, mcap_ros2, mcap_protobuf, iceoryx2" 2>/dev/null; then
     python3 -m venv .venv
-    .venv/bin/pip install --quiet --disable-pip-version-check "mcap>=1.2,<2" "mcap-ros2-support>=0.5,<1" "iceoryx2==0.10.*"
+    .venv/bin/pip install --quiet --disable-pip-version-check "mcap>=1.2,<2" "mcap-ros2-support>=0.5,<1" "mcap-protobuf-support>=0.5,<1" "iceoryx2==0.10.*"
 fi
 export LASHSIM_PYTHON="$PWD/.venv/bin/python"
+
+# The independent Foxglove WebSocket client of tests/foxglove.rs (Node.js, the published
+# @foxglove/ws-protocol package), at the versions package-lock.json pins.
+if [ ! -d tests/node/node_modules/@foxglove/ws-protocol ]; then
+    npm ci --prefix tests/node --no-audit --no-fund --loglevel=error
+fi
 
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT

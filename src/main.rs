@@ -42,6 +42,10 @@ enum Command {
     Sweep(cmd::sweep::Args),
     /// The runs on this host's bus: their nodes, services and rates, and stale ones.
     List(cmd::list::Args),
+    /// Serve a live run to Foxglove over its WebSocket protocol: its channels and its 3D scene.
+    Foxglove(cmd::foxglove::Args),
+    /// Print a Foxglove layout for a recording's run or a live run: the 3D scene and the plots.
+    Layout(cmd::layout::Args),
 }
 
 impl Command {
@@ -76,6 +80,8 @@ fn main() -> std::process::ExitCode {
         Command::Echo(a) => cmd::monitor::echo(a),
         Command::Sweep(a) => cmd::sweep::run(a),
         Command::List(a) => cmd::list::run(a),
+        Command::Foxglove(a) => cmd::foxglove::run(a),
+        Command::Layout(a) => cmd::layout::run(a),
     };
     // Everything printed is in the pipe or the file before the exit status says so: a
     // buffered write that fails at exit would otherwise fail silently.

@@ -16,9 +16,23 @@ fn run_id(tag: &str) -> String {
     format!("t{}-{tag}", std::process::id())
 }
 
-/// Every message of a recording, per channel suffix (after `lashsim/<run>/`): (sequence,
-/// log_time, data).
+/// Every message of the per-step channels of a recording, per channel suffix (after
+/// `lashsim/<run>/`): (sequence, log_time, data). The 3D scene (a message every tenth step)
+/// is left to [`read_scene`].
 fn read(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
+    let mut all = read_all(path);
+    all.retain(|topic, _| !topic.starts_with("scene/"));
+    all
+}
+
+/// The 3D scene's channels of a recording, as [`read`] gives the others.
+fn read_scene(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
+    let mut all = read_all(path);
+    all.retain(|topic, _| topic.starts_with("scene/"));
+    all
+}
+
+fn read_all(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
     let bytes = std::fs::read(path).unwrap();
     assert!(bytes.len() > 8, "{}: {} bytes", path.display(), bytes.len());
     let mut out: BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> = BTreeMap::new();
@@ -66,6 +80,14 @@ fn launch_and_simulate_record_identical_payloads() {
     for (topic, msgs) in &ra {
         assert_eq!(msgs.len(), 3001, "{topic}");
         assert!(msgs == &rb[topic], "{topic}: payloads differ between launch and simulate");
+    }
+    // The scene too: drawn by the recorder node from the messages it received, by `simulate`
+    // from the ones it made.
+    let (sa, sb) = (read_scene(&a), read_scene(&b));
+    assert_eq!(sa.keys().collect::<Vec<_>>(), ["scene/entities", "scene/transforms"]);
+    for (topic, msgs) in &sa {
+        assert_eq!(msgs.len(), 301, "{topic}");
+        assert!(msgs == &sb[topic], "{topic}: the scene differs between launch and simulate");
     }
 }
 
@@ -315,7 +337,7 @@ fn node_loops_run_in_one_process_over_local_services() {
     let (r2, b2) = (run.clone(), built.clone());
     let trailer = std::thread::spawn(move || {
         let node = lashsim_bus::make_node::<local::Service>("trailer").unwrap();
-        lashsim_trailer_dynamics::trailer_node(&node, &r2, "paper", &b2, 1).unwrap();
+        lashsim_trailer_dynamics::trailer_node(&node, &r2, "paper", &b2, 1, None).unwrap();
     });
     let (r3, b3) = (run.clone(), built.clone());
     let ship = std::thread::spawn(move || {

@@ -96,15 +96,20 @@ fn a_late_start_does_not_read_the_early_chunks() {
     std::fs::write(&path, &b).unwrap();
     let rec = lashsim_recording::read::Recording::open(&path).unwrap();
     assert!(rec.indexed(), "the summary is intact");
-    let mut late = 0;
+    let (mut late, mut scenes) = (0, 0);
     let w = rec
-        .for_each(10_000_000_000, u64::MAX, |_| {
-            late += 1;
+        .for_each(10_000_000_000, u64::MAX, |m| {
+            if m.topic.contains("/scene/") {
+                scenes += 1
+            } else {
+                late += 1
+            }
             Ok(ControlFlow::Continue(()))
         })
         .unwrap();
     assert!(w.is_empty(), "{w:?}");
     assert_eq!(late, 4 * 201, "steps 1000 to 1200");
+    assert_eq!(scenes, 2 * 21, "a scene every tenth step, 1000 to 1200");
     let w = rec.for_each(0, u64::MAX, |_| Ok(ControlFlow::Continue(()))).unwrap();
     assert!(w.iter().any(|w| w.contains("chunk at byte")), "{w:?}");
     let _ = std::fs::remove_file(&path);

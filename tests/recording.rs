@@ -154,8 +154,9 @@ fn recordings_are_self_describing() {
             assert_eq!(h[1], h[2]);
         }
     }
-    // Four channels a step, and the run description once.
-    assert_eq!(d["statistics"]["message_count"].as_u64(), Some(4 * 1201 + 1));
+    // Four channels a step, the run description once, and the 3D scene's two channels ten
+    // times a simulated second (every tenth step).
+    assert_eq!(d["statistics"]["message_count"].as_u64(), Some(4 * 1201 + 1 + 2 * 121));
     assert_eq!(d["statistics"]["compression"], serde_json::json!(["zstd"]));
     // 1200 steps at a flush every 500: three chunks.
     assert_eq!(d["statistics"]["chunk_count"].as_u64(), Some(3));

@@ -42,8 +42,9 @@ fn read(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> {
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         let topic = m.channel.topic.splitn(3, '/').nth(2).unwrap().to_string();
-        // The per-step channels only (the run description is published apart, latched).
-        if topic == lashsim_messages::DESCRIPTION_TOPIC {
+        // The per-step channels only (the run description is published apart, latched; the
+        // 3D scene is drawn from the replayed messages by whoever shows it).
+        if topic == lashsim_messages::DESCRIPTION_TOPIC || topic.starts_with("scene/") {
             continue;
         }
         out.entry(topic).or_default().push((m.sequence, m.log_time, m.data.to_vec()));

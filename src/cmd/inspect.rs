@@ -252,9 +252,12 @@ pub fn export(args: ExportArgs) -> Result<()> {
     let mut line = String::new();
     let warnings = rec.for_each(0, u64::MAX, |m| {
         let Some(decoded) = m.decode() else {
-            // The run's description names the columns (its scenario does too); the rest is
-            // some other program's.
-            if !lashsim_recording::read::is_description(&m.topic) && !lashsim_recording::read::is_events(&m.topic) {
+            // The run's description names the columns (its scenario does too), and the 3D
+            // scene is Foxglove's picture of the same data; the rest is some other program's.
+            if !lashsim_recording::read::is_description(&m.topic)
+                && !lashsim_recording::read::is_events(&m.topic)
+                && !lashsim_recording::read::is_scene(&m.topic)
+            {
                 *foreign.entry(m.topic.clone()).or_default() += 1;
             }
             return Ok(ControlFlow::Continue(()));

@@ -36,6 +36,11 @@ pub struct Args {
     /// status is 0 for any run that completes.
     #[arg(long)]
     pub check: bool,
+    /// Serve the run live to Foxglove, over its WebSocket protocol, on ADDR (default
+    /// 127.0.0.1:8765: the loopback interface on Foxglove's usual port). A lossy monitor: it
+    /// never slows the run.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
+    pub foxglove: Option<String>,
     /// Directory of the node binaries (default: beside this executable).
     #[arg(long, hide = true)]
     pub nodes_dir: Option<PathBuf>,
@@ -84,6 +89,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(f) = args.realtime {
         lashsim_bus::check_realtime(f)?;
     }
+    let foxglove = super::foxglove::flag_addr(&args.foxglove)?;
     let run_id = args.run.clone().unwrap_or_else(|| {
         let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
         format!("run-{t}-{}", std::process::id())
@@ -158,10 +164,23 @@ pub fn run(args: Args) -> Result<()> {
         per_node[0].extend(["--input".into(), f.display().to_string()]);
     }
 
+    // The live view listens before any node starts: an address in use stops the launch here.
+    let server = foxglove
+        .map(|addr| super::foxglove::Server::start(&run_id, super::foxglove::scene_source(&built), addr, false))
+        .transpose()?;
+    if let Some(s) = &server {
+        eprintln!("launch: serving lashsim/{run_id}/ to Foxglove on ws://{} (in Foxglove: Open connection)", s.addr);
+    }
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
     let steps = built.steps;
     let step = built.step;
     let outcome = rt.block_on(supervise(&binaries, &per_node, &resolved.to_json(), steps, step));
+    if let Some(s) = server {
+        match s.stop() {
+            Ok(x) => eprintln!("launch: Foxglove: {x}"),
+            Err(e) => eprintln!("warning: launch: the Foxglove server: {e:#}"),
+        }
+    }
     match outcome {
         Ok((wall, verdict)) => {
             eprintln!(

@@ -1,8 +1,10 @@
 //! One module per subcommand.
 
 pub mod csm;
+pub mod foxglove;
 pub mod inspect;
 pub mod launch;
+pub mod layout;
 pub mod list;
 pub mod monitor;
 pub mod motion;

@@ -78,7 +78,7 @@ const MAX_WAIT_S: f64 = 86_400.0;
 
 /// The run to watch: the one named (once it has a publisher), or the one live run; waiting up
 /// to `wait` seconds for it to appear.
-fn choose_run(node: &Node<ipc::Service>, run: Option<String>, wait: f64) -> Result<String> {
+pub(crate) fn choose_run(node: &Node<ipc::Service>, run: Option<String>, wait: f64) -> Result<String> {
     if !(wait.is_finite() && (0.0..=MAX_WAIT_S).contains(&wait)) {
         bail!("--wait takes 0 to {MAX_WAIT_S} seconds, got {}", lashsim_scenario::num(wait));
     }

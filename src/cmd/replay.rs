@@ -47,6 +47,10 @@ pub struct Args {
     /// (`trailer/events`) are republished too, to whoever subscribes, without waiting.
     #[arg(long, default_value_t = 0)]
     pub subscribers: usize,
+    /// Serve the replay live to Foxglove, over its WebSocket protocol, on ADDR (default
+    /// 127.0.0.1:8765), with the 3D scene of the recorded scenario.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765", conflicts_with = "resimulate")]
+    pub foxglove: Option<String>,
     /// Feed the recorded ship motion to a fresh trailer-dynamics node and recorder, with this
     /// scenario (default: the recorded one), and record to `--out`.
     #[arg(long, value_name = "SCENARIO", num_args = 0..=1, default_missing_value = RECORDED)]
@@ -115,6 +119,7 @@ pub fn run(args: Args) -> Result<()> {
     if from > to {
         bail!("--from is after --to");
     }
+    let foxglove = super::foxglove::flag_addr(&args.foxglove)?;
 
     lashsim_bus::install_stop_handler();
     let node = lashsim_bus::make_node::<ipc::Service>("lashsim-replay")?;
@@ -132,6 +137,22 @@ pub fn run(args: Args) -> Result<()> {
             eprintln!("warning: {}: no readable scenario: replaying without a run description", args.file.display());
             None
         }
+    };
+    // The recorded scenario, as run, for monitors that draw the trailer, and for the live view.
+    let resolved = recorded_run(&rec, &run, &args.file);
+    let scenario = resolved.as_ref().map(|r| lashsim_bus::ScenarioText::publish(&node, &run, r)).transpose()?;
+    let server = match foxglove {
+        Some(addr) => {
+            let scene =
+                resolved.as_ref().and_then(|r| r.load().ok()).and_then(|l| super::foxglove::scene_source(&l.built));
+            if scene.is_none() {
+                eprintln!("warning: {}: no scenario that loads: serving without the 3D scene", args.file.display());
+            }
+            let s = super::foxglove::Server::start(&run, scene, addr, false)?;
+            eprintln!("replay: serving lashsim/{run}/ to Foxglove on ws://{} (in Foxglove: Open connection)", s.addr);
+            Some(s)
+        }
+        None => None,
     };
     let mut outlets = Outlets::new(&node, &run, selected, args.subscribers)?;
     outlets.wait(&node, args.subscribers)?;
@@ -173,10 +194,13 @@ pub fn run(args: Args) -> Result<()> {
             let d = m.decode().expect("a lashsim topic")?;
             outlets.send(&d)?;
             sent += 1;
-            if sent.is_multiple_of(256)
-                && let Some(d) = &description
-            {
-                d.serve();
+            if sent.is_multiple_of(256) {
+                if let Some(d) = &description {
+                    d.serve();
+                }
+                if let Some(s) = &scenario {
+                    s.serve();
+                }
             }
             Ok(if lashsim_bus::stopped() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
         })?;
@@ -189,10 +213,29 @@ pub fn run(args: Args) -> Result<()> {
     }
     outlets.drain(&node);
     eprintln!("replay: {sent} messages published");
+    if let Some(s) = server {
+        // What the live copies still hold is the last of it.
+        std::thread::sleep(Duration::from_millis(100));
+        let x = s.stop()?;
+        eprintln!("replay: Foxglove: {x}");
+    }
     if lashsim_bus::stopped() {
         bail!("interrupted after {sent} messages");
     }
     Ok(())
+}
+
+/// The run a recording was made of, resolved as its nodes resolved it: the recorded scenario
+/// text and overrides, its relative file names against the recording's directory.
+fn recorded_run(rec: &Recording, run: &str, file: &std::path::Path) -> Option<ResolvedRun> {
+    Some(ResolvedRun {
+        run: run.to_string(),
+        label: format!("{} (recorded scenario)", file.display()),
+        file: None,
+        text: rec.scenario_text()?.to_string(),
+        overrides: rec.overrides(),
+        base_dir: file.parent().map(std::path::Path::to_path_buf),
+    })
 }
 
 /// The run description a recording's run published: from its scenario, as run.
@@ -290,19 +333,10 @@ fn resimulate(args: Args) -> Result<()> {
     let resolved = match &given {
         Some(p) => ResolvedRun::from_file(&run, Some(p), &args.set)?,
         None => {
-            let text = rec
-                .scenario_text()
+            let mut r = recorded_run(&rec, &run, &args.file)
                 .ok_or_else(|| anyhow!("{}: no scenario recorded: name one after --resimulate", args.file.display()))?;
-            let mut overrides = rec.overrides();
-            overrides.extend(args.set.iter().cloned());
-            ResolvedRun {
-                run: run.clone(),
-                label: format!("{} (recorded scenario)", args.file.display()),
-                file: None,
-                text: text.to_string(),
-                overrides,
-                base_dir: args.file.parent().map(std::path::Path::to_path_buf),
-            }
+            r.overrides.extend(args.set.iter().cloned());
+            r
         }
     };
     let loaded = resolved.load()?;

@@ -420,3 +420,73 @@ pub fn read_description<S: Service>(node: &Node<S>, run: &str, wait: Duration) -
         std::thread::sleep(Duration::from_millis(5));
     }
 }
+
+/// The topic of the run's scenario, as resolved, under the run.
+pub const SCENARIO_TOPIC: &str = "run/scenario";
+
+/// The latched scenario `lashsim/<run>/run/scenario`: the run as its nodes resolved it
+/// ([`crate::node::ResolvedRun`], JSON, UTF-8), so that a monitor can build the run's trailer
+/// model (the Foxglove server draws its scene with it) without the scenario file. Served like
+/// [`Description`].
+pub struct ScenarioText<S: Service> {
+    publisher: iceoryx2::port::publisher::Publisher<S, [u8], ()>,
+    _service: PortFactory<S, [u8], ()>,
+}
+
+impl<S: Service> std::fmt::Debug for ScenarioText<S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ScenarioText").finish_non_exhaustive()
+    }
+}
+
+fn scenario_settings<S: Service>(
+    b: iceoryx2::service::builder::publish_subscribe::Builder<[u8], (), S>,
+) -> iceoryx2::service::builder::publish_subscribe::Builder<[u8], (), S> {
+    b.enable_safe_overflow(true).subscriber_max_buffer_size(1).history_size(1).max_publishers(1).max_subscribers(32)
+}
+
+impl<S: Service> ScenarioText<S> {
+    /// Create the service and publish `resolved` on it.
+    pub fn publish(node: &Node<S>, run: &str, resolved: &crate::node::ResolvedRun) -> Result<Self> {
+        let n = service_name(run, SCENARIO_TOPIC);
+        let service = scenario_settings(node.service_builder(&name(&n)?).publish_subscribe::<[u8]>())
+            .open_or_create()
+            .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))?;
+        let json = resolved.to_json();
+        let publisher = service
+            .publisher_builder()
+            .initial_max_slice_len(json.len().max(1))
+            .create()
+            .map_err(|e| anyhow!("publisher on {n}: {}", crate::error::describe(&e)))?;
+        let sample = publisher
+            .loan_slice_uninit(json.len())
+            .map_err(|e| anyhow!("sending {n}: {}", crate::error::describe(&e)))?;
+        sample
+            .write_from_slice(json.as_bytes())
+            .send()
+            .map_err(|e| anyhow!("sending {n}: {}", crate::error::describe(&e)))?;
+        Ok(Self { publisher, _service: service })
+    }
+    /// Hand the scenario to subscribers that have joined since the last look.
+    pub fn serve(&self) {
+        let _ = self.publisher.update_connections();
+    }
+}
+
+/// The scenario of live run `run`, as its nodes resolved it, waiting up to `wait` for it
+/// (`None` if none is published, or it does not parse).
+pub fn read_scenario<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<crate::node::ResolvedRun> {
+    let n = name(&service_name(run, SCENARIO_TOPIC)).ok()?;
+    let service = scenario_settings(node.service_builder(&n).publish_subscribe::<[u8]>()).open().ok()?;
+    let sub = service.subscriber_builder().create().ok()?;
+    let until = Instant::now() + wait;
+    loop {
+        if let Ok(Some(s)) = sub.receive() {
+            return serde_json::from_slice(s.payload()).ok();
+        }
+        if Instant::now() >= until || stopped() {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}

@@ -15,6 +15,7 @@ pub mod elements;
 pub mod equations;
 mod equilibrium;
 mod error;
+pub mod geometry;
 mod integrate;
 pub mod laws;
 mod model;

@@ -937,7 +937,7 @@ pub fn modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Option<(Vec<f64>, DMatrix<f6
 
 /// Orientation of a section, `R = Rz(ψ)·Ry(α)·Rx(θ)`, with the axes of its roll and pitch.
 #[derive(Clone, Copy, Debug)]
-struct SectionRotation {
+pub(crate) struct SectionRotation {
     st: f64,
     ct: f64,
     sa: f64,
@@ -1011,7 +1011,7 @@ impl Near {
 
 impl SectionRotation {
     #[inline]
-    fn new(roll: f64, pitch: f64, yaw: f64) -> Self {
+    pub(crate) fn new(roll: f64, pitch: f64, yaw: f64) -> Self {
         Self::from_sin_cos(roll.sin_cos(), pitch.sin_cos(), yaw.sin_cos())
     }
 
@@ -1030,7 +1030,7 @@ impl SectionRotation {
     }
 
     #[inline]
-    fn apply(&self, b: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn apply(&self, b: &Vector3<f64>) -> Vector3<f64> {
         let (y1, z1) = (b.y * self.ct - b.z * self.st, b.y * self.st + b.z * self.ct);
         let (x2, z2) = (b.x * self.ca + z1 * self.sa, -b.x * self.sa + z1 * self.ca);
         Vector3::new(x2 * self.cp - y1 * self.sp, x2 * self.sp + y1 * self.cp, z2)

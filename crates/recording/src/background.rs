@@ -46,6 +46,9 @@ pub fn run_info(
             built.step,
             &built.model,
         )),
+        scene: built
+            .scene_rate_hz
+            .map(|rate| crate::scene::SceneSpec::new(&built.model, built.step, rate, built.decimation)),
     }
 }
 
@@ -136,17 +139,22 @@ impl BackgroundRecorder {
                 let mut start = 0;
                 let mut events = batch.events.iter().peekable();
                 for (i, &(step, t, ends)) in batch.steps.iter().enumerate() {
+                    let first = start;
                     for (channel, end) in ends.into_iter().enumerate() {
                         rec.write_encoded(channel, step, t, &batch.bytes[start..end])
                             .map_err(|e| failed(e.into(), step))?;
                         start = end;
                     }
+                    let b = &batch.bytes;
+                    let payloads =
+                        [&b[first..ends[0]], &b[ends[0]..ends[1]], &b[ends[1]..ends[2]], &b[ends[2]..ends[3]]];
                     // The step's events, after its messages.
                     while let Some(&&(_, step, t, end)) = events.peek().filter(|e| e.0 == i + 1) {
                         rec.event_encoded(step, t, &batch.bytes[start..end]).map_err(|e| failed(e.into(), step))?;
                         start = end;
                         events.next();
                     }
+                    rec.scene_encoded(step, payloads).map_err(|e| failed(e.into(), step))?;
                     rec.end_step(step).map_err(|e| failed(e.into(), step))?;
                 }
                 rec.merge_peaks(&batch.peaks);

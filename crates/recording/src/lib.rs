@@ -23,6 +23,7 @@
 mod background;
 pub mod output;
 pub mod read;
+pub mod scene;
 
 pub use background::*;
 
@@ -69,6 +70,8 @@ pub struct RunInfo {
     /// The run's description, as its trailer node publishes it on the bus: recorded as one
     /// message on `lashsim/<run>/run/description` at time 0, before every other message.
     pub description: Option<RunDescriptionMsg>,
+    /// The 3D scene to draw beside the data ([`scene`]), if any (`output.scene`).
+    pub scene: Option<scene::SceneSpec>,
 }
 
 /// The zstd level of the chunks: one of zstd's fast, negative levels. The payloads are
@@ -146,6 +149,21 @@ pub struct Recorder<W: Write + Seek> {
     cdr: CdrWriter,
     events_channel: u16,
     events: u64,
+    scene: Option<Box<SceneChannels>>,
+}
+
+/// The scene's two channels and what drawing it needs.
+#[derive(Debug)]
+struct SceneChannels {
+    scene: scene::Scene,
+    every: u64,
+    transforms: u16,
+    entities: u16,
+    counts: [u64; 2],
+    /// Whether the step being written has an event (a scene is drawn at it).
+    event: bool,
+    buf: Vec<u8>,
+    run: String,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for Recorder<W> {
@@ -216,7 +234,31 @@ impl<W: Write + Seek> Recorder<W> {
             writer.add_schema(TrailerEventMsg::SCHEMA_NAME, "ros2msg", TrailerEventMsg::schema().as_bytes())?;
         let topic = BusName::reliable(&info.run_id, EVENTS_TOPIC).to_string();
         let events_channel = writer.add_channel(schema, &topic, "cdr", &BTreeMap::new())?;
+        let scene = match &info.scene {
+            Some(spec) => {
+                let mut channel = |topic: &str, (name, data): (String, Vec<u8>)| -> Result<u16, RecordingError> {
+                    let schema = writer.add_schema(&name, "protobuf", &data)?;
+                    let topic = BusName::reliable(&info.run_id, topic).to_string();
+                    Ok(writer.add_channel(schema, &topic, "protobuf", &BTreeMap::new())?)
+                };
+                let transforms =
+                    channel(scene::TRANSFORMS_TOPIC, scene::schema::<foxglove::schemas::FrameTransforms>())?;
+                let entities = channel(scene::ENTITIES_TOPIC, scene::schema::<foxglove::schemas::SceneUpdate>())?;
+                Some(Box::new(SceneChannels {
+                    scene: scene::Scene::new(&spec.model),
+                    every: spec.every.max(1),
+                    transforms,
+                    entities,
+                    counts: [0; 2],
+                    event: false,
+                    buf: Vec::new(),
+                    run: info.run_id.clone(),
+                }))
+            }
+            None => None,
+        };
         Ok(Self {
+            scene,
             events_channel,
             events: 0,
             writer,
@@ -252,7 +294,72 @@ impl<W: Write + Seek> Recorder<W> {
     pub fn event_encoded(&mut self, step: u64, t: f64, cdr: &[u8]) -> Result<(), RecordingError> {
         self.write_on(self.events_channel, step, t, cdr)?;
         self.events += 1;
+        if let Some(s) = &mut self.scene {
+            s.event = true;
+            if let Ok(e) = TrailerEventMsg::read_cdr(cdr) {
+                s.scene.note_event(&e);
+            }
+        }
         Ok(())
+    }
+
+    /// Draw the scene of a step already encoded as CDR (its four messages, in [`CHANNELS`]
+    /// order), if the recording has one and the step is due: every `SceneSpec::every` steps,
+    /// and at every step with an event (written before this). Call it after the step's
+    /// events and before [`Recorder::end_step`].
+    pub fn scene_encoded(&mut self, step: u64, cdr: [&[u8]; 4]) -> Result<(), RecordingError> {
+        let Some(s) = &self.scene else { return Ok(()) };
+        if !(step.is_multiple_of(s.every) || s.event) {
+            return Ok(());
+        }
+        let bad = |e: lashsim_messages::CdrError| {
+            RecordingError::Io(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("drawing the scene: {e}")))
+        };
+        let ship = ShipMotionMsg::read_cdr(cdr[0]).map_err(bad)?;
+        let state = TrailerStateMsg::read_cdr(cdr[1]).map_err(bad)?;
+        let lashings = LashingsMsg::read_cdr(cdr[2]).map_err(bad)?;
+        let supports = SupportsMsg::read_cdr(cdr[3]).map_err(bad)?;
+        self.scene_step(&ship, &state, &lashings, &supports)
+    }
+
+    /// [`Recorder::scene_encoded`] of decoded messages.
+    pub fn scene_step(
+        &mut self,
+        ship: &ShipMotionMsg,
+        state: &TrailerStateMsg,
+        lashings: &LashingsMsg,
+        supports: &SupportsMsg,
+    ) -> Result<(), RecordingError> {
+        let Some(mut s) = self.scene.take() else { return Ok(()) };
+        let r = (|| {
+            if !(ship.step.is_multiple_of(s.every) || s.event) {
+                return Ok(());
+            }
+            s.event = false;
+            let Some(tf) = s.scene.transforms(ship, state) else {
+                return Err(RecordingError::Io(std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!(
+                        "drawing the scene of lashsim/{}: step {} has {} coordinates, the model {}",
+                        s.run,
+                        state.step,
+                        state.n_dof,
+                        s.scene.ndof()
+                    ),
+                )));
+            };
+            let mut buf = std::mem::take(&mut s.buf);
+            scene::encode(&tf, &mut buf);
+            self.write_on(s.transforms, ship.step, ship.t, &buf)?;
+            scene::encode(&s.scene.entities(lashings, supports), &mut buf);
+            self.write_on(s.entities, ship.step, ship.t, &buf)?;
+            s.buf = buf;
+            s.counts[0] += 1;
+            s.counts[1] += 1;
+            Ok(())
+        })();
+        self.scene = Some(s);
+        r
     }
 
     /// One message on MCAP channel `channel_id`, logged at `time` (s), its step as sequence.
@@ -299,6 +406,7 @@ impl<W: Write + Seek> Recorder<W> {
         self.record(state)?;
         self.record(lashings)?;
         self.record(supports)?;
+        self.scene_step(ship, state, lashings, supports)?;
         self.end_step(ship.step)
     }
 
@@ -324,6 +432,10 @@ impl<W: Write + Seek> Recorder<W> {
             meta.insert(format!("messages.{c}"), n.to_string());
         }
         meta.insert(format!("messages.{EVENTS_TOPIC}"), self.events.to_string());
+        if let Some(s) = &self.scene {
+            meta.insert(format!("messages.{}", scene::TRANSFORMS_TOPIC), s.counts[0].to_string());
+            meta.insert(format!("messages.{}", scene::ENTITIES_TOPIC), s.counts[1].to_string());
+        }
         meta.insert("statistics_from_s".to_string(), format!("{}", self.statistics_from));
         for ((id, p), m) in self.lashing_ids.iter().zip(&self.peaks.window).zip(&self.peaks.run) {
             // The peak in the statistics window; the whole run's maximum under its own name.
@@ -355,6 +467,7 @@ mod tests {
             statistics_from_s: 0.0,
             statistics_reason: String::new(),
             description: None,
+            scene: None,
         }
     }
 

@@ -73,6 +73,14 @@ pub fn is_events(topic: &str) -> bool {
     lashsim_messages::BusName::parse(topic).is_some_and(|b| !b.live && b.topic == lashsim_messages::EVENTS_TOPIC)
 }
 
+/// Whether `topic` is one of a recording's 3D scene channels (`lashsim/<run>/scene/...`,
+/// Foxglove's protobuf: [`crate::scene`]).
+pub fn is_scene(topic: &str) -> bool {
+    lashsim_messages::BusName::parse(topic).is_some_and(|b| {
+        !b.live && [crate::scene::TRANSFORMS_TOPIC, crate::scene::ENTITIES_TOPIC].contains(&b.topic.as_str())
+    })
+}
+
 /// The index in [`lashsim_messages::CHANNELS`] of a recorded channel `lashsim/<run>/<topic>`.
 pub fn topic_index(topic: &str) -> Option<usize> {
     lashsim_messages::BusName::parse(topic).filter(|b| !b.live)?.channel()

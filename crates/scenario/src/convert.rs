@@ -35,6 +35,11 @@ pub struct Built {
     pub criterion: Criterion,
     /// When the cargo counts as lost.
     pub limits: model::Limits,
+    /// Every how many steps a recording keeps one (`output.decimation`).
+    pub decimation: u64,
+    /// How often a recording draws the 3D scene, Hz (`output.scene_rate_hz`); `None` without
+    /// one (`output.scene = false`).
+    pub scene_rate_hz: Option<f64>,
 }
 
 /// The part of a run that statistics are taken over: from `from_s` to the end.
@@ -427,6 +432,8 @@ impl Scenario {
                 displacement: self.verdict.max_displacement_m,
                 tilt: self.verdict.max_tilt_deg.to_radians(),
             },
+            decimation: self.output.decimation as u64,
+            scene_rate_hz: self.output.scene.then_some(self.output.scene_rate_hz),
         })
     }
 }

@@ -783,12 +783,37 @@ pub struct Output {
     /// start-up transient as a peak. The whole-run maximum is reported beside it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub statistics_from_s: Option<f64>,
+    /// Whether recordings carry the 3D scene beside the `ros2msg` channels: Foxglove's
+    /// `FrameTransforms` (ship, deck, sections) and `SceneUpdate` (deck, sections, supports,
+    /// lashings coloured by utilisation), so that a file opened in Foxglove shows the trailer
+    /// move with no setup. On by default: at 10 Hz it adds about 57 MB per simulated hour to
+    /// the 494 MB of the data channels (README).
+    #[serde(default = "default_scene")]
+    pub scene: bool,
+    /// How often the scene is drawn, per second of simulated time. 10 Hz by default: the
+    /// ship's motions have periods of 5 s and more, so each period gets 50 pictures or more,
+    /// while the file stays dominated by the full-rate data.
+    #[serde(default = "default_scene_rate")]
+    pub scene_rate_hz: f64,
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Self { directory: default_directory(), decimation: default_decimation(), statistics_from_s: None }
+        Self {
+            directory: default_directory(),
+            decimation: default_decimation(),
+            statistics_from_s: None,
+            scene: default_scene(),
+            scene_rate_hz: default_scene_rate(),
+        }
     }
+}
+
+fn default_scene() -> bool {
+    true
+}
+fn default_scene_rate() -> f64 {
+    10.0
 }
 
 fn default_directory() -> String {

@@ -479,6 +479,18 @@ pub(crate) fn check(s: &Scenario) -> Check {
     if !(1..=1_000_000_000).contains(&s.output.decimation) {
         return fail("output.decimation", format!("must be 1..10⁹, got {}", s.output.decimation));
     }
+    let most = 1.0 / s.solver.step_s;
+    if !(s.output.scene_rate_hz > 0.0 && s.output.scene_rate_hz <= most * (1.0 + 1e-9)) {
+        return fail(
+            "output.scene_rate_hz",
+            format!(
+                "must be above 0 and at most one scene per step ({} Hz at solver.step_s = {} s), got {}",
+                num(most),
+                num(s.solver.step_s),
+                num(s.output.scene_rate_hz)
+            ),
+        );
+    }
     if let Some(from) = s.output.statistics_from_s {
         if !(from.is_finite() && from >= 0.0) {
             return fail("output.statistics_from_s", format!("must be 0 s or more, got {}", num(from)));

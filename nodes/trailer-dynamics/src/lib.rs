@@ -167,12 +167,21 @@ pub fn trailer_node<S: Service>(
     scenario_name: &str,
     built: &Built,
     subscribers: usize,
+    resolved: Option<&lashsim_bus::node::ResolvedRun>,
 ) -> Result<()> {
     let description = Description::publish(
         node,
         run,
         &RunDescriptionMsg::new(run, scenario_name, env!("CARGO_PKG_VERSION"), built.step, &built.model),
     )?;
+    // The scenario as resolved, for monitors that draw the trailer (`lashsim foxglove`).
+    let scenario = resolved.map(|r| lashsim_bus::ScenarioText::publish(node, run, r)).transpose()?;
+    let serve = || {
+        description.serve();
+        if let Some(s) = &scenario {
+            s.serve();
+        }
+    };
     let mut sim = Simulator::new(built.model.clone());
     let mut out = Outputs::new(&built.model);
     let first = (TrailerStateMsg::new(0, sim.state()), LashingsMsg::new(0, &out), SupportsMsg::new(0, &out));
@@ -224,7 +233,7 @@ pub fn trailer_node<S: Service>(
         let m = *m;
         if lost {
             if k % DESCRIPTION_EVERY_STEPS == 0 {
-                description.serve();
+                serve();
             }
             if stopped() {
                 bail!("interrupted at step {k}");
@@ -248,7 +257,7 @@ pub fn trailer_node<S: Service>(
         slot.2.set(k, &out);
         publishing.commit()?;
         if k % DESCRIPTION_EVERY_STEPS == 0 {
-            description.serve();
+            serve();
         }
         prev = Some(m);
         if stopped() {

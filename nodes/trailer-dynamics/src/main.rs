@@ -28,6 +28,7 @@ fn main() -> std::process::ExitCode {
             &loaded.scenario.name,
             &loaded.built,
             a.subscribers,
+            Some(&loaded.resolved),
         )
     })
 }

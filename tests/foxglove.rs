@@ -1,0 +1,418 @@
+//! Foxglove (issue 19): the 3D scene in recordings, checked with third-party readers against a
+//! hand calculation, and the live WebSocket server, checked with an independent Node client
+//! (`tests/node/client.mjs`, on the published `@foxglove/ws-protocol` package).
+
+mod common;
+
+use common::{lashsim, serial};
+
+use std::io::BufRead as _;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    common::tmp_in("foxglove", name)
+}
+
+fn run_id(tag: &str) -> String {
+    format!("f{}-{tag}", std::process::id())
+}
+
+/// The Node client's directory, its packages installed (`scripts/test.sh` runs `npm ci` there).
+fn node_client() -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/node");
+    assert!(
+        dir.join("node_modules/@foxglove/ws-protocol").is_dir(),
+        "the Node client's packages are missing: run `npm ci --prefix tests/node` (scripts/test.sh does)"
+    );
+    dir
+}
+
+/// Start the Node client on `url`, for run `run`, until `count` lashings messages and a scene.
+fn spawn_client(url: &str, run: &str, count: usize) -> Child {
+    let dir = node_client();
+    Command::new("node")
+        .arg(dir.join("client.mjs"))
+        .args([url, run, &count.to_string()])
+        .current_dir(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("node: install Node.js to run the Foxglove client test")
+}
+
+/// A `lashsim` command that serves Foxglove, started, and the `ws://` address it printed.
+fn spawn_serving(mut cmd: Command) -> (Child, String, std::thread::JoinHandle<String>) {
+    let mut child = cmd.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+    let err = std::io::BufReader::new(child.stderr.take().unwrap());
+    let (tx, rx) = std::sync::mpsc::channel();
+    let rest = std::thread::spawn(move || {
+        let mut all = String::new();
+        for line in err.lines().map_while(Result::ok) {
+            if let Some(at) = line.find("ws://") {
+                let url: String = line[at..].split_whitespace().next().unwrap().to_string();
+                let _ = tx.send(url);
+            }
+            all.push_str(&line);
+            all.push('\n');
+        }
+        all
+    });
+    let url = rx.recv_timeout(Duration::from_secs(30)).expect("the command prints the address it serves on");
+    (child, url, rest)
+}
+
+fn client_output(c: Child) -> serde_json::Value {
+    let out = c.wait_with_output().unwrap();
+    assert!(out.status.success(), "client: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Every lashing's tension (N) per step of a recording, decoded by the third-party readers.
+fn recorded_tensions(path: &std::path::Path, run: &str) -> std::collections::BTreeMap<u64, Vec<f64>> {
+    let d = common::decode_with_python(path);
+    let msgs = d["messages"][format!("lashsim/{run}/trailer/lashings")].as_array().unwrap().clone();
+    msgs.iter()
+        .map(|m| {
+            let t: Vec<f64> =
+                m["lashings"].as_array().unwrap().iter().map(|l| l["tension"].as_f64().unwrap()).collect();
+            (m["step"].as_u64().unwrap(), t)
+        })
+        .collect()
+}
+
+/// The client's lashings messages agree with the recording's, step by step, bit for bit: L1's
+/// tension (which must carry load in some of them), and every other lashing's.
+fn check_against_recording(got: &serde_json::Value, path: &std::path::Path, run: &str, count: usize) {
+    let recorded = recorded_tensions(path, run);
+    let lashings = got["lashings"].as_array().unwrap();
+    assert!(lashings.len() >= count, "{} lashings messages", lashings.len());
+    let mut loaded = 0;
+    for m in lashings {
+        let step = m[0].as_u64().unwrap();
+        let live: Vec<f64> = m[2].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let want = &recorded[&step];
+        assert_eq!(live.len(), want.len(), "step {step}");
+        for (i, (a, b)) in live.iter().zip(want).enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "step {step}: lashing {i} {a} N live, {b} N recorded");
+        }
+        loaded += usize::from(live[0] > 0.0);
+    }
+    assert!(loaded > 0, "L1 carried load in none of the steps compared: nothing was tested");
+    assert_eq!(got["schemas"][format!("lashsim/{run}/trailer/lashings")][0], "lashsim/msg/Lashings");
+    assert_eq!(got["schemas"][format!("lashsim/{run}/scene/entities")][0], "foxglove.SceneUpdate");
+    let ids: Vec<&str> = got["scene_ids"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    for id in ["deck", "trailer/trestle", "support/trestle port", "lashing/L1", "lashing/R4"] {
+        assert!(ids.contains(&id), "the scene has no `{id}`: {ids:?}");
+    }
+}
+
+/// Acceptance 1: an independent client connects to `launch --foxglove` during a run, decodes
+/// at least 100 lashings messages and the scene with their advertised schemas, and L1's tension
+/// equals the recording's for the same steps.
+#[test]
+fn an_independent_client_decodes_the_live_run() {
+    let _serial = serial();
+    let run = run_id("live");
+    let path = tmp("live.mcap");
+    let mut cmd = lashsim();
+    cmd.args(["launch", "--run", &run, "--realtime", "4", "--set", "solver.duration_s=40", "--overwrite"])
+        .args(["--foxglove", "127.0.0.1:0", "--out"])
+        .arg(&path);
+    let (launch, url, rest) = spawn_serving(cmd);
+    // Into the loaded part of the run (L1 is slack at first).
+    common::wait_for_step(&run, 2000);
+    let got = client_output(spawn_client(&url, &run, 600));
+    let status = launch.wait_with_output().unwrap().status;
+    let err = rest.join().unwrap();
+    assert!(status.success(), "{err}");
+    check_against_recording(&got, &path, &run, 600);
+    assert!(err.contains("to at most 1 client(s)"), "{err}");
+}
+
+/// The same from `lashsim foxglove --run`, attached to a run launched without the server (its
+/// trailer comes from the run's published scenario), and from `replay --foxglove`.
+#[test]
+fn the_standalone_server_and_replay_serve_too() {
+    let _serial = serial();
+    let run = run_id("attach");
+    let path = tmp("attach.mcap");
+    let launch = common::spawn_launch(&run, "4", "40", &path, &["--overwrite"]);
+    common::wait_for_step(&run, 1);
+    let mut cmd = lashsim();
+    cmd.args(["foxglove", "--run", &run, "127.0.0.1:0"]);
+    let (server, url, rest) = spawn_serving(cmd);
+    common::wait_for_step(&run, 2000);
+    let got = client_output(spawn_client(&url, &run, 600));
+    let out = launch.wait_with_output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // It stops by itself once the run has gone.
+    let status = server.wait_with_output().unwrap().status;
+    let err = rest.join().unwrap();
+    assert!(status.success(), "{err}");
+    assert!(!err.contains("without the 3D scene"), "{err}");
+    check_against_recording(&got, &path, &run, 600);
+
+    // The recording replayed, four times as fast as recorded, from where L1 is loaded.
+    let replay_run = run_id("replayed");
+    let mut cmd = lashsim();
+    cmd.arg("replay").arg(&path).args([
+        "--run",
+        &replay_run,
+        "--speed",
+        "4",
+        "--from",
+        "20",
+        "--foxglove",
+        "127.0.0.1:0",
+    ]);
+    let (replay, url, rest) = spawn_serving(cmd);
+    let got = client_output(spawn_client(&url, &replay_run, 600));
+    let status = replay.wait_with_output().unwrap().status;
+    let err = rest.join().unwrap();
+    assert!(status.success(), "{err}");
+    // The replay publishes under its own id; the steps and tensions are the recording's.
+    let renamed: serde_json::Value = {
+        let mut v = got.clone();
+        let schemas = v["schemas"].as_object_mut().unwrap();
+        let moved: Vec<(String, serde_json::Value)> =
+            schemas.iter().map(|(k, x)| (k.replace(&replay_run, &run), x.clone())).collect();
+        schemas.clear();
+        schemas.extend(moved);
+        v
+    };
+    check_against_recording(&renamed, &path, &run, 600);
+}
+
+/// Acceptance 3: a client killed, or stalled with SIGSTOP, during a run changes nothing in
+/// the recording: byte-identical to the same run without the server.
+#[test]
+fn a_killed_or_stalled_client_changes_nothing_in_the_recording() {
+    let _serial = serial();
+    let run = run_id("same");
+    let args = ["launch", "--run", &run, "--realtime", "4", "--set", "solver.duration_s=16", "--overwrite", "--out"];
+    let plain = tmp("plain.mcap");
+    let out = lashsim().args(args).arg(&plain).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let reference = std::fs::read(&plain).unwrap();
+    for (sig, name) in [("-STOP", "stalled"), ("-KILL", "killed")] {
+        let path = tmp(&format!("{name}.mcap"));
+        let mut cmd = lashsim();
+        cmd.args(args).arg(&path).args(["--foxglove", "127.0.0.1:0"]);
+        let (launch, url, rest) = spawn_serving(cmd);
+        common::wait_for_step(&run, 100);
+        // A client that never finishes: it asks for more messages than the run has.
+        let client = spawn_client(&url, &run, 1_000_000);
+        let until = Instant::now() + Duration::from_millis(800);
+        while Instant::now() < until {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        common::kill(client.id(), sig);
+        let status = launch.wait_with_output().unwrap().status;
+        let err = rest.join().unwrap();
+        common::kill(client.id(), "-KILL");
+        let _ = { client }.wait();
+        assert!(status.success(), "{name} client: {err}");
+        assert!(err.contains("to at most 1 client(s)"), "{name}: the client connected: {err}");
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(bytes == reference, "{name} client: the recording differs from the run without the server");
+    }
+}
+
+/// Bad addresses are refused before anything starts, naming the flag; a port in use too.
+#[test]
+fn bad_addresses_are_refused_before_the_run() {
+    let _serial = serial();
+    let path = tmp("refused.mcap");
+    let _ = std::fs::remove_file(&path);
+    for bad in ["nonsense", "127.0.0.1:99999", "300.1.1.1:80"] {
+        let out = lashsim().args(["launch", "--foxglove", bad, "--out"]).arg(&path).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains("--foxglove") && err.contains(bad), "{bad}: {err}");
+        assert!(!path.exists(), "{bad}: a recording was started");
+    }
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = taken.local_addr().unwrap().to_string();
+    let out = lashsim().args(["launch", "--foxglove", &addr, "--out"]).arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("cannot serve on") && err.contains(&addr), "{err}");
+    assert!(!path.exists(), "a recording was started with the port taken");
+    let out = lashsim().args(["foxglove", "--run", "nobody-runs-this", "--wait", "0.2"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("nobody-runs-this"), "{err}");
+}
+
+/// Acceptance 2: the scene in a recording decodes with the third-party readers
+/// (`mcap-protobuf-support`), and every lashing line runs from the deck point to the spar end
+/// computed by hand from the scenario and the recorded state (`tests/python/scene_check.py`
+/// writes the rigid chassis's kinematics out) within 1 mm; the ship's frame carries the
+/// recorded ship motion.
+#[test]
+fn the_recorded_scene_matches_a_hand_calculation() {
+    let path = tmp("rigid.mcap");
+    let out = lashsim()
+        .args([
+            "simulate",
+            "--run",
+            "rigid",
+            "--duration",
+            "60",
+            "--set",
+            "trailer.chassis=rigid",
+            "--overwrite",
+            "--out",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let check = |path: &std::path::Path| -> serde_json::Value {
+        let out = Command::new(common::python())
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/scene_check.py"))
+            .arg(path)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = check(&path);
+    // 10 scenes a second (output.scene_rate_hz) over 60 s, and the first at 0.
+    assert_eq!(v["scenes"], 601, "{v}");
+    assert_eq!(v["frames"], 601, "{v}");
+    assert_eq!(v["lines"], 601 * 8, "{v}");
+    assert!(v["worst_mm"].as_f64().unwrap() < 1.0, "{v}");
+    assert!(v["ship_worst"].as_f64().unwrap() < 1e-9, "{v}");
+    assert_eq!(v["labels"], serde_json::json!(["L1", "L2", "L3", "L4", "R1", "R2", "R3", "R4"]));
+}
+
+/// The default (flexible) chassis's lines: each as long as the lashing's recorded length.
+#[test]
+fn the_flexible_chassis_lines_are_as_long_as_the_lashings() {
+    let path = tmp("flexible.mcap");
+    let out = lashsim()
+        .args(["simulate", "--run", "flex", "--duration", "40", "--overwrite", "--out"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let d = common::decode_with_python(&path);
+    let lashings = d["messages"]["lashsim/flex/trailer/lashings"].as_array().unwrap();
+    let scenes = d["messages"]["lashsim/flex/scene/entities"].as_array().unwrap();
+    let steps: Vec<u64> = d["headers"]["lashsim/flex/scene/entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|h| h[0].as_u64().unwrap())
+        .collect();
+    assert_eq!(scenes.len(), 401);
+    let mut worst: f64 = 0.0;
+    for (scene, step) in scenes.iter().zip(steps) {
+        let recorded = &lashings[step as usize]["lashings"];
+        for (i, id) in ["L1", "L2", "L3", "L4", "R1", "R2", "R3", "R4"].iter().enumerate() {
+            let e = scene["entities"].as_array().unwrap().iter().find(|e| e["id"] == format!("lashing/{id}")).unwrap();
+            let p = e["lines"][0]["points"].as_array().unwrap();
+            let at = |k: usize| ["x", "y", "z"].map(|c| p[k][c].as_f64().unwrap());
+            let (a, b) = (at(0), at(1));
+            let length = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+            worst = worst.max((length - recorded[i]["length"].as_f64().unwrap()).abs());
+        }
+    }
+    assert!(worst < 1e-3, "a line differs from its lashing's length by {worst} m");
+}
+
+/// `output.scene = false` leaves the scene out; `output.scene_rate_hz` sets how often it is
+/// drawn; absurd rates are refused naming the field.
+#[test]
+fn the_scene_can_be_left_out_or_thinned() {
+    let count = |extra: &[&str]| -> (u64, u64) {
+        let path = tmp(&format!("rate-{}.mcap", extra.join("-").replace(['=', '.'], "_")));
+        let out = lashsim()
+            .args(["simulate", "--run", "rate", "--duration", "10", "--overwrite"])
+            .args(extra.iter().flat_map(|s| ["--set", s]))
+            .arg("--out")
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let bytes = std::fs::read(&path).unwrap();
+        let n = mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .filter(|m| m.as_ref().unwrap().channel.topic.ends_with("/scene/entities"))
+            .count() as u64;
+        (n, bytes.len() as u64)
+    };
+    let (with, size_with) = count(&[]);
+    let (without, size_without) = count(&["output.scene=false"]);
+    assert_eq!(with, 101);
+    assert_eq!(without, 0);
+    assert!(size_without < size_with);
+    assert_eq!(count(&["output.scene_rate_hz=2"]).0, 21);
+    // Decimated by 4: every scene on a recorded step, 25 Hz asked, 25 Hz drawn.
+    assert_eq!(count(&["output.decimation=4", "output.scene_rate_hz=25"]).0, 251);
+    for bad in ["0", "-1", "nan", "inf", "1000"] {
+        let out = lashsim()
+            .args(["simulate", "--duration", "1", "--set", &format!("output.scene_rate_hz={bad}")])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains("output.scene_rate_hz"), "{bad}: {err}");
+    }
+}
+
+/// The shipped layout is `lashsim layout` of the sample recording, and every message path in
+/// it resolves in the sample (decoded by the third-party readers): each plotted field exists
+/// and is a number, and the 3D panel's topics are the scene's channels.
+#[test]
+fn the_shipped_layout_is_the_sample_recordings_and_its_paths_resolve() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sample = root.join("recordings/paper-sample.mcap");
+    let out = lashsim().arg("layout").arg(&sample).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let shipped = std::fs::read(root.join("docs/foxglove-layout.json")).unwrap();
+    assert!(out.stdout == shipped, "docs/foxglove-layout.json is not `lashsim layout recordings/paper-sample.mcap`");
+    let layout: serde_json::Value = serde_json::from_slice(&shipped).unwrap();
+    let d = common::decode_with_python(&sample);
+    let msgs = &d["messages"];
+    // `"topic".field[i].sub` → the field's value in the topic's first message.
+    let resolve = |path: &str| -> serde_json::Value {
+        let rest = path.strip_prefix('"').unwrap();
+        let (topic, fields) = rest.split_once('"').unwrap();
+        let first = msgs[topic].as_array().unwrap_or_else(|| panic!("{path}: no channel {topic}"))[0].clone();
+        let mut v = first;
+        for part in fields.trim_start_matches('.').split('.').filter(|p| !p.is_empty()) {
+            let (name, index) = match part.split_once('[') {
+                Some((n, i)) => (n, Some(i.trim_end_matches(']').parse::<usize>().unwrap())),
+                None => (part, None),
+            };
+            v = v[name].clone();
+            if let Some(i) = index {
+                v = v[i].clone();
+            }
+        }
+        v
+    };
+    let mut plotted = 0;
+    for (id, config) in layout["configById"].as_object().unwrap() {
+        if id.starts_with("Plot!") {
+            for p in config["paths"].as_array().unwrap() {
+                let path = p["value"].as_str().unwrap();
+                assert!(resolve(path).is_number(), "{id}: {path} is not a number in the sample");
+                plotted += 1;
+            }
+        }
+        if id.starts_with("3D!") {
+            for topic in config["topics"].as_object().unwrap().keys() {
+                assert!(msgs[topic].is_array(), "{id}: no channel {topic}");
+            }
+        }
+        if id.starts_with("RawMessages!") {
+            // The events channel has no message in a run without events: its channel is there.
+            let topic = config["topicPath"].as_str().unwrap().trim_matches('"');
+            let bytes = std::fs::read(&sample).unwrap();
+            let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+            assert!(summary.channels.values().any(|c| c.topic == topic), "{id}: no channel {topic}");
+        }
+    }
+    // Roll and pitch, eight tensions, eight utilisations, two supports' two sides.
+    assert_eq!(plotted, 2 + 8 + 8 + 4);
+}
