@@ -416,3 +416,76 @@ fn the_shipped_layout_is_the_sample_recordings_and_its_paths_resolve() {
     // Roll and pitch, eight tensions, eight utilisations, two supports' two sides.
     assert_eq!(plotted, 2 + 8 + 8 + 4);
 }
+
+/// A lashing that parts shows as parted from its parting on (two stubs, labelled), and a support
+/// side is marked `lifted off` in exactly the scenes whose step has its reaction at zero.
+#[test]
+fn parted_lashings_and_lifted_supports_show_in_the_scene() {
+    let record = |name: &str, sets: &[&str], duration: &str| -> serde_json::Value {
+        let path = tmp(&format!("{name}.mcap"));
+        let mut cmd = lashsim();
+        cmd.args(["simulate", "--run", name, "--duration", duration, "--overwrite", "--out"]).arg(&path);
+        for s in sets {
+            cmd.arg("--set").arg(s);
+        }
+        let out = cmd.output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        common::decode_with_python(&path)
+    };
+    let entity = |scene: &serde_json::Value, id: &str| -> serde_json::Value {
+        scene["entities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["id"] == id)
+            .unwrap_or_else(|| panic!("no {id}"))
+            .clone()
+    };
+    let scenes = |d: &serde_json::Value, run: &str| -> Vec<(u64, serde_json::Value)> {
+        let steps = d["headers"][format!("lashsim/{run}/scene/entities")].as_array().unwrap();
+        let msgs = d["messages"][format!("lashsim/{run}/scene/entities")].as_array().unwrap();
+        steps.iter().map(|h| h[0].as_u64().unwrap()).zip(msgs.iter().cloned()).collect()
+    };
+
+    // L3 (index 2) with an MSL of 5 kN and a breaking load of 8 kN: it parts in the run.
+    let d = record("part", &["lashings[2].msl_kn=5", "lashings[2].breaking_load_kn=8"], "40");
+    let events = d["messages"]["lashsim/part/trailer/events"].as_array().unwrap();
+    let parted = events.iter().find(|e| e["kind"] == 0 && e["index"] == 2).expect("L3 parts");
+    let at = parted["step"].as_u64().unwrap();
+    let all = scenes(&d, "part");
+    assert!(all.iter().any(|(k, _)| *k == at), "a scene is drawn at the parting's step {at}");
+    for (k, scene) in &all {
+        let l3 = entity(scene, "lashing/L3");
+        let text = l3["texts"][0]["text"].as_str().unwrap();
+        let points = l3["lines"][0]["points"].as_array().unwrap().len();
+        if *k >= at {
+            assert_eq!((text, points), ("L3 parted", 4), "step {k}, after the parting at {at}");
+        } else {
+            assert!(!text.contains("parted") && points == 2, "step {k}, before the parting at {at}: {text}");
+        }
+    }
+
+    // No lashings, a 40° heel: the trailer's upper side lifts off, then it tips over.
+    let sets = [
+        "lashings=[]",
+        "motion={ static = { heel_deg = 40.0, ramp_s = 4.0 } }",
+        "trailer.supports[0].friction_coefficient=2",
+        "trailer.supports[1].friction_coefficient=2",
+    ];
+    let d = record("tip", &sets, "20");
+    let supports = d["messages"]["lashsim/tip/trailer/supports"].as_array().unwrap();
+    let mut lifted = 0;
+    for (k, scene) in scenes(&d, "tip") {
+        for (i, name) in ["trestle", "suspension"].iter().enumerate() {
+            for side in ["port", "starboard"] {
+                let normal = supports[k as usize]["supports"][i][format!("{side}_normal")].as_f64().unwrap();
+                let e = entity(&scene, &format!("support/{name} {side}"));
+                let marked =
+                    e["texts"].as_array().unwrap().iter().any(|t| t["text"].as_str().unwrap().contains("lifted off"));
+                assert_eq!(marked, normal <= 0.0, "step {k}: {name} {side} bears {normal} N");
+                lifted += usize::from(marked);
+            }
+        }
+    }
+    assert!(lifted > 0, "no support lifted off in the scenes: nothing was tested");
+}
