@@ -92,7 +92,7 @@ fn main() {
     let out = out.to_str().unwrap();
     let pid = std::process::id();
 
-    const ROUNDS: usize = 5;
+    const ROUNDS: usize = 7;
     let full = ["--set", "solver.duration_s=1800", "--overwrite", "--out", out];
     let mut rows = Vec::new();
     for i in 0..ROUNDS {

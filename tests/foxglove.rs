@@ -116,7 +116,7 @@ fn an_independent_client_decodes_the_live_run() {
     let run = run_id("live");
     let path = tmp("live.mcap");
     let mut cmd = lashsim();
-    cmd.args(["launch", "--run", &run, "--realtime", "4", "--set", "solver.duration_s=40", "--overwrite"])
+    cmd.args(["launch", "--run", &run, "--realtime", "2", "--set", "solver.duration_s=50", "--overwrite"])
         .args(["--foxglove", "127.0.0.1:0", "--out"])
         .arg(&path);
     let (launch, url, rest) = spawn_serving(cmd);
@@ -137,7 +137,7 @@ fn the_standalone_server_and_replay_serve_too() {
     let _serial = serial();
     let run = run_id("attach");
     let path = tmp("attach.mcap");
-    let launch = common::spawn_launch(&run, "4", "40", &path, &["--overwrite"]);
+    let launch = common::spawn_launch(&run, "2", "50", &path, &["--overwrite"]);
     common::wait_for_step(&run, 1);
     let mut cmd = lashsim();
     cmd.args(["foxglove", "--run", &run, "127.0.0.1:0"]);

@@ -2,8 +2,9 @@
 //! live over the Foxglove WebSocket protocol, with the Foxglove SDK's server.
 //!
 //! The server is a lossy monitor. It reads the run's live copies (`lashsim/<run>/live/...`),
-//! which drop samples rather than wait, so it can never slow or stop a run. It forwards every
-//! sample it gets of the `ros2msg` channels (CDR, as recorded) and draws the 3D scene
+//! which drop samples rather than wait, so it can never slow or stop a run. It forwards the
+//! samples it gets of the `ros2msg` channels (CDR, as recorded), at most [`MAX_FORWARD_PER_S`]
+//! a second each (every sample in real time; the run's events all), and draws the 3D scene
 //! ([`lashsim_recording::scene`]) at the scenario's `output.scene_rate_hz` of simulated time,
 //! at most [`MAX_SCENES_PER_S`] a second of wall time. The SDK queues each client's messages
 //! and drops the oldest when a client falls behind ([`BACKLOG`]): a slow, stalled or vanished
@@ -35,8 +36,19 @@ pub const BACKLOG: usize = 4096;
 /// The live scene is drawn at most this often per second of wall time (a run at full speed
 /// would otherwise ask for thousands).
 pub const MAX_SCENES_PER_S: f64 = 30.0;
-/// How long the server sleeps when no sample is waiting.
+/// Messages a second of wall time the server forwards on each per-step channel, at most: every
+/// sample of a run in real time (100 steps a second at the default 0.01 s step, with a fifth to
+/// spare), and a view that a client can follow of a faster run (at full speed, thousands of
+/// steps a second, which a client on the same machine would spend a core decoding, a core the
+/// run then lacks: `cargo bench --bench foxglove`). A run's events are never thinned.
+pub const MAX_FORWARD_PER_S: f64 = 120.0;
+/// How many messages a channel may forward at once above that rate (a burst the server took
+/// from the live copy in one look).
+const BURST: f64 = 32.0;
+/// How long the server sleeps when no sample is waiting and a client watches; and when none
+/// does (it then only listens for the run's events).
 const IDLE: Duration = Duration::from_millis(2);
+const IDLE_ALONE: Duration = Duration::from_millis(20);
 
 /// Arguments of `lashsim foxglove`.
 #[derive(Debug, clap::Args)]
@@ -170,33 +182,78 @@ fn lower_priority() {
 /// One live copy and the channel it is served on.
 struct Forward<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> {
     service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
-    sub: iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>,
+    /// Subscribed only while a client wants the channel (or the scene drawn from it): a live
+    /// copy with no subscriber is not sent at all (`lashsim_bus::Outlet::send`), so that a server
+    /// with no client costs the run nothing.
+    sub: Option<iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>>,
     out: Arc<foxglove::RawChannel>,
+    /// Messages it may forward now (a token bucket: [`MAX_FORWARD_PER_S`], [`BURST`]), and when
+    /// it was last filled; `None`: never thinned.
+    budget: Option<(f64, Instant)>,
 }
 
 impl<T: std::fmt::Debug + Topic + Copy> Forward<T> {
     fn new(node: &Node<ipc::Service>, ctx: &Arc<foxglove::Context>, run: &str) -> Result<Self> {
         let service = lashsim_bus::live::<ipc::Service, T>(node, run)?;
-        let sub = service
-            .subscriber_builder()
-            .create()
-            .map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?;
         let out = foxglove::ChannelBuilder::new(BusName::reliable(run, T::TOPIC).to_string())
             .context(ctx)
             .message_encoding("cdr")
             .schema(foxglove::Schema::new(T::SCHEMA_NAME, "ros2msg", T::schema().as_bytes()))
             .build_raw()
             .map_err(|e| anyhow!("the Foxglove channel of {}: {e}", T::TOPIC))?;
-        Ok(Self { service, sub, out })
+        Ok(Self { service, sub: None, out, budget: Some((BURST, Instant::now())) })
+    }
+
+    /// Subscribe to the live copy while `on` (a subscriber that joins gets its latest sample).
+    fn want(&mut self, on: bool) -> Result<()> {
+        match (on, self.sub.is_some()) {
+            (true, false) => {
+                let sub = self
+                    .service
+                    .subscriber_builder()
+                    .create()
+                    .map_err(|e| anyhow!("subscribing to {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?;
+                self.sub = Some(sub);
+            }
+            (false, true) => self.sub = None,
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Whether a client subscribes to its channel.
+    fn watched(&self) -> bool {
+        self.out.has_sinks()
+    }
+
+    /// Forward every sample it gets (the run's events).
+    fn unthinned(mut self) -> Self {
+        self.budget = None;
+        self
+    }
+
+    /// Whether the next sample may go out, by the channel's budget.
+    fn take(budget: &mut Option<(f64, Instant)>) -> bool {
+        let Some((tokens, at)) = budget else { return true };
+        let now = Instant::now();
+        *tokens = (*tokens + now.duration_since(*at).as_secs_f64() * MAX_FORWARD_PER_S).min(BURST);
+        *at = now;
+        if *tokens >= 1.0 {
+            *tokens -= 1.0;
+            true
+        } else {
+            false
+        }
     }
 
     /// Forward every sample waiting (encoded only if a client subscribes), each to `f` too.
     fn drain(&mut self, cdr: &mut CdrWriter, served: &mut Served, mut f: impl FnMut(&T)) -> Result<usize> {
         let mut n = 0;
+        let Some(sub) = &self.sub else { return Ok(0) };
         while let Some(s) =
-            self.sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?
+            sub.receive().map_err(|e| anyhow!("receiving {}: {}", T::TOPIC, lashsim_bus::error::describe(&e)))?
         {
-            if self.out.has_sinks() {
+            if self.out.has_sinks() && Self::take(&mut self.budget) {
                 cdr.clear();
                 s.write_cdr(cdr);
                 let log_time = (s.time() * 1e9).round().max(0.0) as u64;
@@ -278,7 +335,10 @@ fn forward(
     let mut state = Forward::<TrailerStateMsg>::new(&node, ctx, run)?;
     let mut lashings = Forward::<LashingsMsg>::new(&node, ctx, run)?;
     let mut supports = Forward::<SupportsMsg>::new(&node, ctx, run)?;
-    let mut events = Forward::<TrailerEventMsg>::new(&node, ctx, run)?;
+    let mut events = Forward::<TrailerEventMsg>::new(&node, ctx, run)?.unthinned();
+    // The events always: a parting before a client came is drawn all the same (the trailer node
+    // sends a live copy only when something happens).
+    events.want(true)?;
     let transforms = foxglove::ChannelBuilder::new(BusName::reliable(run, scene::TRANSFORMS_TOPIC).to_string())
         .context(ctx)
         .build::<FrameTransforms>();
@@ -298,6 +358,11 @@ fn forward(
     let mut quiet_since: Option<Instant> = None;
     let min_wall = Duration::from_secs_f64(1.0 / MAX_SCENES_PER_S);
     while !stop.load(Ordering::Relaxed) && !lashsim_bus::stopped() {
+        let scene_wanted = drawer.is_some() && (transforms.has_sinks() || entities.has_sinks());
+        ship.want(scene_wanted || ship.watched())?;
+        state.want(scene_wanted || state.watched())?;
+        lashings.want(scene_wanted || lashings.watched())?;
+        supports.want(scene_wanted || supports.watched())?;
         let mut n = ship.drain(&mut cdr, &mut served, |m| {
             if ships.len() == ships.capacity() {
                 ships.pop_front();
@@ -340,7 +405,10 @@ fn forward(
         } else {
             quiet_since = None;
         }
-        if n == 0 {
+        let watching = scene_wanted || ship.watched() || state.watched() || lashings.watched() || supports.watched();
+        if !watching {
+            std::thread::sleep(IDLE_ALONE);
+        } else if n == 0 {
             std::thread::sleep(IDLE);
         }
     }
