@@ -28,6 +28,9 @@ fn main() {
         Ok(std::ops::ControlFlow::Continue(()))
     })
     .expect("reading the sample");
+    // 3000 of the sample's 3001 steps a pass: a multiple of the scene's ten steps, so that the
+    // steps moved on and the steps in the payloads call for the same scenes.
+    msgs.truncate(4 * 3000);
     let steps_per_pass = msgs.len() as u64 / 4;
     const PASSES: u64 = 120;
     let info = RunInfo {

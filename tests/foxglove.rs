@@ -8,7 +8,7 @@ use common::{lashsim, serial};
 
 use std::io::BufRead as _;
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     common::tmp_in("foxglove", name)
@@ -190,7 +190,7 @@ fn the_standalone_server_and_replay_serve_too() {
 fn a_killed_or_stalled_client_changes_nothing_in_the_recording() {
     let _serial = serial();
     let run = run_id("same");
-    let args = ["launch", "--run", &run, "--realtime", "4", "--set", "solver.duration_s=16", "--overwrite", "--out"];
+    let args = ["launch", "--run", &run, "--realtime", "4", "--set", "solver.duration_s=24", "--overwrite", "--out"];
     let plain = tmp("plain.mcap");
     let out = lashsim().args(args).arg(&plain).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -201,19 +201,25 @@ fn a_killed_or_stalled_client_changes_nothing_in_the_recording() {
         cmd.args(args).arg(&path).args(["--foxglove", "127.0.0.1:0"]);
         let (launch, url, rest) = spawn_serving(cmd);
         common::wait_for_step(&run, 100);
-        // A client that never finishes: it asks for more messages than the run has.
-        let client = spawn_client(&url, &run, 1_000_000);
-        let until = Instant::now() + Duration::from_millis(800);
-        while Instant::now() < until {
-            std::thread::sleep(Duration::from_millis(20));
-        }
+        // A client that never finishes: it asks for more messages than the run has. It is
+        // stalled or killed once it is in the stream, and has taken a while of it.
+        let mut client = spawn_client(&url, &run, 1_000_000);
+        let err = std::io::BufReader::new(client.stderr.take().unwrap());
+        let mut lines = err.lines();
+        assert_eq!(lines.next().and_then(Result::ok).as_deref(), Some("receiving"), "{name}: the client's first line");
+        std::thread::sleep(Duration::from_millis(300));
         common::kill(client.id(), sig);
+        // Clients come and go at any time: one connecting now is served as the first was.
+        let second = client_output(spawn_client(&url, &run, 50));
+        assert!(second["lashings"].as_array().unwrap().len() >= 50, "{name}: the second client");
         let status = launch.wait_with_output().unwrap().status;
         let err = rest.join().unwrap();
         common::kill(client.id(), "-KILL");
         let _ = { client }.wait();
         assert!(status.success(), "{name} client: {err}");
-        assert!(err.contains("to at most 1 client(s)"), "{name}: the client connected: {err}");
+        // A stalled client stays connected beside the second; a killed one may have gone first.
+        let most = if name == "stalled" { "to at most 2 client(s)" } else { "client(s)" };
+        assert!(err.contains(most) && !err.contains("at most 0 client"), "{name}: the clients connected: {err}");
         let bytes = std::fs::read(&path).unwrap();
         assert!(bytes == reference, "{name} client: the recording differs from the run without the server");
     }

@@ -35,6 +35,7 @@ const client = new FoxgloveClient({ ws });
 const decoders = new Map();
 const out = { lashings: [], scenes: 0, scene_ids: [], schemas: {} };
 let done = false;
+let receiving = false;
 
 const timer = all ? null : setTimeout(() => {
   console.error(`timed out: ${out.lashings.length} lashings messages, ${out.scenes} scenes`);
@@ -72,6 +73,11 @@ client.on("message", ({ subscriptionId, data }) => {
   if (!d || done) return;
   const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
   const m = d.decode(bytes);
+  if (!receiving) {
+    // For a test that waits until the client is in the stream (to stall or kill it there).
+    receiving = true;
+    process.stderr.write("receiving\n");
+  }
   if (all) return;
   if (d.topic === lashingsTopic) {
     if (out.lashings.length < count) out.lashings.push([Number(m.step), m.t, m.lashings.map((l) => l.tension)]);

@@ -32,23 +32,27 @@ impl TrailerModel {
     /// The trailer's parts at generalised coordinates `q`, into `g` (resized to the model).
     pub fn geometry(&self, q: &[f64], ws: &mut Workspace, g: &mut Geometry) {
         self.expand(q, &mut ws.sec_q);
-        ws.sec_v.fill(0.0);
+        // Each section's centre of mass and rotation, once: a point on it is `cg + R·body`, as
+        // `point_motion` places it for the forces.
+        let poses: Vec<(Vector3<f64>, SectionRotation)> = (0..self.n_sections())
+            .map(|j| {
+                let s = &ws.sec_q[SEC * j..SEC * (j + 1)];
+                (self.cg_nominal(j) + Vector3::new(s[0], s[1], s[2]), SectionRotation::new(s[3], s[4], s[5]))
+            })
+            .collect();
         g.sections.clear();
-        for j in 0..self.n_sections() {
+        for (j, (cg, _)) in poses.iter().enumerate() {
             let s = &ws.sec_q[SEC * j..SEC * (j + 1)];
-            let cg = self.cg_nominal(j) + Vector3::new(s[0], s[1], s[2]);
-            g.sections.push(SectionPose { cg: cg.into(), angles: [s[3], s[4], s[5]] });
+            g.sections.push(SectionPose { cg: (*cg).into(), angles: [s[3], s[4], s[5]] });
         }
+        let at = |section: usize, body: &Vector3<f64>| -> [f64; 3] {
+            let (cg, rot) = &poses[section];
+            (cg + rot.apply(body)).into()
+        };
         g.lashings.clear();
-        for l in &self.lashings {
-            let (p, _) = self.point_motion(ws, l.section, &l.body);
-            g.lashings.push([l.deck.into(), p.into()]);
-        }
+        g.lashings.extend(self.lashings.iter().map(|l| [l.deck.into(), at(l.section, &l.body)]));
         g.contacts.clear();
-        for c in &self.contacts {
-            let (p, _) = self.point_motion(ws, c.section, &c.body);
-            g.contacts.push([p.into(), c.nominal.into()]);
-        }
+        g.contacts.extend(self.contacts.iter().map(|c| [at(c.section, &c.body), c.nominal.into()]));
     }
 }
 
