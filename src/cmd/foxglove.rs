@@ -320,6 +320,15 @@ fn serve(
     r
 }
 
+/// Keep `m` as the latest of its channel, in the box already there (a state is kilobytes, and a
+/// client watching a run at full speed sees thousands a second).
+fn keep<T: Copy>(slot: &mut Option<Box<T>>, m: &T) {
+    match slot {
+        Some(b) => **b = *m,
+        None => *slot = Some(Box::new(*m)),
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn forward(
     run: &str,
@@ -374,9 +383,9 @@ fn forward(
                 s.note_event(e);
             }
         })?;
-        n += state.drain(&mut cdr, &mut served, |m| last_state = Some(Box::new(*m)))?;
-        n += lashings.drain(&mut cdr, &mut served, |m| last_lashings = Some(Box::new(*m)))?;
-        n += supports.drain(&mut cdr, &mut served, |m| last_supports = Some(Box::new(*m)))?;
+        n += state.drain(&mut cdr, &mut served, |m| keep(&mut last_state, m))?;
+        n += lashings.drain(&mut cdr, &mut served, |m| keep(&mut last_lashings, m))?;
+        n += supports.drain(&mut cdr, &mut served, |m| keep(&mut last_supports, m))?;
         served.clients = served.clients.max(handle.client_count());
 
         if let (Some((drawer, period)), Some(st), Some(l), Some(s)) =
