@@ -376,17 +376,34 @@ impl<S: Service> std::fmt::Debug for Description<S> {
     }
 }
 
-fn description_settings<S: Service>(
-    b: iceoryx2::service::builder::publish_subscribe::Builder<RunDescriptionMsg, (), S>,
-) -> iceoryx2::service::builder::publish_subscribe::Builder<RunDescriptionMsg, (), S> {
+/// The settings of a latched service (the run description, the run's scenario): one sample,
+/// kept as history for each subscriber that joins, one publisher.
+fn latched_settings<S: Service, T: std::fmt::Debug + IceoryxSend + ?Sized>(
+    b: iceoryx2::service::builder::publish_subscribe::Builder<T, (), S>,
+) -> iceoryx2::service::builder::publish_subscribe::Builder<T, (), S> {
     b.enable_safe_overflow(true).subscriber_max_buffer_size(1).history_size(1).max_publishers(1).max_subscribers(32)
+}
+
+/// `take()` until it gives a value, looking every 5 ms for up to `wait` (less if a stop is
+/// requested): how a reader waits for a latched sample.
+fn wait_for<R>(wait: Duration, mut take: impl FnMut() -> Option<R>) -> Option<R> {
+    let until = Instant::now() + wait;
+    loop {
+        if let Some(r) = take() {
+            return Some(r);
+        }
+        if Instant::now() >= until || stopped() {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
 }
 
 impl<S: Service> Description<S> {
     /// Create the service and publish `d` on it.
     pub fn publish(node: &Node<S>, run: &str, d: &RunDescriptionMsg) -> Result<Self> {
         let n = service_name(run, DESCRIPTION_TOPIC);
-        let service = description_settings(node.service_builder(&name(&n)?).publish_subscribe::<RunDescriptionMsg>())
+        let service = latched_settings(node.service_builder(&name(&n)?).publish_subscribe::<RunDescriptionMsg>())
             .open_or_create()
             .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))?;
         let publisher = service
@@ -406,19 +423,9 @@ impl<S: Service> Description<S> {
 /// published: a run of an older lashsim, or a replay of a recording without a scenario).
 pub fn read_description<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<RunDescriptionMsg> {
     let n = name(&service_name(run, DESCRIPTION_TOPIC)).ok()?;
-    let service =
-        description_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>()).open().ok()?;
+    let service = latched_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>()).open().ok()?;
     let sub = service.subscriber_builder().create().ok()?;
-    let until = Instant::now() + wait;
-    loop {
-        if let Ok(Some(s)) = sub.receive() {
-            return Some(*s);
-        }
-        if Instant::now() >= until || stopped() {
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    wait_for(wait, || sub.receive().ok().flatten().map(|s| *s))
 }
 
 /// The topic of the run's scenario, as resolved, under the run.
@@ -439,17 +446,11 @@ impl<S: Service> std::fmt::Debug for ScenarioText<S> {
     }
 }
 
-fn scenario_settings<S: Service>(
-    b: iceoryx2::service::builder::publish_subscribe::Builder<[u8], (), S>,
-) -> iceoryx2::service::builder::publish_subscribe::Builder<[u8], (), S> {
-    b.enable_safe_overflow(true).subscriber_max_buffer_size(1).history_size(1).max_publishers(1).max_subscribers(32)
-}
-
 impl<S: Service> ScenarioText<S> {
     /// Create the service and publish `resolved` on it.
     pub fn publish(node: &Node<S>, run: &str, resolved: &crate::node::ResolvedRun) -> Result<Self> {
         let n = service_name(run, SCENARIO_TOPIC);
-        let service = scenario_settings(node.service_builder(&name(&n)?).publish_subscribe::<[u8]>())
+        let service = latched_settings(node.service_builder(&name(&n)?).publish_subscribe::<[u8]>())
             .open_or_create()
             .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))?;
         let json = resolved.to_json();
@@ -477,16 +478,8 @@ impl<S: Service> ScenarioText<S> {
 /// (`None` if none is published, or it does not parse).
 pub fn read_scenario<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<crate::node::ResolvedRun> {
     let n = name(&service_name(run, SCENARIO_TOPIC)).ok()?;
-    let service = scenario_settings(node.service_builder(&n).publish_subscribe::<[u8]>()).open().ok()?;
+    let service = latched_settings(node.service_builder(&n).publish_subscribe::<[u8]>()).open().ok()?;
     let sub = service.subscriber_builder().create().ok()?;
-    let until = Instant::now() + wait;
-    loop {
-        if let Ok(Some(s)) = sub.receive() {
-            return serde_json::from_slice(s.payload()).ok();
-        }
-        if Instant::now() >= until || stopped() {
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let sample = wait_for(wait, || sub.receive().ok().flatten())?;
+    serde_json::from_slice(sample.payload()).ok()
 }
