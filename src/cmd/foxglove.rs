@@ -256,8 +256,8 @@ impl<T: std::fmt::Debug + Topic + Copy> Forward<T> {
             if self.out.has_sinks() && Self::take(&mut self.budget) {
                 cdr.clear();
                 s.write_cdr(cdr);
-                let log_time = (s.time() * 1e9).round().max(0.0) as u64;
-                self.out.log_with_meta(cdr.as_bytes(), foxglove::PartialMetadata { log_time: Some(log_time) });
+                let log_time = Some(lashsim_recording::log_time(s.time()));
+                self.out.log_with_meta(cdr.as_bytes(), foxglove::PartialMetadata { log_time });
                 served.forwarded += 1;
             }
             f(&s);
@@ -397,7 +397,7 @@ fn forward(
             && let Some(sh) = ships.iter().rev().find(|m| m.step == st.step)
             && let Some(tf) = drawer.transforms(sh, st)
         {
-            let meta = || foxglove::PartialMetadata { log_time: Some((st.t * 1e9).round().max(0.0) as u64) };
+            let meta = || foxglove::PartialMetadata { log_time: Some(lashsim_recording::log_time(st.t)) };
             transforms.log_with_meta(&tf, meta());
             entities.log_with_meta(&drawer.entities(l, s), meta());
             last_scene = Some((st.t, Instant::now()));

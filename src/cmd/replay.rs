@@ -131,7 +131,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     // Name the lashings on the bus as the run did, from the recorded scenario (with its
     // recorded overrides); a recording without one is replayed without a description.
-    let description = match description(&rec, &run) {
+    let trailer = recorded_trailer(&rec);
+    let description = match description(trailer.as_ref(), &run) {
         Some(d) => Some(lashsim_bus::Description::publish(&node, &run, &d)?),
         None => {
             eprintln!("warning: {}: no readable scenario: replaying without a run description", args.file.display());
@@ -143,11 +144,17 @@ pub fn run(args: Args) -> Result<()> {
     let scenario = resolved.as_ref().map(|r| lashsim_bus::ScenarioText::publish(&node, &run, r)).transpose()?;
     let server = match foxglove {
         Some(addr) => {
-            let scene =
-                resolved.as_ref().and_then(|r| r.load().ok()).and_then(|l| super::foxglove::scene_source(&l.built));
-            if scene.is_none() {
-                eprintln!("warning: {}: no scenario that loads: serving without the 3D scene", args.file.display());
-            }
+            // The trailer the description was made of: the scene needs its kinematics only.
+            let scene = match &trailer {
+                Some((scenario, model)) => scenario.output.scene.then(|| super::foxglove::SceneSource {
+                    model: model.clone(),
+                    rate_hz: scenario.output.scene_rate_hz,
+                }),
+                None => {
+                    eprintln!("warning: {}: no readable scenario: serving without the 3D scene", args.file.display());
+                    None
+                }
+            };
             let s = super::foxglove::Server::start(&run, scene, addr, false)?;
             eprintln!("replay: serving lashsim/{run}/ to Foxglove on ws://{} (in Foxglove: Open connection)", s.addr);
             Some(s)
@@ -238,12 +245,21 @@ fn recorded_run(rec: &Recording, run: &str, file: &std::path::Path) -> Option<Re
     })
 }
 
-/// The run description a recording's run published: from its scenario, as run.
-fn description(rec: &Recording, run: &str) -> Option<lashsim_messages::RunDescriptionMsg> {
+/// The scenario a recording's run ran (with its recorded overrides) and its trailer model.
+fn recorded_trailer(rec: &Recording) -> Option<(lashsim_scenario::Scenario, lashsim_model::TrailerModel)> {
     let scenario = rec.scenario()?;
     let model = lashsim_model::TrailerModel::new(scenario.trailer_params()).ok()?;
+    Some((scenario, model))
+}
+
+/// The run description a recording's run published: from its scenario, as run.
+fn description(
+    trailer: Option<&(lashsim_scenario::Scenario, lashsim_model::TrailerModel)>,
+    run: &str,
+) -> Option<lashsim_messages::RunDescriptionMsg> {
+    let (scenario, model) = trailer?;
     let step = scenario.solver.step_s;
-    Some(lashsim_messages::RunDescriptionMsg::new(run, &scenario.name, env!("CARGO_PKG_VERSION"), step, &model))
+    Some(lashsim_messages::RunDescriptionMsg::new(run, &scenario.name, env!("CARGO_PKG_VERSION"), step, model))
 }
 
 /// The range of `--speed` factors: from a millionth of the recorded pacing to a million

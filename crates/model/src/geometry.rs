@@ -32,31 +32,22 @@ impl TrailerModel {
     /// The trailer's parts at generalised coordinates `q`, into `g` (resized to the model).
     pub fn geometry(&self, q: &[f64], ws: &mut Workspace, g: &mut Geometry) {
         self.expand(q, &mut ws.sec_q);
-        // Each section's centre of mass and rotation, once: a point on it is `cg + R·body`, as
+        // Each section's pose, and its rotation once: a point on it is `cg + R·body`, as
         // `point_motion` places it for the forces.
-        let poses: Vec<(Vector3<f64>, SectionRotation)> = (0..self.n_sections())
-            .map(|j| {
-                let s = &ws.sec_q[SEC * j..SEC * (j + 1)];
-                (self.cg_nominal(j) + Vector3::new(s[0], s[1], s[2]), SectionRotation::new(s[3], s[4], s[5]))
-            })
-            .collect();
         g.sections.clear();
-        for (j, (cg, _)) in poses.iter().enumerate() {
+        let mut rotations = Vec::with_capacity(self.n_sections());
+        for j in 0..self.n_sections() {
             let s = &ws.sec_q[SEC * j..SEC * (j + 1)];
-            g.sections.push(SectionPose { cg: (*cg).into(), angles: [s[3], s[4], s[5]] });
+            let cg = self.cg_nominal(j) + Vector3::new(s[0], s[1], s[2]);
+            g.sections.push(SectionPose { cg: cg.into(), angles: [s[3], s[4], s[5]] });
+            rotations.push(SectionRotation::new(s[3], s[4], s[5]));
         }
         let at = |section: usize, body: &Vector3<f64>| -> [f64; 3] {
-            let (cg, rot) = &poses[section];
-            (cg + rot.apply(body)).into()
+            (Vector3::from(g.sections[section].cg) + rotations[section].apply(body)).into()
         };
         g.lashings.clear();
         g.lashings.extend(self.lashings.iter().map(|l| [l.deck.into(), at(l.section, &l.body)]));
         g.contacts.clear();
         g.contacts.extend(self.contacts.iter().map(|c| [at(c.section, &c.body), c.nominal.into()]));
     }
-}
-
-/// The rotation `Rz(ψ)·Ry(α)·Rx(θ)` of a [`SectionPose`] applied to `b`.
-pub fn rotate(angles: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    SectionRotation::new(angles[0], angles[1], angles[2]).apply(&Vector3::from(b)).into()
 }

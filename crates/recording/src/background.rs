@@ -139,15 +139,13 @@ impl BackgroundRecorder {
                 let mut start = 0;
                 let mut events = batch.events.iter().peekable();
                 for (i, &(step, t, ends)) in batch.steps.iter().enumerate() {
-                    let first = start;
-                    for (channel, end) in ends.into_iter().enumerate() {
-                        rec.write_encoded(channel, step, t, &batch.bytes[start..end])
-                            .map_err(|e| failed(e.into(), step))?;
-                        start = end;
-                    }
                     let b = &batch.bytes;
                     let payloads =
-                        [&b[first..ends[0]], &b[ends[0]..ends[1]], &b[ends[1]..ends[2]], &b[ends[2]..ends[3]]];
+                        [&b[start..ends[0]], &b[ends[0]..ends[1]], &b[ends[1]..ends[2]], &b[ends[2]..ends[3]]];
+                    for (channel, payload) in payloads.iter().enumerate() {
+                        rec.write_encoded(channel, step, t, payload).map_err(|e| failed(e.into(), step))?;
+                    }
+                    start = ends[3];
                     // The step's events, after its messages.
                     while let Some(&&(_, step, t, end)) = events.peek().filter(|e| e.0 == i + 1) {
                         rec.event_encoded(step, t, &batch.bytes[start..end]).map_err(|e| failed(e.into(), step))?;

@@ -133,6 +133,12 @@ impl Peaks {
     }
 }
 
+/// A simulated time (s) as a recording's `log_time` and `publish_time`, ns; the live view stamps
+/// its messages the same way.
+pub fn log_time(t: f64) -> u64 {
+    (t * 1e9).round().max(0.0) as u64
+}
+
 /// The channels' topics, in channel order ([`lashsim_messages::CHANNELS`]).
 pub const CHANNELS: [&str; N] = lashsim_messages::TOPICS;
 const N: usize = lashsim_messages::CHANNELS.len();
@@ -164,6 +170,13 @@ struct SceneChannels {
     event: bool,
     buf: Vec<u8>,
     run: String,
+}
+
+impl SceneChannels {
+    /// Whether step `step` gets a scene: one every `every` steps, and one at a step with events.
+    fn due(&self, step: u64) -> bool {
+        step.is_multiple_of(self.every) || self.event
+    }
 }
 
 impl<W: Write + Seek> std::fmt::Debug for Recorder<W> {
@@ -308,8 +321,7 @@ impl<W: Write + Seek> Recorder<W> {
     /// and at every step with an event (written before this). Call it after the step's
     /// events and before [`Recorder::end_step`].
     pub fn scene_encoded(&mut self, step: u64, cdr: [&[u8]; 4]) -> Result<(), RecordingError> {
-        let Some(s) = &self.scene else { return Ok(()) };
-        if !(step.is_multiple_of(s.every) || s.event) {
+        if !self.scene.as_ref().is_some_and(|s| s.due(step)) {
             return Ok(());
         }
         let bad = |e: lashsim_messages::CdrError| {
@@ -332,7 +344,7 @@ impl<W: Write + Seek> Recorder<W> {
     ) -> Result<(), RecordingError> {
         let Some(mut s) = self.scene.take() else { return Ok(()) };
         let r = (|| {
-            if !(ship.step.is_multiple_of(s.every) || s.event) {
+            if !s.due(ship.step) {
                 return Ok(());
             }
             s.event = false;
@@ -364,7 +376,7 @@ impl<W: Write + Seek> Recorder<W> {
 
     /// One message on MCAP channel `channel_id`, logged at `time` (s), its step as sequence.
     fn write_on(&mut self, channel_id: u16, step: u64, time: f64, cdr: &[u8]) -> Result<(), RecordingError> {
-        let time = (time * 1e9).round().max(0.0) as u64;
+        let time = log_time(time);
         let header =
             mcap::records::MessageHeader { channel_id, sequence: step as u32, log_time: time, publish_time: time };
         Ok(self.writer.write_to_known_channel(&header, cdr)?)

@@ -122,7 +122,7 @@ fn pose(at: [f64; 3], angles: [f64; 3]) -> Option<Pose> {
 }
 /// A simulated time as a timestamp (the time from the start of the run).
 pub fn timestamp(t: f64) -> Timestamp {
-    let ns = (t * 1e9).round().clamp(0.0, u32::MAX as f64 * 1e9) as u64;
+    let ns = crate::log_time(t).min(u32::MAX as u64 * 1_000_000_000);
     Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
 }
 
