@@ -55,7 +55,7 @@ impl Command {
             Command::Simulate(a) => a.check,
             Command::Csm(a) => a.check,
             Command::Launch(a) => a.check,
-            Command::Sweep(a) => a.check,
+            Command::Sweep(a) => a.checks(),
             Command::Replay(a) => a.check,
             _ => false,
         }

@@ -153,6 +153,40 @@ pub struct Sweep {
     pub axis_names: Vec<String>,
     /// Every case.
     pub cases: Vec<Case>,
+    /// Each case's expected cost, in the units of [`expected_cost`] (0 for a case `parse`
+    /// was not asked to check).
+    pub costs: Vec<f64>,
+    /// What identifies the sweep's cases: a hash of the sweep file's text and of its base
+    /// scenario's ([`Sweep::fingerprint`]).
+    pub fingerprint: String,
+}
+
+/// The expected cost of running one case: steps × substeps × (coordinates + 10).
+///
+/// One evaluation of the equations of motion costs 345–359 ns on the rigid chassis's 11
+/// coordinates and 654–687 ns on the modal flexible chassis's 30 (docs/performance.md): about
+/// `coordinates + 10` in units of 17 ns. ETDRK4 and RK4 evaluate four times a substep either
+/// way. The nodal reference chassis (30 coordinates, 899–1067 ns) comes out 1.5 times cheaper
+/// than it is; the shards stay balanced to that factor on a sweep of nodal cases only.
+pub fn expected_cost(built: &lashsim_scenario::Built) -> f64 {
+    built.steps as f64 * built.substeps as f64 * (built.model.ndof() as f64 + 10.0)
+}
+
+/// The shard (0-based) each case of `costs` falls in, of `n`: the longest-processing-time
+/// rule. Cases are taken by expected cost, the largest first (ties by index), each to the
+/// shard with the least cost so far (ties to the lowest shard). Deterministic: the same sweep
+/// gives the same shards on every machine.
+pub fn shard_of_cases(costs: &[f64], n: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..costs.len()).collect();
+    order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]).then(a.cmp(&b)));
+    let mut load = vec![0.0f64; n.max(1)];
+    let mut shard = vec![0usize; costs.len()];
+    for i in order {
+        let k = (0..load.len()).min_by(|&a, &b| load[a].total_cmp(&load[b]).then(a.cmp(&b))).unwrap_or(0);
+        shard[i] = k;
+        load[k] += costs[i];
+    }
+    shard
 }
 
 fn toml_text(v: &toml::Value) -> String {
@@ -171,8 +205,8 @@ fn label(v: &toml::Value) -> (String, Option<f64>) {
     }
 }
 
-/// FNV-1a: a stable short hash of a case's overrides (for resuming).
-fn hash(parts: &[String]) -> String {
+/// FNV-1a, 64 bits, of `parts`, each ended by a zero byte.
+fn fnv64(parts: &[String]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for p in parts {
         for b in p.bytes().chain([0u8]) {
@@ -180,7 +214,12 @@ fn hash(parts: &[String]) -> String {
             h = h.wrapping_mul(0x0100_0000_01b3);
         }
     }
-    format!("{:012x}", h & 0xffff_ffff_ffff)
+    h
+}
+
+/// A stable short hash of a case's overrides (for resuming).
+fn hash(parts: &[String]) -> String {
+    format!("{:012x}", fnv64(parts) & 0xffff_ffff_ffff)
 }
 
 impl Sweep {
@@ -313,7 +352,14 @@ impl Sweep {
             let id = format!("{index:04}-{}", hash(&overrides));
             cases.push(Case { index, id, axes, overrides });
         }
-        let sweep = Self {
+        let fingerprint = {
+            let h = fnv64(&[text.to_string(), base_text.clone()]);
+            format!("{h:016x}")
+        };
+        let costs = vec![0.0; cases.len()];
+        let mut sweep = Self {
+            fingerprint,
+            costs,
             name,
             file: path.to_path_buf(),
             base_text,
@@ -326,15 +372,20 @@ impl Sweep {
         };
         // A value the scenario refuses, a model it cannot build, or (when recording) a model
         // the messages cannot carry, is an error now, not in the middle of the sweep.
-        for c in sweep.cases.iter().take(check) {
-            sweep
+        for i in 0..sweep.cases.len().min(check) {
+            let c = &sweep.cases[i];
+            let cost = sweep
                 .scenario(c)
                 .and_then(|s| Ok(s.build(&sweep.base_name)?))
                 .and_then(|b| match sweep.record {
-                    true => lashsim_bus::node::check_capacity(&b).map_err(|e| anyhow!("record = true: {e}")),
-                    false => Ok(()),
+                    true => {
+                        lashsim_bus::node::check_capacity(&b).map_err(|e| anyhow!("record = true: {e}")).map(|()| b)
+                    }
+                    false => Ok(b),
                 })
+                .map(|b| expected_cost(&b))
                 .map_err(|e| anyhow!("{f}: case {} ({}): {e:#}", c.index, c.describe()))?;
+            sweep.costs[i] = cost;
         }
         Ok(sweep)
     }

@@ -582,3 +582,145 @@ values = [1, 2, 3, 4, 5, 6]
         String::from_utf8_lossy(&h.stderr)
     );
 }
+
+/// A sweep with cases of unequal cost and a seed axis (so that statistics.csv is written).
+fn shard_sweep(name: &str, hs: &str) -> PathBuf {
+    let file = tmp(&format!("{name}.toml"));
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"shardy\"\nset = [\"trailer.chassis=rigid\", 'motion={{ irregular-sea = {{ spectrum = \"jonswap\", \
+             hs_m = {hs}, tp_s = 10.0, heading_deg = 90.0, components = 30, ramp_s = 5.0 }} }}']\n\
+             [[axis]]\nfield = \"solver.duration_s\"\nvalues = [20.0, 60.0, 40.0, 30.0]\n\
+             [[axis]]\nfield = \"motion.irregular-sea.seed\"\nvalues = [1, 2, 3]\n"
+        ),
+    )
+    .unwrap();
+    file
+}
+
+fn run_ok(c: &mut std::process::Command) -> std::process::Output {
+    let o = c.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+/// Issue 20, acceptance 4: the same sweep run whole and as three shards in three processes,
+/// merged, gives the same results.csv, results.json, statistics.csv and statistics.json, byte
+/// for byte; the shards are balanced by expected cost (steps × substeps × coordinates).
+#[test]
+fn a_sweep_run_as_three_shards_and_merged_is_byte_identical_to_the_whole() {
+    let _g = serial();
+    let file = shard_sweep("shardy", "4.0");
+    let whole = tmp("shardy-whole");
+    let _ = std::fs::remove_dir_all(&whole);
+    run_ok(lashsim().arg("sweep").arg(&file).arg("--out").arg(&whole));
+    let dirs: Vec<PathBuf> = (1..=3).map(|k| tmp(&format!("shardy-{k}"))).collect();
+    let children: Vec<_> = dirs
+        .iter()
+        .enumerate()
+        .map(|(k, d)| {
+            let _ = std::fs::remove_dir_all(d);
+            lashsim()
+                .arg("sweep")
+                .arg(&file)
+                .args(["--workers", "1", "--shard", &format!("{}/3", k + 1), "--out"])
+                .arg(d)
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for c in children {
+        let o = c.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    // Each shard holds its own cases, every case is in exactly one, and the shards carry the
+    // same expected cost: the durations 20 + 30 + 40 + 60 s at each of three seeds deal out
+    // as 150 s of simulated time per shard.
+    let mut seen = BTreeMap::new();
+    for d in &dirs {
+        let m: Value = serde_json::from_str(&std::fs::read_to_string(d.join("shard.json")).unwrap()).unwrap();
+        let mut simulated = 0.0;
+        for i in m["assigned"].as_array().unwrap() {
+            let i = i.as_u64().unwrap() as usize;
+            *seen.entry(i).or_insert(0) += 1;
+            simulated += [20.0, 60.0, 40.0, 30.0][i / 3];
+            let id = m["cases"][i].as_str().unwrap();
+            assert!(d.join("cases").join(format!("{id}.json")).is_file(), "{id} in {}", d.display());
+        }
+        assert_eq!(simulated, 150.0, "{}", d.display());
+    }
+    assert_eq!(seen.len(), 12);
+    assert!(seen.values().all(|&n| n == 1));
+    let merged = tmp("shardy-merged");
+    let _ = std::fs::remove_dir_all(&merged);
+    run_ok(lashsim().args(["sweep", "merge"]).args(&dirs).arg("--out").arg(&merged));
+    for t in ["results.csv", "results.json", "statistics.csv", "statistics.json"] {
+        let (a, b) = (std::fs::read(whole.join(t)).unwrap(), std::fs::read(merged.join(t)).unwrap());
+        assert!(!a.is_empty(), "{t}");
+        assert!(a == b, "{t} differs between the whole sweep and the merged shards");
+    }
+}
+
+/// Issue 20, acceptance 4: every way a merge can be wrong is refused, naming the case and
+/// the shard: a missing shard, a shard with an unfinished case, a shard given twice, a shard
+/// of another sweep file, a shard of another code version.
+#[test]
+fn the_merge_refuses_missing_duplicated_and_foreign_shards_naming_case_and_shard() {
+    let _g = serial();
+    let file = shard_sweep("refuse", "4.0");
+    let dirs: Vec<PathBuf> = (1..=3).map(|k| tmp(&format!("refuse-{k}"))).collect();
+    for (k, d) in dirs.iter().enumerate() {
+        let _ = std::fs::remove_dir_all(d);
+        run_ok(lashsim().arg("sweep").arg(&file).args(["--shard", &format!("{}/3", k + 1), "--out"]).arg(d));
+    }
+    let merge = |ds: &[&Path]| {
+        let o = lashsim().args(["sweep", "merge"]).args(ds).arg("--out").arg(tmp("refuse-merged")).output().unwrap();
+        assert!(!o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let m3: Value = serde_json::from_str(&std::fs::read_to_string(dirs[2].join("shard.json")).unwrap()).unwrap();
+    let first3 = m3["assigned"][0].as_u64().unwrap() as usize;
+    let id3 = m3["cases"][first3].as_str().unwrap().to_string();
+    let d = |i: usize| dirs[i].as_path();
+
+    // A shard left out.
+    let e = merge(&[d(0), d(1)]);
+    assert!(e.contains("is in no shard's results") && e.contains("shard 3/3 is missing"), "{e}");
+    // A case a shard did not finish (its result file gone).
+    let partial = tmp("refuse-3-partial");
+    let _ = std::fs::remove_dir_all(&partial);
+    assert!(std::process::Command::new("cp").arg("-r").arg(d(2)).arg(&partial).status().unwrap().success());
+    std::fs::remove_file(partial.join("cases").join(format!("{id3}.json"))).unwrap();
+    let e = merge(&[d(0), d(1), &partial]);
+    assert!(e.contains(&format!("case {first3} ({id3}) is in no shard's results")), "{e}");
+    assert!(e.contains(&format!("shard 3/3 ({}) has not finished it", partial.display())), "{e}");
+    // A shard given twice.
+    let e = merge(&[d(0), d(1), d(2), d(1)]);
+    assert!(e.contains("is in shard 2/3") && e.contains("give each shard once"), "{e}");
+    // A shard of an edited sweep file.
+    let other_file = shard_sweep("refuse-other", "4.5");
+    let other = tmp("refuse-other-3");
+    let _ = std::fs::remove_dir_all(&other);
+    run_ok(lashsim().arg("sweep").arg(&other_file).args(["--shard", "3/3", "--out"]).arg(&other));
+    let e = merge(&[d(0), d(1), &other]);
+    assert!(e.contains(&format!("shard 3/3 ({})", other.display())) && e.contains("different sweep files"), "{e}");
+    // A shard of another build: its manifest names another version.
+    let older = tmp("refuse-2-older");
+    let _ = std::fs::remove_dir_all(&older);
+    assert!(std::process::Command::new("cp").arg("-r").arg(d(1)).arg(&older).status().unwrap().success());
+    let mut m: Value = serde_json::from_str(&std::fs::read_to_string(older.join("shard.json")).unwrap()).unwrap();
+    m["version"] = Value::from("0.0.1");
+    std::fs::write(older.join("shard.json"), serde_json::to_string(&m).unwrap()).unwrap();
+    let e = merge(&[d(0), &older, d(2)]);
+    assert!(e.contains(&format!("shard 2/3 ({}) was run by lashsim 0.0.1", older.display())), "{e}");
+    assert!(e.contains("different code versions"), "{e}");
+    // A directory that is no shard's, and a shard that does not exist.
+    let e = merge(&[d(0), &tmp("refuse-nowhere")]);
+    assert!(e.contains("refuse-nowhere") && e.contains("shard.json"), "{e}");
+    let o = lashsim().arg("sweep").arg(&file).args(["--shard", "4/3"]).output().unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("1 <= K <= N"));
+}

@@ -12,15 +12,26 @@ use rayon::prelude::*;
 
 /// Arguments of `lashsim sweep`.
 #[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct Args {
+    /// `lashsim sweep merge DIR...`: the shards' results as one sweep's.
+    #[command(subcommand)]
+    pub merge: Option<Merge>,
     /// The sweep file (TOML).
-    pub file: PathBuf,
-    /// Directory for the results (default: `sweep-results/<name>`).
+    #[arg(required = true)]
+    pub file: Option<PathBuf>,
+    /// Directory for the results (default: `sweep-results/<name>`, and
+    /// `sweep-results/<name>/shard-K-of-N` for a shard).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Cases run at once (default: every core).
     #[arg(long)]
     pub workers: Option<usize>,
+    /// Run only shard K of N (K from 1 to N): the cases are dealt to N shards by expected cost,
+    /// the same way on every machine, and `lashsim sweep merge` makes the shards' case files
+    /// one sweep's tables (docs/cluster.md).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<(usize, usize)>,
     /// Draw each axis against the lashing loads (PNG and SVG in `<out>/plots`).
     #[arg(long)]
     pub plot: bool,
@@ -35,14 +46,94 @@ pub struct Args {
     pub check: bool,
 }
 
+/// `lashsim sweep merge`.
+#[derive(Debug, clap::Subcommand)]
+pub enum Merge {
+    /// Merge the shards of one sweep (`lashsim sweep FILE --shard K/N`) into its results.csv,
+    /// results.json and statistics.csv, byte for byte what the sweep run whole writes.
+    Merge(MergeArgs),
+}
+
+/// Arguments of `lashsim sweep merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The shards' result directories, one per shard.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Directory for the merged results (default: `sweep-results/<name>`).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Draw each axis against the lashing loads (PNG and SVG in `<out>/plots`).
+    #[arg(long)]
+    pub plot: bool,
+    /// The verdict over all cases is the exit status, as for `lashsim sweep --check`.
+    #[arg(long)]
+    pub check: bool,
+}
+
+impl Args {
+    /// Whether `--check` was given, to the sweep or to its merge.
+    pub fn checks(&self) -> bool {
+        match &self.merge {
+            Some(Merge::Merge(m)) => m.check,
+            None => self.check,
+        }
+    }
+}
+
+fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
+    let bad = || format!("`{s}`: a shard is K/N, whole numbers with 1 <= K <= N (for example 2/8)");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
     lashsim_recording::output::write_atomic(path, text.as_bytes(), &[])
 }
 
+/// What a shard's directory says of itself (`shard.json`): which sweep, which build, which
+/// shard, and which cases are its.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Manifest {
+    /// The sweep's name.
+    sweep: String,
+    /// [`Sweep::fingerprint`]: the sweep file's and its base scenario's text.
+    fingerprint: String,
+    /// lashsim's version and git revision.
+    version: String,
+    revision: String,
+    /// K of N, from 1.
+    shard: usize,
+    of: usize,
+    /// The sweep's axes, in order (the tables' columns).
+    axis_names: Vec<String>,
+    /// Every case id of the sweep, in order.
+    cases: Vec<String>,
+    /// The indices of this shard's cases.
+    assigned: Vec<usize>,
+}
+
+const MANIFEST: &str = "shard.json";
+
 /// Run.
 pub fn run(args: Args) -> Result<()> {
-    let sweep = Sweep::load(&args.file)?;
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("sweep-results").join(&sweep.name));
+    if let Some(Merge::Merge(m)) = args.merge {
+        return merge(m);
+    }
+    let file = args.file.clone().expect("clap requires the file without a subcommand");
+    let sweep = Sweep::load(&file)?;
+    let shard = args.shard.map(|(k, n)| (k, n, lashsim::sweep::shard_of_cases(&sweep.costs, n)));
+    let out = args.out.clone().unwrap_or_else(|| {
+        let whole = PathBuf::from("sweep-results").join(&sweep.name);
+        match &shard {
+            Some((k, n, _)) => whole.join(format!("shard-{k}-of-{n}")),
+            None => whole,
+        }
+    });
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let workers = args.workers.unwrap_or(cores);
     // A case is one core's work: more workers than a few per core only add threads.
@@ -53,14 +144,51 @@ pub fn run(args: Args) -> Result<()> {
     let cases_dir = out.join("cases");
     std::fs::create_dir_all(&cases_dir)
         .with_context(|| format!("{}: cannot create the directory", cases_dir.display()))?;
+    // This run's cases: every case, or the shard's.
+    let mine: Vec<usize> = match &shard {
+        Some((k, _, of)) => (0..sweep.cases.len()).filter(|&i| of[i] + 1 == *k).collect(),
+        None => (0..sweep.cases.len()).collect(),
+    };
+    if let Some((k, n, _)) = &shard {
+        let manifest_path = out.join(MANIFEST);
+        let (version, revision) = lashsim_recording::version();
+        let manifest = Manifest {
+            sweep: sweep.name.clone(),
+            fingerprint: sweep.fingerprint.clone(),
+            version,
+            revision,
+            shard: *k,
+            of: *n,
+            axis_names: sweep.axis_names.clone(),
+            cases: sweep.cases.iter().map(|c| c.id.clone()).collect(),
+            assigned: mine.clone(),
+        };
+        // A directory holds one shard: another sweep's, or another shard's, would mix.
+        if let Ok(text) = std::fs::read_to_string(&manifest_path)
+            && let Ok(old) = serde_json::from_str::<Manifest>(&text)
+            && (old.fingerprint != manifest.fingerprint || (old.shard, old.of) != (*k, *n))
+        {
+            bail!(
+                "{}: this directory holds shard {}/{} of sweep `{}` (fingerprint {}); give shard {k}/{n} of `{}` \
+                 (fingerprint {}) a directory of its own",
+                out.display(),
+                old.shard,
+                old.of,
+                old.sweep,
+                old.fingerprint,
+                sweep.name,
+                sweep.fingerprint
+            );
+        }
+        write_atomic(&manifest_path, &(serde_json::to_string_pretty(&manifest)? + "\n"))?;
+    }
 
     // Resume: a case whose result file holds this very case is done.
     let mut results: Vec<Option<CaseResult>> = vec![None; sweep.cases.len()];
     if !args.fresh {
-        for c in &sweep.cases {
-            let p = cases_dir.join(format!("{}.json", c.id));
-            if let Ok(text) = std::fs::read_to_string(&p)
-                && let Ok(r) = serde_json::from_str::<CaseResult>(&text)
+        for &i in &mine {
+            let c = &sweep.cases[i];
+            if let Some(r) = read_case(&cases_dir, &c.id)
                 && r.case == *c
             {
                 results[c.index] = Some(r);
@@ -68,9 +196,13 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     let done_before = results.iter().filter(|r| r.is_some()).count();
-    let todo: Vec<usize> = (0..sweep.cases.len()).filter(|&i| results[i].is_none()).collect();
+    let todo: Vec<usize> = mine.iter().copied().filter(|&i| results[i].is_none()).collect();
+    let part = match &shard {
+        Some((k, n, _)) => format!(", shard {k}/{n} of {} cases", mine.len()),
+        None => String::new(),
+    };
     eprintln!(
-        "sweep {}: {} cases, {} finished before, {} to run on {workers} worker(s); results in {}",
+        "sweep {}: {} cases{part}, {} finished before, {} to run on {workers} worker(s); results in {}",
         sweep.name,
         sweep.cases.len(),
         done_before,
@@ -116,29 +248,147 @@ pub fn run(args: Args) -> Result<()> {
         let i = r.case.index;
         results[i] = Some(r);
     }
-    let ran = todo.len() - results.iter().filter(|r| r.is_none()).count();
+    let unfinished = mine.iter().filter(|&&i| results[i].is_none()).count();
+    let ran = todo.len() - unfinished;
     let wall = started.elapsed().as_secs_f64();
     eprintln!("sweep {}: ran {ran} case(s) in {wall:.2} s", sweep.name);
-    if results.iter().any(Option::is_none) {
+    if unfinished > 0 {
         bail!(
             "interrupted: {} of {} cases are finished; run the sweep again to finish the rest",
-            results.iter().filter(|r| r.is_some()).count(),
-            sweep.cases.len()
+            mine.len() - unfinished,
+            mine.len()
         );
     }
-    let results: Vec<CaseResult> = results.into_iter().map(|r| r.expect("checked")).collect();
-    write_tables(&sweep, &results, &out)?;
-    if args.plot {
-        plot(&sweep, &results, &out.join("plots"))?;
+    if let Some((k, n, _)) = shard {
+        let mut o = std::io::stdout().lock();
+        writeln!(o, "{}", out.join(MANIFEST).display())?;
+        eprintln!(
+            "shard {k}/{n}: its {} cases are in {}; once every shard has run, `lashsim sweep merge DIR...` \
+             writes the sweep's tables",
+            mine.len(),
+            cases_dir.display()
+        );
+        return Ok(());
     }
-    print_table(&results)?;
+    let results: Vec<CaseResult> = results.into_iter().map(|r| r.expect("checked")).collect();
+    finish(&sweep.axis_names, &results, &out, args.plot, args.check)
+}
+
+/// A case's result file in `dir`, if it is there and reads.
+fn read_case(dir: &Path, id: &str) -> Option<CaseResult> {
+    let text = std::fs::read_to_string(dir.join(format!("{id}.json"))).ok()?;
+    serde_json::from_str::<CaseResult>(&text).ok()
+}
+
+/// The tables, the plots, the worst cases, and the verdict over all cases.
+fn finish(axis_names: &[String], results: &[CaseResult], out: &Path, plot_them: bool, check: bool) -> Result<()> {
+    write_tables(axis_names, results, out)?;
+    if plot_them {
+        plot(axis_names, results, &out.join("plots"))?;
+    }
+    print_table(results)?;
     let failing = results.iter().filter(|r| !r.verdict.holds).count();
-    if args.check && failing > 0 {
+    if check && failing > 0 {
         return Err(
             super::Fails(format!("FAILS: {failing} of {} cases (results.csv, column verdict)", results.len())).into()
         );
     }
     Ok(())
+}
+
+/// `lashsim sweep merge DIR...`: check that the shards are one sweep's, of one build, and
+/// hold each case once, then write the sweep's tables from their case files.
+fn merge(args: MergeArgs) -> Result<()> {
+    let mut shards: Vec<(PathBuf, Manifest)> = Vec::new();
+    for d in &args.dirs {
+        let p = d.join(MANIFEST);
+        let text = std::fs::read_to_string(&p).with_context(|| {
+            format!(
+                "{}: cannot read it: is {} a shard's directory (`lashsim sweep FILE --shard K/N`)?",
+                p.display(),
+                d.display()
+            )
+        })?;
+        let m: Manifest =
+            serde_json::from_str(&text).map_err(|e| anyhow!("{}: not a shard's manifest: {e}", p.display()))?;
+        if m.shard == 0 || m.shard > m.of || m.assigned.iter().any(|&i| i >= m.cases.len()) {
+            bail!("{}: shard {}/{} names cases it cannot have", p.display(), m.shard, m.of);
+        }
+        shards.push((d.clone(), m));
+    }
+    let (first_dir, first) = shards[0].clone();
+    let name = |d: &Path, m: &Manifest| format!("shard {}/{} ({})", m.shard, m.of, d.display());
+    for (d, m) in &shards[1..] {
+        if m.fingerprint != first.fingerprint || m.cases != first.cases {
+            bail!(
+                "{} is of sweep `{}` (fingerprint {}), {} of sweep `{}` (fingerprint {}): shards of different \
+                 sweep files (or of a sweep file or base scenario edited between them) do not merge",
+                name(d, m),
+                m.sweep,
+                m.fingerprint,
+                name(&first_dir, &first),
+                first.sweep,
+                first.fingerprint
+            );
+        }
+        if (&m.version, &m.revision) != (&first.version, &first.revision) {
+            bail!(
+                "{} was run by lashsim {} (revision {}), {} by lashsim {} (revision {}): shards of different \
+                 code versions do not merge; run them again with one build",
+                name(d, m),
+                m.version,
+                m.revision,
+                name(&first_dir, &first),
+                first.version,
+                first.revision
+            );
+        }
+        if m.of != first.of {
+            bail!(
+                "{} is one of {} shards, {} one of {}: give the shards of one split",
+                name(d, m),
+                m.of,
+                name(&first_dir, &first),
+                first.of
+            );
+        }
+    }
+    // Each case once: from the shard it was dealt to, read from that shard's case file.
+    let n = first.cases.len();
+    let mut results: Vec<Option<(CaseResult, usize)>> = vec![None; n];
+    for (s, (d, m)) in shards.iter().enumerate() {
+        for &i in &m.assigned {
+            let id = &m.cases[i];
+            let Some(r) = read_case(&d.join("cases"), id).filter(|r| r.case.id == *id && r.case.index == i) else {
+                continue;
+            };
+            if let Some((_, t)) = &results[i] {
+                let (td, tm) = &shards[*t];
+                bail!("case {i} ({id}) is in {} and in {}: give each shard once", name(td, tm), name(d, m));
+            }
+            results[i] = Some((r, s));
+        }
+    }
+    if let Some(i) = results.iter().position(Option::is_none) {
+        let id = &first.cases[i];
+        let missing = results.iter().filter(|r| r.is_none()).count();
+        let owner = shards.iter().find(|(_, m)| m.assigned.contains(&i));
+        let why = match owner {
+            Some((d, m)) => format!("{} has not finished it (run that shard again to finish it)", name(d, m)),
+            None => {
+                let k = (1..=first.of)
+                    .find(|k| !shards.iter().any(|(_, m)| m.shard == *k))
+                    .map_or("?".to_string(), |k| k.to_string());
+                format!("its shard is not among the directories given (shard {k}/{} is missing)", first.of)
+            }
+        };
+        bail!("case {i} ({id}) is in no shard's results: {why}; {missing} of {n} cases are missing");
+    }
+    let results: Vec<CaseResult> = results.into_iter().map(|r| r.expect("checked").0).collect();
+    let out = args.out.unwrap_or_else(|| PathBuf::from("sweep-results").join(&first.sweep));
+    std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
+    eprintln!("sweep {}: {n} cases merged from {} shards into {}", first.sweep, shards.len(), out.display());
+    finish(&first.axis_names, &results, &out, args.plot, args.check)
 }
 
 /// The end of a sweep: the worst cases by utilisation, each with its dynamic and prescriptive
@@ -201,10 +451,10 @@ fn print_table(results: &[CaseResult]) -> Result<()> {
 
 /// results.csv and results.json (one row per case), and the sea-state statistics when an
 /// axis varies a seed.
-fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()> {
+fn write_tables(axis_names: &[String], results: &[CaseResult], out: &Path) -> Result<()> {
     let mut csv = String::new();
     let mut head: Vec<String> = vec!["case".into(), "id".into()];
-    head.extend(sweep.axis_names.iter().cloned());
+    head.extend(axis_names.iter().cloned());
     // Every lashing of any case (cases may differ in their number of lashings).
     let mut ids: Vec<String> = Vec::new();
     for r in results {
@@ -272,7 +522,7 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
     let mut o = std::io::stdout().lock();
     writeln!(o, "{}", out.join("results.csv").display())?;
     writeln!(o, "{}", out.join("results.json").display())?;
-    if let Some(seed_axis) = sweep.axis_names.iter().find(|a| a.ends_with("seed")) {
+    if let Some(seed_axis) = axis_names.iter().find(|a| a.ends_with("seed")) {
         let stats = sea_state_stats(results, seed_axis);
         let mut s = String::from(
             "group,seeds,duration_s,lashing,peaks,max_kN,mean_highest_third_kN,mean_highest_thousandth_kN,msl_kN,p_exceed_observed,p_exceed_rayleigh,p_part_per_hour,p_part_per_hour_low95,p_part_per_hour_high95,p_lost_per_hour,p_lost_per_hour_low95,p_lost_per_hour_high95\n",
@@ -310,11 +560,11 @@ fn write_tables(sweep: &Sweep, results: &[CaseResult], out: &Path) -> Result<()>
 
 /// Each axis against every lashing's peak (the largest over the other axes), port and
 /// starboard in two panels, like the paper's Figures 18-22.
-fn plot(sweep: &Sweep, results: &[CaseResult], dir: &Path) -> Result<()> {
+fn plot(axis_names: &[String], results: &[CaseResult], dir: &Path) -> Result<()> {
     use lashsim::plot::{Panel, Series};
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the directory", dir.display()))?;
     let Some(first) = results.first() else { return Ok(()) };
-    for (a, axis) in sweep.axis_names.iter().enumerate() {
+    for (a, axis) in axis_names.iter().enumerate() {
         // x: the axis value (its label's number, else its position).
         let mut labels: Vec<String> = Vec::new();
         for r in results {
