@@ -14,6 +14,8 @@ struct Cli {
     command: Option<Command>,
 }
 
+// Parsed once per process: the size of its largest variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run the co-simulation: ship-motion, trailer-dynamics and recorder nodes over shared memory.
@@ -44,6 +46,8 @@ enum Command {
     List(cmd::list::Args),
     /// Serve a live run to Foxglove over its WebSocket protocol: its channels and its 3D scene.
     Foxglove(cmd::foxglove::Args),
+    /// Link a run's services to another shared-memory domain (another host) over zenoh.
+    Link(cmd::link::Args),
     /// Print a Foxglove layout for a recording's run or a live run: the 3D scene and the plots.
     Layout(cmd::layout::Args),
 }
@@ -66,7 +70,7 @@ fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let command = cli.command.unwrap_or(Command::Launch(cmd::launch::Args::default()));
     let checking = command.checks();
-    let result = match command {
+    let result = lashsim_bus::init_domain().and_then(|()| match command {
         Command::Launch(a) => cmd::launch::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Scenario(a) => cmd::scenario::run(a),
@@ -82,7 +86,8 @@ fn main() -> std::process::ExitCode {
         Command::List(a) => cmd::list::run(a),
         Command::Foxglove(a) => cmd::foxglove::run(a),
         Command::Layout(a) => cmd::layout::run(a),
-    };
+        Command::Link(a) => cmd::link::run(a),
+    });
     // Everything printed is in the pipe or the file before the exit status says so: a
     // buffered write that fails at exit would otherwise fail silently.
     let result = result.and_then(|()| std::io::Write::flush(&mut std::io::stdout()).map_err(anyhow::Error::from));

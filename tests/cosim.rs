@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{kill, lashsim, pid_of, serial, spawn_launch, wait_until_live};
+use common::{kill, lashsim, pid_of, serial, spawn_launch, summary, wait_until_live};
 
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
@@ -46,18 +46,6 @@ fn read_all(path: &std::path::Path) -> BTreeMap<String, Vec<(u32, u64, Vec<u8>)>
         out.entry(topic).or_default().push((m.sequence, m.log_time, m.data.to_vec()));
     }
     out
-}
-
-fn summary(path: &std::path::Path) -> BTreeMap<String, String> {
-    let bytes = std::fs::read(path).unwrap();
-    let s = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
-    for idx in &s.metadata_indexes {
-        let m = mcap::read::metadata(&bytes, idx).unwrap();
-        if m.name == "lashsim.summary" {
-            return m.metadata;
-        }
-    }
-    panic!("no lashsim.summary record");
 }
 
 fn launch(args: &[&str]) -> std::process::Output {

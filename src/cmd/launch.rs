@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow, bail};
 use tokio::io::{AsyncBufReadExt, BufReader};
-use tokio::process::{Child, Command};
+use tokio::process::Command;
 
 /// Arguments of `lashsim launch`.
 #[derive(Debug, Default, clap::Args)]
@@ -41,6 +41,13 @@ pub struct Args {
     /// never slows the run.
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
     pub foxglove: Option<String>,
+    /// Start only these of the run's nodes here (comma-separated: ship, trailer, recorder);
+    /// the others come from the domain this one is linked to (`--listen`, `--connect`).
+    #[arg(long, value_delimiter = ',', value_name = "NODES")]
+    pub nodes: Vec<super::link::NodeKind>,
+    /// Link this domain's part of the run to another host's over zenoh (`lashsim link`).
+    #[command(flatten)]
+    pub zenoh: super::link::ZenohArgs,
     /// Directory of the node binaries (default: beside this executable).
     #[arg(long, hide = true)]
     pub nodes_dir: Option<PathBuf>,
@@ -54,6 +61,8 @@ pub struct Args {
 }
 
 const NODES: [&str; 3] = ["recorder", "trailer-dynamics", "ship-motion"];
+/// The link's name among the processes a launch supervises.
+const LINK: &str = "link";
 
 /// Send a signal to a process.
 #[allow(unsafe_code)]
@@ -90,6 +99,23 @@ pub fn run(args: Args) -> Result<()> {
         lashsim_bus::check_realtime(f)?;
     }
     let foxglove = super::foxglove::flag_addr(&args.foxglove)?;
+    use super::link::NodeKind;
+    let mut here: Vec<NodeKind> = if args.nodes.is_empty() { NodeKind::ALL.to_vec() } else { args.nodes.clone() };
+    here.sort();
+    here.dedup();
+    let linked = args.zenoh.given();
+    if here.len() < NodeKind::ALL.len() && !linked {
+        bail!(
+            "--nodes {}: the run's other nodes run in another domain, linked over zenoh: give --listen ENDPOINT or \
+             --connect ENDPOINT (docs/cluster.md)",
+            here.iter().map(|n| format!("{n:?}").to_lowercase()).collect::<Vec<_>>().join(",")
+        );
+    }
+    if linked {
+        // The endpoints and the file are checked before anything starts.
+        args.zenoh.config()?;
+    }
+    let has = |n: NodeKind| here.contains(&n);
     let run_id = args.run.clone().unwrap_or_else(|| {
         let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
         format!("run-{t}-{}", std::process::id())
@@ -109,7 +135,9 @@ pub fn run(args: Args) -> Result<()> {
     let read: Vec<PathBuf> =
         super::inputs_of(resolved.file.as_deref(), &scenario).into_iter().chain(args.ship_from.clone()).collect();
     let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
-    lashsim_recording::output::check(&out, "recording", args.overwrite, &inputs)?;
+    if has(NodeKind::Recorder) {
+        lashsim_recording::output::check(&out, "recording", args.overwrite, &inputs)?;
+    }
     let dir = match &args.nodes_dir {
         Some(d) => d.clone(),
         None => std::env::current_exe()?
@@ -117,8 +145,9 @@ pub fn run(args: Args) -> Result<()> {
             .map(Path::to_path_buf)
             .ok_or_else(|| anyhow!("no directory for the node binaries"))?,
     };
+    let kinds = [NodeKind::Recorder, NodeKind::Trailer, NodeKind::Ship];
     let binaries: Vec<PathBuf> = NODES.iter().map(|n| dir.join(format!("lashsim-{n}"))).collect();
-    for b in &binaries {
+    for b in binaries.iter().zip(kinds).filter(|(_, k)| has(*k)).map(|(b, _)| b) {
         if !b.is_file() {
             bail!("node binary {} not found: build it with `cargo build --release`", b.display());
         }
@@ -159,6 +188,12 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(f) = args.realtime {
         per_node[2].extend(["--realtime".into(), f.to_string()]);
     }
+    // The ship waits for its consumers here, and for the link if any is on the other side.
+    per_node[2].extend([
+        "--subscribers".into(),
+        super::link::expected_subscribers(<lashsim_messages::ShipMotionMsg as lashsim_messages::Topic>::TOPIC, &here)
+            .to_string(),
+    ]);
     if let Some(f) = &args.ship_from {
         per_node[2].extend(["--replay".into(), f.display().to_string()]);
         per_node[0].extend(["--input".into(), f.display().to_string()]);
@@ -171,10 +206,30 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(s) = &server {
         eprintln!("launch: serving lashsim/{run_id}/ to Foxglove on ws://{} (in Foxglove: Open connection)", s.addr);
     }
+    // The processes to start: the link first (its importers make this domain's end of the
+    // other side's channels), then the nodes here, consumers before producers.
+    let mut procs: Vec<Proc> = Vec::new();
+    if linked {
+        let mut a = vec![LINK.to_string(), "--run".into(), run_id.clone()];
+        a.push("--here".into());
+        a.push(here.iter().map(|n| format!("{n:?}").to_lowercase()).collect::<Vec<_>>().join(","));
+        a.extend(args.zenoh.to_args());
+        procs.push(Proc { name: LINK, binary: std::env::current_exe()?, args: a, stdin: String::new() });
+    }
+    for (i, k) in kinds.iter().enumerate() {
+        if has(*k) {
+            procs.push(Proc {
+                name: NODES[i],
+                binary: binaries[i].clone(),
+                args: per_node[i].clone(),
+                stdin: resolved.to_json(),
+            });
+        }
+    }
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
     let steps = built.steps;
     let step = built.step;
-    let outcome = rt.block_on(supervise(&binaries, &per_node, &resolved.to_json(), steps, step));
+    let outcome = rt.block_on(supervise(&procs, steps, step));
     if let Some(s) = server {
         match s.stop() {
             Ok(x) => eprintln!("launch: Foxglove: {x}"),
@@ -182,6 +237,23 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     match outcome {
+        Ok((wall, verdict)) if !has(NodeKind::Recorder) => {
+            eprintln!(
+                "launch: run `{run_id}` complete here ({}) in {wall:.2} s wall; its recording is in the domain of its recorder",
+                here.iter().map(|n| format!("{n:?}").to_lowercase()).collect::<Vec<_>>().join(", ")
+            );
+            match verdict.as_deref().map(serde_json::from_str::<lashsim::verdict::Verdict>) {
+                Some(Ok(v)) => {
+                    let mut o = std::io::stdout().lock();
+                    use std::io::Write as _;
+                    writeln!(o)?;
+                    v.write(&mut o)?;
+                    drop(o);
+                    super::check_verdict(args.check, &v)
+                }
+                _ => Ok(()),
+            }
+        }
         Ok((wall, verdict)) => {
             eprintln!(
                 "launch: run `{run_id}` complete: {steps} steps ({:.1} s simulated) in {wall:.2} s wall; recording {}",
@@ -206,19 +278,26 @@ pub fn run(args: Args) -> Result<()> {
             drop(o);
             super::check_verdict(args.check, &verdict)
         }
-        Err(e) => Err(e.context(format!("run `{run_id}`; whatever was recorded is in {}", out.display()))),
+        Err(e) if has(NodeKind::Recorder) => {
+            Err(e.context(format!("run `{run_id}`; whatever was recorded is in {}", out.display())))
+        }
+        Err(e) => Err(e.context(format!("run `{run_id}` (its recorder runs in the linked domain)"))),
     }
 }
 
-/// Run the three nodes to their end; the run's wall time, and the verdict line the
+/// A process a launch starts and supervises: a node, or the link.
+#[derive(Debug)]
+struct Proc {
+    name: &'static str,
+    binary: PathBuf,
+    args: Vec<String>,
+    /// Written to its standard input, which is then closed.
+    stdin: String,
+}
+
+/// Run the processes to their end; the run's wall time, and the verdict line the
 /// trailer-dynamics node gave at its end (its JSON), if it gave one.
-async fn supervise(
-    binaries: &[PathBuf],
-    args: &[Vec<String>],
-    resolved: &str,
-    steps: u64,
-    step: f64,
-) -> Result<(f64, Option<String>)> {
+async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option<String>)> {
     let started = Instant::now();
     let bar = indicatif::ProgressBar::new(steps);
     if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
@@ -228,17 +307,21 @@ async fn supervise(
     } else {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let mut children: Vec<Child> = Vec::new();
+    let n = procs.len();
     let mut readers = Vec::new();
     let verdict: std::sync::Arc<std::sync::Mutex<Option<String>>> = Default::default();
-    // Each node's last error line, to say why a failed node failed.
-    let last_error: std::sync::Arc<std::sync::Mutex<[Option<String>; 3]>> = Default::default();
+    // Each process's last error line, to say why a failed one failed.
+    let last_error: std::sync::Arc<std::sync::Mutex<Vec<Option<String>>>> =
+        std::sync::Arc::new(std::sync::Mutex::new(vec![None; n]));
     // SIGTERM and SIGHUP stop the run as Ctrl-C does.
     let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
     let mut hup = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::hangup())?;
-    for (i, (b, a)) in binaries.iter().zip(args).enumerate() {
-        let mut child = Command::new(b)
-            .args(a)
+    let (ended_tx, mut ended) =
+        tokio::sync::mpsc::unbounded_channel::<(usize, std::io::Result<std::process::ExitStatus>)>();
+    let mut pids: Vec<u32> = Vec::new();
+    for (i, p) in procs.iter().enumerate() {
+        let mut child = Command::new(&p.binary)
+            .args(&p.args)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -250,13 +333,13 @@ async fn supervise(
             // stops the nodes in order and lets the recorder finish.
             .process_group(0)
             .spawn()
-            .with_context(|| format!("starting {}", b.display()))?;
-        let name = NODES[i];
+            .with_context(|| format!("starting {}", p.binary.display()))?;
+        let name = p.name;
         // The resolved run, then end of input. A node that has already failed has closed
         // its end: its own error says why, and the supervision below reports it.
         if let Some(mut stdin) = child.stdin.take() {
             use tokio::io::AsyncWriteExt as _;
-            let _ = stdin.write_all(resolved.as_bytes()).await;
+            let _ = stdin.write_all(p.stdin.as_bytes()).await;
             let _ = stdin.shutdown().await;
         }
         let out = child.stdout.take().expect("piped");
@@ -288,7 +371,9 @@ async fn supervise(
         readers.push(tokio::spawn(async move {
             let mut lines = BufReader::new(err).lines();
             while let Ok(Some(line)) = lines.next_line().await {
-                if let Some((_, why)) = line.split_once(": error: ") {
+                // A node says `<node>: error: ...`; the link, a lashsim command, `error: ...`.
+                if let Some(why) = line.split_once(": error: ").map(|(_, w)| w).or_else(|| line.strip_prefix("error: "))
+                {
                     errors.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(why.to_string());
                 }
                 bar_err.suspend(|| lashsim_bus::writeln_err(&format!("[{name}] {line}")));
@@ -296,37 +381,70 @@ async fn supervise(
         }));
         // No pause between starts: each publisher waits for its subscribers (the ship-motion
         // node for the trailer node and the recorder, the trailer node for the recorder).
-        children.push(child);
+        pids.push(child.id().unwrap_or(0));
+        let tx = ended_tx.clone();
+        tokio::spawn(async move {
+            let status = child.wait().await;
+            let _ = tx.send((i, status));
+        });
     }
-    let pids: Vec<u32> = children.iter().map(|c| c.id().unwrap_or(0)).collect();
-    let mut done = [false; 3];
-    // Nodes that failed, in the order they ended.
+    let mut done = vec![false; n];
+    // Processes that failed, in the order they ended.
     let mut failed: Vec<(usize, String)> = Vec::new();
     let mut interrupted: Option<&str> = None;
     let mut deadline: Option<tokio::time::Instant> = None;
+    let mut link_termed = false;
     while done.iter().any(|d| !d) {
-        let (mut a, mut b, mut c) = (None, None, None);
-        {
-            let [c0, c1, c2] = &mut children[..] else { unreachable!() };
-            tokio::select! {
-                s = c0.wait(), if !done[0] => a = Some(s),
-                s = c1.wait(), if !done[1] => b = Some(s),
-                s = c2.wait(), if !done[2] => c = Some(s),
-                sig = async {
-                    tokio::select! {
-                        _ = tokio::signal::ctrl_c() => "SIGINT",
-                        _ = term.recv() => "SIGTERM",
-                        _ = hup.recv() => "SIGHUP",
-                    }
-                }, if interrupted.is_none() => {
-                    interrupted = Some(sig);
-                    bar.suspend(|| lashsim_bus::writeln_err(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
-                    for (i, pid) in pids.iter().enumerate() {
-                        if !done[i] { signal(*pid, libc::SIGTERM); }
+        tokio::select! {
+            e = ended.recv() => {
+                let Some((i, s)) = e else { break };
+                done[i] = true;
+                let status = s?;
+                if !status.success() && interrupted.is_none() {
+                    failed.push((i, describe(status)));
+                }
+                if !status.success() && interrupted.is_none() && failed.len() == 1 {
+                    // The first failure: stop the others; SIGTERM lets the recorder finish its file.
+                    for (j, pid) in pids.iter().enumerate() {
+                        if !done[j] {
+                            signal(*pid, libc::SIGTERM);
+                        }
                     }
                     deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
                 }
-                _ = async { match deadline { Some(d) => tokio::time::sleep_until(d).await, None => std::future::pending().await } } => {
+                // The nodes here have ended: the link has nothing more to carry.
+                if procs.iter().enumerate().all(|(j, p)| done[j] || p.name == LINK) {
+                    for (j, p) in procs.iter().enumerate() {
+                        if !done[j] && p.name == LINK && deadline.is_none() {
+                            deadline = Some(tokio::time::Instant::now() + Duration::from_secs(5));
+                        }
+                    }
+                }
+            }
+            sig = async {
+                tokio::select! {
+                    _ = tokio::signal::ctrl_c() => "SIGINT",
+                    _ = term.recv() => "SIGTERM",
+                    _ = hup.recv() => "SIGHUP",
+                }
+            }, if interrupted.is_none() => {
+                interrupted = Some(sig);
+                bar.suspend(|| lashsim_bus::writeln_err(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
+                for (i, pid) in pids.iter().enumerate() {
+                    if !done[i] { signal(*pid, libc::SIGTERM); }
+                }
+                deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
+            }
+            _ = async { match deadline { Some(d) => tokio::time::sleep_until(d).await, None => std::future::pending().await } } => {
+                let only_link = procs.iter().enumerate().all(|(j, p)| done[j] || p.name == LINK);
+                if only_link && !link_termed && interrupted.is_none() && failed.is_empty() {
+                    // The nodes here have ended and the link has not: ask it to stop.
+                    link_termed = true;
+                    for (i, pid) in pids.iter().enumerate() {
+                        if !done[i] { signal(*pid, libc::SIGTERM); }
+                    }
+                    deadline = Some(tokio::time::Instant::now() + Duration::from_secs(5));
+                } else {
                     for (i, pid) in pids.iter().enumerate() {
                         if !done[i] { signal(*pid, libc::SIGKILL); }
                     }
@@ -334,44 +452,33 @@ async fn supervise(
                 }
             }
         }
-        for (i, s) in [a, b, c].into_iter().enumerate() {
-            let Some(s) = s else { continue };
-            done[i] = true;
-            let status = s?;
-            if !status.success() && interrupted.is_none() {
-                failed.push((i, describe(status)));
-            }
-            if !status.success() && interrupted.is_none() && failed.len() == 1 {
-                // The first failure: stop the others; SIGTERM lets the recorder finish its file.
-                for (j, pid) in pids.iter().enumerate() {
-                    if !done[j] {
-                        signal(*pid, libc::SIGTERM);
-                    }
-                }
-                deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
-            }
-        }
     }
-    // Every node has ended: let their last lines through before saying how it ended.
+    // Every process has ended: let their last lines through before saying how it ended.
     for r in readers {
         let _ = tokio::time::timeout(Duration::from_secs(2), r).await;
     }
     bar.finish_and_clear();
     if !failed.is_empty() {
-        // Blame the node whose error is a cause, not a consequence of another node's end
+        // Blame the process whose error is a cause, not a consequence of another's end
         // (a peer that has gone, a stop it was asked for), and say why it failed.
         let errors = last_error.lock().unwrap_or_else(|e| e.into_inner()).clone();
         let consequence = |i: usize| {
             errors[i].as_deref().is_none_or(|e| {
-                e.contains("has gone") || e.contains("interrupted") || e.contains("stopped before the end")
+                e.contains("has gone") && procs[i].name != LINK
+                    || e.contains("interrupted")
+                    || e.contains("stopped before the end")
             })
         };
         let (i, how) = failed.iter().find(|(i, _)| !consequence(*i)).unwrap_or(&failed[0]).clone();
         let why = errors[i].as_deref().map_or(String::new(), |e| format!(": {e}"));
-        let others: Vec<&str> = failed.iter().filter(|(j, _)| *j != i).map(|(j, _)| NODES[*j]).collect();
+        let others: Vec<&str> = failed.iter().filter(|(j, _)| *j != i).map(|(j, _)| procs[*j].name).collect();
         let also =
             if others.is_empty() { String::new() } else { format!(" (then the {} stopped)", others.join(" and the ")) };
-        bail!("the {} node failed with {how}{why}{also}", NODES[i]);
+        bail!(
+            "the {} {} failed with {how}{why}{also}",
+            procs[i].name,
+            if procs[i].name == LINK { "process" } else { "node" }
+        );
     }
     if let Some(sig) = interrupted {
         bail!("interrupted by {sig}");

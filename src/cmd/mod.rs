@@ -5,6 +5,7 @@ pub mod foxglove;
 pub mod inspect;
 pub mod launch;
 pub mod layout;
+pub mod link;
 pub mod list;
 pub mod monitor;
 pub mod motion;

@@ -226,3 +226,16 @@ pub fn wait_for_step(run: &str, k: u64) {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
 }
+
+/// The `lashsim.summary` metadata record of a recording.
+pub fn summary(path: &std::path::Path) -> std::collections::BTreeMap<String, String> {
+    let bytes = std::fs::read(path).unwrap();
+    let s = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+    for idx in &s.metadata_indexes {
+        let m = mcap::read::metadata(&bytes, idx).unwrap();
+        if m.name == "lashsim.summary" {
+            return m.metadata;
+        }
+    }
+    panic!("no lashsim.summary record");
+}

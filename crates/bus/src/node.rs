@@ -167,7 +167,7 @@ pub fn chain(e: &anyhow::Error) -> String {
 
 /// Run a node's main, printing the error chain and exiting non-zero on failure.
 pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCode {
-    match f() {
+    match crate::init_domain().and_then(|()| f()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             // A closed stderr (the launcher has gone) must not turn an error into a panic.

@@ -123,7 +123,15 @@ impl RunLock {
         std::os::unix::fs::DirBuilderExt::mode(std::fs::DirBuilder::new().recursive(true), 0o700)
             .create(&dir)
             .with_context(|| format!("{}: cannot create the run-lock directory", dir.display()))?;
-        let path = dir.join(format!("{run}.lock"));
+        // One lock per run id and shared-memory domain ([`DOMAIN_ENV`]): two domains on one
+        // machine are two hosts, and each side of a linked run takes its own.
+        let domain = std::env::var(DOMAIN_ENV).ok().map(|_| {
+            let g = &Config::global_config().global;
+            let tag = format!("{}{}", g.root_path(), g.prefix);
+            let h = tag.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
+            format!("@{h:016x}")
+        });
+        let path = dir.join(format!("{run}{}.lock", domain.unwrap_or_default()));
         let file = std::fs::OpenOptions::new()
             .create(true)
             .truncate(false)
@@ -169,4 +177,28 @@ pub fn make_node<S: Service>(label: &str) -> Result<Node<S>> {
         .signal_handling_mode(SignalHandlingMode::Disabled)
         .create::<S>()
         .map_err(|e| anyhow!("creating the iceoryx2 node: {}", crate::error::describe(&e)))
+}
+
+/// The environment variable that names an iceoryx2 configuration file for every lashsim
+/// process: its shared-memory domain. Two configurations with different `global.root-path`
+/// (or `global.prefix`) are two domains that share no service, as two hosts are; `lashsim
+/// link` joins them. Unset: iceoryx2's own search (`config/iceoryx2.toml`, the user's, the
+/// system's), else its defaults.
+pub const DOMAIN_ENV: &str = "LASHSIM_ICEORYX2_CONFIG";
+
+/// Load the configuration [`DOMAIN_ENV`] names, before anything uses iceoryx2; a file that
+/// does not read is an error that names it.
+pub fn init_domain() -> Result<()> {
+    let Some(p) = std::env::var_os(DOMAIN_ENV) else { return Ok(()) };
+    let s = p.to_string_lossy().into_owned();
+    if !std::path::Path::new(&s).is_file() {
+        bail!("{DOMAIN_ENV}={s}: no such iceoryx2 configuration file");
+    }
+    let fp = iceoryx2::prelude::FilePath::new(s.as_bytes()).map_err(|e| anyhow!("{DOMAIN_ENV}={s}: {e:?}"))?;
+    let loaded =
+        Config::from_file(&fp).map_err(|e| anyhow!("{DOMAIN_ENV}={s}: not an iceoryx2 configuration: {e:?}"))?;
+    if Config::setup_global_config_from_file(&fp).map(|c| *c != loaded).unwrap_or(true) {
+        bail!("{DOMAIN_ENV}={s}: iceoryx2 was configured before lashsim could load it");
+    }
+    Ok(())
 }

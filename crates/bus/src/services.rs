@@ -423,9 +423,14 @@ impl<S: Service> Description<S> {
 /// published: a run of an older lashsim, or a replay of a recording without a scenario).
 pub fn read_description<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<RunDescriptionMsg> {
     let n = name(&service_name(run, DESCRIPTION_TOPIC)).ok()?;
-    let service = latched_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>()).open().ok()?;
+    let until = Instant::now() + wait;
+    // The service may not be there yet: a run starting, or one whose description a link is
+    // bringing from another host.
+    let service = wait_for(wait, || {
+        latched_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>()).open().ok()
+    })?;
     let sub = service.subscriber_builder().create().ok()?;
-    wait_for(wait, || sub.receive().ok().flatten().map(|s| *s))
+    wait_for(until.saturating_duration_since(Instant::now()), || sub.receive().ok().flatten().map(|s| *s))
 }
 
 /// The topic of the run's scenario, as resolved, under the run.
@@ -478,8 +483,10 @@ impl<S: Service> ScenarioText<S> {
 /// (`None` if none is published, or it does not parse).
 pub fn read_scenario<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<crate::node::ResolvedRun> {
     let n = name(&service_name(run, SCENARIO_TOPIC)).ok()?;
-    let service = latched_settings(node.service_builder(&n).publish_subscribe::<[u8]>()).open().ok()?;
+    let until = Instant::now() + wait;
+    let service =
+        wait_for(wait, || latched_settings(node.service_builder(&n).publish_subscribe::<[u8]>()).open().ok())?;
     let sub = service.subscriber_builder().create().ok()?;
-    let sample = wait_for(wait, || sub.receive().ok().flatten())?;
+    let sample = wait_for(until.saturating_duration_since(Instant::now()), || sub.receive().ok().flatten())?;
     serde_json::from_slice(sample.payload()).ok()
 }

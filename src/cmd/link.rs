@@ -1,0 +1,717 @@
+//! `lashsim link`: a run's services across two shared-memory domains (two hosts) over zenoh.
+//!
+//! # Why not iceoryx2's own link
+//! iceoryx2 0.10's `iceoryx2-link` with its zenoh carrier was built and tried first
+//! (`tools/upstream-link-probe`, docs/cluster.md). It cannot carry a run's reliable services:
+//! - the mirror of a service is created with the importing domain's *default* settings, so
+//!   the ship-motion mirror had a buffer of 2 with safe overflow on, and a subscriber asking
+//!   for the run's buffer of 2048 without overflow was refused
+//!   (`DoesNotSupportRequestedMinBufferSize`);
+//! - its zenoh inbox holds 64 frames and drops the rest ("An arrival was dropped, the inbox is
+//!   full"): of 20 000 samples sent at full speed, 435 arrived;
+//! - its ports count as the run's subscribers and publishers: the publisher's wait for its
+//!   subscribers ends at the link's own subscriber, before the remote nodes exist, and a run's
+//!   one-publisher services refuse the link's publisher (`OpenError::Ports`).
+//!
+//! # What this link does
+//! One zenoh session, on the endpoints given (no multicast scouting, no gossip). Per channel,
+//! the side whose node produces it *exports* and the side whose nodes consume it *imports*:
+//! - **Reliable channels** (`ship/motion`, `trailer/*`): the same CDR payloads as the
+//!   recording on key `lashsim/<run>/<topic>`, encoding `application/cdr;<schema>`, each with
+//!   its sequence number (attachment, 8 bytes little-endian). The importer publishes into its
+//!   domain with the run's reliable settings and backpressure, and grants the exporter credit;
+//!   the exporter takes no more from its domain than [`WINDOW`] samples ahead of the credit,
+//!   so that a slow consumer slows the producer on the other host and no sample is ever
+//!   dropped. A gap in the sequence is an error, never a silent loss.
+//! - **Start and end**: the importer declares itself ready (a liveliness token) once its
+//!   domain's consumers are connected; only then does the exporter subscribe, so that the
+//!   producer's wait for its subscribers waits for the remote nodes. When the importer's
+//!   consumers have all gone, it says so, and the exporter leaves too: the producer's wait for
+//!   delivery ends when the other host has read everything.
+//! - **Live copies** (`lashsim/<run>/live/<topic>`), lossy: forwarded only while a zenoh
+//!   subscriber matches, and subscribed on the other side only while a monitor watches.
+//! - **The run's description and scenario** (latched): served as zenoh queryables, and
+//!   published latched in the importing domain.
+//! - **Death**: each side holds a liveliness token; the other end's going before its channels
+//!   are done is an error that names the channel and the last sequence number.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::{Result, anyhow, bail};
+use iceoryx2::prelude::*;
+use lashsim_bus::{Outlet, SHIP_PACED, connect, live, reliable, ship_event, stopped, writeln_err};
+use lashsim_messages::{BusName, Channel, ForChannel, Message, RunDescriptionMsg, ShipMotionMsg, Topic};
+use zenoh::Wait as _;
+
+/// Samples an exporter sends ahead of the importer's credit. 1024 samples of ship motion are
+/// about 12 ms of a full-speed run; the credit comes back in tens of µs on loopback.
+pub const WINDOW: u64 = 1024;
+/// The importer grants credit every this many samples (and whenever it has caught up).
+const CREDIT_EVERY: u64 = 128;
+
+/// The nodes of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
+pub enum NodeKind {
+    /// The ship-motion node.
+    Ship,
+    /// The trailer-dynamics node.
+    Trailer,
+    /// The recorder.
+    Recorder,
+}
+
+impl NodeKind {
+    /// Every node, in launch order's reverse (producers last).
+    pub const ALL: [NodeKind; 3] = [NodeKind::Recorder, NodeKind::Trailer, NodeKind::Ship];
+}
+
+/// Arguments of `lashsim link`.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct Args {
+    /// The run whose services to link.
+    #[arg(long)]
+    pub run: String,
+    /// The run's nodes in this domain (comma-separated: ship, trailer, recorder); none for a
+    /// domain of monitors only. Channels these produce are exported, channels they consume
+    /// imported.
+    #[arg(long, value_delimiter = ',', value_name = "NODES")]
+    pub here: Vec<NodeKind>,
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+/// Where a link's zenoh session listens and connects.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ZenohArgs {
+    /// A zenoh endpoint to listen on, e.g. `tcp/192.168.1.10:7447` (repeatable).
+    #[arg(long = "listen", value_name = "ENDPOINT")]
+    pub listen: Vec<String>,
+    /// A zenoh endpoint to connect to, e.g. `tcp/192.168.1.10:7447` (repeatable).
+    #[arg(long = "connect", value_name = "ENDPOINT")]
+    pub connect: Vec<String>,
+    /// A zenoh configuration file (JSON5). Without it: peer mode, no multicast scouting, no
+    /// gossip, and only the endpoints given, so that nothing goes to any other address.
+    #[arg(long, value_name = "FILE")]
+    pub zenoh_config: Option<PathBuf>,
+}
+
+impl ZenohArgs {
+    /// Whether any of it was given.
+    pub fn given(&self) -> bool {
+        !self.listen.is_empty() || !self.connect.is_empty() || self.zenoh_config.is_some()
+    }
+    /// The arguments, as `lashsim link` takes them.
+    pub fn to_args(&self) -> Vec<String> {
+        let mut a = Vec::new();
+        for l in &self.listen {
+            a.extend(["--listen".to_string(), l.clone()]);
+        }
+        for c in &self.connect {
+            a.extend(["--connect".to_string(), c.clone()]);
+        }
+        if let Some(f) = &self.zenoh_config {
+            a.extend(["--zenoh-config".to_string(), f.display().to_string()]);
+        }
+        a
+    }
+    /// The session's configuration: the file's, or lashsim's (peer, no scouting, no gossip,
+    /// no listening but where asked), with the endpoints given.
+    pub fn config(&self) -> Result<zenoh::Config> {
+        let endpoint = |flag: &str, e: &str| -> Result<String> {
+            let ok = e.split_once('/').is_some_and(|(proto, addr)| !proto.is_empty() && !addr.is_empty());
+            if !ok || e.parse::<zenoh::config::EndPoint>().is_err() {
+                bail!("{flag} `{e}`: not a zenoh endpoint (PROTOCOL/ADDRESS, for example tcp/127.0.0.1:7447)");
+            }
+            if !e.starts_with("tcp/") {
+                bail!("{flag} `{e}`: this build of lashsim links over TCP only (tcp/HOST:PORT)");
+            }
+            Ok(serde_json::to_string(e).expect("a string serialises"))
+        };
+        let listen: Vec<String> = self.listen.iter().map(|e| endpoint("--listen", e)).collect::<Result<_>>()?;
+        let connect: Vec<String> = self.connect.iter().map(|e| endpoint("--connect", e)).collect::<Result<_>>()?;
+        let z = |e: Box<dyn std::error::Error + Send + Sync>| anyhow!("{e}");
+        let mut c = match &self.zenoh_config {
+            Some(p) => {
+                zenoh::Config::from_file(p).map_err(|e| anyhow!("{}: not a zenoh configuration: {e}", p.display()))?
+            }
+            None => {
+                if listen.is_empty() && connect.is_empty() {
+                    bail!(
+                        "a link needs somewhere to meet the other side: give --listen ENDPOINT, --connect ENDPOINT or --zenoh-config FILE"
+                    );
+                }
+                let mut c = zenoh::Config::default();
+                c.insert_json5("mode", "\"peer\"").map_err(z)?;
+                c.insert_json5("scouting/multicast/enabled", "false").map_err(z)?;
+                c.insert_json5("scouting/gossip/enabled", "false").map_err(z)?;
+                // A peer listens on every interface by default: only where asked here.
+                c.insert_json5("listen/endpoints", "[]").map_err(z)?;
+                c
+            }
+        };
+        if !listen.is_empty() {
+            c.insert_json5("listen/endpoints", &format!("[{}]", listen.join(","))).map_err(z)?;
+        }
+        if !connect.is_empty() {
+            c.insert_json5("connect/endpoints", &format!("[{}]", connect.join(","))).map_err(z)?;
+        }
+        Ok(c)
+    }
+}
+
+/// Who produces and who consumes each reliable channel.
+fn producer(topic: &str) -> NodeKind {
+    if topic == ShipMotionMsg::TOPIC { NodeKind::Ship } else { NodeKind::Trailer }
+}
+fn consumers(topic: &str) -> &'static [NodeKind] {
+    if topic == ShipMotionMsg::TOPIC { &[NodeKind::Trailer, NodeKind::Recorder] } else { &[NodeKind::Recorder] }
+}
+
+/// The reliable subscribers a producer in this domain waits for on `topic`: its consumers in
+/// this domain, and the link if any consumer is in the other.
+pub fn expected_subscribers(topic: &str, here: &[NodeKind]) -> usize {
+    let c = consumers(topic);
+    let local = c.iter().filter(|n| here.contains(n)).count();
+    local + usize::from(local < c.len())
+}
+
+/// The key of a topic under a run: `lashsim/<run>/<topic>`, as its iceoryx2 service.
+fn key(run: &str, topic: &str) -> String {
+    BusName::reliable(run, topic).to_string()
+}
+fn control(run: &str, what: &str, topic: &str) -> String {
+    format!("lashsim/{run}/link/{what}/{topic}")
+}
+
+/// What every channel's thread shares.
+struct Shared {
+    session: zenoh::Session,
+    run: String,
+    /// The other end has gone (its liveliness token went).
+    peer_gone: AtomicBool,
+    /// The other end's zenoh id, once seen.
+    peer: Mutex<Option<String>>,
+    /// The run's description is published in this domain (or is this domain's own): only
+    /// then do the live copies appear here, so that a monitor that finds the run finds the
+    /// names of its lashings too.
+    described: AtomicBool,
+}
+
+impl Shared {
+    fn check(&self, what: &str) -> Result<()> {
+        if self.peer_gone.load(Ordering::SeqCst) {
+            let who = self.peer.lock().unwrap_or_else(|e| e.into_inner()).clone().unwrap_or_default();
+            bail!("{what}: the other end of the link (zenoh peer {who}) has gone");
+        }
+        Ok(())
+    }
+}
+
+/// Run.
+pub fn run(args: Args) -> Result<()> {
+    lashsim_bus::check_run_id(&args.run)?;
+    let config = args.zenoh.config()?;
+    lashsim_bus::install_stop_handler();
+    let session = zenoh::open(config).wait().map_err(|e| anyhow!("opening the zenoh session: {e}"))?;
+    let zid = session.zid().to_string();
+    let run = args.run.clone();
+    let shared = Arc::new(Shared {
+        session,
+        run: run.clone(),
+        peer_gone: AtomicBool::new(false),
+        peer: Mutex::new(None),
+        described: AtomicBool::new(false),
+    });
+    let _alive = shared
+        .session
+        .liveliness()
+        .declare_token(control(&run, "alive", &zid))
+        .wait()
+        .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
+    let _peers = {
+        let s = shared.clone();
+        let own = zid.clone();
+        shared
+            .session
+            .liveliness()
+            .declare_subscriber(format!("lashsim/{run}/link/alive/*"))
+            .history(true)
+            .callback(move |sample| {
+                let id = sample.key_expr().as_str().rsplit('/').next().unwrap_or("").to_string();
+                if id == own {
+                    return;
+                }
+                match sample.kind() {
+                    zenoh::sample::SampleKind::Put => {
+                        *s.peer.lock().unwrap_or_else(|e| e.into_inner()) = Some(id);
+                    }
+                    zenoh::sample::SampleKind::Delete => s.peer_gone.store(true, Ordering::SeqCst),
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("zenoh liveliness: {e}"))?
+    };
+    eprintln!(
+        "link: run `{run}`, zenoh peer {zid}; here: {}",
+        if args.here.is_empty() {
+            "monitors only".to_string()
+        } else {
+            args.here.iter().map(|n| format!("{n:?}").to_lowercase()).collect::<Vec<_>>().join(", ")
+        }
+    );
+
+    let mut threads: Vec<(String, std::thread::JoinHandle<Result<String>>)> = Vec::new();
+    struct Spawn<'a> {
+        shared: &'a Arc<Shared>,
+        here: &'a [NodeKind],
+        threads: &'a mut Vec<(String, std::thread::JoinHandle<Result<String>>)>,
+    }
+    impl ForChannel for Spawn<'_> {
+        type Output = ();
+        fn run<T: Channel>(&mut self) {
+            let topic = T::TOPIC;
+            let produced_here = self.here.contains(&producer(topic));
+            let consumed_here: Vec<NodeKind> =
+                consumers(topic).iter().copied().filter(|n| self.here.contains(n)).collect();
+            let s = self.shared.clone();
+            let here = self.here.to_vec();
+            if produced_here && consumed_here.len() < consumers(topic).len() {
+                let s = s.clone();
+                self.threads.push((topic.into(), std::thread::spawn(move || export_reliable::<T>(&s, &here))));
+            }
+            let imports = !produced_here && !consumed_here.is_empty();
+            if imports {
+                let n = consumed_here.len();
+                let s = s.clone();
+                self.threads.push((topic.into(), std::thread::spawn(move || import_reliable::<T>(&s, n))));
+            }
+            // Live copies: from the producer's side to any other. A reliable import publishes
+            // the live copy in this domain itself, as a producer's outlet does.
+            let s2 = s.clone();
+            let name = format!("live/{topic}");
+            if produced_here {
+                self.threads.push((name, std::thread::spawn(move || export_live::<T>(&s2))));
+            } else if !imports {
+                self.threads.push((name, std::thread::spawn(move || import_live::<T>(&s2))));
+            }
+        }
+    }
+    lashsim_messages::each_channel(&mut Spawn { shared: &shared, here: &args.here, threads: &mut threads });
+    let latched = {
+        let s = shared.clone();
+        let trailer_here = args.here.contains(&NodeKind::Trailer);
+        std::thread::spawn(move || if trailer_here { export_latched(&s) } else { import_latched(&s) })
+    };
+    // The paced ship's signal, from the ship's side to the trailer's: the importer of ship
+    // motion signals it itself (`import_reliable`).
+    let (reliable, live): (Vec<_>, Vec<_>) = threads.into_iter().partition(|(n, _)| !n.starts_with("live/"));
+    let mut first_error: Option<anyhow::Error> = None;
+    for (name, t) in reliable {
+        match t.join() {
+            Ok(Ok(how)) => eprintln!("link: {name}: {how}"),
+            Ok(Err(e)) => {
+                writeln_err(&format!("link: {name}: {}", lashsim_bus::node::chain(&e)));
+                // One channel's failure stops the others: the run cannot go on.
+                lashsim_bus::request_stop();
+                first_error.get_or_insert(e.context(name));
+            }
+            Err(_) => {
+                lashsim_bus::request_stop();
+                first_error.get_or_insert(anyhow!("{name}: its thread panicked"));
+            }
+        }
+    }
+    // The reliable channels are done (or failed): the live ones and the latched ones end with
+    // them. A link of monitors only has no reliable channel: it runs until the other end goes
+    // or it is stopped.
+    if !args.here.is_empty() {
+        lashsim_bus::request_stop();
+    } else {
+        while !stopped() && !shared.peer_gone.load(Ordering::SeqCst) {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        lashsim_bus::request_stop();
+    }
+    for (_, t) in live {
+        let _ = t.join();
+    }
+    let _ = latched.join();
+    match first_error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// The side with the producer: take samples from this domain, at most [`WINDOW`] ahead of the
+/// importer's credit, and put them on zenoh.
+fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<String> {
+    let topic = T::TOPIC;
+    let run = &s.run;
+    let node = lashsim_bus::make_node::<ipc::Service>(&format!("lashsim-link-{}", topic.replace('/', "-")))?;
+    let credit = Arc::new(AtomicU64::new(0));
+    let done = Arc::new(AtomicBool::new(false));
+    let ready = Arc::new(AtomicU64::new(0));
+    let _credit = {
+        let c = credit.clone();
+        s.session
+            .declare_subscriber(control(run, "credit", topic))
+            .callback(move |sample| {
+                if let Ok(b) = <[u8; 8]>::try_from(&sample.payload().to_bytes()[..]) {
+                    c.fetch_max(u64::from_le_bytes(b), Ordering::SeqCst);
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("zenoh: {e}"))?
+    };
+    let _done = {
+        let d = done.clone();
+        s.session
+            .declare_subscriber(control(run, "done", topic))
+            .callback(move |_| d.store(true, Ordering::SeqCst))
+            .wait()
+            .map_err(|e| anyhow!("zenoh: {e}"))?
+    };
+    let _ready = {
+        let r = ready.clone();
+        s.session
+            .liveliness()
+            .declare_subscriber(control(run, "ready", topic))
+            .history(true)
+            .callback(move |sample| {
+                if sample.kind() == zenoh::sample::SampleKind::Put {
+                    r.fetch_add(1, Ordering::SeqCst);
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("zenoh: {e}"))?
+    };
+    let publisher = s
+        .session
+        .declare_publisher(key(run, topic))
+        .encoding(zenoh::bytes::Encoding::APPLICATION_CDR.with_schema(T::SCHEMA_NAME))
+        .congestion_control(zenoh::qos::CongestionControl::Block)
+        // Each sample at once: a batch waiting to fill would be latency in a paced run.
+        .express(true)
+        .wait()
+        .map_err(|e| anyhow!("zenoh publisher on {}: {e}", key(run, topic)))?;
+    // Subscribe in this domain only once the other's consumers are there.
+    let started = Instant::now();
+    let mut said = false;
+    while ready.load(Ordering::SeqCst) == 0 {
+        s.check("before the other side was ready")?;
+        if stopped() {
+            return Ok("stopped before the other side was ready".into());
+        }
+        if !said && started.elapsed() > Duration::from_secs(2) {
+            eprintln!("link: {topic}: waiting for the other side's consumers");
+            said = true;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    if ready.load(Ordering::SeqCst) > 1 {
+        bail!("{topic}: two domains import it: a run's reliable channel is linked to one other domain");
+    }
+    let service = reliable::<ipc::Service, T>(&node, run, expected_subscribers(topic, here).max(1))?;
+    let sub = service
+        .subscriber_builder()
+        .buffer_size(lashsim_bus::BUFFER)
+        .create()
+        .map_err(|e| anyhow!("subscribing to {topic}: {}", lashsim_bus::error::describe(&e)))?;
+    connect(&sub);
+    // Woken by the paced ship's signal; else it looks every 50 µs.
+    let listener = if topic == ShipMotionMsg::TOPIC {
+        Some(
+            ship_event(&node, run)?
+                .listener_builder()
+                .create()
+                .map_err(|e| anyhow!("listener on {SHIP_PACED}: {e:?}"))?,
+        )
+    } else {
+        None
+    };
+    let mut sent: u64 = 0;
+    loop {
+        if done.load(Ordering::SeqCst) {
+            return Ok(format!("{sent} samples sent; the other side's consumers have all they need"));
+        }
+        s.check(&format!("after {sent} samples"))?;
+        if stopped() {
+            return Ok(format!("stopped after {sent} samples"));
+        }
+        if sent - credit.load(Ordering::SeqCst).min(sent) >= WINDOW {
+            std::thread::sleep(Duration::from_micros(20));
+            continue;
+        }
+        match sub.receive().map_err(|e| anyhow!("receiving {topic}: {}", lashsim_bus::error::describe(&e)))? {
+            Some(m) => {
+                publisher
+                    .put(m.to_cdr())
+                    .attachment(sent.to_le_bytes().to_vec())
+                    .wait()
+                    .map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
+                sent += 1;
+            }
+            None => match &listener {
+                Some(l) => {
+                    let _ = l.timed_wait(|_| (), Duration::from_micros(200));
+                }
+                None => std::thread::sleep(Duration::from_micros(50)),
+            },
+        }
+    }
+}
+
+/// The side with the consumers: publish what comes from zenoh into this domain with the run's
+/// reliable settings, grant credit as it is delivered, and say when the consumers are done.
+fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Result<String> {
+    let topic = T::TOPIC;
+    let run = &s.run;
+    let node = lashsim_bus::make_node::<ipc::Service>(&format!("lashsim-link-{}", topic.replace('/', "-")))?;
+    let mut out = Outlet::<ipc::Service, T>::new(&node, run, consumers_here)?;
+    let paced = if topic == ShipMotionMsg::TOPIC {
+        Some(
+            ship_event(&node, run)?
+                .notifier_builder()
+                .create()
+                .map_err(|e| anyhow!("notifier on {SHIP_PACED}: {e:?}"))?,
+        )
+    } else {
+        None
+    };
+    let (tx, rx) = flume::unbounded::<(u64, Vec<u8>)>();
+    let _data = s
+        .session
+        .declare_subscriber(key(run, topic))
+        .callback(move |sample| {
+            let seq = sample
+                .attachment()
+                .and_then(|a| <[u8; 8]>::try_from(&a.to_bytes()[..]).ok())
+                .map_or(u64::MAX, u64::from_le_bytes);
+            let _ = tx.send((seq, sample.payload().to_bytes().into_owned()));
+        })
+        .wait()
+        .map_err(|e| anyhow!("zenoh subscriber on {}: {e}", key(run, topic)))?;
+    let credit = s
+        .session
+        .declare_publisher(control(run, "credit", topic))
+        .congestion_control(zenoh::qos::CongestionControl::Block)
+        .express(true)
+        .wait()
+        .map_err(|e| anyhow!("zenoh: {e}"))?;
+    let who = match topic {
+        t if t == ShipMotionMsg::TOPIC => "the trailer-dynamics node and the recorder here",
+        _ => "the recorder here",
+    };
+    out.wait_for_subscribers(&node, consumers_here, who)?;
+    let _ready = s
+        .session
+        .liveliness()
+        .declare_token(control(run, "ready", topic))
+        .wait()
+        .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
+    let mut delivered: u64 = 0;
+    let mut granted: u64 = 0;
+    let grant = |n: u64| credit.put(n.to_le_bytes().to_vec()).wait().map_err(|e| anyhow!("{topic}: zenoh put: {e}"));
+    loop {
+        match rx.recv_timeout(Duration::from_millis(1)) {
+            Ok((seq, bytes)) => {
+                if seq != delivered {
+                    bail!(
+                        "{topic}: sample {delivered} is missing across the link (sample {seq} came in its place): \
+                         stopping rather than go on without it"
+                    );
+                }
+                let m = T::read_cdr(&bytes).map_err(|e| anyhow!("{topic}: sample {seq} from the link: {e}"))?;
+                out.send(&m)?;
+                delivered += 1;
+                if delivered - granted >= CREDIT_EVERY || rx.is_empty() {
+                    grant(delivered)?;
+                    granted = delivered;
+                    if let Some(n) = &paced
+                        && rx.is_empty()
+                    {
+                        let _ = n.notify();
+                    }
+                }
+            }
+            Err(flume::RecvTimeoutError::Timeout) => {
+                if out.service.dynamic_config().number_of_subscribers() == 0 {
+                    s.session
+                        .put(control(run, "done", topic), Vec::<u8>::new())
+                        .congestion_control(zenoh::qos::CongestionControl::Block)
+                        .wait()
+                        .map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
+                    return Ok(format!("{delivered} samples delivered; its consumers here have all they need"));
+                }
+                s.check(&format!("after {delivered} samples"))?;
+                if stopped() {
+                    return Ok(format!("stopped after {delivered} samples"));
+                }
+            }
+            Err(flume::RecvTimeoutError::Disconnected) => bail!("{topic}: the zenoh subscriber has gone"),
+        }
+    }
+}
+
+/// Forward the live copy while anyone on zenoh listens: lossy, never slowing the run.
+fn export_live<T: Channel + Copy>(s: &Shared) -> Result<String> {
+    let topic = T::TOPIC;
+    let node = lashsim_bus::make_node::<ipc::Service>(&format!("lashsim-link-live-{}", topic.replace('/', "-")))?;
+    let k = BusName::live(&s.run, topic).to_string();
+    let publisher = s
+        .session
+        .declare_publisher(k.clone())
+        .encoding(zenoh::bytes::Encoding::APPLICATION_CDR.with_schema(T::SCHEMA_NAME))
+        .congestion_control(zenoh::qos::CongestionControl::Drop)
+        .wait()
+        .map_err(|e| anyhow!("zenoh publisher on {k}: {e}"))?;
+    let mut sub: Option<iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>> = None;
+    let mut service = None;
+    let mut looked = Instant::now() - Duration::from_secs(1);
+    let mut sent = 0u64;
+    while !stopped() {
+        if looked.elapsed() > Duration::from_millis(100) {
+            looked = Instant::now();
+            let matching = publisher.matching_status().wait().is_ok_and(|m| m.matching());
+            if matching && sub.is_none() {
+                if service.is_none() {
+                    service = live::<ipc::Service, T>(&node, &s.run).ok();
+                }
+                sub = service.as_ref().and_then(|sv| sv.subscriber_builder().create().ok());
+            } else if !matching {
+                sub = None;
+            }
+        }
+        if let Some(r) = &sub {
+            while let Ok(Some(m)) = r.receive() {
+                let _ = publisher.put(m.to_cdr()).wait();
+                sent += 1;
+            }
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    Ok(format!("{sent} live samples"))
+}
+
+/// Publish the live copy from zenoh into this domain while a monitor here watches it.
+fn import_live<T: Channel + Copy>(s: &Shared) -> Result<String> {
+    let topic = T::TOPIC;
+    while !s.described.load(Ordering::SeqCst) {
+        if stopped() {
+            return Ok("stopped before the run's description came".into());
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let node = lashsim_bus::make_node::<ipc::Service>(&format!("lashsim-link-live-{}", topic.replace('/', "-")))?;
+    let service = live::<ipc::Service, T>(&node, &s.run)?;
+    let publisher = service.publisher_builder().create().map_err(|e| anyhow!("live publisher on {topic}: {e:?}"))?;
+    let k = BusName::live(&s.run, topic).to_string();
+    let (tx, rx) = flume::bounded::<Vec<u8>>(64);
+    let mut zsub = None;
+    let mut looked = Instant::now() - Duration::from_secs(1);
+    let mut got = 0u64;
+    while !stopped() {
+        if looked.elapsed() > Duration::from_millis(100) {
+            looked = Instant::now();
+            let watched = service.dynamic_config().number_of_subscribers() > 0;
+            if watched && zsub.is_none() {
+                let tx = tx.clone();
+                zsub = s
+                    .session
+                    .declare_subscriber(k.clone())
+                    .callback(move |sample| {
+                        let _ = tx.try_send(sample.payload().to_bytes().into_owned());
+                    })
+                    .wait()
+                    .ok();
+            } else if !watched {
+                zsub = None;
+            }
+        }
+        while let Ok(b) = rx.try_recv() {
+            if let Ok(m) = T::read_cdr(&b) {
+                let _ = publisher.send_copy(m);
+                got += 1;
+            }
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    Ok(format!("{got} live samples"))
+}
+
+/// The run's description and scenario, from the trailer's domain: answered on zenoh.
+fn export_latched(s: &Shared) -> Result<String> {
+    let node = lashsim_bus::make_node::<ipc::Service>("lashsim-link-latched")?;
+    let mut description: Option<Vec<u8>> = None;
+    let mut scenario: Option<Vec<u8>> = None;
+    // One reader each, waiting as long as it takes: the trailer node hands a latched sample to
+    // a new reader only when it next serves its readers (every few hundred steps).
+    while !stopped() && description.is_none() {
+        description = lashsim_bus::read_description(&node, &s.run, Duration::from_secs(3600)).map(|d| d.to_cdr());
+    }
+    while !stopped() && scenario.is_none() {
+        scenario =
+            lashsim_bus::read_scenario(&node, &s.run, Duration::from_secs(3600)).map(|r| r.to_json().into_bytes());
+    }
+    let mut queryables = Vec::new();
+    for (topic, bytes) in [(lashsim_messages::DESCRIPTION_TOPIC, description), (lashsim_bus::SCENARIO_TOPIC, scenario)]
+    {
+        let Some(bytes) = bytes else { continue };
+        let k = key(&s.run, topic);
+        let reply_key = k.clone();
+        queryables.push(
+            s.session
+                .declare_queryable(k.clone())
+                .callback(move |q| {
+                    let _ = q.reply(reply_key.clone(), bytes.clone()).wait();
+                })
+                .wait()
+                .map_err(|e| anyhow!("zenoh queryable on {k}: {e}"))?,
+        );
+    }
+    while !stopped() {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Ok("served".into())
+}
+
+/// The run's description and scenario, asked of the trailer's domain and published latched here.
+fn import_latched(s: &Shared) -> Result<String> {
+    let node = lashsim_bus::make_node::<ipc::Service>("lashsim-link-latched")?;
+    let ask = |topic: &str| -> Option<Vec<u8>> {
+        let replies = s.session.get(key(&s.run, topic)).timeout(Duration::from_millis(500)).wait().ok()?;
+        let r = replies.recv().ok()?;
+        r.result().ok().map(|sample| sample.payload().to_bytes().into_owned())
+    };
+    let mut description = None;
+    let mut scenario = None;
+    while !stopped() && (description.is_none() || scenario.is_none()) {
+        if description.is_none()
+            && let Some(b) = ask(lashsim_messages::DESCRIPTION_TOPIC)
+            && let Ok(d) = RunDescriptionMsg::read_cdr(&b)
+        {
+            description = Some(lashsim_bus::Description::publish(&node, &s.run, &d)?);
+            s.described.store(true, Ordering::SeqCst);
+        }
+        if scenario.is_none()
+            && let Some(b) = ask(lashsim_bus::SCENARIO_TOPIC)
+            && let Ok(r) = serde_json::from_slice::<lashsim_bus::node::ResolvedRun>(&b)
+        {
+            scenario = Some(lashsim_bus::ScenarioText::publish(&node, &s.run, &r)?);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    while !stopped() {
+        if let Some(d) = &description {
+            d.serve();
+        }
+        if let Some(t) = &scenario {
+            t.serve();
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Ok("published".into())
+}

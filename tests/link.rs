@@ -1,0 +1,191 @@
+//! A run across two shared-memory domains linked over zenoh (issue 20): two iceoryx2 roots on
+//! this machine stand in for two hosts, so that no service is shared but through the link, and
+//! the link talks over explicit loopback endpoints only (no scouting, no gossip).
+
+mod common;
+
+use common::{kill, lashsim, payloads, pid_of, serial};
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn tmp(name: &str) -> PathBuf {
+    common::tmp_in("link", name)
+}
+
+fn run_id(tag: &str) -> String {
+    format!("t{}-{tag}", std::process::id())
+}
+
+/// An iceoryx2 configuration whose services live under their own root: a domain of its own.
+fn domain(tag: &str) -> PathBuf {
+    let root = tmp(&format!("domain-{tag}"));
+    std::fs::create_dir_all(&root).unwrap();
+    let file = tmp(&format!("domain-{tag}.toml"));
+    std::fs::write(&file, format!("[global]\nroot-path = \"{}/\"\n", root.display())).unwrap();
+    file
+}
+
+/// A free TCP port on the loopback interface.
+fn port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+}
+
+/// `lashsim ARGS` in domain `d`.
+fn in_domain(d: &Path) -> Command {
+    let mut c = lashsim();
+    c.env("LASHSIM_ICEORYX2_CONFIG", d);
+    c
+}
+
+/// The two halves of run `run`: the ship in domain A (listening on `port`), the trailer and
+/// the recorder in domain B (connecting), started together.
+fn split_run(run: &str, a: &Path, b: &Path, port: u16, out: &Path, extra: &[&str]) -> (Child, Child) {
+    let ship = in_domain(a)
+        .args(["launch", "--run", run, "--nodes", "ship", "--listen", &format!("tcp/127.0.0.1:{port}")])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let trailer = in_domain(b)
+        .args(["launch", "--run", run, "--nodes", "trailer,recorder", "--connect", &format!("tcp/127.0.0.1:{port}")])
+        .args(extra)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    (ship, trailer)
+}
+
+fn finish(c: Child, side: &str) -> (bool, String) {
+    let o = c.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    println!("--- {side}\n{err}");
+    (o.status.success(), err)
+}
+
+/// Acceptance 1: the ship-motion node in domain A, the trailer-dynamics node and the recorder
+/// in domain B, at full speed over 30 001 steps. The run completes, no sample is lost, and the
+/// recording's messages are byte for byte those `simulate --out` writes in one process.
+#[test]
+fn a_run_split_over_two_linked_domains_records_what_simulate_does() {
+    let _g = serial();
+    let (a, b) = (domain("a1"), domain("b1"));
+    let run = run_id("split");
+    let (linked, single) = (tmp("split.mcap"), tmp("single.mcap"));
+    let set = ["--set", "solver.duration_s=300"];
+    let (ship, trailer) = split_run(&run, &a, &b, port(), &linked, &set);
+    let (ok_b, err_b) = finish(trailer, "B");
+    let (ok_a, err_a) = finish(ship, "A");
+    assert!(ok_a && ok_b, "A: {err_a}\nB: {err_b}");
+    assert!(err_a.contains("ship/motion: 30001 samples sent"), "{err_a}");
+    assert!(err_b.contains("ship/motion: 30001 samples delivered"), "{err_b}");
+    let o = lashsim().args(["simulate", "--run", &run]).args(set).arg("--out").arg(&single).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (pl, ps) = (payloads(&linked), payloads(&single));
+    assert_eq!(pl.keys().collect::<Vec<_>>(), ps.keys().collect::<Vec<_>>());
+    for (topic, msgs) in &pl {
+        assert!(msgs == &ps[topic], "{topic}: the linked run's messages differ from simulate's");
+    }
+    assert_eq!(pl["ship/motion"].len(), 30001);
+    assert_eq!(pl["trailer/lashings"].len(), 30001);
+}
+
+/// Acceptance 2: a monitor in domain A (`lashsim echo`) sees the lashings the trailer node
+/// publishes in domain B, named by the run's description, which crossed the link too.
+#[test]
+fn a_monitor_in_the_ships_domain_sees_the_trailers_lashings() {
+    let _g = serial();
+    let (a, b) = (domain("a2"), domain("b2"));
+    let run = run_id("monitor");
+    let out = tmp("monitor.mcap");
+    let (ship, trailer) = split_run(&run, &a, &b, port(), &out, &["--realtime", "5", "--set", "solver.duration_s=40"]);
+    // The description crosses first: the trailer node hands it out once it runs.
+    let d = in_domain(&a).args(["echo", "--run", &run, "run/description", "-n", "1", "--wait", "30"]).output().unwrap();
+    let described = String::from_utf8_lossy(&d.stdout).into_owned();
+    assert!(described.contains(&format!("run_id={run}")) && described.contains("lashing id=R4"), "{described}");
+    let echo =
+        in_domain(&a).args(["echo", "--run", &run, "trailer/lashings", "-n", "5", "--wait", "20"]).output().unwrap();
+    let text = String::from_utf8_lossy(&echo.stdout).into_owned();
+    let (ok_b, _) = finish(trailer, "B");
+    let (ok_a, _) = finish(ship, "A");
+    assert!(echo.status.success(), "{}", String::from_utf8_lossy(&echo.stderr));
+    assert!(ok_a && ok_b);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 5, "{text}");
+    for l in &lines {
+        assert!(l.starts_with("step=") && l.contains("L1_tension_N=") && l.contains("R4_tension_N="), "{l}");
+    }
+    // Not the latched sample over and over: the steps advance.
+    let step = |l: &str| l.split(' ').next().unwrap().trim_start_matches("step=").parse::<u64>().unwrap();
+    assert!(step(lines[4]) > step(lines[0]), "{text}");
+}
+
+/// Acceptance 3: killing the link mid-run. Both sides notice, stop and say why; the recording
+/// reads back up to its last chunk; the next run with the same id is not blocked by what the
+/// dead link left behind.
+#[test]
+fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
+    let _g = serial();
+    let (a, b) = (domain("a3"), domain("b3"));
+    let run = run_id("kill");
+    let out = tmp("kill.mcap");
+    let _ = std::fs::remove_file(&out);
+    let port = port();
+    let (ship, trailer) = split_run(&run, &a, &b, port, &out, &["--realtime", "5", "--set", "solver.duration_s=60"]);
+    // Mid-run: once the recorder has written a few chunks.
+    let start = Instant::now();
+    while std::fs::metadata(&out).map_or(0, |m| m.len()) < 200_000 {
+        assert!(start.elapsed() < Duration::from_secs(30), "the linked run never got going");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let link = pid_of(&format!("lashsim link --run {run} --here trailer")).expect("the link of domain B");
+    kill(link, "-KILL");
+    let (ok_b, err_b) = finish(trailer, "B");
+    let (ok_a, err_a) = finish(ship, "A");
+    assert!(!ok_b && err_b.contains("the link process failed with signal 9 (SIGKILL)"), "{err_b}");
+    assert!(!ok_a && err_a.contains("the link process failed") && err_a.contains("has gone"), "{err_a}");
+    assert!(start.elapsed() < Duration::from_secs(20), "the two sides took {:?} to stop", start.elapsed());
+    assert!(common::gone_within(&format!("--run {run}"), Duration::from_secs(5)), "processes of {run} are left");
+    // The recording: what was recorded, finished as an interrupted run.
+    let p = payloads(&out);
+    let n = p["trailer/lashings"].len();
+    assert!(n > 100 && n < 6001, "{n} steps recorded");
+    let s = common::summary(&out);
+    assert_eq!(s["completed"], "false");
+    assert_eq!(s["messages.trailer/lashings"], n.to_string());
+    // Again, with the same id and the same endpoints.
+    let again = tmp("again.mcap");
+    let (ship, trailer) = split_run(&run, &a, &b, port, &again, &["--set", "solver.duration_s=20"]);
+    let (ok_b, err_b) = finish(trailer, "B");
+    let (ok_a, err_a) = finish(ship, "A");
+    assert!(ok_a && ok_b, "A: {err_a}\nB: {err_b}");
+    assert_eq!(payloads(&again)["trailer/lashings"].len(), 2001);
+}
+
+/// Bad input to a linked launch is refused before anything starts, naming the flag.
+#[test]
+fn bad_link_arguments_start_nothing() {
+    let _g = serial();
+    let a = domain("a4");
+    let cases: [(&[&str], &str); 5] = [
+        (&["--nodes", "ship"], "give --listen ENDPOINT or --connect ENDPOINT"),
+        (&["--nodes", "ship", "--listen", "127.0.0.1:7447"], "--listen `127.0.0.1:7447`: not a zenoh endpoint"),
+        (&["--nodes", "ship", "--connect", "udp/127.0.0.1:7447"], "over TCP only"),
+        (&["--nodes", "ship", "--zenoh-config", "/nonexistent/zenoh.json5"], "/nonexistent/zenoh.json5"),
+        (&["--nodes", "boat", "--listen", "tcp/127.0.0.1:7447"], "boat"),
+    ];
+    for (args, expect) in cases {
+        let o = in_domain(&a).args(["launch", "--run", &run_id("bad")]).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(expect), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let o = lashsim().env("LASHSIM_ICEORYX2_CONFIG", "/nonexistent/iox2.toml").args(["list"]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("LASHSIM_ICEORYX2_CONFIG=/nonexistent/iox2.toml"), "{err}");
+}
