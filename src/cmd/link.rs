@@ -149,6 +149,10 @@ impl ZenohArgs {
                 c.insert_json5("scouting/gossip/enabled", "false").map_err(z)?;
                 // A peer listens on every interface by default: only where asked here.
                 c.insert_json5("listen/endpoints", "[]").map_err(z)?;
+                // Each message on the wire as it comes, no batching and no priority queues:
+                // a run sends one small sample a step, and waits for it at real time.
+                c.insert_json5("transport/unicast/lowlatency", "true").map_err(z)?;
+                c.insert_json5("transport/unicast/qos/enabled", "false").map_err(z)?;
                 c
             }
         };
@@ -433,6 +437,8 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         None
     };
     let mut sent: u64 = 0;
+    // The instant each sample is taken here, for the latency benchmark (off unless asked).
+    let mut timing = lashsim_bus::Timing::new(&format!("LINK_OUT_{}", topic.replace('/', "_").to_uppercase()));
     loop {
         if done.load(Ordering::SeqCst) {
             return Ok(format!("{sent} samples sent; the other side's consumers have all they need"));
@@ -447,6 +453,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         }
         match sub.receive().map_err(|e| anyhow!("receiving {topic}: {}", lashsim_bus::error::describe(&e)))? {
             Some(m) => {
+                timing.mark(m.step());
                 publisher
                     .put(m.to_cdr())
                     .attachment(sent.to_le_bytes().to_vec())
@@ -514,6 +521,11 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
         .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
     let mut delivered: u64 = 0;
     let mut granted: u64 = 0;
+    // The instants each sample arrives from zenoh and is published here, for the latency
+    // benchmark (off unless asked).
+    let tag = topic.replace('/', "_").to_uppercase();
+    let (mut arrived, mut published) =
+        (lashsim_bus::Timing::new(&format!("LINK_IN_{tag}")), lashsim_bus::Timing::new(&format!("LINK_PUB_{tag}")));
     let grant = |n: u64| credit.put(n.to_le_bytes().to_vec()).wait().map_err(|e| anyhow!("{topic}: zenoh put: {e}"));
     loop {
         match rx.recv_timeout(Duration::from_millis(1)) {
@@ -525,16 +537,21 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
                     );
                 }
                 let m = T::read_cdr(&bytes).map_err(|e| anyhow!("{topic}: sample {seq} from the link: {e}"))?;
+                arrived.mark(m.step());
                 out.send(&m)?;
+                published.mark(m.step());
                 delivered += 1;
-                if delivered - granted >= CREDIT_EVERY || rx.is_empty() {
+                let caught_up = rx.is_empty();
+                // The trailer node first (it may be waiting for this very sample), then the
+                // exporter's credit.
+                if let Some(n) = &paced
+                    && caught_up
+                {
+                    let _ = n.notify();
+                }
+                if delivered - granted >= CREDIT_EVERY || caught_up {
                     grant(delivered)?;
                     granted = delivered;
-                    if let Some(n) = &paced
-                        && rx.is_empty()
-                    {
-                        let _ = n.notify();
-                    }
                 }
             }
             Err(flume::RecvTimeoutError::Timeout) => {
