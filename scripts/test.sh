@@ -4,10 +4,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 
-# Third-party MCAP readers for the interoperability tests, in a virtual environment.
-if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import mcap, mcap_ros2, mcap_protobuf, iceoryx2" 2>/dev/null; then
+# Third-party MCAP readers for the interoperability tests, and the zenoh client of
+# tests/link.rs, in a virtual environment.
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import mcap, mcap_ros2, mcap_protobuf, iceoryx2, zenoh" 2>/dev/null; then
     python3 -m venv .venv
-    .venv/bin/pip install --quiet --disable-pip-version-check "mcap>=1.2,<2" "mcap-ros2-support>=0.5,<1" "mcap-protobuf-support>=0.5,<1" "iceoryx2==0.10.*"
+    .venv/bin/pip install --quiet --disable-pip-version-check "mcap>=1.2,<2" "mcap-ros2-support>=0.5,<1" "mcap-protobuf-support>=0.5,<1" "iceoryx2==0.10.*" "eclipse-zenoh==1.10.*"
 fi
 export LASHSIM_PYTHON="$PWD/.venv/bin/python"
 

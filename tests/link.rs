@@ -189,3 +189,48 @@ fn bad_link_arguments_start_nothing() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && err.contains("LASHSIM_ICEORYX2_CONFIG=/nonexistent/iox2.toml"), "{err}");
 }
+
+/// The link's wire is readable without lashsim: a plain zenoh subscriber (Python's
+/// `eclipse-zenoh`) on `lashsim/<run>/ship/motion` gets samples whose encoding names their
+/// schema, `application/cdr;lashsim/msg/ShipMotion`, and a CDR reader nobody here wrote
+/// (`mcap-ros2-support`, given schemas/ShipMotion.msg) decodes them to the recording's values.
+#[test]
+fn a_plain_zenoh_subscriber_decodes_the_links_cdr_with_a_third_party_reader() {
+    let _g = serial();
+    let (a, b) = (domain("a5"), domain("b5"));
+    let run = run_id("zpy");
+    let out = tmp("zpy.mcap");
+    let p = port();
+    let (ship, trailer) = split_run(&run, &a, &b, p, &out, &["--realtime", "5", "--set", "solver.duration_s=40"]);
+    let py = Command::new(common::python())
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/zenoh_subscriber.py"))
+        .arg(format!("tcp/127.0.0.1:{p}"))
+        .arg(format!("lashsim/{run}/ship/motion"))
+        .arg("50")
+        .output()
+        .unwrap();
+    let (ok_b, _) = finish(trailer, "B");
+    let (ok_a, _) = finish(ship, "A");
+    assert!(ok_a && ok_b);
+    assert!(py.status.success(), "{}", String::from_utf8_lossy(&py.stderr));
+    let recorded = payloads(&out)["ship/motion"].clone();
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8_lossy(&py.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 50);
+    let mut last = None;
+    for l in &lines {
+        assert_eq!(l["encoding"], "application/cdr;lashsim/msg/ShipMotion", "{l}");
+        let f = &l["fields"];
+        let k = f["step"].as_u64().unwrap();
+        if let Some(j) = last {
+            assert_eq!(k, j + 1, "the subscriber's samples are contiguous");
+        }
+        last = Some(k);
+        let m =
+            <lashsim_messages::ShipMotionMsg as lashsim_messages::Message>::read_cdr(&recorded[k as usize]).unwrap();
+        assert_eq!(f["t"].as_f64().unwrap(), m.t);
+        let disp: Vec<f64> = f["disp"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        assert_eq!(disp, m.disp.to_vec(), "step {k}");
+        assert_eq!(f["wave_elevation"].as_f64().unwrap(), m.wave_elevation);
+    }
+}

@@ -179,7 +179,7 @@ pub fn python() -> String {
 /// What to run when the tests' Python is missing.
 pub const PYTHON_MISSING: &str = "this test needs Python with the third-party readers, and there is none: run \
     `bash scripts/test.sh` (it makes .venv and sets LASHSIM_PYTHON), or make it yourself with \
-    `python3 -m venv .venv && .venv/bin/pip install 'mcap>=1.2,<2' 'mcap-ros2-support>=0.5,<1' 'iceoryx2==0.10.*'` \
+    `python3 -m venv .venv && .venv/bin/pip install 'mcap>=1.2,<2' 'mcap-ros2-support>=0.5,<1' 'mcap-protobuf-support>=0.5,<1' 'iceoryx2==0.10.*' 'eclipse-zenoh==1.10.*'` \
     and run cargo test again";
 
 /// Decode a whole recording with the third-party `mcap` and `mcap-ros2-support` readers
