@@ -179,7 +179,9 @@ pub fn expected_cost(built: &lashsim_scenario::Built) -> f64 {
 pub fn shard_of_cases(costs: &[f64], n: usize) -> Vec<usize> {
     let mut order: Vec<usize> = (0..costs.len()).collect();
     order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]).then(a.cmp(&b)));
-    let mut load = vec![0.0f64; n.max(1)];
+    // More shards than cases leaves the rest empty: each case has a shard of its own, the
+    // lowest first, as the rule gives.
+    let mut load = vec![0.0f64; n.min(costs.len()).max(1)];
     let mut shard = vec![0usize; costs.len()];
     for i in order {
         let k = (0..load.len()).min_by(|&a, &b| load[a].total_cmp(&load[b]).then(a.cmp(&b))).unwrap_or(0);

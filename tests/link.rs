@@ -234,3 +234,50 @@ fn a_plain_zenoh_subscriber_decodes_the_links_cdr_with_a_third_party_reader() {
         assert_eq!(f["wave_elevation"].as_f64().unwrap(), m.wave_elevation);
     }
 }
+
+/// A third domain of monitors only (a shore workstation): its `lashsim link` connects to both
+/// hosts, its `echo` sees the trailer's lashings, and killing it mid-run disturbs nothing: the
+/// run completes, its recording whole.
+#[test]
+fn a_monitors_domain_comes_and_goes_without_disturbing_the_run() {
+    let _g = serial();
+    let (a, b, c) = (domain("a6"), domain("b6"), domain("c6"));
+    let run = run_id("shore");
+    let out = tmp("shore.mcap");
+    let (pa, pb) = (port(), port());
+    let ship = in_domain(&a)
+        .args(["launch", "--run", &run, "--nodes", "ship", "--listen", &format!("tcp/127.0.0.1:{pa}")])
+        .args(["--realtime", "5", "--set", "solver.duration_s=40"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let trailer = in_domain(&b)
+        .args(["launch", "--run", &run, "--nodes", "trailer,recorder"])
+        .args(["--connect", &format!("tcp/127.0.0.1:{pa}"), "--listen", &format!("tcp/127.0.0.1:{pb}")])
+        .args(["--realtime", "5", "--set", "solver.duration_s=40", "--out"])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut shore = in_domain(&c)
+        .args(["link", "--run", &run, "--connect", &format!("tcp/127.0.0.1:{pa}")])
+        .args(["--connect", &format!("tcp/127.0.0.1:{pb}")])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let echo = in_domain(&c).args(["echo", "--run", &run, "trailer/lashings", "-n", "3", "--wait", "30"]).output().unwrap();
+    let text = String::from_utf8_lossy(&echo.stdout).into_owned();
+    assert!(echo.status.success(), "{}", String::from_utf8_lossy(&echo.stderr));
+    assert_eq!(text.lines().count(), 3, "{text}");
+    assert!(text.lines().all(|l| l.starts_with("step=") && l.contains("L1_tension_N=")), "{text}");
+    kill(shore.id(), "-KILL");
+    shore.wait().unwrap();
+    let (ok_b, err_b) = finish(trailer, "B");
+    let (ok_a, err_a) = finish(ship, "A");
+    assert!(ok_a && ok_b, "A: {err_a}\nB: {err_b}");
+    assert_eq!(payloads(&out)["trailer/lashings"].len(), 4001);
+    assert_eq!(common::summary(&out)["completed"], "true");
+}

@@ -723,4 +723,11 @@ fn the_merge_refuses_missing_duplicated_and_foreign_shards_naming_case_and_shard
     let o = lashsim().arg("sweep").arg(&file).args(["--shard", "4/3"]).output().unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("1 <= K <= N"));
+    // Far more shards than cases: the twelve cases take the first twelve, the rest are empty,
+    // and nothing is allocated per shard.
+    let many = tmp("refuse-many");
+    let _ = std::fs::remove_dir_all(&many);
+    run_ok(lashsim().arg("sweep").arg(&file).args(["--shard", "13/1000000000000", "--out"]).arg(&many));
+    let m: Value = serde_json::from_str(&std::fs::read_to_string(many.join("shard.json")).unwrap()).unwrap();
+    assert_eq!(m["assigned"].as_array().unwrap().len(), 0);
 }

@@ -416,7 +416,7 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
                 if procs.iter().enumerate().all(|(j, p)| done[j] || p.name == LINK) {
                     for (j, p) in procs.iter().enumerate() {
                         if !done[j] && p.name == LINK && deadline.is_none() {
-                            deadline = Some(tokio::time::Instant::now() + Duration::from_secs(5));
+                            deadline = Some(tokio::time::Instant::now() + Duration::from_secs(1));
                         }
                     }
                 }

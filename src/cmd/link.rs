@@ -194,23 +194,42 @@ fn control(run: &str, what: &str, topic: &str) -> String {
 struct Shared {
     session: zenoh::Session,
     run: String,
-    /// The other end has gone (its liveliness token went).
-    peer_gone: AtomicBool,
-    /// The other end's zenoh id, once seen.
-    peer: Mutex<Option<String>>,
     /// The run's description is published in this domain (or is this domain's own): only
     /// then do the live copies appear here, so that a monitor that finds the run finds the
     /// names of its lashings too.
     described: AtomicBool,
 }
 
-impl Shared {
-    fn check(&self, what: &str) -> Result<()> {
-        if self.peer_gone.load(Ordering::SeqCst) {
-            let who = self.peer.lock().unwrap_or_else(|e| e.into_inner()).clone().unwrap_or_default();
-            bail!("{what}: the other end of the link (zenoh peer {who}) has gone");
-        }
-        Ok(())
+/// The other end of a channel, as its liveliness token tells: whether it has come, and
+/// whether it has gone since (its process, its host or the network between).
+struct OtherEnd {
+    came: Arc<AtomicBool>,
+    went: Arc<AtomicBool>,
+    _subscriber: zenoh::pubsub::Subscriber<()>,
+}
+
+impl OtherEnd {
+    fn watch(s: &Shared, key: String) -> Result<Self> {
+        let (came, went) = (Arc::new(AtomicBool::new(false)), Arc::new(AtomicBool::new(false)));
+        let (c, w) = (came.clone(), went.clone());
+        let subscriber = s
+            .session
+            .liveliness()
+            .declare_subscriber(key)
+            .history(true)
+            .callback(move |sample| match sample.kind() {
+                zenoh::sample::SampleKind::Put => c.store(true, Ordering::SeqCst),
+                zenoh::sample::SampleKind::Delete => w.store(true, Ordering::SeqCst),
+            })
+            .wait()
+            .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
+        Ok(Self { came, went, _subscriber: subscriber })
+    }
+    fn came(&self) -> bool {
+        self.came.load(Ordering::SeqCst)
+    }
+    fn went(&self) -> bool {
+        self.went.load(Ordering::SeqCst)
     }
 }
 
@@ -222,42 +241,7 @@ pub fn run(args: Args) -> Result<()> {
     let session = zenoh::open(config).wait().map_err(|e| anyhow!("opening the zenoh session: {e}"))?;
     let zid = session.zid().to_string();
     let run = args.run.clone();
-    let shared = Arc::new(Shared {
-        session,
-        run: run.clone(),
-        peer_gone: AtomicBool::new(false),
-        peer: Mutex::new(None),
-        described: AtomicBool::new(false),
-    });
-    let _alive = shared
-        .session
-        .liveliness()
-        .declare_token(control(&run, "alive", &zid))
-        .wait()
-        .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
-    let _peers = {
-        let s = shared.clone();
-        let own = zid.clone();
-        shared
-            .session
-            .liveliness()
-            .declare_subscriber(format!("lashsim/{run}/link/alive/*"))
-            .history(true)
-            .callback(move |sample| {
-                let id = sample.key_expr().as_str().rsplit('/').next().unwrap_or("").to_string();
-                if id == own {
-                    return;
-                }
-                match sample.kind() {
-                    zenoh::sample::SampleKind::Put => {
-                        *s.peer.lock().unwrap_or_else(|e| e.into_inner()) = Some(id);
-                    }
-                    zenoh::sample::SampleKind::Delete => s.peer_gone.store(true, Ordering::SeqCst),
-                }
-            })
-            .wait()
-            .map_err(|e| anyhow!("zenoh liveliness: {e}"))?
-    };
+    let shared = Arc::new(Shared { session, run: run.clone(), described: AtomicBool::new(false) });
     eprintln!(
         "link: run `{run}`, zenoh peer {zid}; here: {}",
         if args.here.is_empty() {
@@ -312,6 +296,7 @@ pub fn run(args: Args) -> Result<()> {
     // The paced ship's signal, from the ship's side to the trailer's: the importer of ship
     // motion signals it itself (`import_reliable`).
     let (reliable, live): (Vec<_>, Vec<_>) = threads.into_iter().partition(|(n, _)| !n.starts_with("live/"));
+    let reliable_channels = reliable.len();
     let mut first_error: Option<anyhow::Error> = None;
     for (name, t) in reliable {
         match t.join() {
@@ -329,16 +314,36 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     // The reliable channels are done (or failed): the live ones and the latched ones end with
-    // them. A link of monitors only has no reliable channel: it runs until the other end goes
-    // or it is stopped.
-    if !args.here.is_empty() {
-        lashsim_bus::request_stop();
-    } else {
-        while !stopped() && !shared.peer_gone.load(Ordering::SeqCst) {
+    // them. A link with no reliable channel (monitors only, or every node here) runs until it
+    // is stopped; one of monitors only ends too once the run's exporters have come and gone.
+    if reliable_channels == 0 {
+        let exporters = OtherEnd::watch(&shared, format!("lashsim/{run}/link/export/**"))?;
+        let live = Arc::new(Mutex::new(std::collections::BTreeSet::<String>::new()));
+        let l = live.clone();
+        let _count = shared
+            .session
+            .liveliness()
+            .declare_subscriber(format!("lashsim/{run}/link/export/**"))
+            .history(true)
+            .callback(move |sample| {
+                let mut l = l.lock().unwrap_or_else(|e| e.into_inner());
+                match sample.kind() {
+                    zenoh::sample::SampleKind::Put => l.insert(sample.key_expr().to_string()),
+                    zenoh::sample::SampleKind::Delete => l.remove(sample.key_expr().as_str()),
+                };
+            })
+            .wait()
+            .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
+        let monitors_only = args.here.is_empty();
+        while !stopped() {
+            if monitors_only && exporters.came() && live.lock().unwrap_or_else(|e| e.into_inner()).is_empty() {
+                eprintln!("link: the run's exporters have all gone: the run has ended");
+                break;
+            }
             std::thread::sleep(Duration::from_millis(20));
         }
-        lashsim_bus::request_stop();
     }
+    lashsim_bus::request_stop();
     for (_, t) in live {
         let _ = t.join();
     }
@@ -378,19 +383,34 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
             .wait()
             .map_err(|e| anyhow!("zenoh: {e}"))?
     };
+    let importer_gone = Arc::new(AtomicBool::new(false));
     let _ready = {
-        let r = ready.clone();
+        let (r, g) = (ready.clone(), importer_gone.clone());
         s.session
             .liveliness()
             .declare_subscriber(control(run, "ready", topic))
             .history(true)
-            .callback(move |sample| {
-                if sample.kind() == zenoh::sample::SampleKind::Put {
+            .callback(move |sample| match sample.kind() {
+                zenoh::sample::SampleKind::Put => {
                     r.fetch_add(1, Ordering::SeqCst);
                 }
+                zenoh::sample::SampleKind::Delete => g.store(true, Ordering::SeqCst),
             })
             .wait()
             .map_err(|e| anyhow!("zenoh: {e}"))?
+    };
+    // The other side's importer watches this: the exporter has come, and not gone.
+    let _token = s
+        .session
+        .liveliness()
+        .declare_token(control(run, "export", topic))
+        .wait()
+        .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
+    let gone = |what: &str| -> Result<()> {
+        if importer_gone.load(Ordering::SeqCst) && !done.load(Ordering::SeqCst) {
+            bail!("{what}: the other end of the link (its importer of {topic}) has gone");
+        }
+        Ok(())
     };
     let publisher = s
         .session
@@ -405,7 +425,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
     let started = Instant::now();
     let mut said = false;
     while ready.load(Ordering::SeqCst) == 0 {
-        s.check("before the other side was ready")?;
+        gone("before the other side was ready")?;
         if stopped() {
             return Ok("stopped before the other side was ready".into());
         }
@@ -443,7 +463,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         if done.load(Ordering::SeqCst) {
             return Ok(format!("{sent} samples sent; the other side's consumers have all they need"));
         }
-        s.check(&format!("after {sent} samples"))?;
+        gone(&format!("after {sent} samples"))?;
         if stopped() {
             return Ok(format!("stopped after {sent} samples"));
         }
@@ -512,7 +532,9 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
         t if t == ShipMotionMsg::TOPIC => "the trailer-dynamics node and the recorder here",
         _ => "the recorder here",
     };
+    let exporter = OtherEnd::watch(s, control(run, "export", topic))?;
     out.wait_for_subscribers(&node, consumers_here, who)?;
+    let ready_at = Instant::now();
     let _ready = s
         .session
         .liveliness()
@@ -563,7 +585,16 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
                         .map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
                     return Ok(format!("{delivered} samples delivered; its consumers here have all they need"));
                 }
-                s.check(&format!("after {delivered} samples"))?;
+                if exporter.went() {
+                    bail!("after {delivered} samples: the other end of the link (its exporter of {topic}) has gone");
+                }
+                if !exporter.came() && ready_at.elapsed() > lashsim_bus::CONNECT_TIMEOUT {
+                    bail!(
+                        "no other end exported {topic} within {:?}: is the other side's launch running, with this run id \
+                         and these endpoints?",
+                        lashsim_bus::CONNECT_TIMEOUT
+                    );
+                }
                 if stopped() {
                     return Ok(format!("stopped after {delivered} samples"));
                 }
