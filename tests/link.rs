@@ -268,7 +268,8 @@ fn a_monitors_domain_comes_and_goes_without_disturbing_the_run() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let echo = in_domain(&c).args(["echo", "--run", &run, "trailer/lashings", "-n", "3", "--wait", "30"]).output().unwrap();
+    let echo =
+        in_domain(&c).args(["echo", "--run", &run, "trailer/lashings", "-n", "3", "--wait", "30"]).output().unwrap();
     let text = String::from_utf8_lossy(&echo.stdout).into_owned();
     assert!(echo.status.success(), "{}", String::from_utf8_lossy(&echo.stderr));
     assert_eq!(text.lines().count(), 3, "{text}");
@@ -280,4 +281,78 @@ fn a_monitors_domain_comes_and_goes_without_disturbing_the_run() {
     assert!(ok_a && ok_b, "A: {err_a}\nB: {err_b}");
     assert_eq!(payloads(&out)["trailer/lashings"].len(), 4001);
     assert_eq!(common::summary(&out)["completed"], "true");
+}
+
+/// Nothing of a linked run talks to any address but the loopback interface's: both halves
+/// run under strace, and every socket address their processes (launch, the nodes, the link,
+/// zenoh's threads) connect, bind or send to is 127.0.0.1, a Unix socket (iceoryx2's events)
+/// or the kernel's netlink (zenoh listing the interfaces). No multicast scouting, no gossip.
+#[test]
+fn a_linked_run_talks_to_the_loopback_interface_only() {
+    let _g = serial();
+    let strace = Command::new("strace").arg("-V").output();
+    assert!(
+        strace.is_ok_and(|o| o.status.success()),
+        "this test needs strace: `apt-get install strace` (.ci/run installs it)"
+    );
+    let (a, b) = (domain("a7"), domain("b7"));
+    let run = run_id("loopback");
+    let out = tmp("loopback.mcap");
+    let p = port();
+    let traced = |d: &Path, log: &Path, args: &[&str]| {
+        Command::new("strace")
+            .args(["-f", "-qq", "-e", "trace=connect,bind,sendto,sendmsg,sendmmsg", "-o"])
+            .arg(log)
+            .arg(env!("CARGO_BIN_EXE_lashsim"))
+            .args(args)
+            .env("LASHSIM_ICEORYX2_CONFIG", d)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (la, lb) = (tmp("strace-a.log"), tmp("strace-b.log"));
+    let listen = format!("tcp/127.0.0.1:{p}");
+    let ship = traced(
+        &a,
+        &la,
+        &["launch", "--run", &run, "--nodes", "ship", "--listen", &listen, "--set", "solver.duration_s=10"],
+    );
+    let o = out.to_str().unwrap();
+    let trailer = traced(
+        &b,
+        &lb,
+        &[
+            "launch",
+            "--run",
+            &run,
+            "--nodes",
+            "trailer,recorder",
+            "--connect",
+            &listen,
+            "--set",
+            "solver.duration_s=10",
+            "--out",
+            o,
+        ],
+    );
+    let (ok_b, err_b) = finish(trailer, "B");
+    let (ok_a, err_a) = finish(ship, "A");
+    assert!(ok_a && ok_b, "A: {err_a}\nB: {err_b}");
+    let mut inet = 0;
+    for log in [&la, &lb] {
+        let text = std::fs::read_to_string(log).unwrap();
+        for line in text.lines().filter(|l| l.contains("sa_family=AF_INET")) {
+            inet += 1;
+            let loopback = line.contains("inet_addr(\"127.0.0.1\")") || line.contains("inet_pton(AF_INET6, \"::1\"");
+            assert!(loopback, "{}: a socket address that is not the loopback interface's: {line}", log.display());
+        }
+        for line in text.lines().filter(|l| l.contains("sa_family=")) {
+            let family_ok =
+                ["AF_INET", "AF_UNIX", "AF_NETLINK"].iter().any(|f| line.contains(&format!("sa_family={f}")));
+            assert!(family_ok, "{}: {line}", log.display());
+        }
+    }
+    // The trace saw the link's own connection: it is not empty for want of tracing.
+    assert!(inet > 0, "no AF_INET socket address in the traces");
 }
