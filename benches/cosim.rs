@@ -15,6 +15,9 @@
 //! blocked on an event the publisher signals (as the trailer node waits in real-time mode),
 //! all timed on CLOCK_MONOTONIC.
 
+mod common;
+use common::{median, percentiles, read_marks};
+
 use std::process::Command;
 use std::time::Instant;
 
@@ -37,27 +40,6 @@ fn time(args: &[&str]) -> (f64, f64) {
     let out = Command::new(exe()).args(args).output().expect("run lashsim");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     (t.elapsed().as_secs_f64(), children_cpu() - cpu)
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn percentiles(mut v: Vec<f64>) -> (f64, f64) {
-    v.sort_by(f64::total_cmp);
-    (v[v.len() / 2], v[(v.len() * 99) / 100])
-}
-
-fn read_marks(path: &std::path::Path) -> std::collections::BTreeMap<u64, u64> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let mut it = l.split(' ');
-            (it.next().unwrap().parse().unwrap(), it.next().unwrap().parse().unwrap())
-        })
-        .collect()
 }
 
 const BASELINE_SAMPLES: u64 = 2000;

@@ -13,6 +13,9 @@
 //! for both (goal for the linked run: p99 under 2 ms), on CLOCK_MONOTONIC, one clock for
 //! every process of the machine.
 
+mod common;
+use common::{median, percentiles, read_marks};
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
@@ -27,27 +30,6 @@ fn exe() -> PathBuf {
     let me = std::env::current_exe().unwrap();
     // target/release/deps/link-… → target/release/lashsim
     me.parent().unwrap().parent().unwrap().join("lashsim")
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn percentiles(mut v: Vec<f64>) -> (f64, f64) {
-    v.sort_by(f64::total_cmp);
-    (v[v.len() / 2], v[(v.len() * 99) / 100])
-}
-
-fn read_marks(path: &Path) -> std::collections::BTreeMap<u64, u64> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let mut it = l.split(' ');
-            (it.next().unwrap().parse().unwrap(), it.next().unwrap().parse().unwrap())
-        })
-        .collect()
 }
 
 fn domain(dir: &Path, tag: &str) -> PathBuf {

@@ -14,17 +14,10 @@ import threading
 import zenoh
 from mcap_ros2._dynamic import generate_dynamic
 
+sys.path.insert(0, os.path.dirname(__file__))
+from decode_recording import fields  # noqa: E402  (the same decoded-message walk)
+
 SCHEMAS = os.path.join(os.path.dirname(__file__), "..", "..", "schemas")
-
-
-def fields(msg):
-    if isinstance(msg, (bool, int, float, str)):
-        return msg
-    if isinstance(msg, (list, tuple)):
-        return [fields(x) for x in msg]
-    if hasattr(msg, "__slots__"):
-        return {k: fields(getattr(msg, k)) for k in msg.__slots__}
-    return {k: fields(v) for k, v in vars(msg).items() if not k.startswith("_")}
 
 
 def main(endpoint, key, count):
