@@ -172,12 +172,13 @@ fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
 fn bad_link_arguments_start_nothing() {
     let _g = serial();
     let a = domain("a4");
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
         (&["--nodes", "ship"], "give --listen ENDPOINT or --connect ENDPOINT"),
         (&["--nodes", "ship", "--listen", "127.0.0.1:7447"], "--listen `127.0.0.1:7447`: not a zenoh endpoint"),
         (&["--nodes", "ship", "--connect", "udp/127.0.0.1:7447"], "over TCP only"),
         (&["--nodes", "ship", "--zenoh-config", "/nonexistent/zenoh.json5"], "/nonexistent/zenoh.json5"),
         (&["--nodes", "boat", "--listen", "tcp/127.0.0.1:7447"], "boat"),
+        (&["--nodes", "ship", "--listen", "tcp/127.0.0.1:99999"], "a port from 0 to 65535"),
     ];
     for (args, expect) in cases {
         let o = in_domain(&a).args(["launch", "--run", &run_id("bad")]).args(args).output().unwrap();

@@ -128,6 +128,10 @@ impl ZenohArgs {
             if !e.starts_with("tcp/") {
                 bail!("{flag} `{e}`: this build of lashsim links over TCP only (tcp/HOST:PORT)");
             }
+            let addr = e["tcp/".len()..].split(['?', '#']).next().unwrap_or("");
+            if !addr.rsplit_once(':').is_some_and(|(host, port)| !host.is_empty() && port.parse::<u16>().is_ok()) {
+                bail!("{flag} `{e}`: the address is HOST:PORT with a port from 0 to 65535");
+            }
             Ok(serde_json::to_string(e).expect("a string serialises"))
         };
         let listen: Vec<String> = self.listen.iter().map(|e| endpoint("--listen", e)).collect::<Result<_>>()?;
