@@ -321,8 +321,8 @@ pub fn run(args: Args) -> Result<()> {
     // them. A link with no reliable channel (monitors only, or every node here) runs until it
     // is stopped; one of monitors only ends too once the run's exporters have come and gone.
     if reliable_channels == 0 {
-        let exporters = OtherEnd::watch(&shared, format!("lashsim/{run}/link/export/**"))?;
-        let live = Arc::new(Mutex::new(std::collections::BTreeSet::<String>::new()));
+        // The run's exporters now, and whether any has come: one subscriber for both.
+        let live = Arc::new(Mutex::new((false, std::collections::BTreeSet::<String>::new())));
         let l = live.clone();
         let _count = shared
             .session
@@ -332,15 +332,21 @@ pub fn run(args: Args) -> Result<()> {
             .callback(move |sample| {
                 let mut l = l.lock().unwrap_or_else(|e| e.into_inner());
                 match sample.kind() {
-                    zenoh::sample::SampleKind::Put => l.insert(sample.key_expr().to_string()),
-                    zenoh::sample::SampleKind::Delete => l.remove(sample.key_expr().as_str()),
+                    zenoh::sample::SampleKind::Put => {
+                        l.0 = true;
+                        l.1.insert(sample.key_expr().to_string());
+                    }
+                    zenoh::sample::SampleKind::Delete => {
+                        l.1.remove(sample.key_expr().as_str());
+                    }
                 };
             })
             .wait()
             .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
         let monitors_only = args.here.is_empty();
         while !stopped() {
-            if monitors_only && exporters.came() && live.lock().unwrap_or_else(|e| e.into_inner()).is_empty() {
+            let (came, ref now) = *live.lock().unwrap_or_else(|e| e.into_inner());
+            if monitors_only && came && now.is_empty() {
                 eprintln!("link: the run's exporters have all gone: the run has ended");
                 break;
             }
