@@ -1,7 +1,7 @@
 //! Draws the built-in ship response beside Capytaine's, mode by mode, against λ/L:
 //! `docs/figures/capytaine-<heading>.png`. Run with
 //! `cargo run --release --example capytaine_figure`; `docs/ship-motion.md` shows the figures
-//! and `tests/capytaine.rs` holds the same numbers to their tolerances.
+//! and `src/capytaine.rs` holds the same numbers to their tolerances.
 
 use std::path::Path;
 

@@ -5,14 +5,14 @@ cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 
 # Third-party MCAP readers for the interoperability tests, and the zenoh client of
-# tests/link.rs, in a virtual environment.
+# tests/e2e/link.rs, in a virtual environment.
 if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import mcap, mcap_ros2, mcap_protobuf, iceoryx2, zenoh" 2>/dev/null; then
     python3 -m venv .venv
     .venv/bin/pip install --quiet --disable-pip-version-check "mcap>=1.2,<2" "mcap-ros2-support>=0.5,<1" "mcap-protobuf-support>=0.5,<1" "iceoryx2==0.10.*" "eclipse-zenoh==1.10.*"
 fi
 export LASHSIM_PYTHON="$PWD/.venv/bin/python"
 
-# The independent Foxglove WebSocket client of tests/foxglove.rs (Node.js, the published
+# The independent Foxglove WebSocket client of tests/e2e/foxglove.rs (Node.js, the published
 # @foxglove/ws-protocol package), at the versions package-lock.json pins.
 if [ ! -d tests/node/node_modules/@foxglove/ws-protocol ]; then
     npm ci --prefix tests/node --no-audit --no-fund --loglevel=error

@@ -1,5 +1,5 @@
 //! The parsers' fuzz targets, one function each, shared by the coverage-guided fuzzers in
-//! `fuzz/` (`cargo fuzz run <target>`) and by `tests/fuzz_corpora.rs`, which replays every
+//! `fuzz/` (`cargo fuzz run <target>`) and by `src/fuzzing.rs`, which replays every
 //! committed corpus file through the same function as an ordinary test. Each target takes
 //! arbitrary bytes and must return without panicking, hanging or exhausting memory; a
 //! refusal (an `Err`) is a correct outcome.
@@ -95,6 +95,38 @@ pub fn cdr(data: &[u8]) {
         if let Some(Ok(m)) = lashsim_messages::AnyMsg::decode(topic, data) {
             let mut row = Vec::new();
             crate::fields::values(&m, &mut row);
+        }
+    }
+}
+
+/// Every committed fuzz corpus file, and every input a fuzzer once crashed on, through its
+/// target (issue 13): the fuzzers' findings stay fixed in every ordinary test run, which
+/// replays them fast and fuzzes nothing. (`fuzz/` runs the fuzzers themselves; the figures
+/// are in docs/reliability.md.)
+#[cfg(test)]
+mod corpora {
+    use std::path::Path;
+    fn files(dir: &Path) -> Vec<std::path::PathBuf> {
+        let Ok(rd) = std::fs::read_dir(dir) else { return Vec::new() };
+        let mut v: Vec<_> = rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_file()).collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn every_corpus_and_regression_input_runs_through_its_target_without_a_panic() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
+        for (name, target) in super::TARGETS {
+            let corpus = files(&root.join("corpus").join(name));
+            // A target with nothing to replay would pass without testing anything.
+            assert!(!corpus.is_empty(), "fuzz/corpus/{name} is empty");
+            let regressions = files(&root.join("regressions").join(name));
+            for f in corpus.iter().chain(&regressions) {
+                let data = std::fs::read(f).unwrap();
+                let r = std::panic::catch_unwind(|| target(&data));
+                assert!(r.is_ok(), "{name}: {} panicked", f.display());
+            }
+            eprintln!("{name}: {} corpus and {} regression inputs", corpus.len(), regressions.len());
         }
     }
 }

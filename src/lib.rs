@@ -12,6 +12,8 @@ pub mod capytaine;
 pub mod fields;
 pub mod fuzzing;
 pub mod plot;
-pub mod run;
 pub mod sweep;
 pub mod verdict;
+
+#[cfg(test)]
+mod tests;

@@ -651,8 +651,8 @@ pub fn run_case(sweep: &Sweep, case: &Case, record: Option<&Path>) -> Result<(Ca
     };
     let mut failed = None;
     let mut maxima = vec![0.0f64; p.lashings.len()];
-    let mut summary = crate::run::SummaryBuilder::new(&built);
-    let result = crate::run::run_until(&built, built.steps, |step| {
+    let mut summary = lashsim_run::SummaryBuilder::new(&built);
+    let result = lashsim_run::run_until(&built, built.steps, |step| {
         let (k, ship, sim, out) = (step.k, step.ship, step.sim, step.out);
         summary.push(out);
         let inside = built.statistics.holds(out.t);

@@ -27,7 +27,7 @@ pub fn write_prescriptive(o: &mut impl Write, report: &lashsim_csm::Report) -> s
 }
 
 /// The verdict of a recorded run of `built`: the peaks and first exceedances from the
-/// recorded lashings and reactions by the [`crate::run::SummaryBuilder`] the run used, the
+/// recorded lashings and reactions by the [`lashsim_run::SummaryBuilder`] the run used, the
 /// outcome figures by the same [`lashsim_model::Watch`], over the recorded states and reactions,
 /// and the events as recorded. For a decimated recording the figures are those of the recorded
 /// steps.
@@ -37,7 +37,7 @@ pub fn from_recording(
 ) -> anyhow::Result<Verdict> {
     use lashsim_messages::{AnyMsg, LashingsMsg, Message as _, TrailerEventMsg};
     use lashsim_model::{Event, EventKind, State, Watch};
-    let mut summary = crate::run::SummaryBuilder::new(built);
+    let mut summary = lashsim_run::SummaryBuilder::new(built);
     let mut watch = Watch::new(&built.model, built.limits);
     let mut state: Option<State> = None;
     let mut lashings: Option<LashingsMsg> = None;

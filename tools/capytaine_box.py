@@ -21,7 +21,7 @@ Phases are WAMIT's e^{+i omega t} (Capytaine's e^{-i omega t} results are conjug
 Regenerate (about a minute on two cores):
     python3 -m venv .venv && .venv/bin/pip install capytaine
     .venv/bin/python tools/capytaine_box.py
-tests/capytaine.rs reads these files; it does not need Capytaine.
+src/capytaine.rs reads these files; it does not need Capytaine.
 """
 
 import json

@@ -48,6 +48,13 @@ pub struct Args {
     /// Link this domain's part of the run to another host's over zenoh (`lashsim link`).
     #[command(flatten)]
     pub zenoh: super::link::ZenohArgs,
+    /// Tests only: the ship-motion node says `held at step N` once it has published step N,
+    /// and waits (for `--release-file`, or to be stopped): a test acts at a step it chose.
+    #[arg(long, hide = true, value_name = "N")]
+    pub hold_at_step: Option<u64>,
+    /// Tests only: the held run goes on once this file exists.
+    #[arg(long, hide = true, value_name = "FILE", requires = "hold_at_step")]
+    pub release_file: Option<PathBuf>,
     /// Directory of the node binaries (default: beside this executable).
     #[arg(long, hide = true)]
     pub nodes_dir: Option<PathBuf>,
@@ -187,6 +194,12 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(f) = args.realtime {
         per_node[2].extend(["--realtime".into(), f.to_string()]);
+    }
+    if let Some(k) = args.hold_at_step {
+        per_node[2].extend(["--hold-at-step".into(), k.to_string()]);
+    }
+    if let Some(f) = &args.release_file {
+        per_node[2].extend(["--release-file".into(), f.display().to_string()]);
     }
     // The ship waits for its consumers here, and for the link if any is on the other side.
     per_node[2].extend([
@@ -497,7 +510,7 @@ fn print_peaks(path: &Path, built: &lashsim_scenario::Built) -> Result<()> {
     };
     use std::io::Write;
     let mut o = std::io::stdout().lock();
-    lashsim::run::write_window(&mut o, &built.statistics, built.steps as f64 * built.step)?;
+    lashsim_run::write_window(&mut o, &built.statistics, built.steps as f64 * built.step)?;
     writeln!(
         o,
         "{:<8} {:<10} {:>10} {:>11} {:>8} {:>7}",

@@ -186,12 +186,19 @@ fn measure(node: &Node<ipc::Service>, r: &mut RunRow, window: Duration) -> Resul
         r.step = Some(step);
         r.t_s = Some(t);
     }
-    if let (Some(a), Some(b)) = (first, last) {
-        let wall = b.0.duration_since(a.0).as_secs_f64();
-        if wall > 0.0 && b.1 > a.1 {
+    match (first, last) {
+        (Some(a), Some(b)) if b.1 > a.1 && b.0 > a.0 => {
+            let wall = b.0.duration_since(a.0).as_secs_f64();
             r.steps_per_s = Some((b.1 - a.1) as f64 / wall);
             r.realtime_factor = Some((b.2 - a.2) / wall);
         }
+        // A whole window watched and no new step in it: the run is live but not stepping (held,
+        // stalled, or waiting for its consumers), which is a rate of 0, not an unknown one.
+        _ if !lashsim_bus::stopped() => {
+            r.steps_per_s = Some(0.0);
+            r.realtime_factor = Some(0.0);
+        }
+        _ => {}
     }
     Ok(())
 }
@@ -233,6 +240,7 @@ pub fn run(args: Args) -> Result<()> {
         let pace = match (r.step, r.steps_per_s, r.realtime_factor) {
             (Some(k), Some(rate), Some(f)) => format!(", step {k}, {rate:.0} steps/s, {f:.2}x real time"),
             (Some(k), _, _) => format!(", step {k}"),
+            (None, Some(0.0), _) => ", no step in the rate window".to_string(),
             _ => String::new(),
         };
         writeln!(o, "run {}  {}{pace}", r.run, r.state)?;

@@ -7,7 +7,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use std::ops::ControlFlow;
 
-use lashsim::run::{SummaryBuilder, run_until};
+use lashsim_run::{SummaryBuilder, run_until};
 
 /// Arguments of `lashsim simulate`.
 #[derive(Debug, Default, clap::Args)]
@@ -132,7 +132,7 @@ pub fn run(args: Args) -> Result<()> {
         built.stability.stiffest,
         built.stability.omega_max
     )?;
-    lashsim::run::write_window(&mut o, &summary.statistics, summary.duration_s)?;
+    lashsim_run::write_window(&mut o, &summary.statistics, summary.duration_s)?;
     writeln!(o)?;
     writeln!(
         o,

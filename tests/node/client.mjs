@@ -1,5 +1,5 @@
 // An independent Foxglove WebSocket client, written against the published protocol packages
-// only (@foxglove/ws-protocol, ws), for tests/foxglove.rs. It connects to a lashsim live server,
+// only (@foxglove/ws-protocol, ws), for tests/e2e/foxglove.rs. It connects to a lashsim live server,
 // subscribes to a run's lashings and scene channels, and decodes each message with the schema
 // the server advertised: ros2msg with @foxglove/rosmsg and @foxglove/rosmsg2-serialization,
 // protobuf with protobufjs from the advertised FileDescriptorSet.
@@ -36,6 +36,7 @@ const decoders = new Map();
 const out = { lashings: [], scenes: 0, scene_ids: [], schemas: {} };
 let done = false;
 let receiving = false;
+let subscribed = false;
 
 const timer = all ? null : setTimeout(() => {
   console.error(`timed out: ${out.lashings.length} lashings messages, ${out.scenes} scenes`);
@@ -65,6 +66,11 @@ client.on("advertise", (channels) => {
     }
     const id = client.subscribe(c.id);
     decoders.set(id, { topic: c.topic, decode });
+  }
+  if (!subscribed && [...decoders.values()].some((d) => d.topic === lashingsTopic)) {
+    // For a test that holds the run until the client has subscribed.
+    subscribed = true;
+    process.stderr.write("subscribed\n");
   }
 });
 

@@ -1,7 +1,14 @@
 """Decode every message of a lashsim MCAP recording with the third-party `mcap`,
 `mcap-ros2-support` (the `ros2msg` channels) and `mcap-protobuf-support` (the 3D scene's
 Foxglove channels) readers, and print them as JSON: {topic: [message fields, ...]}, plus the
-file's metadata and attachments. Used by tests/recording.rs to compare with the Rust side."""
+file's metadata and attachments. Used by tests/e2e to compare with the Rust side.
+
+    decode_recording.py FILE [--first=N] [TOPIC_SUFFIX ...]
+
+With topic suffixes (`trailer/events`, `scene/entities`, ...) only the channels whose topic
+ends with one of them are decoded: the readers take about a millisecond a message, and a test
+that checks one channel need not wait for the others. With `--first=N`, only the first N
+messages of each channel are decoded (the others are read, not decoded)."""
 
 import json
 import sys
@@ -24,11 +31,32 @@ def fields(msg):
     return {k: fields(v) for k, v in vars(msg).items() if not k.startswith("_")}
 
 
-def main(path):
+def main(path, args):
+    first = None
+    suffixes = []
+    for a in args:
+        if a.startswith("--first="):
+            first = int(a[len("--first="):])
+        else:
+            suffixes.append(a)
     out = {"messages": {}, "metadata": {}, "attachments": {}, "schemas": {}, "headers": {}}
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory(), ProtobufDecoderFactory()])
-        for schema, channel, message, decoded in reader.iter_decoded_messages():
+        topics = None
+        if suffixes:
+            channels = reader.get_summary().channels.values()
+            topics = [c.topic for c in channels if any(c.topic.endswith("/" + s) for s in suffixes)]
+        factories = [DecoderFactory(), ProtobufDecoderFactory()]
+        decoders, counts = {}, {}
+        for schema, channel, message in reader.iter_messages(topics=topics):
+            n = counts.get(channel.topic, 0)
+            if first is not None and n >= first:
+                continue
+            counts[channel.topic] = n + 1
+            if channel.id not in decoders:
+                found = [f.decoder_for(channel.message_encoding, schema) for f in factories]
+                decoders[channel.id] = next(d for d in found if d is not None)
+            decoded = decoders[channel.id](message.data)
             out["messages"].setdefault(channel.topic, []).append(fields(decoded))
             out["headers"].setdefault(channel.topic, []).append([message.sequence, message.log_time, message.publish_time])
             # A protobuf schema is a binary FileDescriptorSet: its size stands for it.
@@ -48,4 +76,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], sys.argv[2:])

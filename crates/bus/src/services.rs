@@ -126,7 +126,7 @@ pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>(
 /// (iceoryx2's own wait would yield in a loop and take a core from the very process it waits
 /// for); on a stop request, give up so that the node can end.
 ///
-/// A subscriber that takes nothing for [`STALL_TIMEOUT`] has stalled (its process is stopped,
+/// A subscriber that takes nothing for [`stall_timeout`] has stalled (its process is stopped,
 /// or it is a program that subscribed and never reads): the publisher then gives up, naming
 /// the service, instead of waiting silently for ever.
 fn backoff(service: &str, info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::port::BackpressureAction {
@@ -135,11 +135,12 @@ fn backoff(service: &str, info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::
     }
     // `elapsed_time` runs from the first retry of this one delivery: a slow subscriber that
     // takes samples restarts it with every sample; one that takes none lets it grow.
-    if info.elapsed_time > STALL_TIMEOUT {
+    let timeout = stall_timeout();
+    if info.elapsed_time > timeout {
         writeln_err(&format!(
             "{service}: a reliable subscriber has taken nothing for {} s (its process is stopped, or it is a \
              program this run did not start that subscribed and never reads): stopping the run",
-            STALL_TIMEOUT.as_secs()
+            timeout.as_secs_f64()
         ));
         request_stop();
         return iceoryx2::port::BackpressureAction::DiscardDataAndFail;
@@ -152,6 +153,27 @@ fn backoff(service: &str, info: &iceoryx2::port::BackpressureInfo) -> iceoryx2::
 /// the stalled service and stops the run. A recorder on a healthy disk takes a buffer's worth
 /// ([`BUFFER`] samples) in milliseconds; 10 s is many thousand times that.
 pub const STALL_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// The stall timeout in force: [`STALL_TIMEOUT`], or for tests the seconds in
+/// `LASHSIM_STALL_TIMEOUT_S` (0.1 to 3600; the nodes of a run inherit it from `launch`), so
+/// that the test of a stalled subscriber lasts as long as its action rather than 10 s. A value
+/// outside that range, or not a number, is ignored with a warning.
+pub fn stall_timeout() -> Duration {
+    static IN_FORCE: std::sync::OnceLock<Duration> = std::sync::OnceLock::new();
+    *IN_FORCE.get_or_init(|| {
+        let Ok(v) = std::env::var("LASHSIM_STALL_TIMEOUT_S") else { return STALL_TIMEOUT };
+        match v.parse::<f64>() {
+            Ok(s) if (0.1..=3600.0).contains(&s) => Duration::from_secs_f64(s),
+            _ => {
+                writeln_err(&format!(
+                    "LASHSIM_STALL_TIMEOUT_S={v:?} is not a number of seconds from 0.1 to 3600: the stall timeout stays {} s",
+                    STALL_TIMEOUT.as_secs()
+                ));
+                STALL_TIMEOUT
+            }
+        }
+    })
+}
 
 /// How long a publisher leaves its connected subscribers to look for samples once (see
 /// [`Outlet::wait_for_subscribers`]).

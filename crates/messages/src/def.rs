@@ -446,7 +446,7 @@ macro_rules! message {
 
         // SAFETY: the struct is `repr(C)` plain data (every field is ZeroCopySend, which the
         // body checks), and `schemas/` mirrors its layout under this type name, which
-        // tests/layout.rs holds to it.
+        // tests/e2e/layout.rs holds to it.
         #[allow(unsafe_code)]
         unsafe impl $crate::ZeroCopySend for $ty {
             $(unsafe fn type_name() -> &'static str {

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, anyhow, bail};
 use iceoryx2::prelude::*;
 use lashsim_bus::{Outlet, SHIP_PACED, Timing, check_peers, ship_event, stopped, writeln_err};
-use lashsim_messages::{Message, ShipMotionMsg, Topic};
+use lashsim_messages::{LashingsMsg, Message, ShipMotionMsg, Topic};
 use lashsim_scenario::Built;
 
 /// Where the ship-motion node's samples come from.
@@ -100,9 +100,58 @@ fn check_ship_samples(path: &std::path::Path, built: &Built, msgs: &[ShipMotionM
     Ok(())
 }
 
+/// A test's gate on a run (the hidden `--hold-at-step` of `launch` and of this node): once
+/// step `step` is published the node says so on its standard error, `held at step N`, and
+/// publishes nothing more until the file `release` exists (without one, until it is
+/// stopped). A test acts on a run at a step it chose, without pacing the run by the wall
+/// clock to have time to act. With `--realtime`, the steps up to the hold go at full speed
+/// and the pacing starts from the held step when it is released.
+#[derive(Debug, Clone, Default)]
+pub struct Hold {
+    /// The last step published before the hold.
+    pub step: u64,
+    /// The file whose existence releases the hold.
+    pub release: Option<std::path::PathBuf>,
+}
+
+/// How long a held ship-motion node waits to see the trailer reach the held step before it
+/// announces the hold all the same (the trailer may be in another domain, across a link).
+const HOLD_WATCH: Duration = Duration::from_secs(10);
+
+impl Hold {
+    /// Announce the hold once the trailer node has published the held step on its live
+    /// lashings (`trailer`, watched from the start: so the test that acts on the held run acts
+    /// on a trailer that has reached the step), or after [`HOLD_WATCH`] without it; then wait
+    /// for the release. An error if the node is stopped first.
+    fn wait<S: Service>(&self, trailer: &iceoryx2::port::subscriber::Subscriber<S, LashingsMsg, ()>) -> Result<()> {
+        let start = Instant::now();
+        let mut seen = false;
+        while !seen && start.elapsed() < HOLD_WATCH && !stopped() {
+            while let Ok(Some(m)) = trailer.receive() {
+                seen |= m.payload().step >= self.step;
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        if seen {
+            eprintln!("held at step {}", self.step);
+        } else {
+            eprintln!("held at step {} (the trailer's step {} not seen here)", self.step, self.step);
+        }
+        loop {
+            if stopped() {
+                bail!("interrupted at step {} (held)", self.step);
+            }
+            if self.release.as_ref().is_some_and(|f| f.exists()) {
+                return Ok(());
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+}
+
 /// The ship-motion node: publish every sample of the scenario's motion (or the recorded
 /// one), paced by the wall clock when `realtime` is given (a factor: 2 runs twice as fast
-/// as real time).
+/// as real time), held at a step when `hold` says so.
 pub fn ship_motion_node<S: Service>(
     node: &Node<S>,
     run: &str,
@@ -110,6 +159,7 @@ pub fn ship_motion_node<S: Service>(
     realtime: Option<f64>,
     subscribers: usize,
     source: ShipSource,
+    hold: Option<&Hold>,
 ) -> Result<()> {
     let mut out = Outlet::<S, ShipMotionMsg>::new(node, run, subscribers)?;
     // Paced, the trailer node waits about a step for each sample: tell it when one is there.
@@ -136,12 +186,25 @@ pub fn ship_motion_node<S: Service>(
         ShipSource::Recorded(r) => r,
         ShipSource::Scenario => Vec::new(),
     };
+    // A held run watches the trailer's live lashings, to announce its hold once the trailer
+    // has reached the held step.
+    let trailer_live = match hold {
+        Some(_) => Some(
+            lashsim_bus::live::<S, LashingsMsg>(node, run)?
+                .subscriber_builder()
+                .create()
+                .map_err(|e| anyhow!("watching the trailer's lashings: {}", lashsim_bus::error::describe(&e)))?,
+        ),
+        None => None,
+    };
     let mut timing = Timing::new("SHIP");
-    let start = Instant::now();
+    // The pacing's origin: step 0 at the start, or the held step once a hold is released (the
+    // steps up to a hold go at full speed, so that a test reaches its step at once).
+    let mut origin = (Instant::now(), 0u64);
     for k in 0..=built.steps {
-        if let Some(f) = realtime {
-            let due = Duration::from_secs_f64(k as f64 * built.step / f);
-            if let Some(wait) = due.checked_sub(start.elapsed()) {
+        if let Some(f) = realtime.filter(|_| hold.is_none_or(|h| k > h.step)) {
+            let due = Duration::from_secs_f64((k - origin.1) as f64 * built.step / f);
+            if let Some(wait) = due.checked_sub(origin.0.elapsed()) {
                 std::thread::sleep(wait);
             }
         }
@@ -156,6 +219,10 @@ pub fn ship_motion_node<S: Service>(
         }
         if stopped() {
             bail!("interrupted at step {k}");
+        }
+        if let (Some(h), Some(t)) = (hold.filter(|h| h.step == k), &trailer_live) {
+            h.wait(t)?;
+            origin = (Instant::now(), k);
         }
     }
     out.wait_until_drained(node);

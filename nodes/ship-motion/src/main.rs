@@ -20,6 +20,12 @@ struct Args {
     /// (`lashsim replay --resimulate`).
     #[arg(long, value_name = "FILE.mcap")]
     replay: Option<std::path::PathBuf>,
+    /// Tests only: after publishing step N, say `held at step N` and wait (see `Hold`).
+    #[arg(long, hide = true, value_name = "N")]
+    hold_at_step: Option<u64>,
+    /// Tests only: the held node goes on once this file exists.
+    #[arg(long, hide = true, value_name = "FILE", requires = "hold_at_step")]
+    release_file: Option<std::path::PathBuf>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -38,6 +44,15 @@ fn main() -> std::process::ExitCode {
             )?),
             None => lashsim_ship_motion::ShipSource::Scenario,
         };
-        lashsim_ship_motion::ship_motion_node(&node, &a.common.run, &loaded.built, a.realtime, a.subscribers, source)
+        let hold = a.hold_at_step.map(|step| lashsim_ship_motion::Hold { step, release: a.release_file.clone() });
+        lashsim_ship_motion::ship_motion_node(
+            &node,
+            &a.common.run,
+            &loaded.built,
+            a.realtime,
+            a.subscribers,
+            source,
+            hold.as_ref(),
+        )
     })
 }

@@ -15,7 +15,7 @@ fn steady_peaks(overrides: &[&str]) -> Vec<f64> {
     let built = paper(overrides);
     let from = built.statistics.from_s;
     let mut peaks = vec![0.0f64; 8];
-    lashsim::run::run(&built, built.steps, |_, _, _, out| {
+    lashsim_run::run(&built, built.steps, |_, _, _, out| {
         if out.t >= from {
             for (p, l) in peaks.iter_mut().zip(&out.lashings) {
                 *p = p.max(l.tension);
@@ -91,7 +91,7 @@ fn a_modal_chassis_that_keeps_no_mode_is_the_rigid_chassis() {
         o.push("solver.duration_s=30");
         let built = paper(&o);
         let mut bits = Vec::new();
-        lashsim::run::run(&built, built.steps, |_, _, sim, out| {
+        lashsim_run::run(&built, built.steps, |_, _, sim, out| {
             bits.extend(sim.state().q.iter().map(|x| x.to_bits()));
             bits.extend(out.lashings.iter().map(|l| l.tension.to_bits()));
         })

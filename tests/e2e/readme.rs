@@ -1,16 +1,16 @@
 //! The README's figures that a test can measure, measured, so that they cannot drift from
 //! the product again (issue 16): the size of the default run's recording.
 
-mod common;
+use crate::common;
 
-use common::lashsim;
+use crate::common::lashsim;
 
 /// The README says "A 300 s run of the default scenario is X MB (Y MB per simulated hour)".
 /// A recording of the default scenario made here must be that size within 1 % (the
 /// recording's own size, not a formula: compression and chunking are in it).
 #[test]
 fn the_readme_recording_size_is_the_size_of_a_recording() {
-    let readme = include_str!("../README.md").replace('\n', " ");
+    let readme = include_str!("../../README.md").replace('\n', " ");
     let after = readme.split("A 300 s run of the default scenario is ").nth(1).expect("the README's sentence");
     let mb_run: f64 = after.split(" MB").next().unwrap().trim().parse().expect("a size in MB");
     let per_hour: f64 = after
@@ -37,7 +37,7 @@ fn the_readme_recording_size_is_the_size_of_a_recording() {
 /// made here, within 2 %.
 #[test]
 fn the_readme_scene_cost_is_the_cost_of_the_scene() {
-    let readme = include_str!("../README.md").replace('\n', " ");
+    let readme = include_str!("../../README.md").replace('\n', " ");
     let after = readme.split("at 10 Hz it costs ").nth(1).expect("the README's sentence on the scene's cost");
     let per_hour: f64 = after.split(" MB per simulated hour").next().unwrap().trim().parse().expect("MB per hour");
     let share: f64 = after

@@ -344,7 +344,7 @@ fn flexible_chassis_converges_to_rigid() {
         o.push(MOTION);
         let built = paper(&o);
         let mut p = vec![0.0f64; 8];
-        lashsim::run::run(&built, 2000, |_, _, _, out| {
+        lashsim_run::run(&built, 2000, |_, _, _, out| {
             for (x, l) in p.iter_mut().zip(&out.lashings) {
                 *x = x.max(l.tension);
             }
@@ -379,7 +379,7 @@ fn runs_are_bit_identical() {
     let built = paper(&["solver.duration_s=20"]);
     let collect = || {
         let mut bits = Vec::new();
-        lashsim::run::run(&built, built.steps, |_, _, sim, out| {
+        lashsim_run::run(&built, built.steps, |_, _, sim, out| {
             bits.extend(sim.state().q.iter().chain(&sim.state().v).map(|x| x.to_bits()));
             for l in &out.lashings {
                 bits.extend([l.tension, l.length, l.force[0], l.force[1], l.force[2]].map(f64::to_bits));

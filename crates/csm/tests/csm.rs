@@ -85,7 +85,7 @@ fn paper_method_reproduces_tables_2_to_4() {
 }
 
 fn unit() -> CargoUnit {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/cargo-unit.toml")).unwrap();
     parse_cargo_unit(&text).unwrap()
 }
 
@@ -188,7 +188,7 @@ fn advanced_method_on_the_papers_case_is_stricter_than_the_papers() {
 }
 
 fn edited(from: &str, to: &str) -> Result<CargoUnit, CsmError> {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/cargo-unit.toml")).unwrap();
     assert!(text.contains(from), "{from}");
     parse_cargo_unit(&text.replacen(from, to, 1))
 }
@@ -216,7 +216,7 @@ fn bad_input_is_refused_with_field_and_reason() {
     assert!(e.contains("unknown field `mas_t`") && e.starts_with("line "), "{e}");
     // Every lashing on one side: the other side is unsecured.
     let e = refused_field(edited("side = \"starboard\"", "side = \"port\"").and_then(|_| {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/cargo-unit.toml")).unwrap();
         parse_cargo_unit(&text.replace("side = \"starboard\"", "side = \"port\""))
     }));
     assert!(e.contains("no lashing on the starboard side"), "{e}");
@@ -240,7 +240,7 @@ fn arguments_outside_the_tables_are_errors_unless_extrapolation_is_asked_for() {
     let u = edited("gm_m = 2.0", "gm_m = 4.0").unwrap(); // B/GM 5.25 < 7
     assert!(check(&u, Method::Advanced).unwrap_err().to_string().contains("Table 8"));
     // With extrapolation: Table 7 continued linearly beyond 30 kn.
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cargo-unit.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/cargo-unit.toml")).unwrap();
     let r = check(
         &parse_cargo_unit(
             &text.replace("extrapolate = false", "extrapolate = true").replace("speed_kn = 17.0", "speed_kn = 33.0"),

@@ -1,9 +1,9 @@
 //! `lashsim list` (issue 15): a live run with its three nodes, its services and its rate, and
 //! the stale remains of one whose processes were all killed with SIGKILL.
 
-mod common;
+use crate::common;
 
-use common::{gone_within, lashsim, serial, spawn_launch, wait_until_live};
+use crate::common::{Launch, lashsim};
 use serde_json::Value;
 
 fn list(run: &str) -> Option<Value> {
@@ -15,21 +15,12 @@ fn list(run: &str) -> Option<Value> {
 
 #[test]
 fn list_shows_a_live_run_and_the_stale_remains_of_a_killed_one() {
-    let _s = serial();
+    let _bus = common::serial();
     let run = format!("list-{}", std::process::id());
     let out = common::tmp_in("list", "run.mcap");
     let _ = std::fs::remove_file(&out);
-    // Killed when the test ends, also when it fails half-way (a panic would leave a 120 s run).
-    struct Reaper(std::process::Child);
-    impl Drop for Reaper {
-        fn drop(&mut self) {
-            let _ = self.0.kill();
-            let _ = self.0.wait();
-        }
-    }
-    let mut child = Reaper(spawn_launch(&run, "1", "120", &out, &[]));
-    wait_until_live(&run);
-    std::thread::sleep(std::time::Duration::from_millis(500));
+    // Held at step 200 (and killed when the test ends, also when it fails half-way).
+    let held = Launch::held(&run, "120", &out, 200, None, &[]);
 
     let r = list(&run).expect("the live run is listed");
     assert_eq!(r["state"], "live", "{r:#}");
@@ -51,18 +42,18 @@ fn list_shows_a_live_run_and_the_stale_remains_of_a_killed_one() {
         assert_eq!((s["publishers"].as_u64(), s["subscribers"].as_u64()), (Some(1), Some(1)), "{s:#}");
         assert!(service(&format!("live/{topic}")).is_some(), "live/{topic}");
     }
-    // At --realtime 1 and 0.01 s steps: 100 steps and 1 simulated second per wall second.
-    let rate = r["steps_per_s"].as_f64().unwrap();
-    let factor = r["realtime_factor"].as_f64().unwrap();
-    assert!((rate - 100.0).abs() < 25.0 && (factor - 1.0).abs() < 0.25, "{rate} steps/s, {factor}x");
+    // Held, the run publishes nothing over the rate window: 0 steps and 0 simulated seconds
+    // per wall second, whatever the host's speed. (The rate of a running run is a figure:
+    // `cargo bench --bench cosim` measures it.)
+    assert_eq!((r["steps_per_s"].as_f64(), r["realtime_factor"].as_f64()), (Some(0.0), Some(0.0)), "{r:#}");
 
     // Every process of the run killed at once, the launcher too, so that nobody cleans up.
     let pids = std::process::Command::new("pgrep").args(["-f", &format!("run {run}")]).output().unwrap();
     let pids: Vec<String> = String::from_utf8_lossy(&pids.stdout).split_whitespace().map(String::from).collect();
     assert!(pids.len() >= 4, "launcher and three nodes: {pids:?}");
     std::process::Command::new("kill").arg("-KILL").args(&pids).status().unwrap();
-    let _ = child.0.wait();
-    assert!(gone_within(&format!("run {run}"), std::time::Duration::from_secs(5)));
+    let _ = held.finish();
+    common::none_left(&format!("run {run}"));
 
     let r = list(&run).expect("the killed run's remains are listed");
     assert_eq!(r["state"], "stale", "{r:#}");

@@ -1,12 +1,11 @@
 //! The co-simulation at the process boundary (issue 5): three real processes over iceoryx2
 //! shared memory, supervised by `lashsim launch`.
 
-mod common;
+use crate::common;
 
-use common::{kill, lashsim, pid_of, serial, spawn_launch, summary, wait_until_live};
+use crate::common::{Launch, kill, lashsim, release, summary, wait_for_pid, wait_for_recorded};
 
 use std::collections::BTreeMap;
-use std::time::{Duration, Instant};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     common::tmp_in("cosim", name)
@@ -56,7 +55,7 @@ fn launch(args: &[&str]) -> std::process::Output {
 /// channel by channel.
 #[test]
 fn launch_and_simulate_record_identical_payloads() {
-    let _serial = serial();
+    let _bus = common::shared();
     let (a, b) = (tmp("launch.mcap"), tmp("simulate.mcap"));
     let out = launch(&["--run", &run_id("same"), "--set", "solver.duration_s=30", "--out", a.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -83,7 +82,7 @@ fn launch_and_simulate_record_identical_payloads() {
 /// reaches the file: counts equal the steps, sequences contiguous.
 #[test]
 fn a_hundred_thousand_steps_arrive_complete_and_in_order() {
-    let _serial = serial();
+    let _bus = common::shared();
     let path = tmp("long.mcap");
     let out = launch(&["--run", &run_id("long"), "--set", "solver.duration_s=1000", "--out", path.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -111,46 +110,32 @@ fn a_hundred_thousand_steps_arrive_complete_and_in_order() {
     assert_eq!(s["messages.trailer/lashings"], "100001");
 }
 
-fn wait_for_pid(pattern: &str) -> u32 {
-    let start = Instant::now();
-    loop {
-        if let Some(p) = pid_of(pattern) {
-            return p;
-        }
-        assert!(start.elapsed() < Duration::from_secs(10), "no process matching {pattern}");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-/// No process of run `run` is left: a deadline on the observable condition (the nodes take a
-/// moment to exit after launch has reported), not a fixed wait.
+/// No process of run `run` is left.
 fn none_left(run: &str) {
-    assert!(
-        common::gone_within(&format!("--run {run}"), Duration::from_secs(5)),
-        "processes of run {run} are still running"
-    );
+    common::none_left(&format!("--run {run}"));
 }
 
 /// Acceptance 5a: killing the trailer node mid-run makes `launch` exit non-zero naming it;
 /// the recording is valid up to the failure, summary included.
 #[test]
 fn a_killed_trailer_node_is_named_and_the_recording_survives() {
-    let _serial = serial();
+    let _bus = common::shared();
     let run = run_id("killtrailer");
     let path = tmp("killtrailer.mcap");
-    let child = spawn_launch(&run, "5", "60", &path, &[]);
+    // Mid-run: held at step 1300 of 6000, once the recorder has flushed its first two chunks
+    // (it hands the writer 250 steps at a time, which closes a chunk every 500: steps 0 to
+    // 1000 are on disk once step 1249 has reached it).
+    let held = Launch::held(&run, "60", &path, 1300, None, &[]);
     let pid = wait_for_pid(&format!("lashsim-trailer-dynamics --run {run}"));
-    // Mid-run: once the trailer has published step 700 (past the first chunks, well before the end).
-    common::wait_for_step(&run, 700);
+    wait_for_recorded(&path, "trailer/lashings", 1000);
     kill(pid, "-KILL");
-    let out = child.wait_with_output().unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let (status, err) = held.finish();
+    assert!(!status.success());
     assert!(err.contains("the trailer-dynamics node failed with signal 9 (SIGKILL)"), "{err}");
     none_left(&run);
     let r = read(&path);
     let n = r["trailer/lashings"].len();
-    assert!(n > 100 && n < 6001, "{n} steps recorded");
+    assert!((1001..=1301).contains(&n), "{n} steps recorded");
     let s = summary(&path);
     assert_eq!(s["completed"], "false");
     assert_eq!(s["messages.trailer/lashings"], n.to_string());
@@ -160,23 +145,21 @@ fn a_killed_trailer_node_is_named_and_the_recording_survives() {
 /// flushed chunk.
 #[test]
 fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
-    let _serial = serial();
+    let _bus = common::shared();
     let run = run_id("killrec");
     let path = tmp("killrec.mcap");
-    let child = spawn_launch(&run, "5", "60", &path, &[]);
+    let held = Launch::held(&run, "60", &path, 1250, None, &[]);
     let pid = wait_for_pid(&format!("lashsim-recorder --run {run}"));
-    // Once step 1250 is out, the recorder has flushed at least two chunks of 500 steps.
-    common::wait_for_step(&run, 1250);
+    // Two chunks of 500 steps flushed: what the killed recorder must leave readable.
+    wait_for_recorded(&path, "ship/motion", 1000);
     kill(pid, "-KILL");
-    let out = child.wait_with_output().unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("the recorder node failed with signal 9"));
+    let (status, err) = held.finish();
+    assert!(!status.success());
+    assert!(err.contains("the recorder node failed with signal 9"), "{err}");
     none_left(&run);
     let r = read(&path);
     let n = r.get("ship/motion").map_or(0, |v| v.len());
-    // Killed after step 1250 was published: at least two flushed chunks of 500 steps. (The
-    // recorder may lag the trailer by its buffer, so one chunk is the bound the test holds.)
-    assert!(n >= 500, "{n} messages readable");
+    assert!((1001..=1251).contains(&n), "{n} messages readable");
     for (k, (seq, _, _)) in r["ship/motion"].iter().enumerate() {
         assert_eq!(*seq as usize, k);
     }
@@ -186,21 +169,21 @@ fn a_recorder_killed_with_sigkill_leaves_a_readable_file() {
 /// the same id still starts and cleans it up.
 #[test]
 fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
-    let _serial = serial();
+    // Alone on the bus: another launch's start-up cleanup of these dead nodes, racing this
+    // one's, would leave it looking at half-removed services.
+    let _bus = common::serial();
     let run = run_id("stale");
     let path = tmp("stale.mcap");
-    let child = spawn_launch(&run, "2", "60", &path, &[]);
+    let mut held = Launch::held(&run, "60", &path, 100, None, &[]);
     let pids: Vec<u32> = ["recorder", "trailer-dynamics", "ship-motion"]
         .iter()
         .map(|n| wait_for_pid(&format!("lashsim-{n} --run {run}")))
         .collect();
-    common::wait_for_step(&run, 100);
-    let mut child = child;
-    child.kill().unwrap();
+    held.child.kill().unwrap();
     for p in pids {
         kill(p, "-KILL");
     }
-    let _ = child.wait();
+    let _ = held.finish();
     none_left(&run);
     let out = launch(&["--run", &run, "--set", "solver.duration_s=5", "--overwrite", "--out", path.to_str().unwrap()]);
     // It starts and completes on the same run id. (Which launch removes the dead nodes'
@@ -213,18 +196,20 @@ fn shared_memory_left_by_sigkill_is_cleaned_by_the_next_launch() {
 /// Two runs with different ids coexist; a second run with a live id is refused.
 #[test]
 fn runs_are_separated_by_id() {
-    let _serial = serial();
+    let _bus = common::shared();
     let (r1, r2) = (run_id("one"), run_id("two"));
     let (p1, p2) = (tmp("one.mcap"), tmp("two.mcap"));
-    let a = spawn_launch(&r1, "10", "20", &p1, &[]);
-    wait_until_live(&r1);
+    let go = tmp("one.release");
+    // Run one held at step 1000 of 2000 while the others try.
+    let a = Launch::held(&r1, "20", &p1, 1000, Some(&go), &[]);
     let same = launch(&["--run", &r1, "--set", "solver.duration_s=5", "--out", tmp("refused.mcap").to_str().unwrap()]);
     assert!(!same.status.success());
     assert!(String::from_utf8_lossy(&same.stderr).contains(&format!("a run with id `{r1}` is live")));
     let other = launch(&["--run", &r2, "--set", "solver.duration_s=5", "--out", p2.to_str().unwrap()]);
     assert!(other.status.success(), "{}", String::from_utf8_lossy(&other.stderr));
-    let out = a.wait_with_output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    release(&go);
+    let (status, err) = a.finish();
+    assert!(status.success(), "{err}");
     assert_eq!(read(&p1)["trailer/state"].len(), 2001);
     assert_eq!(read(&p2)["trailer/state"].len(), 501);
 }
@@ -232,7 +217,7 @@ fn runs_are_separated_by_id() {
 /// Acceptance 7: bad input is a clear error and leaves no process running.
 #[test]
 fn bad_input_starts_nothing() {
-    let _serial = serial();
+    let _bus = common::shared();
     let run = run_id("bad");
     let out = launch(&["no-such-scenario.toml", "--run", &run]);
     assert!(!out.status.success());
@@ -255,36 +240,41 @@ fn bad_input_starts_nothing() {
     none_left(&run);
 }
 
-/// Acceptance 4: a lossy monitor that joins mid-run receives live data; the run's duration
-/// and the recorder's counts are unchanged by it.
+/// Acceptance 4: a lossy monitor that joins mid-run receives live data; the recorder's
+/// counts are unchanged by it.
 #[test]
 fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
-    let _serial = serial();
+    let _bus = common::shared();
     use iceoryx2::prelude::*;
     let run = run_id("monitor");
     let path = tmp("monitor.mcap");
-    let child = spawn_launch(&run, "4", "16", &path, &[]);
-    wait_for_pid(&format!("lashsim-ship-motion --run {run}"));
-    // Mid-run: after step 300.
-    common::wait_for_step(&run, 300);
+    let go = tmp("monitor.release");
+    // Mid-run: held at step 300 of 1600 while the monitor subscribes.
+    let held = Launch::held(&run, "16", &path, 300, Some(&go), &[]);
     let node = lashsim_bus::make_node::<ipc::Service>("test-monitor").unwrap();
     let service = lashsim_bus::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, &run).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
+    release(&go);
+    // A slow monitor: it takes what its buffer holds now and then, until the run has ended
+    // (and once more after, for what was left in it).
     let mut steps = Vec::new();
-    let until = Instant::now() + Duration::from_millis(1500);
-    while Instant::now() < until {
-        // A slow monitor: it reads a little, then dawdles.
+    let take = |steps: &mut Vec<u64>| {
         while let Some(s) = sub.receive().unwrap() {
             steps.push(s.step);
         }
-        std::thread::sleep(Duration::from_millis(100));
+    };
+    let mut held = held;
+    while held.child.try_wait().unwrap().is_none() {
+        take(&mut steps);
+        std::thread::sleep(std::time::Duration::from_millis(20));
     }
+    take(&mut steps);
     drop(sub);
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (status, err) = held.finish();
+    assert!(status.success(), "{err}");
     assert!(steps.len() >= 10, "the monitor received {} samples", steps.len());
     assert!(steps.windows(2).all(|w| w[1] > w[0]), "live samples arrive in order");
-    assert!(steps[0] > 200, "it joined mid-run (first step {})", steps[0]);
+    assert!(steps[0] >= 300, "it joined mid-run (first step {})", steps[0]);
     // That it does not slow the run is a speed, measured by `cargo bench --bench cosim`, not
     // asserted here; what a test can hold is that it took nothing from the recorder.
     let r = read(&path);
@@ -297,7 +287,7 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
 /// over `local::Service`, and record what `simulate` records.
 #[test]
 fn node_loops_run_in_one_process_over_local_services() {
-    let _serial = serial();
+    let _bus = common::shared();
     use iceoryx2::prelude::*;
     let run = run_id("local");
     let scenario =
@@ -330,14 +320,14 @@ fn node_loops_run_in_one_process_over_local_services() {
     let (r3, b3) = (run.clone(), built.clone());
     let ship = std::thread::spawn(move || {
         let node = lashsim_bus::make_node::<local::Service>("ship").unwrap();
-        lashsim_ship_motion::ship_motion_node(&node, &r3, &b3, None, 2, lashsim_ship_motion::ShipSource::Scenario)
+        lashsim_ship_motion::ship_motion_node(&node, &r3, &b3, None, 2, lashsim_ship_motion::ShipSource::Scenario, None)
             .unwrap();
     });
     ship.join().unwrap();
     trailer.join().unwrap();
     let got = recorder.join().unwrap();
     let mut want = Vec::new();
-    lashsim::run::run(&built, steps, |k, m, _, o| {
+    lashsim_run::run(&built, steps, |k, m, _, o| {
         want.push((lashsim_messages::ShipMotionMsg::new(k, m), lashsim_messages::LashingsMsg::new(k, o)));
     })
     .unwrap();

@@ -2,7 +2,7 @@
 //! program built with the system compiler prints every size, alignment and field offset,
 //! and each must equal Rust's. The Python ctypes mirrors are checked the same way.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::mem::{align_of, offset_of, size_of};

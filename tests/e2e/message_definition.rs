@@ -6,7 +6,7 @@
 //! mirror (each reading the payload's bytes as a subscriber in shared memory would).
 #![allow(unsafe_code)]
 
-mod common;
+use crate::common;
 
 use lashsim_messages::{Message, Wire, generate};
 

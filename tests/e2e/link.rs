@@ -2,13 +2,12 @@
 //! this machine stand in for two hosts, so that no service is shared but through the link, and
 //! the link talks over explicit loopback endpoints only (no scouting, no gossip).
 
-mod common;
+use crate::common;
 
-use common::{kill, lashsim, payloads, pid_of, serial};
+use crate::common::{kill, lashsim, payloads, pid_of};
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
 
 fn tmp(name: &str) -> PathBuf {
     common::tmp_in("link", name)
@@ -61,8 +60,20 @@ fn split_run(run: &str, a: &Path, b: &Path, port: u16, out: &Path, extra: &[&str
     (ship, trailer)
 }
 
+/// Stop both halves of a linked run with Ctrl-C (SIGINT), once a test has done what it ran
+/// them for: each says it was interrupted, and no process of the run is left.
+fn interrupt(run: &str, ship: Child, trailer: Child) {
+    kill(trailer.id(), "-INT");
+    kill(ship.id(), "-INT");
+    for (c, side) in [(trailer, "B"), (ship, "A")] {
+        let (ok, err) = finish(c, side);
+        assert!(!ok && err.contains("interrupted"), "side {side}: {err}");
+    }
+    common::none_left(&format!("--run {run}"));
+}
+
 fn finish(c: Child, side: &str) -> (bool, String) {
-    let o = c.wait_with_output().unwrap();
+    let o = common::output_within_deadline(format!("side {side}"), c);
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     println!("--- {side}\n{err}");
     (o.status.success(), err)
@@ -73,7 +84,7 @@ fn finish(c: Child, side: &str) -> (bool, String) {
 /// recording's messages are byte for byte those `simulate --out` writes in one process.
 #[test]
 fn a_run_split_over_two_linked_domains_records_what_simulate_does() {
-    let _g = serial();
+    let _bus = common::shared();
     let (a, b) = (domain("a1"), domain("b1"));
     let run = run_id("split");
     let (linked, single) = (tmp("split.mcap"), tmp("single.mcap"));
@@ -99,11 +110,12 @@ fn a_run_split_over_two_linked_domains_records_what_simulate_does() {
 /// publishes in domain B, named by the run's description, which crossed the link too.
 #[test]
 fn a_monitor_in_the_ships_domain_sees_the_trailers_lashings() {
-    let _g = serial();
+    let _bus = common::shared();
     let (a, b) = (domain("a2"), domain("b2"));
     let run = run_id("monitor");
     let out = tmp("monitor.mcap");
-    let (ship, trailer) = split_run(&run, &a, &b, port(), &out, &["--realtime", "5", "--set", "solver.duration_s=40"]);
+    // At five times real time, for as long as the monitors take: stopped then.
+    let (ship, trailer) = split_run(&run, &a, &b, port(), &out, &["--realtime", "5", "--set", "solver.duration_s=1000"]);
     // The description crosses first: the trailer node hands it out once it runs.
     let d = in_domain(&a).args(["echo", "--run", &run, "run/description", "-n", "1", "--wait", "30"]).output().unwrap();
     let described = String::from_utf8_lossy(&d.stdout).into_owned();
@@ -111,10 +123,8 @@ fn a_monitor_in_the_ships_domain_sees_the_trailers_lashings() {
     let echo =
         in_domain(&a).args(["echo", "--run", &run, "trailer/lashings", "-n", "5", "--wait", "20"]).output().unwrap();
     let text = String::from_utf8_lossy(&echo.stdout).into_owned();
-    let (ok_b, _) = finish(trailer, "B");
-    let (ok_a, _) = finish(ship, "A");
+    interrupt(&run, ship, trailer);
     assert!(echo.status.success(), "{}", String::from_utf8_lossy(&echo.stderr));
-    assert!(ok_a && ok_b);
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 5, "{text}");
     for l in &lines {
@@ -130,31 +140,27 @@ fn a_monitor_in_the_ships_domain_sees_the_trailers_lashings() {
 /// dead link left behind.
 #[test]
 fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
-    let _g = serial();
+    let _bus = common::shared();
     let (a, b) = (domain("a3"), domain("b3"));
     let run = run_id("kill");
     let out = tmp("kill.mcap");
     let _ = std::fs::remove_file(&out);
     let port = port();
-    let (ship, trailer) = split_run(&run, &a, &b, port, &out, &["--realtime", "5", "--set", "solver.duration_s=60"]);
-    // Mid-run: once the recorder has written a few chunks.
-    let start = Instant::now();
-    while std::fs::metadata(&out).map_or(0, |m| m.len()) < 200_000 {
-        assert!(start.elapsed() < Duration::from_secs(30), "the linked run never got going");
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    // Mid-run: the ship held at step 1500 of 6000, once the recorder has flushed two chunks.
+    let (ship, trailer) =
+        split_run(&run, &a, &b, port, &out, &["--hold-at-step", "1500", "--set", "solver.duration_s=60"]);
+    common::wait_for_recorded(&out, "trailer/lashings", 1000);
     let link = pid_of(&format!("lashsim link --run {run} --here trailer")).expect("the link of domain B");
     kill(link, "-KILL");
     let (ok_b, err_b) = finish(trailer, "B");
     let (ok_a, err_a) = finish(ship, "A");
     assert!(!ok_b && err_b.contains("the link process failed with signal 9 (SIGKILL)"), "{err_b}");
     assert!(!ok_a && err_a.contains("the link process failed") && err_a.contains("has gone"), "{err_a}");
-    assert!(start.elapsed() < Duration::from_secs(20), "the two sides took {:?} to stop", start.elapsed());
-    assert!(common::gone_within(&format!("--run {run}"), Duration::from_secs(5)), "processes of {run} are left");
+    common::none_left(&format!("--run {run}"));
     // The recording: what was recorded, finished as an interrupted run.
     let p = payloads(&out);
     let n = p["trailer/lashings"].len();
-    assert!(n > 100 && n < 6001, "{n} steps recorded");
+    assert!((1000..=1501).contains(&n), "{n} steps recorded");
     let s = common::summary(&out);
     assert_eq!(s["completed"], "false");
     assert_eq!(s["messages.trailer/lashings"], n.to_string());
@@ -170,7 +176,7 @@ fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
 /// Bad input to a linked launch is refused before anything starts, naming the flag.
 #[test]
 fn bad_link_arguments_start_nothing() {
-    let _g = serial();
+    let _bus = common::shared();
     let a = domain("a4");
     let cases: [(&[&str], &str); 6] = [
         (&["--nodes", "ship"], "give --listen ENDPOINT or --connect ENDPOINT"),
@@ -197,12 +203,13 @@ fn bad_link_arguments_start_nothing() {
 /// (`mcap-ros2-support`, given schemas/ShipMotion.msg) decodes them to the recording's values.
 #[test]
 fn a_plain_zenoh_subscriber_decodes_the_links_cdr_with_a_third_party_reader() {
-    let _g = serial();
+    let _bus = common::shared();
     let (a, b) = (domain("a5"), domain("b5"));
     let run = run_id("zpy");
     let out = tmp("zpy.mcap");
     let p = port();
-    let (ship, trailer) = split_run(&run, &a, &b, p, &out, &["--realtime", "5", "--set", "solver.duration_s=40"]);
+    // At five times real time, until the recorder has every step the subscriber took.
+    let (ship, trailer) = split_run(&run, &a, &b, p, &out, &["--realtime", "5", "--set", "solver.duration_s=1000"]);
     let py = Command::new(common::python())
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/zenoh_subscriber.py"))
         .arg(format!("tcp/127.0.0.1:{p}"))
@@ -210,13 +217,13 @@ fn a_plain_zenoh_subscriber_decodes_the_links_cdr_with_a_third_party_reader() {
         .arg("50")
         .output()
         .unwrap();
-    let (ok_b, _) = finish(trailer, "B");
-    let (ok_a, _) = finish(ship, "A");
-    assert!(ok_a && ok_b);
     assert!(py.status.success(), "{}", String::from_utf8_lossy(&py.stderr));
-    let recorded = payloads(&out)["ship/motion"].clone();
     let lines: Vec<serde_json::Value> =
         String::from_utf8_lossy(&py.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let newest = lines.iter().filter_map(|l| l["fields"]["step"].as_u64()).max().unwrap_or(0) as usize;
+    common::wait_for_recorded(&out, "ship/motion", newest + 1);
+    interrupt(&run, ship, trailer);
+    let recorded = payloads(&out)["ship/motion"].clone();
     assert_eq!(lines.len(), 50);
     let mut last = None;
     for l in &lines {
@@ -241,7 +248,7 @@ fn a_plain_zenoh_subscriber_decodes_the_links_cdr_with_a_third_party_reader() {
 /// run completes, its recording whole.
 #[test]
 fn a_monitors_domain_comes_and_goes_without_disturbing_the_run() {
-    let _g = serial();
+    let _bus = common::shared();
     let (a, b, c) = (domain("a6"), domain("b6"), domain("c6"));
     let run = run_id("shore");
     let out = tmp("shore.mcap");
@@ -290,7 +297,7 @@ fn a_monitors_domain_comes_and_goes_without_disturbing_the_run() {
 /// or the kernel's netlink (zenoh listing the interfaces). No multicast scouting, no gossip.
 #[test]
 fn a_linked_run_talks_to_the_loopback_interface_only() {
-    let _g = serial();
+    let _bus = common::shared();
     let strace = Command::new("strace").arg("-V").output();
     assert!(
         strace.is_ok_and(|o| o.status.success()),

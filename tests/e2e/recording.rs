@@ -1,7 +1,7 @@
 //! MCAP recordings of `lashsim simulate --out` (issue 5, recording part): schemas, timing,
 //! metadata, compression, and decoding by third-party readers.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 
@@ -47,7 +47,7 @@ fn third_party_readers_decode_every_field() {
     // The Rust side: the same scenario run in process, its messages built directly.
     let built = common::paper(&["solver.duration_s=3", HEEL]);
     let mut want: Vec<(ShipMotionMsg, TrailerStateMsg, LashingsMsg, SupportsMsg)> = Vec::new();
-    lashsim::run::run(&built, built.steps, |k, ship, sim, out| {
+    lashsim_run::run(&built, built.steps, |k, ship, sim, out| {
         want.push((
             ShipMotionMsg::new(k, ship),
             TrailerStateMsg::new(k, sim.state()),

@@ -2,13 +2,12 @@
 //! hand calculation, and the live WebSocket server, checked with an independent Node client
 //! (`tests/node/client.mjs`, on the published `@foxglove/ws-protocol` package).
 
-mod common;
+use crate::common;
 
-use common::{lashsim, serial};
+use crate::common::{Launch, lashsim, release};
 
 use std::io::BufRead as _;
 use std::process::{Child, Command, Stdio};
-use std::time::Duration;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     common::tmp_in("foxglove", name)
@@ -42,24 +41,26 @@ fn spawn_client(url: &str, run: &str, count: usize) -> Child {
 }
 
 /// A `lashsim` command that serves Foxglove, started, and the `ws://` address it printed.
-fn spawn_serving(mut cmd: Command) -> (Child, String, std::thread::JoinHandle<String>) {
-    let mut child = cmd.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
-    let err = std::io::BufReader::new(child.stderr.take().unwrap());
-    let (tx, rx) = std::sync::mpsc::channel();
-    let rest = std::thread::spawn(move || {
-        let mut all = String::new();
-        for line in err.lines().map_while(Result::ok) {
-            if let Some(at) = line.find("ws://") {
-                let url: String = line[at..].split_whitespace().next().unwrap().to_string();
-                let _ = tx.send(url);
-            }
-            all.push_str(&line);
-            all.push('\n');
+fn spawn_serving(cmd: Command) -> (Launch, String) {
+    let mut l = Launch::spawn(cmd);
+    let line = l.wait_for_line("ws://");
+    let at = line.find("ws://").unwrap();
+    let url = line[at..].split_whitespace().next().unwrap().to_string();
+    (l, url)
+}
+
+/// Wait until the client's standard error says `what` (`subscribed`: it has subscribed to the
+/// run's lashings; `receiving`: its first message has come); the rest of its stderr is left.
+fn client_says(client: &mut Child, what: &str) -> std::io::Lines<std::io::BufReader<std::process::ChildStderr>> {
+    let mut lines = std::io::BufReader::new(client.stderr.take().unwrap()).lines();
+    for l in lines.by_ref() {
+        let l = l.unwrap();
+        if l == what {
+            return lines;
         }
-        all
-    });
-    let url = rx.recv_timeout(Duration::from_secs(30)).expect("the command prints the address it serves on");
-    (child, url, rest)
+        assert!(l == "subscribed" || l == "receiving", "the client: {l}");
+    }
+    panic!("the client ended before it said `{what}`");
 }
 
 fn client_output(c: Child) -> serde_json::Value {
@@ -70,7 +71,7 @@ fn client_output(c: Child) -> serde_json::Value {
 
 /// Every lashing's tension (N) per step of a recording, decoded by the third-party readers.
 fn recorded_tensions(path: &std::path::Path, run: &str) -> std::collections::BTreeMap<u64, Vec<f64>> {
-    let d = common::decode_with_python(path);
+    let d = common::decode_topics_with_python(path, &["trailer/lashings"]);
     let msgs = d["messages"][format!("lashsim/{run}/trailer/lashings")].as_array().unwrap().clone();
     msgs.iter()
         .map(|m| {
@@ -112,21 +113,28 @@ fn check_against_recording(got: &serde_json::Value, path: &std::path::Path, run:
 /// equals the recording's for the same steps.
 #[test]
 fn an_independent_client_decodes_the_live_run() {
-    let _serial = serial();
+    let _bus = common::shared();
     let run = run_id("live");
     let path = tmp("live.mcap");
+    let go = tmp("live.release");
+    let _ = std::fs::remove_file(&go);
+    // Held at step 2000, in the loaded part of the run (L1 is slack at first), until the client
+    // has subscribed; then at ten times real time (the server forwards at most what a client
+    // can follow, 120 messages a second: 300 of them span 25 s of the run, over two roll cycles).
     let mut cmd = lashsim();
-    cmd.args(["launch", "--run", &run, "--realtime", "2", "--set", "solver.duration_s=50", "--overwrite"])
+    cmd.args(["launch", "--run", &run, "--realtime", "10", "--set", "solver.duration_s=60", "--overwrite"])
+        .args(["--hold-at-step", "2000", "--release-file", go.to_str().unwrap()])
         .args(["--foxglove", "127.0.0.1:0", "--out"])
         .arg(&path);
-    let (launch, url, rest) = spawn_serving(cmd);
-    // Into the loaded part of the run (L1 is slack at first).
-    common::wait_for_step(&run, 2000);
-    let got = client_output(spawn_client(&url, &run, 600));
-    let status = launch.wait_with_output().unwrap().status;
-    let err = rest.join().unwrap();
+    let (mut launch, url) = spawn_serving(cmd);
+    launch.wait_for_line("held at step 2000");
+    let mut client = spawn_client(&url, &run, 300);
+    let _rest = client_says(&mut client, "subscribed");
+    release(&go);
+    let got = client_output(client);
+    let (status, err) = launch.finish();
     assert!(status.success(), "{err}");
-    check_against_recording(&got, &path, &run, 600);
+    check_against_recording(&got, &path, &run, 300);
     assert!(err.contains("to at most 1 client(s)"), "{err}");
 }
 
@@ -134,42 +142,45 @@ fn an_independent_client_decodes_the_live_run() {
 /// trailer comes from the run's published scenario), and from `replay --foxglove`.
 #[test]
 fn the_standalone_server_and_replay_serve_too() {
-    let _serial = serial();
+    let _bus = common::shared();
     let run = run_id("attach");
     let path = tmp("attach.mcap");
-    let launch = common::spawn_launch(&run, "2", "50", &path, &["--overwrite"]);
-    common::wait_for_step(&run, 1);
+    let go = tmp("attach.release");
+    // At step 2000 at once (L1 is slack at first), then at ten times real time while the server
+    // attaches (it takes the run's scenario from its latched sample, which a run that is not
+    // stepping does not hand to a newcomer) and the client takes its messages; then stopped.
+    let launch = Launch::held(&run, "1000", &path, 2000, Some(&go), &["--overwrite", "--realtime", "10"]);
+    release(&go);
     let mut cmd = lashsim();
     cmd.args(["foxglove", "--run", &run, "127.0.0.1:0"]);
-    let (server, url, rest) = spawn_serving(cmd);
-    common::wait_for_step(&run, 2000);
-    let got = client_output(spawn_client(&url, &run, 600));
-    let out = launch.wait_with_output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (server, url) = spawn_serving(cmd);
+    let got = client_output(spawn_client(&url, &run, 300));
+    common::kill(launch.child.id(), "-INT");
+    let (_, err) = launch.finish();
+    assert!(err.contains("interrupted by SIGINT"), "{err}");
     // It stops by itself once the run has gone.
-    let status = server.wait_with_output().unwrap().status;
-    let err = rest.join().unwrap();
+    let (status, err) = server.finish();
     assert!(status.success(), "{err}");
     assert!(!err.contains("without the 3D scene"), "{err}");
-    check_against_recording(&got, &path, &run, 600);
+    check_against_recording(&got, &path, &run, 300);
 
-    // The recording replayed, four times as fast as recorded, from where L1 is loaded.
+    // The recording replayed, ten times as fast as recorded, from where L1 is loaded: 100
+    // forwarded messages span 8 s of it.
     let replay_run = run_id("replayed");
     let mut cmd = lashsim();
     cmd.arg("replay").arg(&path).args([
         "--run",
         &replay_run,
         "--speed",
-        "4",
+        "10",
         "--from",
         "20",
         "--foxglove",
         "127.0.0.1:0",
     ]);
-    let (replay, url, rest) = spawn_serving(cmd);
-    let got = client_output(spawn_client(&url, &replay_run, 600));
-    let status = replay.wait_with_output().unwrap().status;
-    let err = rest.join().unwrap();
+    let (replay, url) = spawn_serving(cmd);
+    let got = client_output(spawn_client(&url, &replay_run, 100));
+    let (status, err) = replay.finish();
     assert!(status.success(), "{err}");
     // The replay publishes under its own id; the steps and tensions are the recording's.
     let renamed: serde_json::Value = {
@@ -181,39 +192,43 @@ fn the_standalone_server_and_replay_serve_too() {
         schemas.extend(moved);
         v
     };
-    check_against_recording(&renamed, &path, &run, 600);
+    check_against_recording(&renamed, &path, &run, 100);
 }
 
 /// Acceptance 3: a client killed, or stalled with SIGSTOP, during a run changes nothing in
 /// the recording: byte-identical to the same run without the server.
 #[test]
 fn a_killed_or_stalled_client_changes_nothing_in_the_recording() {
-    let _serial = serial();
+    let _bus = common::shared();
     let run = run_id("same");
-    let args = ["launch", "--run", &run, "--realtime", "4", "--set", "solver.duration_s=24", "--overwrite", "--out"];
+    let go = tmp("same.release");
+    // Held at step 100 until the first client is in, then at four times real time.
+    let args = ["--realtime", "4", "--overwrite", "--hold-at-step", "100", "--release-file", go.to_str().unwrap()];
     let plain = tmp("plain.mcap");
-    let out = lashsim().args(args).arg(&plain).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // The run without the server: released as soon as it is held.
+    release(&go);
+    let (status, err) = Launch::start(&run, "10", &plain, &args).finish();
+    assert!(status.success(), "{err}");
     let reference = std::fs::read(&plain).unwrap();
     for (sig, name) in [("-STOP", "stalled"), ("-KILL", "killed")] {
+        let _ = std::fs::remove_file(&go);
         let path = tmp(&format!("{name}.mcap"));
         let mut cmd = lashsim();
-        cmd.args(args).arg(&path).args(["--foxglove", "127.0.0.1:0"]);
-        let (launch, url, rest) = spawn_serving(cmd);
-        common::wait_for_step(&run, 100);
+        cmd.args(["launch", "--run", &run, "--set", "solver.duration_s=10"]).args(args).arg("--out").arg(&path);
+        cmd.args(["--foxglove", "127.0.0.1:0"]);
+        let (mut launch, url) = spawn_serving(cmd);
+        launch.wait_for_line("held at step 100");
         // A client that never finishes: it asks for more messages than the run has. It is
-        // stalled or killed once it is in the stream, and has taken a while of it.
+        // stalled or killed once it is in the stream.
         let mut client = spawn_client(&url, &run, 1_000_000);
-        let err = std::io::BufReader::new(client.stderr.take().unwrap());
-        let mut lines = err.lines();
-        assert_eq!(lines.next().and_then(Result::ok).as_deref(), Some("receiving"), "{name}: the client's first line");
-        std::thread::sleep(Duration::from_millis(300));
+        let mut lines = client_says(&mut client, "subscribed");
+        release(&go);
+        assert_eq!(lines.next().and_then(Result::ok).as_deref(), Some("receiving"), "{name}: the client's next line");
         common::kill(client.id(), sig);
         // Clients come and go at any time: one connecting now is served as the first was.
         let second = client_output(spawn_client(&url, &run, 50));
         assert!(second["lashings"].as_array().unwrap().len() >= 50, "{name}: the second client");
-        let status = launch.wait_with_output().unwrap().status;
-        let err = rest.join().unwrap();
+        let (status, err) = launch.finish();
         common::kill(client.id(), "-KILL");
         let _ = { client }.wait();
         assert!(status.success(), "{name} client: {err}");
@@ -228,7 +243,7 @@ fn a_killed_or_stalled_client_changes_nothing_in_the_recording() {
 /// Bad addresses are refused before anything starts, naming the flag; a port in use too.
 #[test]
 fn bad_addresses_are_refused_before_the_run() {
-    let _serial = serial();
+    let _bus = common::shared();
     let path = tmp("refused.mcap");
     let _ = std::fs::remove_file(&path);
     for bad in ["nonsense", "127.0.0.1:99999", "300.1.1.1:80"] {
@@ -294,14 +309,15 @@ fn the_recorded_scene_matches_a_hand_calculation() {
 /// The default (flexible) chassis's lines: each as long as the lashing's recorded length.
 #[test]
 fn the_flexible_chassis_lines_are_as_long_as_the_lashings() {
+    let _bus = common::shared();
     let path = tmp("flexible.mcap");
     let out = lashsim()
-        .args(["simulate", "--run", "flex", "--duration", "40", "--overwrite", "--out"])
+        .args(["simulate", "--run", "flex", "--duration", "10", "--overwrite", "--out"])
         .arg(&path)
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let d = common::decode_with_python(&path);
+    let d = common::decode_topics_with_python(&path, &["trailer/lashings", "scene/entities"]);
     let lashings = d["messages"]["lashsim/flex/trailer/lashings"].as_array().unwrap();
     let scenes = d["messages"]["lashsim/flex/scene/entities"].as_array().unwrap();
     let steps: Vec<u64> = d["headers"]["lashsim/flex/scene/entities"]
@@ -310,7 +326,8 @@ fn the_flexible_chassis_lines_are_as_long_as_the_lashings() {
         .iter()
         .map(|h| h[0].as_u64().unwrap())
         .collect();
-    assert_eq!(scenes.len(), 401);
+    // A scene every tenth step of 1000 (the default 10 Hz), the first at step 0.
+    assert_eq!(scenes.len(), 101);
     let mut worst: f64 = 0.0;
     for (scene, step) in scenes.iter().zip(steps) {
         let recorded = &lashings[step as usize]["lashings"];
@@ -370,6 +387,7 @@ fn the_scene_can_be_left_out_or_thinned() {
 /// and is a number, and the 3D panel's topics are the scene's channels.
 #[test]
 fn the_shipped_layout_is_the_sample_recordings_and_its_paths_resolve() {
+    let _bus = common::shared();
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let sample = root.join("recordings/paper-sample.mcap");
     let out = lashsim().arg("layout").arg(&sample).output().unwrap();
@@ -377,7 +395,8 @@ fn the_shipped_layout_is_the_sample_recordings_and_its_paths_resolve() {
     let shipped = std::fs::read(root.join("docs/foxglove-layout.json")).unwrap();
     assert!(out.stdout == shipped, "docs/foxglove-layout.json is not `lashsim layout recordings/paper-sample.mcap`");
     let layout: serde_json::Value = serde_json::from_slice(&shipped).unwrap();
-    let d = common::decode_with_python(&sample);
+    // The first message of each channel is all the layout's paths are resolved in.
+    let d = common::decode_topics_with_python(&sample, &["--first=1"]);
     let msgs = &d["messages"];
     // `"topic".field[i].sub` → the field's value in the topic's first message.
     let resolve = |path: &str| -> serde_json::Value {
@@ -427,6 +446,7 @@ fn the_shipped_layout_is_the_sample_recordings_and_its_paths_resolve() {
 /// side is marked `lifted off` in exactly the scenes whose step has its reaction at zero.
 #[test]
 fn parted_lashings_and_lifted_supports_show_in_the_scene() {
+    let _bus = common::shared();
     let record = |name: &str, sets: &[&str], duration: &str| -> serde_json::Value {
         let path = tmp(&format!("{name}.mcap"));
         let mut cmd = lashsim();
@@ -436,7 +456,7 @@ fn parted_lashings_and_lifted_supports_show_in_the_scene() {
         }
         let out = cmd.output().unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        common::decode_with_python(&path)
+        common::decode_topics_with_python(&path, &["trailer/events", "trailer/supports", "scene/entities"])
     };
     let entity = |scene: &serde_json::Value, id: &str| -> serde_json::Value {
         scene["entities"]

@@ -1,4 +1,5 @@
-//! The in-process run loop: ship-motion samples in, trailer outputs out, statistics kept.
+//! The in-process run loop: ship-motion samples in, trailer outputs out, statistics kept. `simulate`,
+//! the sweeps and the physics tests run a built scenario through it, below the command line.
 
 use lashsim_model::{DynamicsError, Outcome, Outputs, Simulator, Watch};
 use lashsim_scenario::Built;

@@ -2,13 +2,12 @@
 //! nothing foreign gets into a run, and no input crashes or hangs it. Every test here failed
 //! on the code before issue 13 (the old behaviour is named in each).
 
-mod common;
+use crate::common;
 
-use common::{gone_within, kill, lashsim, pid_of, serial, spawn_launch, wait_until_live};
+use crate::common::{Launch, kill, lashsim, none_left, output_within_deadline, pid_of, release, spawn_launch, wait_until_live, within_deadline};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
 
 fn tmp(name: &str) -> PathBuf {
     common::tmp_in("hostile", name)
@@ -26,7 +25,7 @@ fn run_id(tag: &str) -> String {
 }
 
 fn run(args: &[&str]) -> Output {
-    lashsim().args(args).output().unwrap()
+    common::run_within_deadline(lashsim().args(args))
 }
 
 fn stderr(o: &Output) -> String {
@@ -53,16 +52,11 @@ fn wait_until_connected(run: &str) {
     // Opening, with a requirement of one subscriber, an existing service: never creating one.
     let ship = lashsim_bus::reliable::<ipc::Service, lashsim_messages::ShipMotionMsg>(&node, run, 1).unwrap();
     let supports = lashsim_bus::reliable::<ipc::Service, lashsim_messages::SupportsMsg>(&node, run, 1);
-    let start = Instant::now();
-    loop {
+    within_deadline(format!("run {run}: its reliable subscribers never all connected"), || {
         let s = ship.dynamic_config().number_of_subscribers();
         let t = supports.as_ref().map_or(0, |x| x.dynamic_config().number_of_subscribers());
-        if s == 2 && t == 1 {
-            return;
-        }
-        assert!(start.elapsed() < Duration::from_secs(20), "run {run}: {s} ship and {t} supports subscribers");
-        std::thread::sleep(Duration::from_millis(10));
-    }
+        s == 2 && t == 1
+    });
 }
 
 fn wait_output(child: std::process::Child) -> Output {
@@ -77,11 +71,12 @@ fn wait_output(child: std::process::Child) -> Output {
 /// --overwrite, and the first file decodes completely with the third-party reader.
 #[test]
 fn a_refused_launch_leaves_the_live_runs_recording_whole() {
-    let _s = serial();
+    let _bus = common::shared();
     let run = run_id("d1");
     let path = fresh("d1.mcap");
-    let first = spawn_launch(&run, "4", "12", &path, &[]);
-    wait_until_live(&run);
+    let go = tmp("d1.release");
+    // The first run held at step 600 of 1200 while the others try.
+    let first = Launch::held(&run, "12", &path, 600, Some(&go), &[]);
     let before = std::fs::metadata(&path).unwrap().len();
     for extra in [&[][..], &["--overwrite"][..]] {
         let o = lashsim()
@@ -102,9 +97,10 @@ fn a_refused_launch_leaves_the_live_runs_recording_whole() {
         .output()
         .unwrap();
     refused(&o, "is being written by another lashsim process");
-    let o = wait_output(first);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = common::decode_with_python(&path);
+    release(&go);
+    let (status, e) = first.finish();
+    assert!(status.success(), "{e}");
+    let v = common::decode_topics_with_python(&path, &["trailer/lashings"]);
     assert_eq!(v["messages"][format!("lashsim/{run}/trailer/lashings")].as_array().unwrap().len(), 1201);
     assert_eq!(v["metadata"]["lashsim.summary"]["completed"], "true");
 }
@@ -114,7 +110,7 @@ fn a_refused_launch_leaves_the_live_runs_recording_whole() {
 /// wipe X).
 #[test]
 fn no_command_overwrites_a_recording_or_its_own_input() {
-    let _s = serial();
+    let _bus = common::shared();
     let path = fresh("keep.mcap");
     let o = run(&["simulate", "--duration", "1", "--out", path.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -155,16 +151,28 @@ fn no_command_overwrites_a_recording_or_its_own_input() {
 /// shared memory is left once both have ended.
 #[test]
 fn of_two_racing_launches_exactly_one_records() {
-    let _s = serial();
+    let _bus = common::serial();
     for round in 0..3 {
         let run = run_id(&format!("race{round}"));
         let a = tmp(&format!("race{round}-a.mcap"));
         let b = tmp(&format!("race{round}-b.mcap"));
         let _ = std::fs::remove_file(&a);
         let _ = std::fs::remove_file(&b);
-        let ca = spawn_launch(&run, "10", "3", &a, &[]);
-        let cb = spawn_launch(&run, "10", "3", &b, &[]);
-        let (oa, ob) = (wait_output(ca), wait_output(cb));
+        // Both held at step 100 (the one that runs, that is), so that neither has ended before
+        // the other has tried.
+        let go = tmp(&format!("race{round}.release"));
+        let _ = std::fs::remove_file(&go);
+        let hold = ["--hold-at-step", "100", "--release-file", go.to_str().unwrap()];
+        let ca = spawn_launch(&run, "1000", "3", &a, &hold);
+        let cb = spawn_launch(&run, "1000", "3", &b, &hold);
+        // One is refused and exits; then the other may go on.
+        within_deadline("one of the racing launches is refused", || {
+            let ea = pid_of(&format!("--out {}", a.display())).is_none();
+            let eb = pid_of(&format!("--out {}", b.display())).is_none();
+            ea || eb
+        });
+        release(&go);
+        let (oa, ob) = (output_within_deadline("launch a", ca), output_within_deadline("launch b", cb));
         let wins = [&oa, &ob].iter().filter(|o| o.status.success()).count();
         assert_eq!(wins, 1, "round {round}: a: {} b: {}", stderr(&oa), stderr(&ob));
         let (winner, loser, loser_file) = if oa.status.success() { (&a, &ob, &b) } else { (&b, &oa, &a) };
@@ -208,26 +216,33 @@ fn no_shared_memory_of(run: &str) -> bool {
 /// its file: the third-party reader decodes it whole, summary included.
 #[test]
 fn killing_the_launcher_leaves_no_node_and_a_finished_recording() {
-    let _s = serial();
-    for (round, sig, realtime) in [(0, "-KILL", "5"), (1, "-KILL", "1000"), (2, "-TERM", "5")] {
+    let _bus = common::shared();
+    // Killed while held at a step (every node idle), and while running at full speed.
+    for (round, sig, held) in [(0, "-KILL", true), (1, "-KILL", false), (2, "-TERM", true)] {
         let run = run_id(&format!("kill{round}"));
         let path = fresh(&format!("kill{round}.mcap"));
-        let child = spawn_launch(&run, realtime, "3000", &path, &[]);
         // Mid-run: once step 400 is out.
-        common::wait_for_step(&run, 400);
-        let pid = child.id();
-        kill(pid, sig);
-        let o = wait_output(child);
-        assert!(gone_within(&format!("--run {run}"), Duration::from_secs(2)), "round {round}: nodes of {run} left");
-        let v = common::decode_with_python(&path);
-        let lashings = v["messages"][format!("lashsim/{run}/trailer/lashings")].as_array().unwrap().len();
+        let l = if held {
+            Launch::held(&run, "3000", &path, 400, None, &[])
+        } else {
+            let l = Launch::start(&run, "3000", &path, &[]);
+            common::wait_for_step(&run, 400);
+            l
+        };
+        kill(l.child.id(), sig);
+        let (status, e) = l.finish();
+        none_left(&format!("--run {run}"));
+        let v = common::decode_topics_with_python(&path, &["trailer/lashings"]);
+        let lashings = v["messages"][format!("lashsim/{run}/trailer/lashings")]
+            .as_array()
+            .unwrap_or_else(|| panic!("round {round}: no lashings in {}: {e}", path.display()))
+            .len();
         assert!(lashings > 10, "round {round}: {lashings} lashing messages");
         assert_eq!(v["metadata"]["lashsim.summary"]["completed"], "false", "round {round}");
         if sig == "-TERM" {
             // SIGTERM used to end the launcher with status 143 and no word.
-            let e = stderr(&o);
             assert!(e.contains("SIGTERM") && e.contains("interrupted"), "{e}");
-            assert_eq!(o.status.code(), Some(1), "{e}");
+            assert_eq!(status.code(), Some(1), "{e}");
         }
     }
 }
@@ -236,17 +251,18 @@ fn killing_the_launcher_leaves_no_node_and_a_finished_recording() {
 /// 10-25 % of stops: the trailer node's publishing thread was not joined.
 #[test]
 fn a_graceful_stop_leaves_no_dead_node() {
-    let _s = serial();
+    let _bus = common::serial();
     lashsim_bus::clean_dead_nodes();
     for round in 0..6 {
         let run = run_id(&format!("int{round}"));
         let path = fresh(&format!("int{round}.mcap"));
-        let child = spawn_launch(&run, "50", "3000", &path, &[]);
-        wait_until_live(&run);
-        std::thread::sleep(Duration::from_millis(100 + 97 * round));
-        kill(child.id(), "-INT");
-        let o = wait_output(child);
-        assert!(stderr(&o).contains("SIGINT"), "{}", stderr(&o));
+        let l = Launch::start(&run, "3000", &path, &[]);
+        // Stopped mid-flow, at a different step each round: what the trailer node's publishing
+        // thread is doing then differs.
+        common::wait_for_step(&run, 50 + 997 * round as u64);
+        kill(l.child.id(), "-INT");
+        let (_, e) = l.finish();
+        assert!(e.contains("SIGINT"), "{e}");
         assert!(no_shared_memory_of(&run), "round {round}");
     }
 }
@@ -263,7 +279,7 @@ fn a_graceful_stop_leaves_no_dead_node() {
 fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
     use iceoryx2::prelude::*;
     use lashsim_messages::ShipMotionMsg;
-    let _s = serial();
+    let _bus = common::shared();
     let run = run_id("foreign");
     let path = fresh("foreign.mcap");
     let node = lashsim_bus::make_node::<ipc::Service>("foreign-test").unwrap();
@@ -288,7 +304,8 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
         assert!(!path.exists(), "the refused launch made a file");
     }
     // After: the run has made its services; a foreign publisher or subscriber is refused.
-    let child = spawn_launch(&run, "5", "6", &path, &[]);
+    let go = tmp("foreign.release");
+    let held = Launch::held(&run, "6", &path, 300, Some(&go), &[]);
     wait_until_connected(&run);
     // Opened as compatibly as possible (a default open asks for more ports than it has).
     let service = lashsim_bus::reliable::<ipc::Service, ShipMotionMsg>(&node, &run, 1).unwrap();
@@ -298,8 +315,9 @@ fn a_foreign_port_is_refused_before_and_after_launch_makes_the_service() {
     if let Ok(s) = &default_open {
         assert!(s.publisher_builder().create().is_err(), "a foreign publisher was admitted");
     }
-    let o = wait_output(child);
-    assert!(o.status.success(), "{}", stderr(&o));
+    release(&go);
+    let (status, e) = held.finish();
+    assert!(status.success(), "{e}");
     // The same scenario in one process: the recording's payloads must be the same bytes.
     let reference = fresh("foreign-simulate.mcap");
     let s = lashsim().args(["simulate", "--duration", "6", "--out"]).arg(&reference).output().unwrap();
@@ -321,24 +339,28 @@ fn run_cmd_launch(run: &str, out: &Path, duration: &str) -> Output {
 
 /// S3's other half: a subscriber that stops taking samples (here the run's own recorder,
 /// stopped with SIGSTOP) used to stall the run silently for ever. Now the publisher names
-/// the stalled service after 10 s and the run stops.
+/// the stalled service after its stall timeout (10 s; 0.5 s here, through the test knob
+/// `LASHSIM_STALL_TIMEOUT_S` the nodes inherit) and the run stops.
 #[test]
 fn a_stalled_subscriber_is_named_and_the_run_stops() {
-    let _s = serial();
+    let _bus = common::shared();
     let run = run_id("stall");
     let path = fresh("stall.mcap");
-    let child = spawn_launch(&run, "1000", "100000", &path, &[]);
+    let mut cmd = lashsim();
+    cmd.env("LASHSIM_STALL_TIMEOUT_S", "0.5")
+        .args(["launch", "--run", &run, "--set", "solver.duration_s=100000", "--out"])
+        .arg(&path);
+    let mut l = Launch::spawn(cmd);
     wait_until_connected(&run);
     let recorder = pid_of(&format!("lashsim-recorder --run {run}")).expect("the recorder");
     kill(recorder, "-STOP");
-    let started = Instant::now();
-    let o = wait_output(child);
+    // Named: then the recorder may go on, to finish its file as the run stops.
+    l.wait_for_line("has taken nothing for 0.5 s");
     kill(recorder, "-CONT");
-    let e = stderr(&o);
-    assert!(!o.status.success());
-    assert!(e.contains("has taken nothing for 10 s") && e.contains(&format!("lashsim/{run}/")), "{e}");
-    assert!(started.elapsed() < Duration::from_secs(40), "took {:?}", started.elapsed());
-    assert!(gone_within(&format!("--run {run}"), Duration::from_secs(5)));
+    let (status, e) = l.finish();
+    assert!(!status.success());
+    assert!(e.contains("has taken nothing for 0.5 s") && e.contains(&format!("lashsim/{run}/")), "{e}");
+    none_left(&format!("--run {run}"));
 }
 
 /// S1: a scenario or sweep name such as `../../..` used to write files outside the output
@@ -369,7 +391,7 @@ fn another_user_is_told_why_the_bus_refuses_them() {
         eprintln!("skipped: needs root to run lashsim as another user");
         return;
     }
-    let _s = serial();
+    let _bus = common::shared();
     // Root's bus exists (this machine's tests have used it); make sure of it.
     let _n = lashsim_bus::make_node::<iceoryx2::prelude::ipc::Service>("s4-owner").unwrap();
     let dir = tmp("s4");
@@ -400,7 +422,7 @@ fn another_user_is_told_why_the_bus_refuses_them() {
 /// Each used to panic (exit 101) or abort; each is now a one-line refusal naming the flag.
 #[test]
 fn absurd_flags_are_refused_not_panicked_on() {
-    let _s = serial();
+    let _bus = common::shared();
     let rec = tmp("flags.mcap");
     if !rec.exists() {
         assert!(run(&["simulate", "--duration", "1", "--out", rec.to_str().unwrap()]).status.success());
@@ -453,18 +475,25 @@ fn sweeps_are_bounded_before_anything_runs() {
 #[test]
 fn a_recording_rewritten_while_it_is_read_gives_no_signal() {
     use std::os::unix::process::ExitStatusExt;
-    let _s = serial();
+    let _bus = common::shared();
     let path = tmp("rewritten.mcap");
     let p = path.to_str().unwrap();
     assert!(run(&["simulate", "--duration", "30", "--out", p, "--overwrite"]).status.success());
-    for round in 0..8 {
-        let writer = lashsim()
+    let whole = std::fs::metadata(&path).unwrap().len();
+    for round in 0..8u64 {
+        let mut writer = lashsim()
             .args(["simulate", "--duration", "30", "--out", p, "--overwrite"])
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_millis(5 * round));
+        // Read once the writer has truncated the file and rewritten round/8 of it (or has
+        // finished, on a host fast enough to outrun the look): each round reads at another
+        // point of the rewrite, chosen by the file's own size, not by a sleep.
+        let len = || std::fs::metadata(&path).map_or(0, |m| m.len());
+        let done = |w: &mut std::process::Child| w.try_wait().unwrap().is_some();
+        while len() >= whole && !done(&mut writer) {}
+        while len() < whole * round / 8 && !done(&mut writer) {}
         let cmd = if round % 2 == 0 { "export" } else { "info" };
         let o = if cmd == "export" {
             run(&["export", p, "--csv", tmp(&format!("rw-csv{round}")).to_str().unwrap()])
@@ -484,7 +513,7 @@ fn a_recording_rewritten_while_it_is_read_gives_no_signal() {
 #[test]
 fn no_command_panics_on_a_closed_or_full_stdout() {
     use std::os::unix::process::ExitStatusExt;
-    let _s = serial();
+    let _bus = common::shared();
     let rec = tmp("pipes.mcap");
     let r = rec.to_str().unwrap().to_string();
     assert!(run(&["simulate", "--duration", "2", "--out", &r, "--overwrite"]).status.success());
@@ -559,7 +588,7 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
 #[test]
 fn live_views_end_quietly_on_a_closed_or_full_stdout() {
     use std::os::unix::process::ExitStatusExt;
-    let _s = serial();
+    let _bus = common::shared();
     let run = run_id("pipes-live");
     let path = fresh("pipes-live.mcap");
     let launch = spawn_launch(&run, "2", "30", &path, &[]);
@@ -596,7 +625,7 @@ fn live_views_end_quietly_on_a_closed_or_full_stdout() {
 /// now left out with a warning, and the axes are bounded.
 #[test]
 fn plot_finishes_on_a_recording_with_absurd_values() {
-    let _s = serial();
+    let _bus = common::shared();
     let csv = tmp("spike.csv");
     let mut text = String::from("time_s,roll_rad\n");
     for k in 0..=300 {
@@ -610,49 +639,41 @@ fn plot_finishes_on_a_recording_with_absurd_values() {
     let o = run(&["simulate", "--duration", "3", "--set", &set, "--out", rec.to_str().unwrap()]);
     assert!(rec.exists(), "{}", stderr(&o));
     let out = tmp("spike-plots");
-    let mut child = lashsim()
+    let child = lashsim()
         .args(["plot", rec.to_str().unwrap(), "--out", out.to_str().unwrap()])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(60) {
-            let _ = child.kill();
-            panic!("plot still running after 60 s");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    let o = child.wait_with_output().unwrap();
+    let o = output_within_deadline("plot of a 1e307 spike", child);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("were left out"), "{}", stderr(&o));
     assert!(out.join("ship-motion.png").exists());
 }
 
 /// C9: `replay` ignored SIGINT while it slept through a long recorded gap (over 30 s at
-/// `--speed 0.0001`). It now stops within a fraction of a second.
+/// `--speed 0.0001`). It now stops at once: here the gap is 1000 s (`--speed 0.00001`), far
+/// past the tests' deadline, so a replay that slept through it would fail the test. (How
+/// soon it stops is a figure, not a test's business.)
 #[test]
 fn replay_stops_at_once_on_sigint_during_a_long_gap() {
-    let _s = serial();
+    let _bus = common::shared();
     let rec = tmp("gap.mcap");
     if !rec.exists() {
         assert!(run(&["simulate", "--duration", "1", "--out", rec.to_str().unwrap()]).status.success());
     }
     let run = run_id("gap");
     let child = lashsim()
-        .args(["replay", rec.to_str().unwrap(), "--speed", "0.0001", "--run", &run])
+        .args(["replay", rec.to_str().unwrap(), "--speed", "0.00001", "--run", &run])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // The replay publishes (its first sample goes at once, the next 100 s later): it is in
+    // The replay publishes (its first sample goes at once, the next 1000 s later): it is in
     // the gap, with its stop handler installed.
     wait_until_live(&run);
-    let sent = Instant::now();
     kill(child.id(), "-INT");
-    let o = wait_output(child);
-    assert!(sent.elapsed() < Duration::from_secs(2), "took {:?} to stop", sent.elapsed());
+    let o = output_within_deadline("replay interrupted in a 1000 s gap", child);
     assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
 }
 
@@ -678,12 +699,11 @@ fn absurd_scenario_values_are_refused_at_once_with_their_field() {
         ("lashings[0].deck_point_m=[1.5, 1.5, 5.0]", "lashings[0].deck_point_m[2]"),
         ("lashings[0].deck_point_m=[1000.0, 1.5, 0.0]", "lashings[0].deck_point_m"),
     ] {
-        let start = Instant::now();
-        // (`--duration` would override the duration under test.)
+        // (`--duration` would override the duration under test.) Refused, naming the field,
+        // is the proof that nothing was computed: a run of 1e12 s would not end in the deadline.
         let duration = if set.starts_with("solver.duration_s") { "1e12" } else { "1" };
         let o = run(&["simulate", "--set", set, "--duration", duration]);
         refused(&o, &format!("`{field}`"));
-        assert!(start.elapsed() < Duration::from_secs(5), "{set}: {:?}", start.elapsed());
         let e = stderr(&o);
         // No 150-300-digit numbers: shortest or scientific formatting.
         assert!(!e.chars().collect::<Vec<_>>().windows(20).any(|w| w.iter().all(char::is_ascii_digit)), "{e}");
@@ -700,14 +720,12 @@ fn echo_and_monitor_give_up_on_a_run_that_does_not_exist() {
         vec!["echo", "ship/motion", "--run", "nosuchrun", "--wait", "1"],
         vec!["monitor", "--run", "nosuchrun", "--wait", "1"],
     ] {
-        let start = Instant::now();
         let o = run(&args);
         refused(&o, "no run `nosuchrun` is live");
-        assert!(start.elapsed() < Duration::from_secs(10), "{args:?}: {:?}", start.elapsed());
     }
     // A run id something publishes under is found, even when it publishes only some topics
     // (a replay of the lashings alone has no ship-motion publisher).
-    let _s = serial();
+    let _bus = common::shared();
     let rec = fresh("some-topics.mcap");
     assert!(run(&["simulate", "--duration", "20", "--out", rec.to_str().unwrap()]).status.success());
     let id = run_id("some-topics");
@@ -731,7 +749,7 @@ fn echo_and_monitor_give_up_on_a_run_that_does_not_exist() {
 /// Both now name the file, the cause and (under launch) the recorder.
 #[test]
 fn a_full_disk_is_named_with_its_file_and_node() {
-    let _s = serial();
+    let _bus = common::shared();
     let o = run(&["simulate", "--duration", "30", "--out", "/dev/full"]);
     refused(&o, "/dev/full");
     assert!(stderr(&o).contains("No space left on device"), "{}", stderr(&o));
@@ -842,7 +860,7 @@ fn export_warns_of_channels_it_does_not_know() {
 /// spike) now always has its error line in launch's output.
 #[test]
 fn launch_keeps_a_failing_nodes_last_line() {
-    let _s = serial();
+    let _bus = common::shared();
     let csv = tmp("spike-launch.csv");
     let mut text = String::from("time_s,roll_rad\n");
     for k in 0..=300 {

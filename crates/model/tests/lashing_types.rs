@@ -34,7 +34,7 @@ struct WebLashing {
 }
 
 fn worked_example() -> WebLashing {
-    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/model.md")).unwrap();
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/model.md")).unwrap();
     let section = &doc[doc.find("### Adding a lashing type").expect("the worked example in docs/model.md")..];
     let start = section.find("```toml\n").expect("its TOML block") + 8;
     let block = &section[start..start + section[start..].find("```").unwrap()];
@@ -148,7 +148,7 @@ fn a_straight_line_curve_is_the_linear_lashing() {
 /// stay taut, the total mechanical energy of a kicked trailer on a still ship is constant up
 /// to the integrator's error, and that error falls as the step is refined. A kink of the
 /// curve, crossed within a step, costs RK4 its order there, so the test asks only for second
-/// order (a factor 4 per halving), not for the fifth of a smooth system (`tests/dynamics.rs`).
+/// order (a factor 4 per halving), not for the fifth of a smooth system (`crates/model/tests/dynamics.rs`).
 /// Measured: 2.7e-4, 8.4e-6, 2.6e-7 of the kick's 177 J at 4, 8 and 16 substeps, a factor 32
 /// per halving: the kicked lashings cross few kinks.
 #[test]

@@ -1,14 +1,13 @@
 //! Studies (issue 7): the paper's section 6 reproduced through `lashsim sweep`, the
 //! prescriptive check per case, resuming, bad sweep files, and the sample recording.
 
-mod common;
+use crate::common;
 
-use common::{lashsim, serial};
+use crate::common::{lashsim};
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
-use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
@@ -95,7 +94,7 @@ fn reading<'a>(rows: &'a [Value], drive: &str) -> Vec<&'a Value> {
 /// all six motions it is not the paper's shape (sway loads it in short waves, docs/validation.md).
 #[test]
 fn study_b_peaks_at_the_roll_resonance_period() {
-    let _g = serial();
+    let _bus = common::shared();
     let rows = sweep("beam-period.toml");
     assert_eq!(rows.len(), 42);
     for drive in ["roll+pitch", "all"] {
@@ -139,7 +138,7 @@ fn study_b_peaks_at_the_roll_resonance_period() {
 /// every 6.4 s, not at the roll's 10 s); at 0 kn every heading meets the wave at 10 s.
 #[test]
 fn study_a_is_largest_in_beam_seas() {
-    let _g = serial();
+    let _bus = common::shared();
     let rows = sweep("heading.toml");
     assert_eq!(rows.len(), 28);
     for drive in ["roll+pitch", "all"] {
@@ -180,7 +179,7 @@ fn study_a_is_largest_in_beam_seas() {
 /// prescriptive check's assumption.
 #[test]
 fn study_c_grows_from_position_1_to_4_and_the_findings_on_sides_hold() {
-    let _g = serial();
+    let _bus = common::shared();
     let rows = sweep("positions.toml");
     assert_eq!(rows.len(), 8);
     for drive in ["roll+pitch", "all"] {
@@ -240,7 +239,7 @@ fn finding_4_in_beam_seas_comes_from_heave() {
 
 #[test]
 fn each_case_carries_the_lashsim_csm_result_for_that_case() {
-    let _g = serial();
+    let _bus = common::shared();
     let out = tmp("positions-csm");
     let o = lashsim().arg("sweep").arg(repo("sweeps/positions.toml")).arg("--out").arg(&out).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -288,11 +287,11 @@ fn each_case_carries_the_lashsim_csm_result_for_that_case() {
 
 #[test]
 fn an_interrupted_sweep_resumes_and_ends_with_the_same_table() {
-    let _g = serial();
+    let _bus = common::shared();
     let file = tmp("resume.toml");
     std::fs::write(
         &file,
-        "name = \"resume\"\nset = [\"motion.regular-wave.heading_deg=90.0\", \"solver.duration_s=900\"]\n\
+        "name = \"resume\"\nset = [\"motion.regular-wave.heading_deg=90.0\", \"solver.duration_s=300\", \"trailer.chassis=rigid\"]\n\
          [[axis]]\nfield = \"motion.regular-wave.period_s\"\nvalues = [8.0, 9.0, 10.0, 11.0, 12.0, 13.0]\n",
     )
     .unwrap();
@@ -312,10 +311,9 @@ fn an_interrupted_sweep_resumes_and_ends_with_the_same_table() {
             .map(|r| r.filter_map(|e| e.ok()).filter(|e| e.path().extension().is_some_and(|x| x == "json")).count())
             .unwrap_or(0)
     };
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while count(&a) < 2 && Instant::now() < deadline {
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    // (Each case takes a tenth of a second or more on one worker: the kill comes within a few
+    // milliseconds of the second case's file, well inside the third case.)
+    common::within_deadline("two cases of the sweep finished", || count(&a) >= 2);
     child.kill().unwrap();
     child.wait().unwrap();
     let finished = count(&a);
@@ -334,7 +332,7 @@ fn an_interrupted_sweep_resumes_and_ends_with_the_same_table() {
 
 #[test]
 fn bad_sweep_files_get_clear_errors() {
-    let _g = serial();
+    let _bus = common::shared();
     let cases = [
         ("unknown.toml", "name = \"x\"\nbogus = 1\n", vec!["unknown.toml", "bogus"]),
         (
@@ -369,7 +367,7 @@ fn bad_sweep_files_get_clear_errors() {
 
 #[test]
 fn the_sample_recording_regenerates_byte_for_byte() {
-    let _g = serial();
+    let _bus = common::shared();
     let sample = repo("recordings/paper-sample.mcap");
     let bytes = std::fs::read(&sample).unwrap();
     assert!(bytes.len() <= 5_000_000, "{} bytes", bytes.len());
@@ -397,7 +395,7 @@ fn the_sample_recording_regenerates_byte_for_byte() {
 
 #[test]
 fn the_number_of_lashings_and_their_stiffness_are_axes_and_cases_can_be_recorded() {
-    let _g = serial();
+    let _bus = common::shared();
     let file = tmp("lashings.toml");
     std::fs::write(
         &file,
@@ -442,7 +440,7 @@ fn too_many_lashings() -> PathBuf {
 
 #[test]
 fn a_model_the_messages_cannot_carry_is_refused_before_anything_runs_or_records() {
-    let _g = serial();
+    let _bus = common::shared();
     let big = too_many_lashings();
     let sweep = |record: bool| {
         let p = tmp(&format!("big-sweep-{record}.toml"));
@@ -610,7 +608,7 @@ fn run_ok(c: &mut std::process::Command) -> std::process::Output {
 /// for byte; the shards are balanced by expected cost (steps × substeps × coordinates).
 #[test]
 fn a_sweep_run_as_three_shards_and_merged_is_byte_identical_to_the_whole() {
-    let _g = serial();
+    let _bus = common::shared();
     let file = shard_sweep("shardy", "4.0");
     let whole = tmp("shardy-whole");
     let _ = std::fs::remove_dir_all(&whole);
@@ -669,7 +667,7 @@ fn a_sweep_run_as_three_shards_and_merged_is_byte_identical_to_the_whole() {
 /// of another sweep file, a shard of another code version.
 #[test]
 fn the_merge_refuses_missing_duplicated_and_foreign_shards_naming_case_and_shard() {
-    let _g = serial();
+    let _bus = common::shared();
     let file = shard_sweep("refuse", "4.0");
     let dirs: Vec<PathBuf> = (1..=3).map(|k| tmp(&format!("refuse-{k}"))).collect();
     for (k, d) in dirs.iter().enumerate() {
@@ -740,7 +738,7 @@ fn the_merge_refuses_missing_duplicated_and_foreign_shards_naming_case_and_shard
 /// build did not make.
 #[test]
 fn a_resumed_sweep_reruns_cases_made_by_another_build_or_base_scenario() {
-    let _g = serial();
+    let _bus = common::shared();
     let dir = tmp("provenance");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

@@ -1,8 +1,8 @@
 //! The `lashsim` command line at the process boundary.
 
-mod common;
+use crate::common;
 
-use common::lashsim;
+use crate::common::lashsim;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     common::tmp_in("cli", name)
@@ -38,6 +38,7 @@ fn simulate_writes_a_summary_json() {
 
 #[test]
 fn no_arguments_launches_the_default_co_simulation() {
+    let _bus = common::shared();
     let dir = tmp("no-args");
     std::fs::create_dir_all(&dir).unwrap();
     let out = lashsim().current_dir(&dir).output().unwrap();
