@@ -212,7 +212,7 @@ fn no_shared_memory_of(run: &str) -> bool {
 
 /// C6 and C7: killing the launcher used to make the recorder panic on a broken pipe (losing
 /// up to 500 steps and the summary) and, in half the tries, leave the trailer node running
-/// for ever. Now every node stops within 2 s (parent-death signal), and the recorder finishes
+/// for ever. Now every node stops with it (parent-death signal), and the recorder finishes
 /// its file: the third-party reader decodes it whole, summary included.
 #[test]
 fn killing_the_launcher_leaves_no_node_and_a_finished_recording() {

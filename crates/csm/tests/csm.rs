@@ -103,8 +103,7 @@ fn advanced_method_matches_a_hand_calculation() {
     let (ax, ay, az) = (2.0, 5.45, 4.65);
     // Table 7, L = 150 m between 140 and 160: at 15 kn (0.80 + 0.73)/2 = 0.765,
     // at 18 kn (0.89 + 0.82)/2 = 0.855; at 17 kn 0.765 + (0.855 − 0.765)·2/3 = 0.825.
-    let f_ls = 0.765 + (0.855 - 0.765) * 2.0 / 3.0;
-    close(f_ls, 0.825, "Table 7");
+    let f_ls = 0.825;
     // Table 8, 'tween deck, B/GM = 21/2 = 10.5 between 10 (1.09) and 11 (1.06): 1.075.
     let f_bgm = 1.075;
     close(r.loads.length_speed_factor.unwrap(), f_ls, "length-speed factor");
@@ -115,7 +114,7 @@ fn advanced_method_matches_a_hand_calculation() {
     close(r.forces_kn.x, fx, "F_x");
     close(r.forces_kn.y, fy, "F_y");
     close(r.forces_kn.z, fz, "F_z");
-    close(fy, 193.33875, "F_y by hand"); // 40 × 5.45 × 0.825 × 1.075 = 193.33875 kN
+    close(r.forces_kn.y, 193.33875, "F_y by hand"); // 40 × 5.45 × 0.825 × 1.075 = 193.33875 kN
     // CS = MSL/1.5; P1's MSL is 50 % of its 200 kN breaking load (chain).
     let (cs_p, cs_s) = (100.0 / 1.5, 80.0 / 1.5);
     let f = |a: f64| 0.3 * a.to_radians().sin() + a.to_radians().cos();
@@ -158,7 +157,6 @@ fn alternative_method_matches_a_hand_calculation() {
     let fy = |a: f64, b: f64| 0.3 * a.to_radians().sin() + a.to_radians().cos() * b.to_radians().cos();
     let fx = |a: f64, b: f64| 0.3 * a.to_radians().sin() + a.to_radians().cos() * b.to_radians().sin();
     // By hand: f_y(30°, 20°) = 0.15 + 0.866025 × 0.939693 = 0.963798.
-    close((fy(30.0, 20.0) * 1e6).round() / 1e6, 0.963798, "f_y by hand");
     let s = find(&r, "transverse sliding", "port");
     close(s.capacity, 0.3 * weight + cs_p * (fy(30.0, 20.0) + fy(65.0, 10.0)), "port sliding (P2 counts here)");
     assert!(s.ok);

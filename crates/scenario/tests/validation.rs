@@ -260,11 +260,13 @@ fn names_longer_than_the_bus_carries_are_refused() {
     assert!(msg.contains("lashings[0].id") && msg.contains("32 bytes long") && msg.contains("at most 31"), "{msg}");
     let msg = refused(&edited("name = \"trestle\"\nkind", &format!("name = \"{}\"\nkind", "t".repeat(40)))).to_string();
     assert!(msg.contains("trailer.supports[0].name") && msg.contains("40 bytes"), "{msg}");
-    // 'é' is two bytes in UTF-8: 15 of them and one letter make 31 bytes, which fit.
+    // 'é' is two bytes in UTF-8: 15 of them and one letter make 31 bytes, which fit; two
+    // letters make 32 (17 characters), which do not: bytes are counted, not characters.
     let fits = format!("L{}", "é".repeat(15));
-    assert_eq!(fits.len(), 31);
     assert!(Scenario::parse(&edited("id = \"L1\"", &format!("id = \"{fits}\"")), "case.toml", &[]).is_ok());
-    assert_eq!(lashsim_scenario::MAX_NAME_BYTES, 31);
+    let over = format!("LL{}", "é".repeat(15));
+    let msg = refused(&edited("id = \"L1\"", &format!("id = \"{over}\""))).to_string();
+    assert!(msg.contains("32 bytes long"), "{msg}");
 }
 
 /// The spine's new fields (issue 18): a preset that does not exist, a cutoff that is not a

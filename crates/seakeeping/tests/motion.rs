@@ -256,7 +256,8 @@ fn regular_wave_steady_state_matches_the_transfer_function() {
     // Surge, sway and yaw: the water's acceleration met at ω_e, so the water's displacement
     // times (ω/ω_e)² (here 0.493: T_e = 9.254 s against T = 13.18 s).
     let follow = (omega / we).powi(2);
-    assert!((follow - (9.254f64 / 13.18).powi(2)).abs() < 1e-3, "{follow}");
+    // The encounter frequency written out above is the library's (a second formulation).
+    assert!((we - encounter_frequency(omega, u, mu, G)).abs() < 1e-12, "{we}");
     for (d, want) in [
         (dof::ROLL, roll),
         (dof::PITCH, pitch),
@@ -269,8 +270,9 @@ fn regular_wave_steady_state_matches_the_transfer_function() {
         eprintln!("{}: simulated {got:.5}, analytic {want:.5}", dof::NAMES[d]);
         assert!((got / want - 1.0).abs() < 0.01, "{}: {got} vs analytic {want}", dof::NAMES[d]);
     }
-    // The paper's steep wave: roll about 7.6° (8.5° before the length averaging).
-    assert!(roll.to_degrees() > 5.0 && roll.to_degrees() < 15.0, "{}", roll.to_degrees());
+    // The paper's steep wave: the simulated roll about 7.6° (8.5° before the length averaging).
+    let simulated = amp(dof::ROLL).to_degrees();
+    assert!(simulated > 5.0 && simulated < 15.0, "{simulated}");
 }
 
 fn sea_with(components: Vec<WaveComponent>) -> MotionSource {
