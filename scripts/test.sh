@@ -16,7 +16,7 @@ export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 tier="${1:-all}"
 case "$tier" in
     all | fast | e2e) ;;
-    *) echo "usage: scripts/test.sh [fast|e2e]" >&2; exit 2 ;;
+    *) echo "usage: scripts/test.sh [all|fast|e2e]" >&2; exit 2 ;;
 esac
 
 if [ "$tier" != fast ]; then

@@ -123,6 +123,9 @@ pub fn run(args: Args) -> Result<()> {
         args.zenoh.config()?;
     }
     let has = |n: NodeKind| here.contains(&n);
+    if args.hold_at_step.is_some() && !has(NodeKind::Ship) {
+        bail!("--hold-at-step holds the ship-motion node, which this launch does not start (--nodes)");
+    }
     let run_id = args.run.clone().unwrap_or_else(|| {
         let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
         format!("run-{t}-{}", std::process::id())

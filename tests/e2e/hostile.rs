@@ -446,6 +446,38 @@ fn absurd_flags_are_refused_not_panicked_on() {
     }
 }
 
+/// The tests' own knobs are checked like any flag: a hold the run never reaches (which would
+/// also leave a `--realtime` run unpaced), a release file in no directory, a hold where the
+/// ship node runs elsewhere; and a bad `LASHSIM_STALL_TIMEOUT_S` is named when the nodes start,
+/// not at the first stall.
+#[test]
+fn the_test_knobs_are_checked_like_any_flag() {
+    let _bus = common::shared();
+    let out = fresh("knobs.mcap");
+    let o = out.to_str().unwrap();
+    for (args, want) in [
+        (vec!["launch", "--hold-at-step", "1000", "--set", "solver.duration_s=1", "--out", o], "--hold-at-step 1000 is past the run's last step, 100"),
+        (
+            vec!["launch", "--hold-at-step", "10", "--release-file", "/nonexistent/dir/go", "--set", "solver.duration_s=1", "--overwrite", "--out", o],
+            "--release-file /nonexistent/dir/go: its directory does not exist",
+        ),
+        (
+            vec!["launch", "--nodes", "trailer,recorder", "--connect", "tcp/127.0.0.1:9", "--hold-at-step", "10", "--out", o],
+            "--hold-at-step holds the ship-motion node",
+        ),
+    ] {
+        refused(&run(&args), want);
+    }
+    let o = common::run_within_deadline(
+        lashsim()
+            .env("LASHSIM_STALL_TIMEOUT_S", "abc")
+            .args(["launch", "--run", &run_id("knob"), "--set", "solver.duration_s=1", "--overwrite", "--out"])
+            .arg(&out),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("LASHSIM_STALL_TIMEOUT_S=\"abc\" is not a number of seconds"), "{}", stderr(&o));
+}
+
 /// A sweep range step of 1e-300 used to die of "capacity overflow", a huge product of axes
 /// of an allocation failure, and `--workers 100000` spawned threads without limit. The case
 /// count and the workers are bounded, and said so.

@@ -41,9 +41,24 @@ fn in_domain(d: &Path) -> Command {
 /// The two halves of run `run`: the ship in domain A (listening on `port`), the trailer and
 /// the recorder in domain B (connecting), started together.
 fn split_run(run: &str, a: &Path, b: &Path, port: u16, out: &Path, extra: &[&str]) -> (Child, Child) {
+    split_run_holding(run, a, b, port, out, extra, &[])
+}
+
+/// As [`split_run`], with `ship_extra` given to the ship's side alone (`--hold-at-step`, which
+/// holds the ship-motion node).
+fn split_run_holding(
+    run: &str,
+    a: &Path,
+    b: &Path,
+    port: u16,
+    out: &Path,
+    extra: &[&str],
+    ship_extra: &[&str],
+) -> (Child, Child) {
     let ship = in_domain(a)
         .args(["launch", "--run", run, "--nodes", "ship", "--listen", &format!("tcp/127.0.0.1:{port}")])
         .args(extra)
+        .args(ship_extra)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -148,7 +163,7 @@ fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
     let port = port();
     // Mid-run: the ship held at step 1500 of 6000, once the recorder has flushed two chunks.
     let (ship, trailer) =
-        split_run(&run, &a, &b, port, &out, &["--hold-at-step", "1500", "--set", "solver.duration_s=60"]);
+        split_run_holding(&run, &a, &b, port, &out, &["--set", "solver.duration_s=60"], &["--hold-at-step", "1500"]);
     common::wait_for_recorded(&out, "trailer/lashings", 1000);
     let link = pid_of(&format!("lashsim link --run {run} --here trailer")).expect("the link of domain B");
     kill(link, "-KILL");

@@ -167,6 +167,9 @@ pub fn chain(e: &anyhow::Error) -> String {
 
 /// Run a node's main, printing the error chain and exiting non-zero on failure.
 pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCode {
+    // Read the stall timeout now, so that a bad LASHSIM_STALL_TIMEOUT_S is named at the
+    // start rather than at the first stall.
+    let _ = crate::stall_timeout();
     match crate::init_domain().and_then(|()| f()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

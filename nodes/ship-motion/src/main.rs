@@ -36,6 +36,15 @@ fn main() -> std::process::ExitCode {
             lashsim_bus::check_realtime(f)?;
         }
         let loaded = a.common.load()?;
+        if let Some(k) = a.hold_at_step.filter(|&k| k > loaded.built.steps) {
+            anyhow::bail!("--hold-at-step {k} is past the run's last step, {}", loaded.built.steps);
+        }
+        if let Some(f) = &a.release_file {
+            let dir = f.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+            if !dir.is_dir() {
+                anyhow::bail!("--release-file {}: its directory does not exist", f.display());
+            }
+        }
         let node = lashsim_bus::make_node::<ipc::Service>("lashsim-ship-motion")?;
         let source = match &a.replay {
             Some(path) => lashsim_ship_motion::ShipSource::Recorded(lashsim_ship_motion::recorded_ship_motion(
