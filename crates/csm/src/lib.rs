@@ -541,10 +541,19 @@ pub fn validate(u: &CargoUnit) -> Result<(), CsmError> {
             Err(field(f, format!("must be zero or positive and finite, got {x}")))
         }
     };
-    pos("ship.length_bp_m", u.ship.length_m)?;
-    pos("ship.breadth_m", u.ship.breadth_m)?;
-    pos("ship.gm_m", u.ship.gm_m)?;
-    nonneg("ship.speed_kn", u.ship.speed_kn)?;
+    // The ship's dimensions within what a ship can have: the ranges the scenario file holds
+    // a ship to (crates/scenario/src/validate.rs), so that `breadth_m = 1e308` is refused
+    // here as it is there, instead of giving a B/GM no table has.
+    for (f, x, lo, hi) in [
+        ("ship.length_bp_m", u.ship.length_m, 10.0, 500.0),
+        ("ship.breadth_m", u.ship.breadth_m, 2.0, 80.0),
+        ("ship.gm_m", u.ship.gm_m, 0.01, 30.0),
+        ("ship.speed_kn", u.ship.speed_kn, 0.0, 50.0),
+    ] {
+        if !(x.is_finite() && (lo..=hi).contains(&x)) {
+            return Err(field(f, format!("must be within {} to {}, got {}", short(lo), short(hi), short(x))));
+        }
+    }
     if !(u.stowage.x_over_l.is_finite() && (0.0..=1.0).contains(&u.stowage.x_over_l)) {
         return Err(field(
             "stowage.x_over_l",
@@ -571,6 +580,16 @@ pub fn validate(u: &CargoUnit) -> Result<(), CsmError> {
     }
     if u.lashings.is_empty() {
         return Err(field("lashings", "list at least one lashing"));
+    }
+    // One lashing, one id: a block given twice would otherwise be credited twice (a
+    // `[[lashings]]` block pasted three times made a failing check hold).
+    for (j, l) in u.lashings.iter().enumerate() {
+        if let Some(i) = u.lashings[..j].iter().position(|k| k.id == l.id) {
+            return Err(field(
+                format!("lashings[{j}].id"),
+                format!("\"{}\" is the id of lashings[{i}] too: each lashing is counted once, so each needs an id of its own", l.id),
+            ));
+        }
     }
     for (i, l) in u.lashings.iter().enumerate() {
         let f = |n: &str| format!("lashings[{i}].{n}");

@@ -218,6 +218,18 @@ fn bad_input_is_refused_with_field_and_reason() {
         parse_cargo_unit(&text.replace("side = \"starboard\"", "side = \"port\""))
     }));
     assert!(e.contains("no lashing on the starboard side"), "{e}");
+    // Issue 31 (N5): the first lashing's block given again (the same id) is refused, not
+    // credited twice; the ship's dimensions are held to what a ship can have.
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/cargo-unit.toml")).unwrap();
+    let first = text.find("[[lashings]]").unwrap();
+    let second = first + 1 + text[first + 1..].find("[[lashings]]").unwrap();
+    let twice = format!("{}{}", text, &text[first..second]);
+    let e = refused_field(parse_cargo_unit(&twice));
+    assert!(e.starts_with("lashings[") && e.contains("\"P1\" is the id of lashings[0] too"), "{e}");
+    let e = refused_field(edited("breadth_m = 21.0", "breadth_m = 1e308"));
+    assert!(e.starts_with("ship.breadth_m: must be within 2 to 80, got 1e308"), "{e}");
+    let e = refused_field(edited("gm_m = 2.0 ", "gm_m = 0.0 "));
+    assert!(e.starts_with("ship.gm_m: must be within 0.01 to 30"), "{e}");
 }
 
 #[test]
