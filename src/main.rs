@@ -67,7 +67,22 @@ impl Command {
 }
 
 fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version print to standard output, which may be full or closed: say so
+        // (`lashsim --help > /dev/full` used to exit 0 having printed nothing).
+        Err(e) if matches!(e.kind(), clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion) => {
+            return match e.print().and_then(|()| std::io::Write::flush(&mut std::io::stdout())) {
+                Ok(()) => std::process::ExitCode::SUCCESS,
+                Err(io) if io.kind() == std::io::ErrorKind::BrokenPipe => std::process::ExitCode::SUCCESS,
+                Err(io) => {
+                    let _ = writeln!(std::io::stderr(), "error: writing to standard output: {io}");
+                    std::process::ExitCode::FAILURE
+                }
+            };
+        }
+        Err(e) => e.exit(),
+    };
     let command = cli.command.unwrap_or(Command::Launch(cmd::launch::Args::default()));
     let checking = command.checks();
     let result = lashsim_bus::init_domain().and_then(|()| match command {

@@ -607,6 +607,10 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
                 assert_eq!(o.status.code(), Some(1), "{c:?} [{mode}]: {e}");
             } else if mode == "closed" {
                 assert_eq!(o.status.code(), Some(0), "{c:?} [closed]: {e}");
+            } else if c[0] == "--help" || c[0] == "help" {
+                // Issue 31 (N19): help on a full device used to exit 0 having printed nothing.
+                assert_eq!(o.status.code(), Some(1), "{c:?} [full]: {e}");
+                assert!(e.contains("No space left on device"), "{c:?} [full]: {e}");
             } else if o.status.code() != Some(0) {
                 assert!(e.contains("No space left on device"), "{c:?} [full]: {e}");
                 assert_eq!(e.lines().filter(|l| l.starts_with("error")).count(), 1, "{c:?} [full]: {e}");
