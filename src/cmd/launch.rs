@@ -507,8 +507,14 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
 /// whole-run maximum, from the recording's summary record.
 fn print_peaks(path: &Path, built: &lashsim_scenario::Built) -> Result<()> {
     let p = built.model.params();
-    let rec = lashsim_recording::read::Recording::open(path)?;
-    let Some(meta) = rec.end_meta else {
+    // A device or a FIFO as --out (`--out /dev/null`) is a sink: nothing to read back.
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        eprintln!("launch: {} is not a file: the peaks are not read back", path.display());
+        return Ok(());
+    }
+    // The summary record alone, not the whole recording: launch's memory does not grow with
+    // the run.
+    let Some(meta) = lashsim_recording::read::summary_metadata(path, "lashsim.summary")? else {
         bail!("{}: no lashsim.summary record", path.display());
     };
     use std::io::Write;

@@ -108,6 +108,21 @@ fn a_hundred_thousand_steps_arrive_complete_and_in_order() {
     let s = summary(&path);
     assert_eq!(s["completed"], "true");
     assert_eq!(s["messages.trailer/lashings"], "100001");
+    // What launch prints its peaks from: the summary record read through the footer and the
+    // summary section alone (issue 31, N7), the same as the mcap crate's whole-file reader.
+    assert_eq!(lashsim_recording::read::summary_metadata(&path, "lashsim.summary").unwrap(), Some(s));
+}
+
+/// A device as the recording (`--out /dev/null`) is a sink: the run completes and says that
+/// its peaks are not read back (issue 31, N10: it used to exit 1 after a good run).
+#[test]
+fn a_device_as_the_recording_is_a_sink() {
+    let _bus = common::shared();
+    let out = launch(&["--run", &run_id("sink"), "--set", "solver.duration_s=5", "--out", "/dev/null"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("/dev/null is not a file: the peaks are not read back"), "{err}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("lashings hold"));
 }
 
 /// No process of run `run` is left.

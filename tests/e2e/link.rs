@@ -161,10 +161,16 @@ fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
     let out = tmp("kill.mcap");
     let _ = std::fs::remove_file(&out);
     let port = port();
-    // Mid-run: the ship held at step 1500 of 6000, once the recorder has flushed two chunks.
-    let (ship, trailer) =
-        split_run_holding(&run, &a, &b, port, &out, &["--set", "solver.duration_s=60"], &["--hold-at-step", "1500"]);
+    // Mid-run: the ship at step 1500 of 6000 at once, held until the recorder has flushed two
+    // chunks, then stepping at five times real time while the link is killed (a ship that
+    // steps notices that its consumers have gone; a held one waits for the link's word).
+    let go = tmp("kill.release");
+    let _ = std::fs::remove_file(&go);
+    let g = go.to_str().unwrap();
+    let hold = ["--hold-at-step", "1500", "--release-file", g, "--realtime", "5"];
+    let (ship, trailer) = split_run_holding(&run, &a, &b, port, &out, &["--set", "solver.duration_s=60"], &hold);
     common::wait_for_recorded(&out, "trailer/lashings", 1000);
+    common::release(&go);
     let link = pid_of(&format!("lashsim link --run {run} --here trailer")).expect("the link of domain B");
     kill(link, "-KILL");
     let (ok_b, err_b) = finish(trailer, "B");
@@ -175,7 +181,7 @@ fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
     // The recording: what was recorded, finished as an interrupted run.
     let p = payloads(&out);
     let n = p["trailer/lashings"].len();
-    assert!((1000..=1501).contains(&n), "{n} steps recorded");
+    assert!((1000..6001).contains(&n), "{n} steps recorded");
     let s = common::summary(&out);
     assert_eq!(s["completed"], "false");
     assert_eq!(s["messages.trailer/lashings"], n.to_string());

@@ -19,6 +19,61 @@ use lashsim_messages::{AnyMsg, TOPICS};
 /// read gives whatever the file held at that moment, and the checks below then report any
 /// damage as an error. (The price is memory equal to the file's size: 363 MB per simulated
 /// hour at the default step.)
+/// The most a summary section may hold for [`summary_metadata`]: a chunk index is about 100
+/// bytes and a chunk holds 500 steps, so a simulated day (8.6 million steps) has a summary of
+/// about 2 MB.
+pub const MAX_SUMMARY_BYTES: u64 = 64 << 20;
+
+/// The metadata record `name` of a finished recording, read through its footer, its summary
+/// section and the record alone, with positioned reads: what `launch` prints at the end of a
+/// run, whatever the recording's size (it used to read the whole file into memory, 908 MB for a
+/// 6000 s run). `None` if the file has no summary section or no such record; an error for a
+/// file that is not a finished MCAP recording.
+pub fn summary_metadata(path: &Path, name: &str) -> Result<Option<BTreeMap<String, String>>> {
+    use std::os::unix::fs::FileExt;
+    let p = path.display();
+    let file = std::fs::File::open(path).with_context(|| format!("{p}: cannot open the recording"))?;
+    let len = file.metadata().with_context(|| format!("{p}: cannot read its size"))?.len();
+    // The footer record (opcode, length, 20 bytes) and the closing magic.
+    const TAIL: u64 = 1 + 8 + 20 + 8;
+    if len < mcap::MAGIC.len() as u64 + TAIL {
+        bail!("{p}: {len} bytes: not a finished MCAP recording");
+    }
+    let read_at = |at: u64, n: u64| -> Result<Vec<u8>> {
+        let mut b = vec![0u8; n as usize];
+        file.read_exact_at(&mut b, at).with_context(|| format!("{p}: cannot read {n} bytes at {at}"))?;
+        Ok(b)
+    };
+    let mut tail = mcap::MAGIC.to_vec();
+    tail.extend(read_at(len - TAIL, TAIL)?);
+    let footer = mcap::read::footer(&tail).map_err(|e| anyhow::anyhow!("{p}: no MCAP footer at its end ({e})"))?;
+    if footer.summary_start == 0 {
+        return Ok(None);
+    }
+    let end = len - TAIL;
+    if footer.summary_start >= end || end - footer.summary_start > MAX_SUMMARY_BYTES {
+        bail!("{p}: its footer puts the summary section at {} of {len} bytes", footer.summary_start);
+    }
+    let summary = read_at(footer.summary_start, end - footer.summary_start)?;
+    let mut index = None;
+    for r in mcap::read::LinearReader::sans_magic(&summary) {
+        match r {
+            Ok(mcap::records::Record::MetadataIndex(m)) if m.name == name => index = Some(m),
+            Ok(_) => {}
+            Err(e) => bail!("{p}: a damaged summary section ({e})"),
+        }
+    }
+    let Some(m) = index else { return Ok(None) };
+    if m.offset.checked_add(m.length).is_none_or(|e| e > len) || m.length > MAX_SUMMARY_BYTES {
+        bail!("{p}: the index of its {name} record points outside the file");
+    }
+    let bytes = read_at(m.offset, m.length)?;
+    match mcap::read::LinearReader::sans_magic(&bytes).next() {
+        Some(Ok(mcap::records::Record::Metadata(r))) => Ok(Some(r.metadata)),
+        _ => bail!("{p}: its {name} record is not where its index says"),
+    }
+}
+
 fn load(path: &Path) -> Result<Vec<u8>> {
     use std::os::unix::fs::FileTypeExt;
     let m = std::fs::metadata(path).with_context(|| format!("{}: cannot open the recording", path.display()))?;
