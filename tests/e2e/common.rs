@@ -1,38 +1,13 @@
 //! Helpers shared by the end-to-end tests.
 #![allow(dead_code)]
 
-use lashsim_model::{Outputs, Simulator};
 use lashsim_scenario::{Built, PAPER_SCENARIO, Scenario};
-use lashsim_seakeeping::MotionSource;
 
 /// The paper scenario with `--set`-style overrides, built.
 pub fn paper(overrides: &[&str]) -> Built {
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     Scenario::parse(PAPER_SCENARIO, "paper", &o).expect("valid scenario").build("paper").expect("builds")
 }
-
-
-
-
-
-/// Run a built scenario with a given source for `steps`, collecting the outputs of every step.
-pub fn run_collect(built: &Built, source: &MotionSource, steps: u64) -> (Simulator, Vec<Outputs>) {
-    let mut motion = source.generator(built.step).unwrap();
-    let mut sim = Simulator::new(built.model.clone());
-    let mut out = Outputs::new(&built.model);
-    let mut prev = motion.sample(0).unwrap();
-    sim.outputs(&prev, &mut out);
-    let mut all = vec![out.clone()];
-    for k in 1..=steps {
-        let next = motion.sample(k).unwrap();
-        sim.advance(&prev, &next, built.substeps).expect("integrates");
-        sim.outputs(&next, &mut out);
-        all.push(out.clone());
-        prev = next;
-    }
-    (sim, all)
-}
-
 
 /// How long any wait of a test may last before it is a hang: generous, since it only catches
 /// a run that never gets there (a loaded 2-core host makes a run take several times its

@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use crate::common::{lashsim, paper, run_collect};
+use crate::common::{lashsim, paper};
 
 /// Hand calculation of the default start for the paper's case, from the scenario's numbers
 /// (as crates/model/tests/statistics.rs works it): roll T_d = 10 s, ζ = 0.05, so
@@ -41,7 +41,9 @@ fn every_summary_takes_its_peaks_over_the_window() {
     assert!((from - PAPER_FROM_S).abs() < 1e-3);
 
     let built = paper(&["solver.duration_s=200"]);
-    let (_, outs) = run_collect(&built, &built.motion, built.steps);
+    // The model's outputs of every step, read straight from the run loop (not from a summary).
+    let mut outs = Vec::new();
+    lashsim_run::run(&built, built.steps, |_, _, _, out| outs.push(out.clone())).unwrap();
     let meta = lashsim_recording::read::Recording::open(&rec).unwrap().end_meta.unwrap();
     let mut transient_seen = false;
     for (i, l) in v["lashings"].as_array().unwrap().iter().enumerate() {
