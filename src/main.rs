@@ -48,6 +48,12 @@ enum Command {
     Foxglove(cmd::foxglove::Args),
     /// Link a run's services to another shared-memory domain (another host) over zenoh.
     Link(cmd::link::Args),
+    /// Make a new secret for linked runs (`--secret FILE`): 256 random bits in a new file of
+    /// mode 600. Copy it to the other host by a channel you trust (scp, for example).
+    LinkSecret {
+        /// The file to create (an existing file is never replaced).
+        file: std::path::PathBuf,
+    },
     /// Print a Foxglove layout for a recording's run or a live run: the 3D scene and the plots.
     Layout(cmd::layout::Args),
 }
@@ -102,6 +108,9 @@ fn main() -> std::process::ExitCode {
         Command::Foxglove(a) => cmd::foxglove::run(a),
         Command::Layout(a) => cmd::layout::run(a),
         Command::Link(a) => cmd::link::run(a),
+        Command::LinkSecret { file } => cmd::link_auth::make_secret(&file).map(|()| {
+            eprintln!("{}: a new secret; give it to both sides' `launch` or `link` as --secret", file.display());
+        }),
     });
     // Everything printed is in the pipe or the file before the exit status says so: a
     // buffered write that fails at exit would otherwise fail silently.

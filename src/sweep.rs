@@ -27,7 +27,7 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
-use lashsim_scenario::{PAPER_SCENARIO, PAPER_SCENARIO_NAME, Scenario};
+use lashsim_scenario::{PAPER_SCENARIO, PAPER_SCENARIO_NAME, Scenario, bounded};
 use serde::{Deserialize, Serialize};
 
 /// A field of a sweep (not of the scenario): keep the first N lashings of each side, in
@@ -227,8 +227,7 @@ fn hash(parts: &[String]) -> String {
 impl Sweep {
     /// Read a sweep file and check every case's scenario before anything runs.
     pub fn load(path: &Path) -> Result<Self> {
-        let f = path.display().to_string();
-        let text = std::fs::read_to_string(path).with_context(|| format!("{f}: cannot read the sweep file"))?;
+        let text = bounded::read_text(path, "a sweep file", bounded::CONFIG_LIMIT).map_err(|e| anyhow!("{e}"))?;
         Self::parse(&text, path, usize::MAX)
     }
 
@@ -252,7 +251,8 @@ impl Sweep {
             (PAPER_SCENARIO.to_string(), PAPER_SCENARIO_NAME.to_string(), None)
         } else {
             let p = path.parent().unwrap_or(Path::new(".")).join(&file.base);
-            let t = std::fs::read_to_string(&p).with_context(|| format!("{f}: base: cannot read {}", p.display()))?;
+            let t = bounded::read_text(&p, "the base scenario", bounded::CONFIG_LIMIT)
+                .map_err(|e| anyhow!("{f}: base: {e}"))?;
             (t, p.display().to_string(), p.parent().map(Path::to_path_buf))
         };
         let csm_method: lashsim_csm::Method =

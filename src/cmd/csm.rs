@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use lashsim_csm::{CargoUnit, Check, Method, Report};
 use lashsim_scenario::{PAPER_SCENARIO, PAPER_SCENARIO_NAME, Scenario};
 
@@ -53,7 +53,8 @@ where
 pub fn load_unit(file: Option<&std::path::Path>, deck: Option<&str>, method: Method) -> Result<CargoUnit> {
     let (text, name) = match file {
         Some(p) => (
-            std::fs::read_to_string(p).with_context(|| format!("{}: cannot read the file", p.display()))?,
+            lashsim_scenario::bounded::read_text(p, "a cargo unit", lashsim_scenario::bounded::CONFIG_LIMIT)
+                .map_err(|e| anyhow::anyhow!("{e}"))?,
             p.display().to_string(),
         ),
         None => (PAPER_SCENARIO.to_string(), PAPER_SCENARIO_NAME.to_string()),

@@ -34,17 +34,22 @@
 //!   published latched in the importing domain.
 //! - **Death**: each side holds a liveliness token; the other end's going before its channels
 //!   are done is an error that names the channel and the last sequence number.
+//! - **Authentication** ([`super::link_auth`]): with `--secret`, zenoh refuses a peer without
+//!   the password derived from it, and every message the link acts on carries an HMAC tag
+//!   under it; without, the session talks to the loopback interface only.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use anyhow::{Result, anyhow, bail};
+use anyhow::{Context as _, Result, anyhow, bail};
 use iceoryx2::prelude::*;
 use lashsim_bus::{Outlet, SHIP_PACED, connect, live, reliable, ship_event, stopped, writeln_err};
 use lashsim_messages::{BusName, Channel, ForChannel, Message, RunDescriptionMsg, ShipMotionMsg, Topic};
 use zenoh::Wait as _;
+
+use super::link_auth::{self, Auth, TAG};
 
 /// Samples an exporter sends ahead of the importer's credit. 1024 samples of ship motion are
 /// about 12 ms of a full-speed run; the credit comes back in tens of µs on loopback.
@@ -96,6 +101,30 @@ pub struct ZenohArgs {
     /// gossip, and only the endpoints given, so that nothing goes to any other address.
     #[arg(long, value_name = "FILE")]
     pub zenoh_config: Option<PathBuf>,
+    /// The run's secret, shared by both sides: a file readable by its user alone (`lashsim
+    /// link-secret FILE` makes one). Peers authenticate with it before any message is read,
+    /// and every message the link acts on carries a tag made with it. Without it the link
+    /// talks to the loopback interface only.
+    #[arg(long, value_name = "FILE")]
+    pub secret: Option<PathBuf>,
+}
+
+/// A link's zenoh configuration and the key of its messages' tags.
+pub struct Linked {
+    /// The session's configuration.
+    pub config: zenoh::Config,
+    /// The key of every tag.
+    pub auth: Auth,
+    /// zenoh's user/password dictionary, which it reads as the session opens: removed with this.
+    _dictionary: Option<Dictionary>,
+}
+
+/// A file that is removed when this is dropped.
+struct Dictionary(PathBuf);
+impl Drop for Dictionary {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
 }
 
 impl ZenohArgs {
@@ -115,11 +144,14 @@ impl ZenohArgs {
         if let Some(f) = &self.zenoh_config {
             a.extend(["--zenoh-config".to_string(), f.display().to_string()]);
         }
+        if let Some(f) = &self.secret {
+            a.extend(["--secret".to_string(), f.display().to_string()]);
+        }
         a
     }
     /// The session's configuration: the file's, or lashsim's (peer, no scouting, no gossip,
     /// no listening but where asked), with the endpoints given.
-    pub fn config(&self) -> Result<zenoh::Config> {
+    pub fn config(&self) -> Result<Linked> {
         let endpoint = |flag: &str, e: &str| -> Result<String> {
             let ok = e.split_once('/').is_some_and(|(proto, addr)| !proto.is_empty() && !addr.is_empty());
             if !ok || e.parse::<zenoh::config::EndPoint>().is_err() {
@@ -137,9 +169,21 @@ impl ZenohArgs {
         let listen: Vec<String> = self.listen.iter().map(|e| endpoint("--listen", e)).collect::<Result<_>>()?;
         let connect: Vec<String> = self.connect.iter().map(|e| endpoint("--connect", e)).collect::<Result<_>>()?;
         let z = |e: Box<dyn std::error::Error + Send + Sync>| anyhow!("{e}");
+        let auth = match &self.secret {
+            Some(p) => Auth::from_file(p)?,
+            None => Auth::public(),
+        };
         let mut c = match &self.zenoh_config {
             Some(p) => {
-                zenoh::Config::from_file(p).map_err(|e| anyhow!("{}: not a zenoh configuration: {e}", p.display()))?
+                let text = lashsim_scenario::bounded::read_text(p, "a zenoh configuration", lashsim_scenario::bounded::CONFIG_LIMIT)
+                    .map_err(|e| anyhow!("--zenoh-config {e}"))?;
+                let mut c = zenoh::Config::from_json5(&text)
+                    .map_err(|e| anyhow!("--zenoh-config {}: not a zenoh configuration: {e}", p.display()))?;
+                // The peers a file names are its choice, gossip and scouting included; the
+                // link's own behaviour on the wire is lashsim's.
+                c.insert_json5("transport/unicast/lowlatency", "true").map_err(z)?;
+                c.insert_json5("transport/unicast/qos/enabled", "false").map_err(z)?;
+                c
             }
             None => {
                 if listen.is_empty() && connect.is_empty() {
@@ -166,7 +210,106 @@ impl ZenohArgs {
         if !connect.is_empty() {
             c.insert_json5("connect/endpoints", &format!("[{}]", connect.join(","))).map_err(z)?;
         }
-        Ok(c)
+        let mut dictionary = None;
+        if auth.authenticated {
+            // zenoh's user/password authentication: a listener refuses a peer that cannot
+            // answer its challenge. The password is derived from the secret; zenoh reads the
+            // listener's side from a file, which lives only until the session has opened.
+            let password = auth.zenoh_password();
+            let file = std::env::temp_dir().join(format!(
+                "lashsim-link-{}-{}.usrpwd",
+                std::process::id(),
+                link_auth::hex(&link_auth::nonce()?)
+            ));
+            {
+                use std::io::Write as _;
+                use std::os::unix::fs::OpenOptionsExt as _;
+                let mut f = std::fs::OpenOptions::new()
+                    .write(true)
+                    .create_new(true)
+                    .mode(0o600)
+                    .open(&file)
+                    .with_context(|| format!("{}: cannot write zenoh's password file", file.display()))?;
+                f.write_all(format!("lashsim:{password}\n").as_bytes())
+                    .with_context(|| format!("{}: cannot write zenoh's password file", file.display()))?;
+            }
+            let d = Dictionary(file);
+            let j = |v: &str| serde_json::to_string(v).expect("a string serialises");
+            c.insert_json5("transport/auth/usrpwd/user", &j("lashsim")).map_err(z)?;
+            c.insert_json5("transport/auth/usrpwd/password", &j(&password)).map_err(z)?;
+            c.insert_json5("transport/auth/usrpwd/dictionary_file", &j(&d.0.display().to_string())).map_err(z)?;
+            dictionary = Some(d);
+        } else {
+            // Without a secret, nothing but this host: every endpoint the session listens on
+            // or connects to is a loopback address, and no scouting finds any other.
+            let from = match &self.zenoh_config {
+                Some(p) => format!(" (from --zenoh-config {})", p.display()),
+                None => String::new(),
+            };
+            for (what, flag) in [("listen/endpoints", "--listen"), ("connect/endpoints", "--connect")] {
+                for e in endpoints(&c.get_json(what).map_err(z)?) {
+                    if !link_auth::is_loopback(&e) {
+                        bail!(
+                            "{flag} `{e}`{from}: a link without --secret talks to the loopback interface only \
+                             (127.0.0.1, [::1]); to link hosts, give both sides --secret FILE (`lashsim link-secret \
+                             FILE` makes one)"
+                        );
+                    }
+                }
+            }
+            // zenoh turns both on where a configuration leaves them unset.
+            for what in ["scouting/multicast/enabled", "scouting/gossip/enabled"] {
+                if c.get_json(what).map_err(z)?.trim() != "false" {
+                    bail!(
+                        "{what} is on{from}: a link without --secret finds no peer but on the loopback interface; \
+                         turn it off or give --secret FILE"
+                    );
+                }
+            }
+        }
+        Ok(Linked { config: c, auth, _dictionary: dictionary })
+    }
+}
+
+/// Every string in a JSON value: the endpoints of a list, or of a list per mode.
+fn endpoints(json: &str) -> Vec<String> {
+    fn walk(v: &serde_json::Value, out: &mut Vec<String>) {
+        match v {
+            serde_json::Value::String(s) => out.push(s.clone()),
+            serde_json::Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
+            serde_json::Value::Object(o) => o.values().for_each(|x| walk(x, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(v) = serde_json::from_str::<serde_json::Value>(json) {
+        walk(&v, &mut out);
+    }
+    out
+}
+
+/// The announcement key of `what` (`ready`, `export`) on `topic` by a side whose nonce is
+/// `nonce`: `lashsim/<run>/link/<what>/<topic>/<nonce>/<tag>`.
+fn announcement(auth: &Auth, run: &str, what: &str, topic: &str, nonce: &[u8; 16]) -> String {
+    let tag = auth.tag(&[what.as_bytes(), run.as_bytes(), topic.as_bytes(), nonce]);
+    format!("{}/{}/{}", control(run, what, topic), link_auth::hex(nonce), link_auth::hex(&tag))
+}
+
+/// The nonce of announcement `key` of `what` on `topic`, if its tag verifies.
+fn announced(auth: &Auth, run: &str, what: &str, topic: &str, key: &str) -> Option<[u8; 16]> {
+    let rest = key.strip_prefix(&control(run, what, topic))?.strip_prefix('/')?;
+    let (n, t) = rest.split_once('/')?;
+    let nonce: [u8; 16] = link_auth::unhex(n)?.try_into().ok()?;
+    auth.verify(&[what.as_bytes(), run.as_bytes(), topic.as_bytes(), &nonce], &link_auth::unhex(t)?).then_some(nonce)
+}
+
+/// Say once that a message without a valid tag was dropped, and count it.
+fn foreign(dropped: &AtomicU64, topic: &str, what: &str) {
+    if dropped.fetch_add(1, Ordering::SeqCst) == 0 {
+        writeln_err(&format!(
+            "link: {topic}: dropped {what} whose tag does not verify (from a peer without this run's secret?); \
+             every such message is dropped, and counted"
+        ));
     }
 }
 
@@ -198,39 +341,70 @@ fn control(run: &str, what: &str, topic: &str) -> String {
 struct Shared {
     session: zenoh::Session,
     run: String,
+    /// The key of every message's tag.
+    auth: Auth,
     /// The run's description is published in this domain (or is this domain's own): only
     /// then do the live copies appear here, so that a monitor that finds the run finds the
     /// names of its lashings too.
     described: AtomicBool,
 }
 
-/// The other end of a channel, as its liveliness token tells: whether it has come, and
-/// whether it has gone since (its process, its host or the network between).
+/// The other end of a channel, as its announcement (a liveliness token whose key carries its
+/// nonce and tag) tells: whether it has come, with which nonce, and whether it has gone since
+/// (its process, its host or the network between). Announcements whose tag does not verify
+/// are counted and never believed.
 struct OtherEnd {
-    came: Arc<AtomicBool>,
+    /// The nonces of the announcements that verify, first come first.
+    nonces: Arc<Mutex<Vec<[u8; 16]>>>,
     went: Arc<AtomicBool>,
     _subscriber: zenoh::pubsub::Subscriber<()>,
 }
 
 impl OtherEnd {
-    fn watch(s: &Shared, key: String) -> Result<Self> {
-        let (came, went) = (Arc::new(AtomicBool::new(false)), Arc::new(AtomicBool::new(false)));
-        let (c, w) = (came.clone(), went.clone());
+    /// Watch the announcements of `what` (`export`, `ready`) on `topic`.
+    fn watch(s: &Shared, what: &'static str, topic: &'static str, dropped: Arc<AtomicU64>) -> Result<Self> {
+        let nonces = Arc::new(Mutex::new(Vec::new()));
+        let went = Arc::new(AtomicBool::new(false));
+        let (n, w, auth, run) = (nonces.clone(), went.clone(), s.auth.clone(), s.run.clone());
         let subscriber = s
             .session
             .liveliness()
-            .declare_subscriber(key)
+            .declare_subscriber(format!("{}/*/*", control(&s.run, what, topic)))
             .history(true)
-            .callback(move |sample| match sample.kind() {
-                zenoh::sample::SampleKind::Put => c.store(true, Ordering::SeqCst),
-                zenoh::sample::SampleKind::Delete => w.store(true, Ordering::SeqCst),
+            .callback(move |sample| {
+                let Some(nonce) = announced(&auth, &run, what, topic, sample.key_expr().as_str()) else {
+                    foreign(&dropped, topic, &format!("an `{what}` announcement"));
+                    return;
+                };
+                let mut n = n.lock().unwrap_or_else(|e| e.into_inner());
+                match sample.kind() {
+                    zenoh::sample::SampleKind::Put => {
+                        if !n.contains(&nonce) {
+                            n.push(nonce);
+                        }
+                    }
+                    // The first to come is the other end; its going is the end's.
+                    zenoh::sample::SampleKind::Delete => {
+                        if n.first() == Some(&nonce) {
+                            w.store(true, Ordering::SeqCst);
+                        }
+                    }
+                }
             })
             .wait()
             .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
-        Ok(Self { came, went, _subscriber: subscriber })
+        Ok(Self { nonces, went, _subscriber: subscriber })
+    }
+    /// The other end's nonce, once it has come.
+    fn nonce(&self) -> Option<[u8; 16]> {
+        self.nonces.lock().unwrap_or_else(|e| e.into_inner()).first().copied()
+    }
+    /// How many ends have come.
+    fn count(&self) -> usize {
+        self.nonces.lock().unwrap_or_else(|e| e.into_inner()).len()
     }
     fn came(&self) -> bool {
-        self.came.load(Ordering::SeqCst)
+        self.count() > 0
     }
     fn went(&self) -> bool {
         self.went.load(Ordering::SeqCst)
@@ -240,20 +414,28 @@ impl OtherEnd {
 /// Run.
 pub fn run(args: Args) -> Result<()> {
     lashsim_bus::check_run_id(&args.run)?;
-    let config = args.zenoh.config()?;
+    let linked = args.zenoh.config()?;
     lashsim_bus::install_stop_handler();
-    let session = zenoh::open(config).wait().map_err(|e| anyhow!("opening the zenoh session: {e}"))?;
+    let session = zenoh::open(linked.config).wait().map_err(|e| anyhow!("opening the zenoh session: {e}"))?;
+    // zenoh has read its password file: it goes now.
+    drop(linked._dictionary);
     let zid = session.zid().to_string();
     let run = args.run.clone();
-    let shared = Arc::new(Shared { session, run: run.clone(), described: AtomicBool::new(false) });
+    let auth = linked.auth;
     eprintln!(
-        "link: run `{run}`, zenoh peer {zid}; here: {}",
+        "link: run `{run}`, zenoh peer {zid}; here: {}; {}",
         if args.here.is_empty() {
             "monitors only".to_string()
         } else {
             args.here.iter().map(|n| format!("{n:?}").to_lowercase()).collect::<Vec<_>>().join(", ")
+        },
+        if auth.authenticated {
+            "authenticated by the run's secret"
+        } else {
+            "unauthenticated (no --secret): loopback only"
         }
     );
+    let shared = Arc::new(Shared { session, run: run.clone(), auth, described: AtomicBool::new(false) });
 
     let mut threads: Vec<(String, std::thread::JoinHandle<Result<String>>)> = Vec::new();
     struct Spawn<'a> {
@@ -324,12 +506,19 @@ pub fn run(args: Args) -> Result<()> {
         // The run's exporters now, and whether any has come: one subscriber for both.
         let live = Arc::new(Mutex::new((false, std::collections::BTreeSet::<String>::new())));
         let l = live.clone();
+        let (auth, r) = (shared.auth.clone(), run.clone());
+        let topics = lashsim_messages::TOPICS;
         let _count = shared
             .session
             .liveliness()
             .declare_subscriber(format!("lashsim/{run}/link/export/**"))
             .history(true)
             .callback(move |sample| {
+                // Only the run's own exporters count: an announcement's tag verifies.
+                let k = sample.key_expr().as_str();
+                if !topics.iter().any(|t| announced(&auth, &r, "export", t, k).is_some()) {
+                    return;
+                }
                 let mut l = l.lock().unwrap_or_else(|e| e.into_inner());
                 match sample.kind() {
                     zenoh::sample::SampleKind::Put => {
@@ -368,60 +557,73 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
+/// The tag of data sample `seq` on `topic`, for the importer whose nonce is `nonce`.
+fn data_tag(auth: &Auth, run: &str, topic: &str, nonce: &[u8; 16], seq: u64, payload: &[u8]) -> [u8; TAG] {
+    auth.tag(&[b"data", run.as_bytes(), topic.as_bytes(), nonce, &seq.to_le_bytes(), payload])
+}
+/// The tag of a control message (`credit` with its count, `done`) to the exporter whose nonce
+/// is `nonce`.
+fn control_tag(auth: &Auth, run: &str, what: &str, topic: &str, nonce: &[u8; 16], n: u64) -> [u8; TAG] {
+    auth.tag(&[what.as_bytes(), run.as_bytes(), topic.as_bytes(), nonce, &n.to_le_bytes()])
+}
+
 /// The side with the producer: take samples from this domain, at most [`WINDOW`] ahead of the
 /// importer's credit, and put them on zenoh.
 fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<String> {
     let topic = T::TOPIC;
     let run = &s.run;
     let node = lashsim_bus::make_node::<ipc::Service>(&format!("lashsim-link-{}", topic.replace('/', "-")))?;
+    let nonce = link_auth::nonce()?;
     let credit = Arc::new(AtomicU64::new(0));
     let done = Arc::new(AtomicBool::new(false));
-    let ready = Arc::new(AtomicU64::new(0));
+    let dropped = Arc::new(AtomicU64::new(0));
+    // Credit and `done` count only with the tag the importer makes for this exporter's nonce:
+    // a foreign peer's, or an earlier link's, are dropped.
     let _credit = {
-        let c = credit.clone();
+        let (c, d, auth, r) = (credit.clone(), dropped.clone(), s.auth.clone(), run.clone());
         s.session
             .declare_subscriber(control(run, "credit", topic))
             .callback(move |sample| {
-                if let Ok(b) = <[u8; 8]>::try_from(&sample.payload().to_bytes()[..]) {
-                    c.fetch_max(u64::from_le_bytes(b), Ordering::SeqCst);
+                let b = sample.payload().to_bytes();
+                match <[u8; 8]>::try_from(b.get(..8).unwrap_or_default()).map(u64::from_le_bytes) {
+                    Ok(n) if auth.verify(
+                        &[b"credit", r.as_bytes(), topic.as_bytes(), &nonce, &n.to_le_bytes()],
+                        &b[8..],
+                    ) =>
+                    {
+                        c.fetch_max(n, Ordering::SeqCst);
+                    }
+                    _ => foreign(&d, topic, "a credit message"),
                 }
             })
             .wait()
             .map_err(|e| anyhow!("zenoh: {e}"))?
     };
     let _done = {
-        let d = done.clone();
+        let (dn, d, auth, r) = (done.clone(), dropped.clone(), s.auth.clone(), run.clone());
         s.session
             .declare_subscriber(control(run, "done", topic))
-            .callback(move |_| d.store(true, Ordering::SeqCst))
-            .wait()
-            .map_err(|e| anyhow!("zenoh: {e}"))?
-    };
-    let importer_gone = Arc::new(AtomicBool::new(false));
-    let _ready = {
-        let (r, g) = (ready.clone(), importer_gone.clone());
-        s.session
-            .liveliness()
-            .declare_subscriber(control(run, "ready", topic))
-            .history(true)
-            .callback(move |sample| match sample.kind() {
-                zenoh::sample::SampleKind::Put => {
-                    r.fetch_add(1, Ordering::SeqCst);
+            .callback(move |sample| {
+                let parts: [&[u8]; 5] = [b"done", r.as_bytes(), topic.as_bytes(), &nonce, &0u64.to_le_bytes()];
+                if auth.verify(&parts, &sample.payload().to_bytes()) {
+                    dn.store(true, Ordering::SeqCst);
+                } else {
+                    foreign(&d, topic, "a `done` message");
                 }
-                zenoh::sample::SampleKind::Delete => g.store(true, Ordering::SeqCst),
             })
             .wait()
             .map_err(|e| anyhow!("zenoh: {e}"))?
     };
+    let importer = OtherEnd::watch(s, "ready", topic, dropped.clone())?;
     // The other side's importer watches this: the exporter has come, and not gone.
     let _token = s
         .session
         .liveliness()
-        .declare_token(control(run, "export", topic))
+        .declare_token(announcement(&s.auth, run, "export", topic, &nonce))
         .wait()
         .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
     let gone = |what: &str| -> Result<()> {
-        if importer_gone.load(Ordering::SeqCst) && !done.load(Ordering::SeqCst) {
+        if importer.went() && !done.load(Ordering::SeqCst) {
             bail!("{what}: the other end of the link (its importer of {topic}) has gone");
         }
         Ok(())
@@ -438,7 +640,10 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
     // Subscribe in this domain only once the other's consumers are there.
     let started = Instant::now();
     let mut said = false;
-    while ready.load(Ordering::SeqCst) == 0 {
+    let to = loop {
+        if let Some(n) = importer.nonce() {
+            break n;
+        }
         gone("before the other side was ready")?;
         if stopped() {
             return Ok("stopped before the other side was ready".into());
@@ -448,8 +653,8 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
             said = true;
         }
         std::thread::sleep(Duration::from_millis(2));
-    }
-    if ready.load(Ordering::SeqCst) > 1 {
+    };
+    if importer.count() > 1 {
         bail!("{topic}: two domains import it: a run's reliable channel is linked to one other domain");
     }
     let service = reliable::<ipc::Service, T>(&node, run, expected_subscribers(topic, here).max(1))?;
@@ -473,6 +678,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
     let mut sent: u64 = 0;
     // The instant each sample is taken here, for the latency benchmark (off unless asked).
     let mut timing = lashsim_bus::Timing::new(&format!("LINK_OUT_{}", topic.replace('/', "_").to_uppercase()));
+    let mut attachment = [0u8; 8 + TAG];
     loop {
         if done.load(Ordering::SeqCst) {
             return Ok(format!("{sent} samples sent; the other side's consumers have all they need"));
@@ -488,9 +694,12 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         match sub.receive().map_err(|e| anyhow!("receiving {topic}: {}", lashsim_bus::error::describe(&e)))? {
             Some(m) => {
                 timing.mark(m.step());
+                let payload = m.to_cdr();
+                attachment[..8].copy_from_slice(&sent.to_le_bytes());
+                attachment[8..].copy_from_slice(&data_tag(&s.auth, run, topic, &to, sent, &payload));
                 publisher
-                    .put(m.to_cdr())
-                    .attachment(sent.to_le_bytes().to_vec())
+                    .put(payload)
+                    .attachment(attachment.to_vec())
                     .wait()
                     .map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
                 sent += 1;
@@ -522,19 +731,33 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
     } else {
         None
     };
+    let nonce = link_auth::nonce()?;
+    let dropped = Arc::new(AtomicU64::new(0));
     let (tx, rx) = flume::unbounded::<(u64, Vec<u8>)>();
-    let _data = s
-        .session
-        .declare_subscriber(key(run, topic))
-        .callback(move |sample| {
-            let seq = sample
-                .attachment()
-                .and_then(|a| <[u8; 8]>::try_from(&a.to_bytes()[..]).ok())
-                .map_or(u64::MAX, u64::from_le_bytes);
-            let _ = tx.send((seq, sample.payload().to_bytes().into_owned()));
-        })
-        .wait()
-        .map_err(|e| anyhow!("zenoh subscriber on {}: {e}", key(run, topic)))?;
+    let _data = {
+        let (d, auth, r) = (dropped.clone(), s.auth.clone(), run.clone());
+        s.session
+            .declare_subscriber(key(run, topic))
+            .callback(move |sample| {
+                // Only a sample whose tag verifies, for this importer's nonce and its sequence
+                // number, reaches this domain.
+                let payload = sample.payload().to_bytes();
+                let a = sample.attachment().map(|a| a.to_bytes());
+                let seq = a.as_deref().filter(|a| a.len() == 8 + TAG).and_then(|a| {
+                    let seq = u64::from_le_bytes(a[..8].try_into().ok()?);
+                    auth.verify(&[b"data", r.as_bytes(), topic.as_bytes(), &nonce, &a[..8], &payload], &a[8..])
+                        .then_some(seq)
+                });
+                match seq {
+                    Some(seq) => {
+                        let _ = tx.send((seq, payload.into_owned()));
+                    }
+                    None => foreign(&d, topic, "a sample"),
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("zenoh subscriber on {}: {e}", key(run, topic)))?
+    };
     let credit = s
         .session
         .declare_publisher(control(run, "credit", topic))
@@ -546,13 +769,13 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
         t if t == ShipMotionMsg::TOPIC => "the trailer-dynamics node and the recorder here",
         _ => "the recorder here",
     };
-    let exporter = OtherEnd::watch(s, control(run, "export", topic))?;
+    let exporter = OtherEnd::watch(s, "export", topic, dropped.clone())?;
     out.wait_for_subscribers(&node, consumers_here, who)?;
     let ready_at = Instant::now();
     let _ready = s
         .session
         .liveliness()
-        .declare_token(control(run, "ready", topic))
+        .declare_token(announcement(&s.auth, run, "ready", topic, &nonce))
         .wait()
         .map_err(|e| anyhow!("zenoh liveliness: {e}"))?;
     let mut delivered: u64 = 0;
@@ -562,7 +785,19 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
     let tag = topic.replace('/', "_").to_uppercase();
     let (mut arrived, mut published) =
         (lashsim_bus::Timing::new(&format!("LINK_IN_{tag}")), lashsim_bus::Timing::new(&format!("LINK_PUB_{tag}")));
-    let grant = |n: u64| credit.put(n.to_le_bytes().to_vec()).wait().map_err(|e| anyhow!("{topic}: zenoh put: {e}"));
+    // Credit for `n` samples, tagged for the exporter (once its announcement has come): false
+    // if it has not come yet, and the credit waits.
+    let grant = |n: u64| -> Result<bool> {
+        let Some(to) = exporter.nonce() else { return Ok(false) };
+        let mut b = n.to_le_bytes().to_vec();
+        b.extend_from_slice(&control_tag(&s.auth, run, "credit", topic, &to, n));
+        credit.put(b).wait().map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
+        Ok(true)
+    };
+    let said = |_delivered: u64| {
+        let d = dropped.load(Ordering::SeqCst);
+        if d == 0 { String::new() } else { format!(" ({d} messages whose tag did not verify dropped by then)") }
+    };
     loop {
         match rx.recv_timeout(Duration::from_millis(1)) {
             Ok((seq, bytes)) => {
@@ -585,37 +820,50 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
                 {
                     let _ = n.notify();
                 }
-                if delivered - granted >= CREDIT_EVERY || caught_up {
-                    grant(delivered)?;
+                if (delivered - granted >= CREDIT_EVERY || caught_up) && grant(delivered)? {
                     granted = delivered;
                 }
             }
             Err(flume::RecvTimeoutError::Timeout) => {
+                if granted < delivered && grant(delivered)? {
+                    granted = delivered;
+                }
                 if out.service.dynamic_config().number_of_subscribers() == 0 {
-                    s.session
-                        .put(control(run, "done", topic), Vec::<u8>::new())
-                        .congestion_control(zenoh::qos::CongestionControl::Block)
-                        .wait()
-                        .map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
-                    return Ok(format!("{delivered} samples delivered; its consumers here have all they need"));
+                    if let Some(to) = exporter.nonce() {
+                        s.session
+                            .put(control(run, "done", topic), control_tag(&s.auth, run, "done", topic, &to, 0).to_vec())
+                            .congestion_control(zenoh::qos::CongestionControl::Block)
+                            .wait()
+                            .map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
+                    }
+                    return Ok(format!(
+                        "{delivered} samples delivered; its consumers here have all they need{}",
+                        said(delivered)
+                    ));
                 }
                 if exporter.went() {
                     bail!("after {delivered} samples: the other end of the link (its exporter of {topic}) has gone");
                 }
                 if !exporter.came() && ready_at.elapsed() > lashsim_bus::CONNECT_TIMEOUT {
                     bail!(
-                        "no other end exported {topic} within {:?}: is the other side's launch running, with this run id \
-                         and these endpoints?",
+                        "no other end exported {topic} within {:?}: is the other side's launch running, with this run id, \
+                         these endpoints and the same --secret?",
                         lashsim_bus::CONNECT_TIMEOUT
                     );
                 }
                 if stopped() {
-                    return Ok(format!("stopped after {delivered} samples"));
+                    return Ok(format!("stopped after {delivered} samples{}", said(delivered)));
                 }
             }
             Err(flume::RecvTimeoutError::Disconnected) => bail!("{topic}: the zenoh subscriber has gone"),
         }
     }
+}
+
+/// The tag of a live copy's sample (lossy and fanned out to any importer: no nonce, no
+/// sequence; a holder of the secret could replay one of this run's, and nobody else).
+fn live_tag(auth: &Auth, run: &str, topic: &str, payload: &[u8]) -> [u8; TAG] {
+    auth.tag(&[b"live", run.as_bytes(), topic.as_bytes(), payload])
 }
 
 /// Forward the live copy while anyone on zenoh listens: lossy, never slowing the run.
@@ -649,7 +897,9 @@ fn export_live<T: Channel + Copy>(s: &Shared) -> Result<String> {
         }
         if let Some(r) = &sub {
             while let Ok(Some(m)) = r.receive() {
-                let _ = publisher.put(m.to_cdr()).wait();
+                let payload = m.to_cdr();
+                let tag = live_tag(&s.auth, &s.run, topic, &payload);
+                let _ = publisher.put(payload).attachment(tag.to_vec()).wait();
                 sent += 1;
             }
         }
@@ -672,6 +922,7 @@ fn import_live<T: Channel + Copy>(s: &Shared) -> Result<String> {
     let publisher = service.publisher_builder().create().map_err(|e| anyhow!("live publisher on {topic}: {e:?}"))?;
     let k = BusName::live(&s.run, topic).to_string();
     let (tx, rx) = flume::bounded::<Vec<u8>>(64);
+    let dropped = Arc::new(AtomicU64::new(0));
     let mut zsub = None;
     let mut looked = Instant::now() - Duration::from_secs(1);
     let mut got = 0u64;
@@ -680,12 +931,18 @@ fn import_live<T: Channel + Copy>(s: &Shared) -> Result<String> {
             looked = Instant::now();
             let watched = service.dynamic_config().number_of_subscribers() > 0;
             if watched && zsub.is_none() {
-                let tx = tx.clone();
+                let (tx, d, auth, r) = (tx.clone(), dropped.clone(), s.auth.clone(), s.run.clone());
                 zsub = s
                     .session
                     .declare_subscriber(k.clone())
                     .callback(move |sample| {
-                        let _ = tx.try_send(sample.payload().to_bytes().into_owned());
+                        let payload = sample.payload().to_bytes();
+                        let tag = sample.attachment().map(|a| a.to_bytes().into_owned()).unwrap_or_default();
+                        if auth.verify(&[b"live", r.as_bytes(), topic.as_bytes(), &payload], &tag) {
+                            let _ = tx.try_send(payload.into_owned());
+                        } else {
+                            foreign(&d, topic, "a live sample");
+                        }
                     })
                     .wait()
                     .ok();
@@ -724,11 +981,15 @@ fn export_latched(s: &Shared) -> Result<String> {
         let Some(bytes) = bytes else { continue };
         let k = key(&s.run, topic);
         let reply_key = k.clone();
+        let (auth, run) = (s.auth.clone(), s.run.clone());
         queryables.push(
             s.session
                 .declare_queryable(k.clone())
                 .callback(move |q| {
-                    let _ = q.reply(reply_key.clone(), bytes.clone()).wait();
+                    // The reply's tag is over the asker's nonce too: no earlier reply verifies.
+                    let asked = q.payload().map(|p| p.to_bytes().into_owned()).unwrap_or_default();
+                    let tag = auth.tag(&[b"latched", run.as_bytes(), topic.as_bytes(), &asked, &bytes]);
+                    let _ = q.reply(reply_key.clone(), bytes.clone()).attachment(tag.to_vec()).wait();
                 })
                 .wait()
                 .map_err(|e| anyhow!("zenoh queryable on {k}: {e}"))?,
@@ -743,10 +1004,22 @@ fn export_latched(s: &Shared) -> Result<String> {
 /// The run's description and scenario, asked of the trailer's domain and published latched here.
 fn import_latched(s: &Shared) -> Result<String> {
     let node = lashsim_bus::make_node::<ipc::Service>("lashsim-link-latched")?;
+    let dropped = AtomicU64::new(0);
+    // The first reply whose tag verifies, over this question's nonce; others are dropped.
     let ask = |topic: &str| -> Option<Vec<u8>> {
-        let replies = s.session.get(key(&s.run, topic)).timeout(Duration::from_millis(500)).wait().ok()?;
-        let r = replies.recv().ok()?;
-        r.result().ok().map(|sample| sample.payload().to_bytes().into_owned())
+        let asked = link_auth::nonce().ok()?;
+        let replies =
+            s.session.get(key(&s.run, topic)).payload(asked.to_vec()).timeout(Duration::from_millis(500)).wait().ok()?;
+        while let Ok(r) = replies.recv() {
+            let Ok(sample) = r.result() else { continue };
+            let bytes = sample.payload().to_bytes().into_owned();
+            let tag = sample.attachment().map(|a| a.to_bytes().into_owned()).unwrap_or_default();
+            if s.auth.verify(&[b"latched", s.run.as_bytes(), topic.as_bytes(), &asked, &bytes], &tag) {
+                return Some(bytes);
+            }
+            foreign(&dropped, topic, "a reply");
+        }
+        None
     };
     let mut description = None;
     let mut scenario = None;

@@ -385,3 +385,147 @@ fn a_linked_run_talks_to_the_loopback_interface_only() {
     // The trace saw the link's own connection: it is not empty for want of tracing.
     assert!(inet > 0, "no AF_INET socket address in the traces");
 }
+
+/// A secret for linked runs in `dir`, made as a user would (`lashsim link-secret`).
+fn secret(tag: &str) -> PathBuf {
+    let f = tmp(&format!("secret-{tag}"));
+    let _ = std::fs::remove_file(&f);
+    let o = lashsim().arg("link-secret").arg(&f).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    f
+}
+
+/// Issue 31, N1 and N2 (reproducers R1 and `zenoh_attack.py`): a foreign zenoh peer connected
+/// to both sides of an authenticated run, flooding and injecting ship motion, granting credit,
+/// saying `done`, announcing fake importers and exporters, answering for the run's description
+/// and putting forged live lashings (L1 at 9 990 kN), changes nothing: the recording is byte
+/// for byte `simulate`'s, and `echo` in the ship's domain never prints the forged tension.
+/// Twice: a peer without the secret (zenoh refuses it: it never has a peer), and one that has
+/// the zenoh password but not the key of the message tags (it connects; every message of it is
+/// dropped and counted).
+#[test]
+fn a_foreign_zenoh_peer_changes_nothing_in_an_authenticated_run() {
+    let _bus = common::shared();
+    let key = secret("attack");
+    for (tag, knows_password) in [("stranger", false), ("password", true)] {
+        let (a, b) = (domain(&format!("a7{tag}")), domain(&format!("b7{tag}")));
+        let run = run_id(&format!("atk-{tag}"));
+        let (linked, single) = (tmp(&format!("atk-{tag}.mcap")), tmp(&format!("atk-{tag}-single.mcap")));
+        let (pa, pb) = (port(), port());
+        let set = ["--set", "solver.duration_s=20", "--realtime", "4"];
+        let k = key.to_str().unwrap();
+        let ship = in_domain(&a)
+            .args(["launch", "--run", &run, "--nodes", "ship", "--listen", &format!("tcp/127.0.0.1:{pa}")])
+            .args(["--secret", k])
+            .args(set)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let trailer = in_domain(&b)
+            .args(["launch", "--run", &run, "--nodes", "trailer,recorder", "--connect", &format!("tcp/127.0.0.1:{pa}")])
+            .args(["--listen", &format!("tcp/127.0.0.1:{pb}"), "--secret", k])
+            .args(set)
+            .arg("--out")
+            .arg(&linked)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut attacker = Command::new(common::python());
+        attacker
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/zenoh_attacker.py"))
+            .args([run.as_str(), "6", &format!("tcp/127.0.0.1:{pa}"), &format!("tcp/127.0.0.1:{pb}")]);
+        if knows_password {
+            attacker.arg("--zenoh-password-of").arg(&key);
+        }
+        let attacker = attacker.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        let echo = in_domain(&a).args(["echo", "--run", &run, "trailer/lashings", "-n", "150", "--wait", "20"]).output();
+        let (ok_b, err_b) = finish(trailer, "B");
+        let (ok_a, err_a) = finish(ship, "A");
+        let atk = common::output_within_deadline("the attacker", attacker);
+        let report = String::from_utf8_lossy(&atk.stdout).into_owned();
+        assert!(atk.status.success(), "{report}{}", String::from_utf8_lossy(&atk.stderr));
+        let report: serde_json::Value = serde_json::from_str(report.trim()).unwrap();
+        println!("{tag}: {report}");
+        assert!(ok_a && ok_b, "A: {err_a}\nB: {err_b}");
+        let echo = echo.unwrap();
+        let printed = String::from_utf8_lossy(&echo.stdout).into_owned();
+        assert!(echo.status.success() && printed.lines().count() == 150, "{printed}");
+        assert!(!printed.contains("9990000"), "echo printed the foreign tension: {printed}");
+        let o = lashsim().args(["simulate", "--run", &run]).args(&set[..2]).arg("--out").arg(&single).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let (pl, ps) = (payloads(&linked), payloads(&single));
+        assert_eq!(pl.keys().collect::<Vec<_>>(), ps.keys().collect::<Vec<_>>());
+        for (topic, msgs) in &pl {
+            assert!(msgs == &ps[topic], "{tag}: {topic}: the attacked run's messages differ from simulate's");
+        }
+        assert_eq!(pl["ship/motion"].len(), 2001);
+        let sent = &report["sent"];
+        assert!(sent["flood"].as_u64().unwrap() > 1000 && sent["done"].as_u64().unwrap() > 100, "{report}");
+        if knows_password {
+            // It was in: it saw the genuine samples, forged from them, and all was dropped.
+            assert_eq!(report["peers"], 2, "{report}");
+            assert!(sent["inject"].as_u64().unwrap() > 100 && sent["live"].as_u64().unwrap() > 10, "{report}");
+            assert!(err_b.contains("ship/motion: dropped") && err_b.contains("whose tag did not verify dropped"), "{err_b}");
+            assert!(err_a.contains("whose tag does not verify"), "{err_a}");
+        } else {
+            assert_eq!(report["peers"], 0, "zenoh let a peer without the secret in: {report}");
+            assert_eq!(report["seen"]["ship/motion"], 0, "{report}");
+        }
+    }
+}
+
+/// Issue 31, N1: a link without a secret talks to the loopback interface only, and says so; a
+/// secret must be its user's alone, a regular file, and long enough.
+#[test]
+fn a_link_without_a_secret_stays_on_loopback_and_a_secret_is_its_users_alone() {
+    let _bus = common::shared();
+    let a = domain("a8");
+    let open = tmp("secret-open");
+    std::fs::write(&open, "0123456789abcdef0123456789abcdef\n").unwrap();
+    let short = tmp("secret-short");
+    std::fs::write(&short, "hunter2\n").unwrap();
+    let lan = tmp("zenoh-lan.json5");
+    std::fs::write(&lan, r#"{ listen: { endpoints: ["tcp/10.1.2.3:7447"] }, scouting: { multicast: { enabled: false } } }"#)
+        .unwrap();
+    let scouting = tmp("zenoh-scouting.json5");
+    std::fs::write(&scouting, r#"{ listen: { endpoints: ["tcp/127.0.0.1:0"] } }"#).unwrap();
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        std::fs::set_permissions(&open, std::fs::Permissions::from_mode(0o644)).unwrap();
+        std::fs::set_permissions(&short, std::fs::Permissions::from_mode(0o600)).unwrap();
+    }
+    let (o, s, l, sc) = (open.to_str().unwrap(), short.to_str().unwrap(), lan.to_str().unwrap(), scouting.to_str().unwrap());
+    let cases: [(&[&str], &str); 8] = [
+        (&["--listen", "tcp/192.168.1.10:7447"], "--listen `tcp/192.168.1.10:7447`: a link without --secret talks to the loopback interface only"),
+        (&["--listen", "tcp/0.0.0.0:7447"], "--listen `tcp/0.0.0.0:7447`: a link without --secret"),
+        (&["--connect", "tcp/10.0.0.1:7447"], "--connect `tcp/10.0.0.1:7447`: a link without --secret"),
+        (&["--zenoh-config", l], "`tcp/10.1.2.3:7447` (from --zenoh-config"),
+        (&["--zenoh-config", sc], "scouting/multicast/enabled is on (from --zenoh-config"),
+        (&["--listen", "tcp/127.0.0.1:7447", "--secret", o], "its mode is 644, readable or writable by others: `chmod 600"),
+        (&["--listen", "tcp/127.0.0.1:7447", "--secret", s], "7 bytes: a secret is at least 32 bytes"),
+        (&["--listen", "tcp/127.0.0.1:7447", "--secret", "/dev/zero"], "--secret /dev/zero: is not a regular file"),
+    ];
+    for (args, expect) in cases {
+        for cmd in [&["launch", "--nodes", "ship"][..], &["link", "--here", "ship"][..]] {
+            let o = in_domain(&a).args(cmd).args(["--run", &run_id("lo")]).args(args).output().unwrap();
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(!o.status.success() && err.contains(expect), "{cmd:?} {args:?}: {err}");
+            assert!(!err.contains("panicked"), "{err}");
+        }
+    }
+    // A link on loopback without a secret runs, and says what it is.
+    let p = port();
+    let mut link = in_domain(&a)
+        .args(["link", "--run", &run_id("lo"), "--listen", &format!("tcp/127.0.0.1:{p}")])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(link.stderr.take().unwrap()), &mut first).unwrap();
+    let line = first;
+    kill(link.id(), "-INT");
+    let _ = common::output_within_deadline("the link", link);
+    assert!(line.contains("unauthenticated (no --secret): loopback only"), "{line}");
+}

@@ -100,9 +100,13 @@ impl NodeArgs {
     pub fn load(&self) -> Result<Loaded> {
         crate::check_run_id(&self.run)?;
         let resolved = if self.resolved_stdin {
-            let mut text = String::new();
-            std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
-                .map_err(|e| anyhow::anyhow!("reading the resolved run from standard input: {e}"))?;
+            let text = lashsim_scenario::bounded::read_to_limit(
+                std::io::stdin(),
+                "standard input",
+                "the resolved run",
+                lashsim_scenario::bounded::CONFIG_LIMIT,
+            )
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
             let r: ResolvedRun = serde_json::from_str(&text)
                 .map_err(|e| anyhow::anyhow!("standard input: not a resolved run from `lashsim launch`: {e}"))?;
             if r.run != self.run {
@@ -135,8 +139,9 @@ pub fn load_scenario(path: Option<&std::path::Path>, overrides: &[String]) -> Re
 fn read_scenario(path: Option<&std::path::Path>) -> Result<(String, String, Option<PathBuf>)> {
     match path {
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| anyhow::anyhow!("{}: cannot read the scenario: {e}", p.display()))?;
+            let text =
+                lashsim_scenario::bounded::read_text(p, "the scenario", lashsim_scenario::bounded::CONFIG_LIMIT)
+                    .map_err(|e| anyhow::anyhow!("{e}"))?;
             Ok((p.display().to_string(), text, p.parent().map(|d| d.to_path_buf())))
         }
         None => {

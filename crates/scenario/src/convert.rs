@@ -218,8 +218,8 @@ impl Scenario {
     fn response(&self, rao: &Option<RaoFile>, field: &str) -> Result<Response, (String, String)> {
         let Some(r) = rao else { return Ok(Response::Model(self.response_model())) };
         let path = self.resolve(&r.file);
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| (format!("{field}.rao.file"), format!("{}: cannot read the RAO file: {e}", path.display())))?;
+        let text = crate::bounded::read_text(&path, "an RAO file", crate::bounded::DATA_LIMIT)
+            .map_err(|e| (format!("{field}.rao.file"), e))?;
         let table = RaoTable::parse(&text, &path.display().to_string(), r.ulen_m)
             .map_err(|e| (format!("{field}.rao.file"), e.to_string()))?;
         Ok(Response::Rao(std::sync::Arc::new(table)))
@@ -290,9 +290,8 @@ impl Scenario {
             }),
             Motion::Csv(c) => {
                 let path = self.resolve(&c.file);
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    ("motion.csv.file".to_string(), format!("{}: cannot read the motion file: {e}", path.display()))
-                })?;
+                let text = crate::bounded::read_text(&path, "a motion file", crate::bounded::DATA_LIMIT)
+                    .map_err(|e| ("motion.csv.file".to_string(), e))?;
                 let replay = Replay::parse(&text, &path.display().to_string())
                     .map_err(|e| ("motion.csv.file".to_string(), e.to_string()))?;
                 let (a, b) = replay.span();

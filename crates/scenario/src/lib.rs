@@ -7,6 +7,7 @@
 //! and checks that the step suits the stiffest spring.
 #![warn(missing_docs)]
 
+pub mod bounded;
 mod convert;
 mod csm;
 mod locate;
@@ -99,11 +100,11 @@ impl Scenario {
     /// Read, parse and validate a scenario file.
     pub fn load(path: &std::path::Path, overrides: &[String]) -> Result<Self, ScenarioError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        let text = bounded::read_text(path, "the scenario", bounded::CONFIG_LIMIT).map_err(|e| ScenarioError {
             file: file.clone(),
             position: None,
             field: None,
-            reason: format!("cannot read the scenario: {e}"),
+            reason: e.strip_prefix(&format!("{file}: ")).unwrap_or(&e).to_string(),
         })?;
         let mut s = Self::parse(&text, &file, overrides)?;
         s.base_dir = path.parent().map(|p| p.to_path_buf());

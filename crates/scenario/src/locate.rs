@@ -46,7 +46,7 @@ pub(crate) fn find_in_file(file: &str, path: &str) -> Option<(usize, usize)> {
     let text = if file == crate::PAPER_SCENARIO_NAME {
         crate::PAPER_SCENARIO.to_string()
     } else {
-        std::fs::read_to_string(file).ok()?
+        crate::bounded::read_text(std::path::Path::new(file), "the scenario", crate::bounded::CONFIG_LIMIT).ok()?
     };
     find(&text, path)
 }
