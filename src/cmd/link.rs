@@ -416,6 +416,16 @@ pub fn run(args: Args) -> Result<()> {
     lashsim_bus::check_run_id(&args.run)?;
     let linked = args.zenoh.config()?;
     lashsim_bus::install_stop_handler();
+    // A domain of monitors only has no launch: the link takes the run's lock here itself, so
+    // that the services it makes carry a nonce of this domain's run (docs/reliability.md).
+    let _lock = if args.here.is_empty() {
+        lashsim_bus::clean_dead_nodes();
+        let l = lashsim_bus::RunLock::acquire(&args.run)?;
+        lashsim_bus::refuse_foreign_services(&args.run)?;
+        Some(l)
+    } else {
+        None
+    };
     let session = zenoh::open(linked.config).wait().map_err(|e| anyhow!("opening the zenoh session: {e}"))?;
     // zenoh has read its password file: it goes now.
     drop(linked._dictionary);

@@ -165,7 +165,7 @@ pub fn runs(node: &Node<ipc::Service>) -> Vec<RunRow> {
 /// Watch a live run's lossy ship-motion copy for `window`: the latest step and time, and the
 /// rate between the first and the last sample seen.
 fn measure(node: &Node<ipc::Service>, r: &mut RunRow, window: Duration) -> Result<()> {
-    let service = lashsim_bus::live::<ipc::Service, ShipMotionMsg>(node, &r.run)?;
+    let service = lashsim_bus::open_live::<ipc::Service, ShipMotionMsg>(node, &r.run)?;
     let sub = service
         .subscriber_builder()
         .create()

@@ -67,6 +67,9 @@ pub fn live_runs() -> Vec<String> {
     });
     runs.sort();
     runs.dedup();
+    // A run is live while a process holds its lock: services left by a killed one, or made
+    // by a program no run started, are not a run.
+    runs.retain(|r| lashsim_bus::run_holds_lock(r));
     runs
 }
 
@@ -123,7 +126,7 @@ struct Live<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> {
 
 impl<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
-        let service = lashsim_bus::live::<ipc::Service, T>(node, run)?;
+        let service = lashsim_bus::open_live::<ipc::Service, T>(node, run)?;
         let sub = service
             .subscriber_builder()
             .create()

@@ -314,8 +314,13 @@ pub fn payloads(path: &std::path::Path) -> std::collections::BTreeMap<String, Ve
 pub fn wait_for_step(run: &str, k: u64) {
     use iceoryx2::prelude::*;
     let node = lashsim_bus::make_node::<ipc::Service>("test-wait-step").unwrap();
-    let service = lashsim_bus::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, run).unwrap();
-    let sub = service.subscriber_builder().create().unwrap();
+    // As a monitor opens it: once the run has made it.
+    let mut service = None;
+    within_deadline(format!("run {run} never made its live lashings"), || {
+        service = lashsim_bus::open_live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, run).ok();
+        service.is_some()
+    });
+    let sub = service.unwrap().subscriber_builder().create().unwrap();
     within_deadline(format!("run {run} never reached step {k}"), || {
         let mut reached = false;
         while let Some(s) = sub.receive().unwrap() {

@@ -267,7 +267,7 @@ fn a_lossy_monitor_joins_mid_run_without_slowing_it() {
     // Mid-run: held at step 300 of 1600 while the monitor subscribes.
     let held = Launch::held(&run, "16", &path, 300, Some(&go), &[]);
     let node = lashsim_bus::make_node::<ipc::Service>("test-monitor").unwrap();
-    let service = lashsim_bus::live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, &run).unwrap();
+    let service = lashsim_bus::open_live::<ipc::Service, lashsim_messages::LashingsMsg>(&node, &run).unwrap();
     let sub = service.subscriber_builder().create().unwrap();
     release(&go);
     // A slow monitor: it takes what its buffer holds now and then, until the run has ended

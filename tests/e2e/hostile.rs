@@ -918,3 +918,113 @@ fn launch_keeps_a_failing_nodes_last_line() {
         assert!(e.contains("[trailer-dynamics] trailer-dynamics: error:"), "round {round}: {e}");
     }
 }
+
+/// Issue 31, N3 (reproducer R2): a same-user process that pre-creates a run's live copies,
+/// description or scenario used to be joined: `echo` printed its 9 990 kN tension and its
+/// lashings EVIL0-7. Now every service of a run is its own:
+/// - one that exists before the launch (any of them: reliable, live, latched, the paced
+///   ship's event) is refused, named, and nothing is recorded;
+/// - a monitor opens only a run's own services (its nonce, one publisher) of a run whose lock is
+///   held: with none held, the foreign live copy is refused and none of its values printed;
+/// - while the run is live a foreign publisher on its live copy is refused (the run holds the
+///   one it admits), and one that opens the services without the run's nonce cannot.
+#[test]
+fn a_run_and_its_monitors_refuse_services_the_run_did_not_make() {
+    use iceoryx2::prelude::*;
+    use lashsim_messages::{LashingsMsg, Message as _, RunDescriptionMsg};
+    let _bus = common::shared();
+    let node = lashsim_bus::make_node::<ipc::Service>("foreign-precreate").unwrap();
+    let forged = || {
+        let mut m = LashingsMsg::read_cdr(&common::payloads(&reference())["trailer/lashings"][5]).unwrap();
+        m.lashings[0].tension = 9.99e6;
+        m
+    };
+    for topic in ["live/trailer/lashings", "live/ship/motion", "run/description", "run/scenario", "ship/motion/sent"] {
+        let run = run_id(&format!("pre-{}", topic.replace('/', "-")));
+        let name: ServiceName = format!("lashsim/{run}/{topic}").as_str().try_into().unwrap();
+        let path = fresh(&format!("pre-{}.mcap", topic.replace('/', "-")));
+        // Made as the reproducer does: room for four publishers, one of them its own.
+        let (_keep, _event): (Option<Box<dyn std::any::Any>>, _) = match topic {
+            "live/trailer/lashings" => {
+                let s = node.service_builder(&name).publish_subscribe::<LashingsMsg>().max_publishers(4).create().unwrap();
+                let p = s.publisher_builder().create().unwrap();
+                p.send_copy(forged()).unwrap();
+                (Some(Box::new((s, p))), None)
+            }
+            "run/description" => {
+                let s = node.service_builder(&name).publish_subscribe::<RunDescriptionMsg>().max_publishers(4).create();
+                (Some(Box::new(s.unwrap())), None)
+            }
+            "ship/motion/sent" => (None, Some(node.service_builder(&name).event().create().unwrap())),
+            "run/scenario" => {
+                let s = node.service_builder(&name).publish_subscribe::<[u8]>().max_publishers(4).create();
+                (Some(Box::new(s.unwrap())), None)
+            }
+            _ => {
+                let s = node
+                    .service_builder(&name)
+                    .publish_subscribe::<lashsim_messages::ShipMotionMsg>()
+                    .enable_safe_overflow(true)
+                    .subscriber_max_buffer_size(16)
+                    .history_size(1)
+                    .max_publishers(1)
+                    .max_subscribers(32)
+                    .create();
+                (Some(Box::new(s.unwrap())), None)
+            }
+        };
+        let o = run_cmd_launch(&run, &path, "2");
+        refused(&o, &format!("service lashsim/{run}/{topic} already exists, made or held by a process this run did not start"));
+        assert!(!path.exists(), "{topic}: the refused launch made a file");
+        if topic == "live/trailer/lashings" {
+            // No run of this id holds its lock: the monitor does not take the foreign copy.
+            let e = lashsim().args(["echo", "--run", &run, "trailer/lashings", "-n", "1", "--wait", "1"]).output().unwrap();
+            let out = String::from_utf8_lossy(&e.stdout);
+            assert!(!e.status.success() && !out.contains("9990000"), "echo printed the foreign copy: {out}");
+            assert!(stderr(&e).contains(&format!("no run `{run}` is live")), "{}", stderr(&e));
+        }
+    }
+    // While a run is live: its live copy admits no foreign publisher, and a process that does
+    // not require the run's nonce opens nothing it could write to.
+    let run = run_id("pre-during");
+    let path = fresh("pre-during.mcap");
+    let go = tmp("pre-during.release");
+    // Paced once released, so that the run is still live when the monitor looks.
+    let held = Launch::held(&run, "6", &path, 300, Some(&go), &["--realtime", "1"]);
+    let live: ServiceName = format!("lashsim/{run}/live/trailer/lashings").as_str().try_into().unwrap();
+    let opened = node
+        .service_builder(&live)
+        .publish_subscribe::<LashingsMsg>()
+        .enable_safe_overflow(true)
+        .subscriber_max_buffer_size(16)
+        .history_size(1)
+        .max_publishers(1)
+        .max_subscribers(1)
+        .open()
+        .unwrap();
+    assert!(opened.publisher_builder().create().is_err(), "a foreign publisher joined the live copy");
+    let echo = lashsim()
+        .args(["echo", "--run", &run, "trailer/lashings", "-n", "3", "--wait", "10"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The run steps again: the monitor gets its next samples.
+    release(&go);
+    let e = output_within_deadline("echo", echo);
+    let out = String::from_utf8_lossy(&e.stdout).into_owned();
+    assert!(e.status.success() && out.lines().count() == 3 && !out.contains("9990000"), "{out}{}", stderr(&e));
+    drop(opened);
+    let (status, err) = held.finish();
+    assert!(status.success(), "{err}");
+}
+
+/// The recording of `simulate --duration 2` (payloads to forge from).
+fn reference() -> PathBuf {
+    let p = tmp("pre-reference.mcap");
+    if !p.exists() {
+        let s = lashsim().args(["simulate", "--duration", "2", "--out"]).arg(&p).output().unwrap();
+        assert!(s.status.success(), "{}", stderr(&s));
+    }
+    p
+}

@@ -60,5 +60,6 @@ fn list_shows_a_live_run_and_the_stale_remains_of_a_killed_one() {
     assert!(r["nodes"].as_array().unwrap().iter().all(|n| n["state"] == "dead"), "{r:#}");
     // The cleanup `launch` does at its start removes them.
     lashsim_bus::clean_dead_nodes();
-    assert!(list(&run).is_none(), "still listed after the cleanup");
+    let left = list(&run);
+    assert!(left.is_none(), "still listed after the cleanup: {left:#?}");
 }

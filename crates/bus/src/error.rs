@@ -17,7 +17,7 @@ pub fn describe(e: &impl std::fmt::Debug) -> String {
     format!("the shared-memory bus refused the request ({raw})")
 }
 
-fn sentence(variant: &str) -> Option<&'static str> {
+pub(crate) fn sentence(variant: &str) -> Option<&'static str> {
     Some(match variant {
         "InsufficientPermissions" | "PermissionDenied" => {
             "permission denied: the shared-memory bus under /tmp/iceoryx2 (or this service in it) belongs to another \

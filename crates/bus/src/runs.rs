@@ -104,63 +104,139 @@ pub fn check_realtime(f: f64) -> Result<()> {
 }
 
 /// The one process that may start a run with a given id: an exclusive lock on
-/// `$TMPDIR/lashsim-<uid>/runs/<run>.lock`, taken atomically and held until the process ends
-/// (the kernel releases it when the process dies, SIGKILL included), so that of two launches
-/// with one id exactly one goes on and the other is refused before it touches anything.
+/// `<bus root>/lashsim-<uid>/runs/<prefix><run>.lock`, beside the shared memory it guards (the
+/// bus root is iceoryx2's `global.root-path`, `/tmp/iceoryx2/` by default: machine-wide, and
+/// one per domain, whatever `$TMPDIR` says). It is taken atomically and held until the process
+/// ends (the kernel releases it when the process dies, SIGKILL included), so that of two
+/// launches with one id exactly one goes on and the other is refused before it touches
+/// anything.
+///
+/// The file holds the run's nonce: 128 random bits, new for every run, that every service of
+/// the run carries as an iceoryx2 attribute ([`NONCE_ATTRIBUTE`]) and that every process
+/// opening one requires (docs/reliability.md, "A run's services are its own").
 #[derive(Debug)]
 pub struct RunLock {
     _file: std::fs::File,
+    nonce: String,
+}
+
+/// The attribute key under which a run's services carry its nonce.
+pub const NONCE_ATTRIBUTE: &str = "lashsim.run-nonce";
+
+/// The lock file of run `run` in this domain.
+pub fn lock_path(run: &str) -> Result<std::path::PathBuf> {
+    #[allow(unsafe_code)]
+    // SAFETY: getuid has no arguments and cannot fail.
+    let uid = unsafe { libc::getuid() };
+    let g = &Config::global_config().global;
+    let root = std::path::PathBuf::from(g.root_path().to_string());
+    Ok(root.join(format!("lashsim-{uid}")).join("runs").join(format!("{}{run}.lock", g.prefix)))
+}
+
+/// The run whose lock this process holds, and its nonce.
+static OWN: std::sync::Mutex<Option<(String, String)>> = std::sync::Mutex::new(None);
+
+/// Whether this process holds run `run`'s lock (it is the run's launch, replay or monitors'
+/// link).
+pub fn holds_own_lock(run: &str) -> bool {
+    OWN.lock().unwrap_or_else(|e| e.into_inner()).as_ref().is_some_and(|(r, _)| r == run)
+}
+
+/// The nonce of run `run` in this domain: this process's own if it holds the run's lock, else
+/// what the lock file says now (`None` if there is none: no run with this id has started here).
+pub fn run_nonce(run: &str) -> Option<String> {
+    if let Some((r, v)) = OWN.lock().unwrap_or_else(|e| e.into_inner()).as_ref()
+        && r == run
+    {
+        return Some(v.clone());
+    }
+    let text = lashsim_scenario::bounded::read_text(&lock_path(run).ok()?, "a run lock", 64).ok()?;
+    let v = text.trim();
+    (v.len() == 32 && v.bytes().all(|b| b.is_ascii_hexdigit())).then(|| v.to_string())
+}
+
+/// Whether a process holds run `run`'s lock in this domain: a run, a replay or a monitors'
+/// link of that id is live here. (Looked at with a shared lock taken and let go at once; a
+/// launch that tries the lock in that microsecond is told the run is live, and may try again.)
+pub fn run_holds_lock(run: &str) -> bool {
+    let Ok(path) = lock_path(run) else { return false };
+    let Ok(file) = std::fs::File::open(path) else { return false };
+    matches!(file.try_lock_shared(), Err(std::fs::TryLockError::WouldBlock))
 }
 
 impl RunLock {
     /// Take the lock of `run`, or say that the run is live.
     pub fn acquire(run: &str) -> Result<Self> {
-        #[allow(unsafe_code)]
-        // SAFETY: getuid has no arguments and cannot fail.
-        let uid = unsafe { libc::getuid() };
-        let dir = std::env::temp_dir().join(format!("lashsim-{uid}")).join("runs");
+        use std::io::{Read as _, Write as _};
+        let path = lock_path(run)?;
+        let dir = path.parent().expect("a lock path has a directory");
         // Private to the user, as the user's runs are (0700).
-        std::os::unix::fs::DirBuilderExt::mode(std::fs::DirBuilder::new().recursive(true), 0o700)
-            .create(&dir)
-            .with_context(|| format!("{}: cannot create the run-lock directory", dir.display()))?;
-        // One lock per run id and shared-memory domain ([`DOMAIN_ENV`]): two domains on one
-        // machine are two hosts, and each side of a linked run takes its own.
-        let domain = std::env::var(DOMAIN_ENV).ok().map(|_| {
-            let g = &Config::global_config().global;
-            let tag = format!("{}{}", g.root_path(), g.prefix);
-            let h = tag.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
-            format!("@{h:016x}")
-        });
-        let path = dir.join(format!("{run}{}.lock", domain.unwrap_or_default()));
-        let file = std::fs::OpenOptions::new()
+        if let Err(e) = std::os::unix::fs::DirBuilderExt::mode(std::fs::DirBuilder::new().recursive(true), 0o700).create(dir)
+        {
+            if e.kind() == std::io::ErrorKind::PermissionDenied {
+                bail!(
+                    "{}: cannot create the run-lock directory: {}",
+                    dir.display(),
+                    crate::error::sentence("PermissionDenied").unwrap_or("permission denied")
+                );
+            }
+            return Err(e).with_context(|| format!("{}: cannot create the run-lock directory", dir.display()));
+        }
+        let mut file = std::fs::OpenOptions::new()
             .create(true)
             .truncate(false)
+            .read(true)
             .write(true)
             .open(&path)
             .with_context(|| format!("{}: cannot open the run lock", path.display()))?;
         match file.try_lock() {
-            Ok(()) => Ok(Self { _file: file }),
+            Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => bail!(
                 "a run with id `{run}` is live (another lashsim process holds {}): choose another --run, or stop that run first",
                 path.display()
             ),
             Err(std::fs::TryLockError::Error(e)) => bail!("{}: cannot lock: {e}", path.display()),
         }
+        let mut bytes = [0u8; 16];
+        std::fs::File::open("/dev/urandom")
+            .and_then(|mut f| f.read_exact(&mut bytes))
+            .context("reading /dev/urandom for the run's nonce")?;
+        let nonce: String = bytes.iter().map(|b| format!("{b:02x}")).collect();
+        file.set_len(0)
+            .and_then(|()| file.write_all(format!("{nonce}\n").as_bytes()))
+            .and_then(|()| file.sync_data())
+            .with_context(|| format!("{}: cannot write the run's nonce", path.display()))?;
+        *OWN.lock().unwrap_or_else(|e| e.into_inner()) = Some((run.to_string(), nonce.clone()));
+        Ok(Self { _file: file, nonce })
+    }
+
+    /// The run's nonce.
+    pub fn nonce(&self) -> &str {
+        &self.nonce
     }
 }
 
-/// Refuse to start run `run` while any of its reliable services exists: once the dead nodes
-/// are cleaned and no run with this id is live, a service that exists was made or is held by
-/// another process, with settings and ports that are not the run's.
+/// Refuse to start run `run` while any of its services exists (reliable, live, latched, or the
+/// paced ship's event): once the dead nodes are cleaned and this process holds the run's lock,
+/// a service that exists was made or is held by another process, with settings, ports or a
+/// nonce that are not the run's.
 pub fn refuse_foreign_services(run: &str) -> Result<()> {
+    let mut names: Vec<(String, MessagingPattern)> = Vec::new();
     for topic in lashsim_messages::TOPICS {
-        let n = service_name(run, topic);
-        let exists = ipc::Service::does_exist(&name(&n)?, Config::global_config(), MessagingPattern::PublishSubscribe)
+        names.push((service_name(run, topic), MessagingPattern::PublishSubscribe));
+        names.push((crate::live_name(run, topic), MessagingPattern::PublishSubscribe));
+    }
+    for topic in [lashsim_messages::DESCRIPTION_TOPIC, crate::SCENARIO_TOPIC] {
+        names.push((service_name(run, topic), MessagingPattern::PublishSubscribe));
+    }
+    names.push((service_name(run, crate::SHIP_PACED), MessagingPattern::Event));
+    for (n, pattern) in names {
+        let exists = ipc::Service::does_exist(&name(&n)?, Config::global_config(), pattern)
             .map_err(|e| anyhow!("looking up {n}: {}", crate::error::describe(&e)))?;
         if exists {
             bail!(
-                "service {n} already exists, made or held by a process this launch did not start; \
-                 stop that process or choose another --run"
+                "service {n} already exists, made or held by a process this run did not start (a program, or a \
+                 monitor of an earlier run with this id); stop that process or choose another --run"
             );
         }
     }

@@ -56,6 +56,35 @@ pub(crate) fn name(s: &str) -> Result<ServiceName> {
     s.try_into().map_err(|e| anyhow!("service name `{s}`: {}", crate::error::describe(&e)))
 }
 
+/// What a service of run `run` must carry to be the run's: its nonce ([`crate::run_nonce`]) as
+/// the attribute [`crate::NONCE_ATTRIBUTE`]. A service made with it carries it; one opened
+/// without it (made by a process that did not know the run's nonce) is refused. Nothing is
+/// required where no run with this id has taken its lock here (no nonce).
+pub fn run_attributes(run: &str) -> Result<iceoryx2::service::attribute::AttributeVerifier> {
+    use iceoryx2::service::attribute::{AttributeKey, AttributeValue, AttributeVerifier};
+    let v = AttributeVerifier::new();
+    let Some(nonce) = crate::run_nonce(run) else { return Ok(v) };
+    let key = AttributeKey::new(crate::NONCE_ATTRIBUTE.as_bytes()).map_err(|e| anyhow!("attribute key: {e:?}"))?;
+    let value = AttributeValue::new(nonce.as_bytes()).map_err(|e| anyhow!("attribute value: {e:?}"))?;
+    v.require(&key, &value).map_err(|e| anyhow!("attribute: {e:?}"))
+}
+
+/// `service`, if it admits one publisher as every service of a run does: a service that admits
+/// more was made by a process this run did not start.
+fn one_publisher<S: Service, T: std::fmt::Debug + IceoryxSend + ?Sized>(
+    n: &str,
+    service: PortFactory<S, T, ()>,
+) -> Result<PortFactory<S, T, ()>> {
+    let p = service.static_config().max_publishers();
+    if p != 1 {
+        bail!(
+            "service {n} admits {p} publishers, where the run's admit one: it was made by a process this run did not \
+             start; stop that process or choose another --run"
+        );
+    }
+    Ok(service)
+}
+
 /// Reliable subscribers of `ship/motion` in a run: the trailer-dynamics node and the recorder.
 pub const SHIP_SUBSCRIBERS: usize = 2;
 /// Reliable subscribers of each trailer output in a run: the recorder.
@@ -78,8 +107,12 @@ pub fn reliable<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>
         .history_size(0)
         .max_publishers(1)
         .max_subscribers(subscribers.max(1))
+        // No nonce here: a reliable service's one publisher is the run's node (a foreign one
+        // that took it first stops the run, naming the service), and its subscribers are the
+        // run's (or, for a replay, consumers the user starts: `replay --subscribers`).
         .open_or_create()
         .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))
+        .and_then(|s| one_publisher(&n, s))
 }
 
 /// Publishers on the live copies of run `run`'s services (0 if none exists): whether
@@ -91,10 +124,14 @@ pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
         type Output = usize;
         fn run<T: Channel>(&mut self) -> usize {
             let Ok(n) = name(&live_name(self.1, T::TOPIC)) else { return 0 };
+            let Ok(attributes) = run_attributes(self.1) else { return 0 };
             // Asking for one subscriber opens the service whatever its count; `live` makes it.
+            // Only the run's own (its nonce, one publisher) count.
             live_settings(self.0.service_builder(&n).publish_subscribe::<T>())
                 .max_subscribers(1)
-                .open()
+                .open_with_attributes(&attributes)
+                .ok()
+                .filter(|s| s.static_config().max_publishers() == 1)
                 .map_or(0, |s| s.dynamic_config().number_of_publishers())
         }
     }
@@ -117,8 +154,31 @@ pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>(
     let n = live_name(run, T::TOPIC);
     live_settings(node.service_builder(&name(&n)?).publish_subscribe::<T>())
         .max_subscribers(32)
-        .open_or_create()
+        .open_or_create_with_attributes(&run_attributes(run)?)
         .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))
+        .and_then(|s| one_publisher(&n, s))
+}
+
+/// Open a live copy a run has made, for a monitor: never creates one, and refuses one that is
+/// not the run's (no nonce of a run that has started here, or another nonce, or more than one
+/// publisher). In the process that holds the run's lock (a launch's or a replay's own
+/// Foxglove server) it is [`live`].
+pub fn open_live<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>(
+    node: &Node<S>,
+    run: &str,
+) -> Result<PortFactory<S, T, ()>> {
+    if crate::holds_own_lock(run) {
+        return live(node, run);
+    }
+    let n = live_name(run, T::TOPIC);
+    if crate::run_nonce(run).is_none() || !crate::run_holds_lock(run) {
+        bail!("service {n}: no run `{run}` is live in this domain (no process holds its run lock): not the run's");
+    }
+    live_settings(node.service_builder(&name(&n)?).publish_subscribe::<T>())
+        .max_subscribers(1)
+        .open_with_attributes(&run_attributes(run)?)
+        .map_err(|e| anyhow!("service {n}: {} (not this run's, or gone)", crate::error::describe(&e)))
+        .and_then(|s| one_publisher(&n, s))
 }
 
 /// What a reliable publisher does while a subscriber's buffer is full: sleep for
@@ -426,8 +486,9 @@ impl<S: Service> Description<S> {
     pub fn publish(node: &Node<S>, run: &str, d: &RunDescriptionMsg) -> Result<Self> {
         let n = service_name(run, DESCRIPTION_TOPIC);
         let service = latched_settings(node.service_builder(&name(&n)?).publish_subscribe::<RunDescriptionMsg>())
-            .open_or_create()
-            .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))?;
+            .open_or_create_with_attributes(&run_attributes(run)?)
+            .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))
+            .and_then(|s| one_publisher(&n, s))?;
         let publisher = service
             .publisher_builder()
             .create()
@@ -449,7 +510,11 @@ pub fn read_description<S: Service>(node: &Node<S>, run: &str, wait: Duration) -
     // The service may not be there yet: a run starting, or one whose description a link is
     // bringing from another host.
     let service = wait_for(wait, || {
-        latched_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>()).open().ok()
+        let attributes = run_attributes(run).ok()?;
+        latched_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>())
+            .open_with_attributes(&attributes)
+            .ok()
+            .filter(|s| s.static_config().max_publishers() == 1)
     })?;
     let sub = service.subscriber_builder().create().ok()?;
     wait_for(until.saturating_duration_since(Instant::now()), || sub.receive().ok().flatten().map(|s| *s))
@@ -478,8 +543,9 @@ impl<S: Service> ScenarioText<S> {
     pub fn publish(node: &Node<S>, run: &str, resolved: &crate::node::ResolvedRun) -> Result<Self> {
         let n = service_name(run, SCENARIO_TOPIC);
         let service = latched_settings(node.service_builder(&name(&n)?).publish_subscribe::<[u8]>())
-            .open_or_create()
-            .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))?;
+            .open_or_create_with_attributes(&run_attributes(run)?)
+            .map_err(|e| anyhow!("service {n}: {}", crate::error::describe(&e)))
+            .and_then(|s| one_publisher(&n, s))?;
         let json = resolved.to_json();
         let publisher = service
             .publisher_builder()
@@ -506,8 +572,13 @@ impl<S: Service> ScenarioText<S> {
 pub fn read_scenario<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> Option<crate::node::ResolvedRun> {
     let n = name(&service_name(run, SCENARIO_TOPIC)).ok()?;
     let until = Instant::now() + wait;
-    let service =
-        wait_for(wait, || latched_settings(node.service_builder(&n).publish_subscribe::<[u8]>()).open().ok())?;
+    let service = wait_for(wait, || {
+        let attributes = run_attributes(run).ok()?;
+        latched_settings(node.service_builder(&n).publish_subscribe::<[u8]>())
+            .open_with_attributes(&attributes)
+            .ok()
+            .filter(|s| s.static_config().max_publishers() == 1)
+    })?;
     let sub = service.subscriber_builder().create().ok()?;
     let sample = wait_for(until.saturating_duration_since(Instant::now()), || sub.receive().ok().flatten())?;
     serde_json::from_slice(sample.payload()).ok()
