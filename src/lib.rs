@@ -11,6 +11,7 @@
 pub mod capytaine;
 pub mod fields;
 pub mod fuzzing;
+pub mod link_auth;
 pub mod plot;
 pub mod sweep;
 pub mod verdict;

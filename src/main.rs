@@ -108,7 +108,7 @@ fn main() -> std::process::ExitCode {
         Command::Foxglove(a) => cmd::foxglove::run(a),
         Command::Layout(a) => cmd::layout::run(a),
         Command::Link(a) => cmd::link::run(a),
-        Command::LinkSecret { file } => cmd::link_auth::make_secret(&file).map(|()| {
+        Command::LinkSecret { file } => lashsim::link_auth::make_secret(&file).map(|()| {
             eprintln!("{}: a new secret; give it to both sides' `launch` or `link` as --secret", file.display());
         }),
     });

@@ -34,7 +34,7 @@
 //!   published latched in the importing domain.
 //! - **Death**: each side holds a liveliness token; the other end's going before its channels
 //!   are done is an error that names the channel and the last sequence number.
-//! - **Authentication** ([`super::link_auth`]): with `--secret`, zenoh refuses a peer without
+//! - **Authentication** ([`lashsim::link_auth`]): with `--secret`, zenoh refuses a peer without
 //!   the password derived from it, and every message the link acts on carries an HMAC tag
 //!   under it; without, the session talks to the loopback interface only.
 
@@ -49,7 +49,7 @@ use lashsim_bus::{Outlet, SHIP_PACED, connect, live, reliable, ship_event, stopp
 use lashsim_messages::{BusName, Channel, ForChannel, Message, RunDescriptionMsg, ShipMotionMsg, Topic};
 use zenoh::Wait as _;
 
-use super::link_auth::{self, Auth, TAG};
+use lashsim::link_auth::{self, Auth, TAG};
 
 /// Samples an exporter sends ahead of the importer's credit. 1024 samples of ship motion are
 /// about 12 ms of a full-speed run; the credit comes back in tens of µs on loopback.

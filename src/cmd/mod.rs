@@ -6,7 +6,6 @@ pub mod inspect;
 pub mod launch;
 pub mod layout;
 pub mod link;
-pub mod link_auth;
 pub mod list;
 pub mod monitor;
 pub mod motion;
