@@ -44,6 +44,10 @@ pub struct Args {
     /// that could not be run. Without it the exit status is 0 whenever every case ran.
     #[arg(long)]
     pub check: bool,
+    /// Replace another sweep's results in `--out` (without it, a directory that holds another
+    /// sweep's manifest or tables is refused).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// `lashsim sweep merge`.
@@ -114,9 +118,33 @@ struct Manifest {
     cases: Vec<String>,
     /// The indices of this shard's cases.
     assigned: Vec<usize>,
+    /// The SHA-256 of each finished case's result file (`cases/<id>.json`), by case id: a case
+    /// file whose digest is not this one was edited, or is another sweep's, and merge and
+    /// resume refuse it by name.
+    #[serde(default)]
+    digests: std::collections::BTreeMap<String, String>,
 }
 
+/// A shard's manifest.
 const MANIFEST: &str = "shard.json";
+/// A whole sweep's manifest (the same record, shard 1 of 1).
+const WHOLE_MANIFEST: &str = "sweep.json";
+
+/// The SHA-256 of `bytes`, in hexadecimal.
+fn digest(bytes: &[u8]) -> String {
+    use sha2::Digest as _;
+    sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The manifest in `dir` (a shard's or a whole sweep's), if there is one that reads.
+fn read_manifest(dir: &Path) -> Option<(PathBuf, Manifest)> {
+    [MANIFEST, WHOLE_MANIFEST].iter().find_map(|f| {
+        let p = dir.join(f);
+        let text = lashsim_scenario::bounded::read_text(&p, "a sweep manifest", lashsim_scenario::bounded::CONFIG_LIMIT)
+            .ok()?;
+        serde_json::from_str::<Manifest>(&text).ok().map(|m| (p, m))
+    })
+}
 
 /// Run.
 pub fn run(args: Args) -> Result<()> {
@@ -148,35 +176,58 @@ pub fn run(args: Args) -> Result<()> {
         Some((k, _, of)) => (0..sweep.cases.len()).filter(|&i| of[i] + 1 == *k).collect(),
         None => (0..sweep.cases.len()).collect(),
     };
-    if let Some((k, n, _)) = &shard {
-        let manifest_path = out.join(MANIFEST);
-        let manifest = Manifest {
-            sweep: sweep.name.clone(),
-            made: lashsim::sweep::Provenance::of(&sweep),
-            shard: *k,
-            of: *n,
-            axis_names: sweep.axis_names.clone(),
-            cases: sweep.cases.iter().map(|c| c.id.clone()).collect(),
-            assigned: mine.clone(),
-        };
-        // A directory holds one shard: another sweep's, or another shard's, would mix.
-        if let Ok(text) = std::fs::read_to_string(&manifest_path)
-            && let Ok(old) = serde_json::from_str::<Manifest>(&text)
-            && (old.made.fingerprint != manifest.made.fingerprint || (old.shard, old.of) != (*k, *n))
-        {
+    // Every sweep's directory has a manifest: a shard's (`shard.json`) or the whole sweep's
+    // (`sweep.json`), with the digest of each finished case file.
+    let (k, n) = shard.as_ref().map_or((1, 1), |(k, n, _)| (*k, *n));
+    let manifest_path = out.join(if shard.is_some() { MANIFEST } else { WHOLE_MANIFEST });
+    let mut manifest = Manifest {
+        sweep: sweep.name.clone(),
+        made: lashsim::sweep::Provenance::of(&sweep),
+        shard: k,
+        of: n,
+        axis_names: sweep.axis_names.clone(),
+        cases: sweep.cases.iter().map(|c| c.id.clone()).collect(),
+        assigned: mine.clone(),
+        digests: Default::default(),
+    };
+    // A directory holds one sweep's results (or one shard's): another sweep's, or another
+    // shard's, would mix, and its tables would be replaced. (A whole sweep whose file or base
+    // scenario was edited is the same sweep: its cases made before are run again.)
+    let old = read_manifest(&out);
+    let ours = |p: &Path, o: &Manifest| {
+        p.file_name() == manifest_path.file_name()
+            && (o.shard, o.of) == (k, n)
+            && if shard.is_some() { o.made.fingerprint == manifest.made.fingerprint } else { o.sweep == manifest.sweep }
+    };
+    match &old {
+        Some((p, old)) if !args.overwrite && !ours(p, old) => {
             bail!(
-                "{}: this directory holds shard {}/{} of sweep `{}` (fingerprint {}); give shard {k}/{n} of `{}` \
-                 (fingerprint {}) a directory of its own",
+                "{}: this directory holds {} of sweep `{}` (fingerprint {}); give {} of `{}` (fingerprint {}) a \
+                 directory of its own, or --overwrite to replace it",
                 out.display(),
-                old.shard,
-                old.of,
+                if old.of > 1 || p.ends_with(MANIFEST) { format!("shard {}/{}", old.shard, old.of) } else { "the results".into() },
                 old.sweep,
                 old.made.fingerprint,
+                if shard.is_some() { format!("shard {k}/{n}") } else { "the whole sweep".into() },
                 sweep.name,
                 sweep.fingerprint
             );
         }
-        write_atomic(&manifest_path, &(serde_json::to_string_pretty(&manifest)? + "\n"))?;
+        None if !args.overwrite && ["results.csv", "results.json"].iter().any(|f| out.join(f).exists()) => bail!(
+            "{}: holds a sweep's tables but no manifest of this sweep: give `{}` a directory of its own, or --overwrite \
+             to replace them",
+            out.display(),
+            sweep.name
+        ),
+        _ => {}
+    }
+    let same = old.filter(|(p, o)| ours(p, o));
+    // What the manifest vouches for: the digests of the case files this sweep wrote before.
+    let vouched = same.map(|(_, o)| o.digests).unwrap_or_default();
+    if args.overwrite {
+        for f in [MANIFEST, WHOLE_MANIFEST] {
+            let _ = std::fs::remove_file(out.join(f));
+        }
     }
 
     // Resume: a case whose result file holds this very case, made by this sweep file and base
@@ -188,10 +239,25 @@ pub fn run(args: Args) -> Result<()> {
         let mut stale: Vec<(String, lashsim::sweep::Provenance)> = Vec::new();
         for &i in &mine {
             let c = &sweep.cases[i];
-            if let Some(r) = read_case(&cases_dir, &c.id)
+            if let Some((r, d)) = read_case(&cases_dir, &c.id)
                 && r.case == *c
             {
+                match vouched.get(&c.id) {
+                    Some(v) if *v == d => {}
+                    Some(_) => bail!(
+                        "{}: case {} ({}): its file's SHA-256 is {d}, not the {} the sweep's manifest recorded when it \
+                         wrote it: it was edited since; run the sweep with --fresh to remake it",
+                        cases_dir.join(format!("{}.json", c.id)).display(),
+                        c.index,
+                        c.id,
+                        vouched[&c.id]
+                    ),
+                    // Finished, but not in the manifest (stopped between the two writes, or made
+                    // by another sweep): not vouched for, so run again.
+                    None => continue,
+                }
                 if r.provenance == this {
+                    manifest.digests.insert(c.id.clone(), d);
                     results[c.index] = Some(r);
                 } else {
                     stale.push((c.id.clone(), r.provenance));
@@ -207,6 +273,8 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
+    write_atomic(&manifest_path, &(serde_json::to_string_pretty(&manifest)? + "\n"))?;
+    let manifest = Mutex::new(manifest);
     let done_before = results.iter().filter(|r| r.is_some()).count();
     let todo: Vec<usize> = mine.iter().copied().filter(|&i| results[i].is_none()).collect();
     let part = match &shard {
@@ -247,7 +315,14 @@ pub fn run(args: Args) -> Result<()> {
             let rec = sweep.record.then(|| rec_dir.join(format!("{}.mcap", c.id)));
             let (r, scenario) = lashsim::sweep::run_case(&sweep, c, rec.as_deref())?;
             write_atomic(&cases_dir.join(format!("{}.toml", c.id)), &scenario.to_toml())?;
-            write_atomic(&cases_dir.join(format!("{}.json", c.id)), &serde_json::to_string(&r)?)?;
+            let json = serde_json::to_string(&r)?;
+            write_atomic(&cases_dir.join(format!("{}.json", c.id)), &json)?;
+            {
+                // The case file first, then the manifest that vouches for it.
+                let mut m = manifest.lock().expect("no panics hold it");
+                m.digests.insert(c.id.clone(), digest(json.as_bytes()));
+                write_atomic(&manifest_path, &(serde_json::to_string_pretty(&*m)? + "\n"))?;
+            }
             bar.inc(1);
             bar.set_message(c.describe());
             fresh.lock().expect("no panics hold it").push(r);
@@ -286,10 +361,16 @@ pub fn run(args: Args) -> Result<()> {
     finish(&sweep.axis_names, &results, &out, args.plot, args.check)
 }
 
-/// A case's result file in `dir`, if it is there and reads.
-fn read_case(dir: &Path, id: &str) -> Option<CaseResult> {
-    let text = std::fs::read_to_string(dir.join(format!("{id}.json"))).ok()?;
-    serde_json::from_str::<CaseResult>(&text).ok()
+/// A case's result file in `dir`, if it is there and reads, with its SHA-256.
+fn read_case(dir: &Path, id: &str) -> Option<(CaseResult, String)> {
+    let text = lashsim_scenario::bounded::read_text(
+        &dir.join(format!("{id}.json")),
+        "a case file",
+        lashsim_scenario::bounded::CONFIG_LIMIT,
+    )
+    .ok()?;
+    let d = digest(text.as_bytes());
+    serde_json::from_str::<CaseResult>(&text).ok().map(|r| (r, d))
 }
 
 /// The tables, the plots, the worst cases, and the verdict over all cases.
@@ -314,13 +395,8 @@ fn merge(args: MergeArgs) -> Result<()> {
     let mut shards: Vec<(PathBuf, Manifest)> = Vec::new();
     for d in &args.dirs {
         let p = d.join(MANIFEST);
-        let text = std::fs::read_to_string(&p).with_context(|| {
-            format!(
-                "{}: cannot read it: is {} a shard's directory (`lashsim sweep FILE --shard K/N`)?",
-                p.display(),
-                d.display()
-            )
-        })?;
+        let text = lashsim_scenario::bounded::read_text(&p, "a shard's manifest", lashsim_scenario::bounded::CONFIG_LIMIT)
+            .map_err(|e| anyhow!("{e}: is {} a shard's directory (`lashsim sweep FILE --shard K/N`)?", d.display()))?;
         let m: Manifest =
             serde_json::from_str(&text).map_err(|e| anyhow!("{}: not a shard's manifest: {e}", p.display()))?;
         if m.shard == 0 || m.shard > m.of || m.assigned.iter().any(|&i| i >= m.cases.len()) {
@@ -371,9 +447,24 @@ fn merge(args: MergeArgs) -> Result<()> {
     for (s, (d, m)) in shards.iter().enumerate() {
         for &i in &m.assigned {
             let id = &m.cases[i];
-            let Some(r) = read_case(&d.join("cases"), id).filter(|r| r.case.id == *id && r.case.index == i) else {
+            let Some((r, dg)) = read_case(&d.join("cases"), id).filter(|(r, _)| r.case.id == *id && r.case.index == i)
+            else {
                 continue;
             };
+            match m.digests.get(id) {
+                Some(v) if *v == dg => {}
+                Some(v) => bail!(
+                    "{}: case {i} ({id}): its file's SHA-256 is {dg}, not the {v} {} recorded when it wrote it: it was \
+                     edited since; run that shard again to remake it",
+                    d.join("cases").join(format!("{id}.json")).display(),
+                    name(d, m)
+                ),
+                None => bail!(
+                    "{}: case {i} ({id}): {} does not vouch for it (no digest in its manifest): run that shard again",
+                    d.join("cases").join(format!("{id}.json")).display(),
+                    name(d, m)
+                ),
+            }
             if r.provenance != m.made {
                 bail!(
                     "case {i} ({id}) in {} was made by {}, the shard by {}: run the shard again to remake it",

@@ -781,6 +781,16 @@ fn a_resumed_sweep_reruns_cases_made_by_another_build_or_base_scenario() {
     let mut unknown: Value = serde_json::from_slice(&std::fs::read(case_file(1)).unwrap()).unwrap();
     unknown.as_object_mut().unwrap().remove("provenance");
     std::fs::write(case_file(1), serde_json::to_string(&unknown).unwrap()).unwrap();
+    // As those builds would have written them: the manifest vouching for each file (an edit
+    // it does not vouch for is refused: `edited_case_files_and_another_sweeps_directory_are_refused`).
+    let manifest = out.join("sweep.json");
+    let mut m: Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    for i in [0, 1] {
+        use sha2::Digest as _;
+        let d: String = sha2::Sha256::digest(std::fs::read(case_file(i)).unwrap()).iter().map(|b| format!("{b:02x}")).collect();
+        m["digests"][rows[i]["case"]["id"].as_str().unwrap()] = Value::from(d);
+    }
+    std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
     let (err, again) = sweep();
     assert!(err.contains("2 finished case(s) were made by another build"), "{err}");
     assert!(err.contains("lashsim 0.0.1") && err.contains("1 finished before, 2 to run"), "{err}");
@@ -808,10 +818,73 @@ fn a_resumed_sweep_reruns_cases_made_by_another_build_or_base_scenario() {
     let p = shard.join("cases").join(format!("{id}.json"));
     let mut r: Value = serde_json::from_slice(&std::fs::read(&p).unwrap()).unwrap();
     r["provenance"]["revision"] = Value::from("0123456789ab");
-    std::fs::write(&p, serde_json::to_string(&r).unwrap()).unwrap();
+    let text = serde_json::to_string(&r).unwrap();
+    std::fs::write(&p, &text).unwrap();
+    // Vouched for by its manifest, as that build would have written it.
+    let mut m = m.clone();
+    {
+        use sha2::Digest as _;
+        m["digests"][id] = Value::from(sha2::Sha256::digest(&text).iter().map(|b| format!("{b:02x}")).collect::<String>());
+    }
+    std::fs::write(shard.join("shard.json"), serde_json::to_string(&m).unwrap()).unwrap();
     let o = lashsim().args(["sweep", "merge"]).arg(&shard).arg("--out").arg(dir.join("merged")).output().unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success(), "{e}");
     assert!(e.contains(&format!("case 2 ({id}) in shard 1/1")) && e.contains("revision 0123456789ab"), "{e}");
     assert!(e.contains("run the shard again"), "{e}");
+}
+
+/// Issue 31, N4 and N16 (reproducers R4 and `sweep_tamper.sh`): a case file edited after its
+/// shard wrote it (a peak set to 999 kN, a forged verdict) used to be merged, and a resumed
+/// sweep took it as done. Each manifest now records every case file's SHA-256 as it is
+/// written; merge and resume refuse a case whose file does not match, naming the file. And a
+/// sweep's `--out` that holds another sweep's results is refused unless `--overwrite`.
+#[test]
+fn edited_case_files_and_another_sweeps_directory_are_refused() {
+    let _bus = common::shared();
+    let file = shard_sweep("tamper", "4.0");
+    let dirs: Vec<PathBuf> = (1..=2).map(|k| tmp(&format!("tamper-{k}"))).collect();
+    for (k, d) in dirs.iter().enumerate() {
+        let _ = std::fs::remove_dir_all(d);
+        run_ok(lashsim().arg("sweep").arg(&file).args(["--shard", &format!("{}/2", k + 1), "--out"]).arg(d));
+    }
+    let m: Value = serde_json::from_str(&std::fs::read_to_string(dirs[1].join("shard.json")).unwrap()).unwrap();
+    let i = m["assigned"][0].as_u64().unwrap() as usize;
+    let id = m["cases"][i].as_str().unwrap().to_string();
+    let case = dirs[1].join("cases").join(format!("{id}.json"));
+    assert_eq!(m["digests"].as_object().unwrap().len(), m["assigned"].as_array().unwrap().len(), "{m}");
+    let original = std::fs::read_to_string(&case).unwrap();
+    let merged = tmp("tamper-merged");
+    let _ = std::fs::remove_dir_all(&merged);
+    run_ok(lashsim().args(["sweep", "merge"]).args(&dirs).arg("--out").arg(&merged));
+    // Edits as the campaign made them: L4's peak to 999 kN; the verdict turned.
+    let mut v: Value = serde_json::from_str(&original).unwrap();
+    let l4 = v["lashings"].as_array_mut().unwrap().iter_mut().find(|l| l["id"] == "L4").unwrap();
+    l4["peak_kn"] = serde_json::json!(999.0);
+    let peak_edit = serde_json::to_string(&v).unwrap();
+    let flipped = original.replacen("\"holds\":true", "\"holds\":false", 1);
+    assert_ne!(flipped, original, "the case file has a verdict to turn: {original}");
+    for edited in [peak_edit, flipped] {
+        std::fs::write(&case, &edited).unwrap();
+        let o = lashsim().args(["sweep", "merge"]).args(&dirs).arg("--out").arg(tmp("tamper-merged2")).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!o.status.success(), "an edited case file was merged");
+        assert!(e.contains(&case.display().to_string()) && e.contains("was edited since"), "{e}");
+        // Resuming that shard refuses it too, rather than take it as done.
+        let o = lashsim().arg("sweep").arg(&file).args(["--shard", "2/2", "--out"]).arg(&dirs[1]).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!o.status.success() && e.contains(&format!("case {i} ({id})")) && e.contains("was edited since"), "{e}");
+    }
+    std::fs::write(&case, &original).unwrap();
+    run_ok(lashsim().args(["sweep", "merge"]).args(&dirs).arg("--out").arg(tmp("tamper-merged3")));
+    // Another sweep in the merged tables' directory, and in a shard's: refused; with
+    // --overwrite, it replaces them.
+    let other = shard_sweep("tamper-other", "5.0");
+    for d in [&merged, &dirs[0]] {
+        let o = lashsim().arg("sweep").arg(&other).arg("--out").arg(d).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!o.status.success() && e.contains("a directory of its own, or --overwrite"), "{e}");
+    }
+    let o = lashsim().arg("sweep").arg(&other).arg("--out").arg(&merged).arg("--overwrite").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
