@@ -1028,3 +1028,47 @@ fn reference() -> PathBuf {
     }
     p
 }
+
+/// Issue 31, N6 (reproducer R5): `/dev/zero` or `/dev/urandom` as a scenario, cargo unit, sweep,
+/// RAO file, motion CSV, zenoh configuration or secret grew about 1.5 GB/s without limit (one run
+/// reached 23.9 GB and the out-of-memory killer), and a FIFO as `--zenoh-config` blocked for
+/// ever. Each is now refused at once, naming the file: text inputs are regular files of at
+/// most a documented size (`lashsim_scenario::bounded`).
+#[test]
+fn devices_and_fifos_as_text_inputs_are_refused_at_once() {
+    let _bus = common::shared();
+    let fifo = tmp("input.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let f = fifo.to_str().unwrap().to_string();
+    for dev in ["/dev/zero", "/dev/urandom", f.as_str()] {
+        let sweep_out = tmp("devzero-sweep");
+        let rao = format!("motion={{ regular-wave = {{ period_s = 10.0, height_m = 2.0, heading_deg = 90.0, rao = {{ file = \"{dev}\" }} }} }}");
+        let csv = format!("motion={{ csv = {{ file = \"{dev}\" }} }}");
+        let cases: Vec<Vec<String>> = vec![
+            vec!["simulate".into(), dev.into()],
+            vec!["launch".into(), dev.into(), "--run".into(), run_id("devzero")],
+            vec!["csm".into(), dev.into()],
+            vec!["sweep".into(), dev.into(), "--out".into(), sweep_out.display().to_string()],
+            vec!["simulate".into(), "--duration".into(), "1".into(), "--set".into(), rao],
+            vec!["simulate".into(), "--duration".into(), "1".into(), "--set".into(), csv],
+            vec!["link".into(), "--run".into(), run_id("devzero"), "--zenoh-config".into(), dev.into()],
+            vec![
+                "link".into(),
+                "--run".into(),
+                run_id("devzero"),
+                "--listen".into(),
+                "tcp/127.0.0.1:7447".into(),
+                "--secret".into(),
+                dev.into(),
+            ],
+        ];
+        for c in cases {
+            let child = lashsim().args(&c).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+            let o = output_within_deadline(format!("{c:?}"), child);
+            let e = stderr(&o);
+            assert!(!o.status.success() && e.contains(dev) && e.contains("not a regular file"), "{c:?}: {e}");
+            assert!(!e.contains("panicked"), "{c:?}: {e}");
+        }
+    }
+}

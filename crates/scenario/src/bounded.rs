@@ -16,13 +16,25 @@ pub const DATA_LIMIT: u64 = 256 << 20;
 /// The text of the file at `path`, `what` it is for messages (e.g. "the scenario"), if it is a
 /// regular file of at most `limit` bytes of UTF-8. The error names the file and the reason.
 pub fn read_text(path: &Path, what: &str, limit: u64) -> Result<String, String> {
+    use std::os::unix::fs::OpenOptionsExt as _;
     let p = path.display();
-    let file = std::fs::File::open(path).map_err(|e| format!("{p}: cannot read {what}: {e}"))?;
-    let m = file.metadata().map_err(|e| format!("{p}: cannot read {what}: {e}"))?;
-    if !m.is_file() {
+    // Looked at before it is opened (opening a FIFO waits for its writer), and opened so that
+    // it cannot wait either (no effect on a regular file), then looked at again.
+    let refuse = |m: &std::fs::Metadata| -> Result<(), String> {
+        if m.is_file() {
+            return Ok(());
+        }
         let kind = if m.is_dir() { "a directory" } else { "not a regular file (a FIFO, socket or device)" };
-        return Err(format!("{p}: is {kind}; {what} is read from a regular file"));
-    }
+        Err(format!("{p}: is {kind}; {what} is read from a regular file"))
+    };
+    refuse(&std::fs::metadata(path).map_err(|e| format!("{p}: cannot read {what}: {e}"))?)?;
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)
+        .map_err(|e| format!("{p}: cannot read {what}: {e}"))?;
+    let m = file.metadata().map_err(|e| format!("{p}: cannot read {what}: {e}"))?;
+    refuse(&m)?;
     if m.len() > limit {
         return Err(format!("{p}: {} bytes: {what} is at most {} bytes", m.len(), limit));
     }
