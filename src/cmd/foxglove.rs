@@ -194,7 +194,7 @@ struct Forward<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> {
 
 impl<T: std::fmt::Debug + Topic + Copy> Forward<T> {
     fn new(node: &Node<ipc::Service>, ctx: &Arc<foxglove::Context>, run: &str) -> Result<Self> {
-        let service = lashsim_bus::open_live::<ipc::Service, T>(node, run)?;
+        let service = lashsim_bus::open_live_waiting::<ipc::Service, T>(node, run, std::time::Duration::from_secs(10))?;
         let out = foxglove::ChannelBuilder::new(BusName::reliable(run, T::TOPIC).to_string())
             .context(ctx)
             .message_encoding("cdr")

@@ -126,7 +126,9 @@ struct Live<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> {
 
 impl<T: std::fmt::Debug + ZeroCopySend + Topic + Copy + 'static> Live<T> {
     fn new(node: &Node<ipc::Service>, run: &str) -> Result<Self> {
-        let service = lashsim_bus::open_live::<ipc::Service, T>(node, run)?;
+        // The run found, its channels may come a moment later (a link brings them from the
+        // other host once the description has crossed).
+        let service = lashsim_bus::open_live_waiting::<ipc::Service, T>(node, run, Duration::from_secs(10))?;
         let sub = service
             .subscriber_builder()
             .create()

@@ -1072,3 +1072,44 @@ fn devices_and_fifos_as_text_inputs_are_refused_at_once() {
         }
     }
 }
+
+/// Issue 31, N8 (reproducer `d3_tmpdir.sh`): the run lock lived under `$TMPDIR`, the bus is
+/// machine-wide, so two launches with one id and different `TMPDIR` both started, and in 3 of
+/// 5 rounds neither recorded. The lock now lives beside the bus: of the two, exactly one runs
+/// and records, the other is refused before it touches anything.
+#[test]
+fn two_launches_with_one_id_and_different_tmpdirs_do_not_both_start() {
+    let _bus = common::serial();
+    let run = run_id("tmpdirs");
+    let go = tmp("tmpdirs.release");
+    let _ = std::fs::remove_file(&go);
+    let (a, b) = (fresh("tmpdirs-a.mcap"), fresh("tmpdirs-b.mcap"));
+    let spawn = |out: &Path, dir: &str| {
+        let t = tmp(dir);
+        std::fs::create_dir_all(&t).unwrap();
+        lashsim()
+            .env("TMPDIR", &t)
+            .args(["launch", "--run", &run, "--set", "solver.duration_s=3", "--hold-at-step", "100"])
+            .arg("--release-file")
+            .arg(&go)
+            .arg("--out")
+            .arg(out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (ca, cb) = (spawn(&a, "tmpdir-a"), spawn(&b, "tmpdir-b"));
+    within_deadline("one of the two launches is refused", || {
+        pid_of(&format!("--out {}", a.display())).is_none() || pid_of(&format!("--out {}", b.display())).is_none()
+    });
+    release(&go);
+    let (oa, ob) = (output_within_deadline("launch a", ca), output_within_deadline("launch b", cb));
+    let wins = [&oa, &ob].iter().filter(|o| o.status.success()).count();
+    assert_eq!(wins, 1, "a: {} b: {}", stderr(&oa), stderr(&ob));
+    let (winner, loser, loser_file) = if oa.status.success() { (&a, &ob, &b) } else { (&b, &oa, &a) };
+    refused(loser, "is live");
+    assert!(!loser_file.exists(), "the refused launch made {}", loser_file.display());
+    assert_eq!(common::payloads(winner)["trailer/lashings"].len(), 301);
+    assert!(no_shared_memory_of(&run), "shared memory of {run} is left");
+}

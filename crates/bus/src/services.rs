@@ -159,6 +159,24 @@ pub fn live<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>(
         .and_then(|s| one_publisher(&n, s))
 }
 
+/// [`open_live`], waiting up to `wait` for the run to make the service (a channel the run makes
+/// later than the one a monitor found it by, or one a link brings from another host), and
+/// giving the last refusal if it never does.
+pub fn open_live_waiting<S: Service, T: std::fmt::Debug + ZeroCopySend + Topic + 'static>(
+    node: &Node<S>,
+    run: &str,
+    wait: Duration,
+) -> Result<PortFactory<S, T, ()>> {
+    let until = Instant::now() + wait;
+    loop {
+        match open_live(node, run) {
+            Ok(s) => return Ok(s),
+            Err(e) if Instant::now() >= until || stopped() => return Err(e),
+            Err(_) => std::thread::sleep(Duration::from_millis(20)),
+        }
+    }
+}
+
 /// Open a live copy a run has made, for a monitor: never creates one, and refuses one that is
 /// not the run's (no nonce of a run that has started here, or another nonce, or more than one
 /// publisher). In the process that holds the run's lock (a launch's or a replay's own
