@@ -120,18 +120,29 @@ impl Auth {
 
     /// Whether `tag` is the tag of `parts` (in constant time).
     pub fn verify(&self, parts: &[&[u8]], tag: &[u8]) -> bool {
-        hmac(&self.key, parts).verify_slice(tag).is_ok()
+        same_tag(&self.tag(parts), tag)
     }
+}
+
+/// Whether `got` is the tag `expected`, compared in constant time: the side that checks a
+/// message makes the tag it should carry with the same function the side that sends it used.
+pub fn same_tag(expected: &[u8; TAG], got: &[u8]) -> bool {
+    got.len() == TAG && expected.iter().zip(got).fold(0u8, |acc, (a, b)| acc | (a ^ b)) == 0
+}
+
+/// `N` random bytes from the kernel, `what` they are for in the error.
+fn random<const N: usize>(what: &str) -> Result<[u8; N]> {
+    let mut n = [0u8; N];
+    std::fs::File::open("/dev/urandom")
+        .and_then(|mut f| f.read_exact(&mut n))
+        .with_context(|| format!("reading /dev/urandom for {what}"))?;
+    Ok(n)
 }
 
 /// A fresh random nonce: one per link, per side and channel, so that no tag of an earlier
 /// link verifies in this one.
 pub fn nonce() -> Result<[u8; 16]> {
-    let mut n = [0u8; 16];
-    std::fs::File::open("/dev/urandom")
-        .and_then(|mut f| f.read_exact(&mut n))
-        .context("reading /dev/urandom for the link's nonce")?;
-    Ok(n)
+    random("the link's nonce")
 }
 
 /// Lower-case hexadecimal.
@@ -151,10 +162,7 @@ pub fn unhex(s: &str) -> Option<Vec<u8>> {
 pub fn make_secret(path: &Path) -> Result<()> {
     use std::io::Write as _;
     use std::os::unix::fs::OpenOptionsExt as _;
-    let mut bytes = [0u8; 32];
-    std::fs::File::open("/dev/urandom")
-        .and_then(|mut f| f.read_exact(&mut bytes))
-        .context("reading /dev/urandom for the secret")?;
+    let bytes: [u8; 32] = random("the secret")?;
     let mut f = std::fs::OpenOptions::new()
         .write(true)
         .create_new(true)

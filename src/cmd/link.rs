@@ -288,10 +288,16 @@ fn endpoints(json: &str) -> Vec<String> {
     out
 }
 
+/// The tag of an announcement of `what` (`ready`, `export`) on `topic` by the side whose nonce
+/// is `nonce`.
+fn announcement_tag(auth: &Auth, run: &str, what: &str, topic: &str, nonce: &[u8; 16]) -> [u8; TAG] {
+    auth.tag(&[what.as_bytes(), run.as_bytes(), topic.as_bytes(), nonce])
+}
+
 /// The announcement key of `what` (`ready`, `export`) on `topic` by a side whose nonce is
 /// `nonce`: `lashsim/<run>/link/<what>/<topic>/<nonce>/<tag>`.
 fn announcement(auth: &Auth, run: &str, what: &str, topic: &str, nonce: &[u8; 16]) -> String {
-    let tag = auth.tag(&[what.as_bytes(), run.as_bytes(), topic.as_bytes(), nonce]);
+    let tag = announcement_tag(auth, run, what, topic, nonce);
     format!("{}/{}/{}", control(run, what, topic), link_auth::hex(nonce), link_auth::hex(&tag))
 }
 
@@ -300,7 +306,7 @@ fn announced(auth: &Auth, run: &str, what: &str, topic: &str, key: &str) -> Opti
     let rest = key.strip_prefix(&control(run, what, topic))?.strip_prefix('/')?;
     let (n, t) = rest.split_once('/')?;
     let nonce: [u8; 16] = link_auth::unhex(n)?.try_into().ok()?;
-    auth.verify(&[what.as_bytes(), run.as_bytes(), topic.as_bytes(), &nonce], &link_auth::unhex(t)?).then_some(nonce)
+    link_auth::same_tag(&announcement_tag(auth, run, what, topic, &nonce), &link_auth::unhex(t)?).then_some(nonce)
 }
 
 /// Say once that a message without a valid tag was dropped, and count it.
@@ -596,11 +602,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
             .callback(move |sample| {
                 let b = sample.payload().to_bytes();
                 match <[u8; 8]>::try_from(b.get(..8).unwrap_or_default()).map(u64::from_le_bytes) {
-                    Ok(n) if auth.verify(
-                        &[b"credit", r.as_bytes(), topic.as_bytes(), &nonce, &n.to_le_bytes()],
-                        &b[8..],
-                    ) =>
-                    {
+                    Ok(n) if link_auth::same_tag(&control_tag(&auth, &r, "credit", topic, &nonce, n), &b[8..]) => {
                         c.fetch_max(n, Ordering::SeqCst);
                     }
                     _ => foreign(&d, topic, "a credit message"),
@@ -614,8 +616,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         s.session
             .declare_subscriber(control(run, "done", topic))
             .callback(move |sample| {
-                let parts: [&[u8]; 5] = [b"done", r.as_bytes(), topic.as_bytes(), &nonce, &0u64.to_le_bytes()];
-                if auth.verify(&parts, &sample.payload().to_bytes()) {
+                if link_auth::same_tag(&control_tag(&auth, &r, "done", topic, &nonce, 0), &sample.payload().to_bytes()) {
                     dn.store(true, Ordering::SeqCst);
                 } else {
                     foreign(&d, topic, "a `done` message");
@@ -755,8 +756,7 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
                 let a = sample.attachment().map(|a| a.to_bytes());
                 let seq = a.as_deref().filter(|a| a.len() == 8 + TAG).and_then(|a| {
                     let seq = u64::from_le_bytes(a[..8].try_into().ok()?);
-                    auth.verify(&[b"data", r.as_bytes(), topic.as_bytes(), &nonce, &a[..8], &payload], &a[8..])
-                        .then_some(seq)
+                    link_auth::same_tag(&data_tag(&auth, &r, topic, &nonce, seq, &payload), &a[8..]).then_some(seq)
                 });
                 match seq {
                     Some(seq) => {
@@ -948,7 +948,7 @@ fn import_live<T: Channel + Copy>(s: &Shared) -> Result<String> {
                     .callback(move |sample| {
                         let payload = sample.payload().to_bytes();
                         let tag = sample.attachment().map(|a| a.to_bytes().into_owned()).unwrap_or_default();
-                        if auth.verify(&[b"live", r.as_bytes(), topic.as_bytes(), &payload], &tag) {
+                        if link_auth::same_tag(&live_tag(&auth, &r, topic, &payload), &tag) {
                             let _ = tx.try_send(payload.into_owned());
                         } else {
                             foreign(&d, topic, "a live sample");
@@ -969,6 +969,12 @@ fn import_live<T: Channel + Copy>(s: &Shared) -> Result<String> {
         std::thread::sleep(Duration::from_millis(2));
     }
     Ok(format!("{got} live samples"))
+}
+
+/// The tag of a reply with the run's description or scenario (`bytes`) to the question whose
+/// nonce is `asked`: no earlier reply verifies.
+fn latched_tag(auth: &Auth, run: &str, topic: &str, asked: &[u8], bytes: &[u8]) -> [u8; TAG] {
+    auth.tag(&[b"latched", run.as_bytes(), topic.as_bytes(), asked, bytes])
 }
 
 /// The run's description and scenario, from the trailer's domain: answered on zenoh.
@@ -996,9 +1002,8 @@ fn export_latched(s: &Shared) -> Result<String> {
             s.session
                 .declare_queryable(k.clone())
                 .callback(move |q| {
-                    // The reply's tag is over the asker's nonce too: no earlier reply verifies.
                     let asked = q.payload().map(|p| p.to_bytes().into_owned()).unwrap_or_default();
-                    let tag = auth.tag(&[b"latched", run.as_bytes(), topic.as_bytes(), &asked, &bytes]);
+                    let tag = latched_tag(&auth, &run, topic, &asked, &bytes);
                     let _ = q.reply(reply_key.clone(), bytes.clone()).attachment(tag.to_vec()).wait();
                 })
                 .wait()
@@ -1024,7 +1029,7 @@ fn import_latched(s: &Shared) -> Result<String> {
             let Ok(sample) = r.result() else { continue };
             let bytes = sample.payload().to_bytes().into_owned();
             let tag = sample.attachment().map(|a| a.to_bytes().into_owned()).unwrap_or_default();
-            if s.auth.verify(&[b"latched", s.run.as_bytes(), topic.as_bytes(), &asked, &bytes], &tag) {
+            if link_auth::same_tag(&latched_tag(&s.auth, &s.run, topic, &asked, &bytes), &tag) {
                 return Some(bytes);
             }
             foreign(&dropped, topic, "a reply");

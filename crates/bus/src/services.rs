@@ -123,7 +123,8 @@ pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
     impl<S: Service> ForChannel for One<'_, S> {
         type Output = usize;
         fn run<T: Channel>(&mut self) -> usize {
-            let Ok(n) = name(&live_name(self.1, T::TOPIC)) else { return 0 };
+            let full = live_name(self.1, T::TOPIC);
+            let Ok(n) = name(&full) else { return 0 };
             let Ok(attributes) = run_attributes(self.1) else { return 0 };
             // Asking for one subscriber opens the service whatever its count; `live` makes it.
             // Only the run's own (its nonce, one publisher) count.
@@ -131,7 +132,7 @@ pub fn live_publishers<S: Service>(node: &Node<S>, run: &str) -> usize {
                 .max_subscribers(1)
                 .open_with_attributes(&attributes)
                 .ok()
-                .filter(|s| s.static_config().max_publishers() == 1)
+                .and_then(|s| one_publisher(&full, s).ok())
                 .map_or(0, |s| s.dynamic_config().number_of_publishers())
         }
     }
@@ -532,7 +533,7 @@ pub fn read_description<S: Service>(node: &Node<S>, run: &str, wait: Duration) -
         latched_settings(node.service_builder(&n).publish_subscribe::<RunDescriptionMsg>())
             .open_with_attributes(&attributes)
             .ok()
-            .filter(|s| s.static_config().max_publishers() == 1)
+            .and_then(|s| one_publisher(n.as_str(), s).ok())
     })?;
     let sub = service.subscriber_builder().create().ok()?;
     wait_for(until.saturating_duration_since(Instant::now()), || sub.receive().ok().flatten().map(|s| *s))
@@ -595,7 +596,7 @@ pub fn read_scenario<S: Service>(node: &Node<S>, run: &str, wait: Duration) -> O
         latched_settings(node.service_builder(&n).publish_subscribe::<[u8]>())
             .open_with_attributes(&attributes)
             .ok()
-            .filter(|s| s.static_config().max_publishers() == 1)
+            .and_then(|s| one_publisher(n.as_str(), s).ok())
     })?;
     let sub = service.subscriber_builder().create().ok()?;
     let sample = wait_for(until.saturating_duration_since(Instant::now()), || sub.receive().ok().flatten())?;
