@@ -38,7 +38,19 @@ fn main() {
         let sub = service.subscriber_builder().buffer_size(lashsim_bus::BUFFER).create().unwrap();
         lashsim_bus::connect(&sub);
         let mut replay = Command::new(exe())
-            .args(["replay", "--speed", "1", "--topics", "ship/motion", "--subscribers", "1", "--from", "1", "--to", "3.5"])
+            .args([
+                "replay",
+                "--speed",
+                "1",
+                "--topics",
+                "ship/motion",
+                "--subscribers",
+                "1",
+                "--from",
+                "1",
+                "--to",
+                "3.5",
+            ])
             .args(["--run", &run])
             .arg(&file)
             .stderr(Stdio::piped())
@@ -70,10 +82,6 @@ fn main() {
         medians.push(p50);
         tails.push(p99);
     }
-    println!(
-        "median over rounds: gap error p50 {:.1} us, p99 {:.1} us",
-        median(medians) * 1e6,
-        median(tails) * 1e6
-    );
+    println!("median over rounds: gap error p50 {:.1} us, p99 {:.1} us", median(medians) * 1e6, median(tails) * 1e6);
     let _ = std::fs::remove_dir_all(&dir);
 }

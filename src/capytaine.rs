@@ -176,7 +176,13 @@ mod tests {
             let top = largest(r.mode, r.beta);
             // Modes a heading does not excite (head seas roll, for one): both vanish.
             if top < 1e-6 {
-                assert!(r.builtin < 1e-6 * (1.0 + r.capytaine.abs()) + 1e-9, "{} at β {}: {}", r.mode, r.beta, r.builtin);
+                assert!(
+                    r.builtin < 1e-6 * (1.0 + r.capytaine.abs()) + 1e-9,
+                    "{} at β {}: {}",
+                    r.mode,
+                    r.beta,
+                    r.builtin
+                );
                 continue;
             }
             let ratio = r.builtin / r.capytaine;
@@ -195,10 +201,22 @@ mod tests {
                 };
                 let w = worst.entry(r.mode).or_insert(0.0);
                 *w = w.max((ratio - 1.0).abs());
-                assert!(ratio >= lo && ratio <= hi, "{} at β {}, λ/L {}: ratio {ratio}", r.mode, r.beta, r.lambda_over_l);
+                assert!(
+                    ratio >= lo && ratio <= hi,
+                    "{} at β {}, λ/L {}: ratio {ratio}",
+                    r.mode,
+                    r.beta,
+                    r.lambda_over_l
+                );
                 compared += 1;
             } else if r.capytaine >= 0.25 * top {
-                assert!(ratio > 0.25 && ratio < 4.0, "{} at β {}, λ/L {}: ratio {ratio}", r.mode, r.beta, r.lambda_over_l);
+                assert!(
+                    ratio > 0.25 && ratio < 4.0,
+                    "{} at β {}, λ/L {}: ratio {ratio}",
+                    r.mode,
+                    r.beta,
+                    r.lambda_over_l
+                );
                 compared += 1;
             }
         }
@@ -216,7 +234,8 @@ mod tests {
         let bx = the_box();
         let x3 = table("box.3");
         let idle = Oscillator { period: 10.0, damping_ratio: 0.05, quadratic: 0.0, added_mass_fraction: 0.0 };
-        let model = ShipResponseModel { roll: idle, pitch: idle, heave: idle, length: bx.l, breadth: bx.b, draught: bx.t };
+        let model =
+            ShipResponseModel { roll: idle, pitch: idle, heave: idle, length: bx.l, breadth: bx.b, draught: bx.t };
         let omega = (TAU * G / (3.0 * bx.l)).sqrt();
         let per: f64 = format!("{:.6}", TAU / omega).parse().unwrap();
         let e = model.excitation(&WaveComponent { amplitude: 1.0, omega, phase: 0.0 }, (-90f64).to_radians(), G);

@@ -163,12 +163,9 @@ pub fn make_secret(path: &Path) -> Result<()> {
     use std::io::Write as _;
     use std::os::unix::fs::OpenOptionsExt as _;
     let bytes: [u8; 32] = random("the secret")?;
-    let mut f = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .mode(0o600)
-        .open(path)
-        .with_context(|| format!("{}: cannot create the secret (an existing file is never replaced)", path.display()))?;
+    let mut f = std::fs::OpenOptions::new().write(true).create_new(true).mode(0o600).open(path).with_context(|| {
+        format!("{}: cannot create the secret (an existing file is never replaced)", path.display())
+    })?;
     f.write_all(format!("{}\n", hex(&bytes)).as_bytes())
         .and_then(|()| f.sync_all())
         .with_context(|| format!("{}: cannot write the secret", path.display()))?;
@@ -196,10 +193,7 @@ mod tests {
     fn the_mac_is_hmac_sha256_as_rfc_4231_gives_it() {
         let mut m = HmacSha256::new_from_slice(b"Jefe").unwrap();
         m.update(b"what do ya want for nothing?");
-        assert_eq!(
-            hex(&m.finalize().into_bytes()),
-            "5bdcc146bf60754e6a042426089575c75a003f089d2739839dec58b964ec3843"
-        );
+        assert_eq!(hex(&m.finalize().into_bytes()), "5bdcc146bf60754e6a042426089575c75a003f089d2739839dec58b964ec3843");
     }
 
     #[test]

@@ -190,31 +190,75 @@ fn plottable(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     points.iter().copied().filter(|&(x, y)| drawable(x) && drawable(y)).collect()
 }
 
-/// Thin a long series for drawing: in each of `buckets` equal spans of the points, keep the
-/// lowest and the highest (in their order), so that every peak stays visible.
-pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64)> {
-    if points.len() <= 2 * buckets || buckets == 0 {
-        return points.to_vec();
+/// A long series thinned for drawing as it is read, in memory that does not grow with it:
+/// the points fall in buckets of equal counts, and of each bucket the lowest and the highest
+/// point are kept (in their order), so every peak stays visible and the drawn maximum is the
+/// series' maximum. When `2 × buckets` buckets are full, neighbours are merged and each bucket
+/// takes twice as many points; a series of fewer than `2 × buckets` points is kept whole.
+#[derive(Debug, Clone)]
+pub struct Envelope {
+    buckets: usize,
+    per: u64,
+    done: Vec<Extremes>,
+    current: Option<Extremes>,
+    in_current: u64,
+    seen: u64,
+}
+
+/// A bucket's lowest and highest point, each with its place in the series.
+#[derive(Debug, Clone, Copy)]
+struct Extremes {
+    lo: (u64, (f64, f64)),
+    hi: (u64, (f64, f64)),
+}
+
+impl Extremes {
+    /// Of two buckets, the lower low and the higher high; ties go to the earlier point.
+    fn merge(a: Self, b: Self) -> Self {
+        Self { lo: if b.lo.1.1 < a.lo.1.1 { b.lo } else { a.lo }, hi: if b.hi.1.1 > a.hi.1.1 { b.hi } else { a.hi } }
     }
-    let per = points.len().div_ceil(buckets);
-    let mut out = Vec::with_capacity(2 * buckets + 2);
-    for chunk in points.chunks(per) {
-        let (mut lo, mut hi) = (0, 0);
-        for (i, p) in chunk.iter().enumerate() {
-            if p.1 < chunk[lo].1 {
-                lo = i;
-            }
-            if p.1 > chunk[hi].1 {
-                hi = i;
+}
+
+impl Envelope {
+    /// An empty series, to be kept in between `buckets` and `2 × buckets` buckets (at least 1).
+    pub fn new(buckets: usize) -> Self {
+        Self { buckets: buckets.max(1), per: 1, done: Vec::new(), current: None, in_current: 0, seen: 0 }
+    }
+
+    /// The next point of the series.
+    pub fn push(&mut self, p: (f64, f64)) {
+        let at = (self.seen, p);
+        self.seen += 1;
+        let e = Extremes { lo: at, hi: at };
+        self.current = Some(self.current.map_or(e, |c| Extremes::merge(c, e)));
+        self.in_current += 1;
+        if self.in_current == self.per {
+            self.done.push(self.current.take().expect("just set"));
+            self.in_current = 0;
+            if self.done.len() == 2 * self.buckets {
+                self.done = self.done.chunks(2).map(|c| Extremes::merge(c[0], c[1])).collect();
+                self.per *= 2;
             }
         }
-        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
-        out.push(chunk[a]);
-        if b != a {
-            out.push(chunk[b]);
-        }
     }
-    out
+
+    /// Whether no point was pushed.
+    pub fn is_empty(&self) -> bool {
+        self.seen == 0
+    }
+
+    /// The points kept, in the series' order.
+    pub fn points(&self) -> Vec<(f64, f64)> {
+        let mut out = Vec::with_capacity(2 * self.done.len() + 2);
+        for e in self.done.iter().chain(self.current.as_ref()) {
+            let (a, b) = if e.lo.0 <= e.hi.0 { (e.lo, e.hi) } else { (e.hi, e.lo) };
+            out.push(a.1);
+            if b.0 != a.0 {
+                out.push(b.1);
+            }
+        }
+        out
+    }
 }
 
 /// A bar chart: one bar per label, with horizontal reference lines (value, label).
@@ -290,4 +334,67 @@ where
     }
     root.present().map_err(e)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Envelope;
+    use proptest::prelude::*;
+
+    /// The reference, written out by hand: the series cut into buckets of `per` points, and of
+    /// each the first lowest and the first highest point, in their order.
+    fn by_hand(points: &[(f64, f64)], per: usize) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        for c in points.chunks(per) {
+            let (mut lo, mut hi) = (0, 0);
+            for (i, p) in c.iter().enumerate() {
+                if p.1 < c[lo].1 {
+                    lo = i;
+                }
+                if p.1 > c[hi].1 {
+                    hi = i;
+                }
+            }
+            out.push(c[lo.min(hi)]);
+            if lo != hi {
+                out.push(c[lo.max(hi)]);
+            }
+        }
+        out
+    }
+
+    proptest! {
+        #[test]
+        fn the_streamed_envelope_is_the_buckets_extremes(
+            // Few distinct values, so that ties (which go to the earlier point) are common.
+            ys in proptest::collection::vec((-6i32..6).prop_map(f64::from), 0..3000),
+            buckets in 1usize..40,
+        ) {
+            let points: Vec<(f64, f64)> = ys.iter().enumerate().map(|(i, y)| (i as f64 * 0.01, *y)).collect();
+            let mut e = Envelope::new(buckets);
+            for p in &points {
+                e.push(*p);
+            }
+            let kept = e.points();
+            // Short series are kept whole; longer ones in buckets of a power of two points, of
+            // which there are between `buckets` and `2 × buckets`.
+            // (A merge happens when 2 × buckets are full, so `per` is the least power of two
+            // with fewer than 2 × buckets full buckets.)
+            let mut per = 1;
+            while points.len() / per >= 2 * buckets {
+                per *= 2;
+            }
+            if points.len() < 2 * buckets {
+                prop_assert_eq!(&kept, &points);
+            }
+            prop_assert!(kept.len() <= 4 * buckets + 2);
+            prop_assert_eq!(&kept, &by_hand(&points, per));
+            if let (Some(max), Some(min)) = (
+                ys.iter().copied().reduce(f64::max),
+                ys.iter().copied().reduce(f64::min),
+            ) {
+                prop_assert!(kept.iter().any(|p| p.1 == max) && kept.iter().any(|p| p.1 == min));
+            }
+        }
+    }
 }

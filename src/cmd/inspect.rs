@@ -90,7 +90,7 @@ fn scan(rec: &Recording, statistics_from: f64) -> Result<(Scan, Vec<String>)> {
 pub fn info(args: InfoArgs) -> Result<()> {
     let rec = open(&args.file)?;
     let mut o = std::io::stdout().lock();
-    let size = rec.bytes().len();
+    let size = rec.size();
     writeln!(o, "file      {} ({:.1} MB)", args.file.display(), size as f64 / 1e6)?;
     writeln!(
         o,
@@ -303,7 +303,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
 
 /// `lashsim plot`.
 pub fn plot(args: PlotArgs) -> Result<()> {
-    use lashsim::plot::{Panel, Series, envelope};
+    use lashsim::plot::{Envelope, Panel, Series};
     let rec = open(&args.file)?;
     for name in ["ship-motion", "lashing-tensions", "support-forces", "peak-utilisation"] {
         for ext in ["png", "svg"] {
@@ -314,11 +314,14 @@ pub fn plot(args: PlotArgs) -> Result<()> {
         .with_context(|| format!("{}: cannot create the directory", args.out.display()))?;
     let labels = Labels::new(rec.scenario().as_ref(), rec.lashing_ids());
     let (events, _) = rec.events()?;
-    let mut roll = Vec::new();
-    let mut pitch = Vec::new();
-    let mut tension: Vec<Vec<(f64, f64)>> = Vec::new();
+    // Each series is thinned as it is read (its buckets' extremes kept), so a figure of a long
+    // run takes the memory of a short one.
+    const BUCKETS: usize = 1500;
+    let mut roll = Envelope::new(BUCKETS);
+    let mut pitch = Envelope::new(BUCKETS);
+    let mut tension: Vec<Envelope> = Vec::new();
     let mut util_peak: Vec<f64> = Vec::new();
-    let mut supports: Vec<[Vec<(f64, f64)>; 2]> = Vec::new();
+    let mut supports: Vec<[Envelope; 2]> = Vec::new();
     let warnings = rec.for_each(0, u64::MAX, |m| {
         match m.decode() {
             Some(Ok(AnyMsg::Ship(s))) => {
@@ -326,7 +329,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                 pitch.push((s.t, s.disp[4].to_degrees()));
             }
             Some(Ok(AnyMsg::Lashings(l))) => {
-                tension.resize(l.count as usize, Vec::new());
+                tension.resize(l.count as usize, Envelope::new(BUCKETS));
                 util_peak.resize(l.count as usize, 0.0);
                 for (i, x) in l.used().iter().enumerate() {
                     tension[i].push((l.t, x.tension / 1e3));
@@ -334,7 +337,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
                 }
             }
             Some(Ok(AnyMsg::Supports(s))) => {
-                supports.resize(s.count as usize, [Vec::new(), Vec::new()]);
+                supports.resize(s.count as usize, [Envelope::new(BUCKETS), Envelope::new(BUCKETS)]);
                 for (i, x) in s.used().iter().enumerate() {
                     supports[i][0].push((s.t, x.port_normal / 1e3));
                     supports[i][1].push((s.t, x.starboard_normal / 1e3));
@@ -345,7 +348,6 @@ pub fn plot(args: PlotArgs) -> Result<()> {
         Ok(ControlFlow::Continue(()))
     })?;
     warn(&args.file, &warnings);
-    const BUCKETS: usize = 1500;
     let mut written = Vec::new();
     let mut emit = |name: &str, draw: &dyn Fn(&Path) -> Result<()>| -> Result<()> {
         if roll.is_empty() && name == "ship-motion"
@@ -362,7 +364,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
         }
         Ok(())
     };
-    let (roll, pitch) = (envelope(&roll, BUCKETS), envelope(&pitch, BUCKETS));
+    let (roll, pitch) = (roll.points(), pitch.points());
     emit("ship-motion", &|p| {
         lashsim::plot::line_panels(
             p,
@@ -386,7 +388,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
             ],
         )
     })?;
-    let tension: Vec<Vec<(f64, f64)>> = tension.iter().map(|t| envelope(t, BUCKETS)).collect();
+    let tension: Vec<Vec<(f64, f64)>> = tension.iter().map(Envelope::points).collect();
     let name = |i: usize| labels.lashings.get(i).cloned().unwrap_or_else(|| format!("lashing {i}"));
     emit("lashing-tensions", &|p| {
         let panels: Vec<Panel<'_>> = tension
@@ -416,8 +418,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
             .collect();
         lashsim::plot::line_panels(p, &panels)
     })?;
-    let supports: Vec<[Vec<(f64, f64)>; 2]> =
-        supports.iter().map(|[a, b]| [envelope(a, BUCKETS), envelope(b, BUCKETS)]).collect();
+    let supports: Vec<[Vec<(f64, f64)>; 2]> = supports.iter().map(|[a, b]| [a.points(), b.points()]).collect();
     emit("support-forces", &|p| {
         let panels: Vec<Panel<'_>> = supports
             .iter()

@@ -175,8 +175,12 @@ impl ZenohArgs {
         };
         let mut c = match &self.zenoh_config {
             Some(p) => {
-                let text = lashsim_scenario::bounded::read_text(p, "a zenoh configuration", lashsim_scenario::bounded::CONFIG_LIMIT)
-                    .map_err(|e| anyhow!("--zenoh-config {e}"))?;
+                let text = lashsim_scenario::bounded::read_text(
+                    p,
+                    "a zenoh configuration",
+                    lashsim_scenario::bounded::CONFIG_LIMIT,
+                )
+                .map_err(|e| anyhow!("--zenoh-config {e}"))?;
                 let mut c = zenoh::Config::from_json5(&text)
                     .map_err(|e| anyhow!("--zenoh-config {}: not a zenoh configuration: {e}", p.display()))?;
                 // The peers a file names are its choice, gossip and scouting included; the
@@ -616,7 +620,8 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         s.session
             .declare_subscriber(control(run, "done", topic))
             .callback(move |sample| {
-                if link_auth::same_tag(&control_tag(&auth, &r, "done", topic, &nonce, 0), &sample.payload().to_bytes()) {
+                if link_auth::same_tag(&control_tag(&auth, &r, "done", topic, &nonce, 0), &sample.payload().to_bytes())
+                {
                     dn.store(true, Ordering::SeqCst);
                 } else {
                     foreign(&d, topic, "a `done` message");
@@ -1023,8 +1028,13 @@ fn import_latched(s: &Shared) -> Result<String> {
     // The first reply whose tag verifies, over this question's nonce; others are dropped.
     let ask = |topic: &str| -> Option<Vec<u8>> {
         let asked = link_auth::nonce().ok()?;
-        let replies =
-            s.session.get(key(&s.run, topic)).payload(asked.to_vec()).timeout(Duration::from_millis(500)).wait().ok()?;
+        let replies = s
+            .session
+            .get(key(&s.run, topic))
+            .payload(asked.to_vec())
+            .timeout(Duration::from_millis(500))
+            .wait()
+            .ok()?;
         while let Ok(r) = replies.recv() {
             let Ok(sample) = r.result() else { continue };
             let bytes = sample.payload().to_bytes().into_owned();

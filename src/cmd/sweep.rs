@@ -140,8 +140,9 @@ fn digest(bytes: &[u8]) -> String {
 fn read_manifest(dir: &Path) -> Option<(PathBuf, Manifest)> {
     [MANIFEST, WHOLE_MANIFEST].iter().find_map(|f| {
         let p = dir.join(f);
-        let text = lashsim_scenario::bounded::read_text(&p, "a sweep manifest", lashsim_scenario::bounded::CONFIG_LIMIT)
-            .ok()?;
+        let text =
+            lashsim_scenario::bounded::read_text(&p, "a sweep manifest", lashsim_scenario::bounded::CONFIG_LIMIT)
+                .ok()?;
         serde_json::from_str::<Manifest>(&text).ok().map(|m| (p, m))
     })
 }
@@ -205,7 +206,11 @@ pub fn run(args: Args) -> Result<()> {
                 "{}: this directory holds {} of sweep `{}` (fingerprint {}); give {} of `{}` (fingerprint {}) a \
                  directory of its own, or --overwrite to replace it",
                 out.display(),
-                if old.of > 1 || p.ends_with(MANIFEST) { format!("shard {}/{}", old.shard, old.of) } else { "the results".into() },
+                if old.of > 1 || p.ends_with(MANIFEST) {
+                    format!("shard {}/{}", old.shard, old.of)
+                } else {
+                    "the results".into()
+                },
                 old.sweep,
                 old.made.fingerprint,
                 if shard.is_some() { format!("shard {k}/{n}") } else { "the whole sweep".into() },
@@ -395,8 +400,11 @@ fn merge(args: MergeArgs) -> Result<()> {
     let mut shards: Vec<(PathBuf, Manifest)> = Vec::new();
     for d in &args.dirs {
         let p = d.join(MANIFEST);
-        let text = lashsim_scenario::bounded::read_text(&p, "a shard's manifest", lashsim_scenario::bounded::CONFIG_LIMIT)
-            .map_err(|e| anyhow!("{e}: is {} a shard's directory (`lashsim sweep FILE --shard K/N`)?", d.display()))?;
+        let text =
+            lashsim_scenario::bounded::read_text(&p, "a shard's manifest", lashsim_scenario::bounded::CONFIG_LIMIT)
+                .map_err(|e| {
+                    anyhow!("{e}: is {} a shard's directory (`lashsim sweep FILE --shard K/N`)?", d.display())
+                })?;
         let m: Manifest =
             serde_json::from_str(&text).map_err(|e| anyhow!("{}: not a shard's manifest: {e}", p.display()))?;
         if m.shard == 0 || m.shard > m.of || m.assigned.iter().any(|&i| i >= m.cases.len()) {

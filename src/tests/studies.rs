@@ -42,11 +42,18 @@ fn largest(r: &CaseResult) -> f64 {
 /// alone, the paper's; all six motions, lashsim's default).
 #[test]
 fn study_b_on_five_periods_peaks_at_the_roll_resonance() {
-    let rows = study("beam-period.toml", "range = { from = 6.0, to = 16.0, step = 0.5 }", "values = [7.0, 9.0, 10.0, 11.0, 13.0]");
+    let rows = study(
+        "beam-period.toml",
+        "range = { from = 6.0, to = 16.0, step = 0.5 }",
+        "values = [7.0, 9.0, 10.0, 11.0, 13.0]",
+    );
     assert_eq!(rows.len(), 10);
     for drive in ["roll+pitch", "all"] {
-        let r1: Vec<(f64, f64)> =
-            rows.iter().filter(|r| label(r, "drive") == drive).map(|r| (number(r, "period_s"), peak(r, "R1"))).collect();
+        let r1: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| label(r, "drive") == drive)
+            .map(|r| (number(r, "period_s"), peak(r, "R1")))
+            .collect();
         let at = r1.iter().copied().fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a }).0;
         assert_eq!(at, 10.0, "{drive}: R1 peaks at {at} s: {r1:?}");
         for w in r1.windows(2) {
@@ -64,11 +71,8 @@ fn study_b_on_five_periods_peaks_at_the_roll_resonance() {
 /// readings; here on the headings 45, 90 and 135°.
 #[test]
 fn study_a_on_three_headings_is_largest_in_beam_seas() {
-    let rows = study(
-        "heading.toml",
-        "values = [10.0, 45.0, 60.0, 90.0, 120.0, 135.0, 170.0]",
-        "values = [45.0, 90.0, 135.0]",
-    );
+    let rows =
+        study("heading.toml", "values = [10.0, 45.0, 60.0, 90.0, 120.0, 135.0, 170.0]", "values = [45.0, 90.0, 135.0]");
     assert_eq!(rows.len(), 12);
     for drive in ["roll+pitch", "all"] {
         for speed in [0.0, 24.0] {

@@ -60,6 +60,26 @@ pub fn run_within_deadline(cmd: &mut std::process::Command) -> std::process::Out
     output_within_deadline(what, child)
 }
 
+/// Run `lashsim ARGS` to its end, as [`run_within_deadline`], and its peak resident memory in
+/// bytes: the largest of the process and of every descendant it waited for, measured by
+/// `tests/python/peak_rss.py` (which says why it is measured from a small process).
+pub fn run_measuring_memory(args: &[&str]) -> (std::process::Output, u64) {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let file = tmp_in("rss", &format!("peak-{n}"));
+    let _ = std::fs::remove_file(&file);
+    let o = run_within_deadline(
+        std::process::Command::new(python())
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/peak_rss.py"))
+            .arg(&file)
+            .arg(env!("CARGO_BIN_EXE_lashsim"))
+            .args(args),
+    );
+    let peak = std::fs::read_to_string(&file).unwrap_or_default();
+    let peak = peak.trim().parse().unwrap_or_else(|_| panic!("peak_rss.py wrote `{peak}`: {o:?}"));
+    (o, peak)
+}
+
 static BUS: std::sync::RwLock<()> = std::sync::RwLock::new(());
 
 /// The bus to this test alone: for the few tests that look at the whole machine's bus (every
@@ -151,7 +171,10 @@ impl Launch {
     /// stdout dropped.
     pub fn start(run: &str, duration_s: &str, out: &std::path::Path, extra: &[&str]) -> Self {
         let mut cmd = lashsim();
-        cmd.args(["launch", "--run", run, "--set", &format!("solver.duration_s={duration_s}")]).args(extra).arg("--out").arg(out);
+        cmd.args(["launch", "--run", run, "--set", &format!("solver.duration_s={duration_s}")])
+            .args(extra)
+            .arg("--out")
+            .arg(out);
         Launch::spawn(cmd)
     }
 
@@ -174,7 +197,14 @@ impl Launch {
     /// Start a launch whose ship-motion node holds once it has published step `k` (the hidden
     /// `--hold-at-step`), and wait until it says so: the run is then at step `k` for as long as
     /// the test likes. With `release`, the run goes on once that file exists ([`release`]).
-    pub fn held(run: &str, duration_s: &str, out: &std::path::Path, k: u64, release: Option<&std::path::Path>, extra: &[&str]) -> Self {
+    pub fn held(
+        run: &str,
+        duration_s: &str,
+        out: &std::path::Path,
+        k: u64,
+        release: Option<&std::path::Path>,
+        extra: &[&str],
+    ) -> Self {
         let ks = k.to_string();
         let mut args = vec!["--hold-at-step", ks.as_str()];
         let r = release.map(|p| p.display().to_string());
@@ -292,7 +322,9 @@ pub fn recorded(path: &std::path::Path, topic: &str) -> usize {
 /// Wait until the recording being written at `path` holds at least `n` messages of `topic`
 /// (in the chunks its recorder has flushed so far).
 pub fn wait_for_recorded(path: &std::path::Path, topic: &str, n: usize) {
-    within_deadline(format!("{}: {n} messages of {topic} never recorded", path.display()), || recorded(path, topic) >= n);
+    within_deadline(format!("{}: {n} messages of {topic} never recorded", path.display()), || {
+        recorded(path, topic) >= n
+    });
 }
 
 /// Every message payload of a recording, per channel suffix (after `lashsim/<run>/`), read

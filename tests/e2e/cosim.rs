@@ -335,8 +335,16 @@ fn node_loops_run_in_one_process_over_local_services() {
     let (r3, b3) = (run.clone(), built.clone());
     let ship = std::thread::spawn(move || {
         let node = lashsim_bus::make_node::<local::Service>("ship").unwrap();
-        lashsim_ship_motion::ship_motion_node(&node, &r3, &b3, None, 2, lashsim_ship_motion::ShipSource::Scenario, None)
-            .unwrap();
+        lashsim_ship_motion::ship_motion_node(
+            &node,
+            &r3,
+            &b3,
+            None,
+            2,
+            lashsim_ship_motion::ShipSource::Scenario,
+            None,
+        )
+        .unwrap();
     });
     ship.join().unwrap();
     trailer.join().unwrap();

@@ -4,7 +4,10 @@
 
 use crate::common;
 
-use crate::common::{Launch, kill, lashsim, none_left, output_within_deadline, pid_of, release, spawn_launch, wait_until_live, within_deadline};
+use crate::common::{
+    Launch, kill, lashsim, none_left, output_within_deadline, pid_of, release, spawn_launch, wait_until_live,
+    within_deadline,
+};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -456,13 +459,37 @@ fn the_test_knobs_are_checked_like_any_flag() {
     let out = fresh("knobs.mcap");
     let o = out.to_str().unwrap();
     for (args, want) in [
-        (vec!["launch", "--hold-at-step", "1000", "--set", "solver.duration_s=1", "--out", o], "--hold-at-step 1000 is past the run's last step, 100"),
         (
-            vec!["launch", "--hold-at-step", "10", "--release-file", "/nonexistent/dir/go", "--set", "solver.duration_s=1", "--overwrite", "--out", o],
+            vec!["launch", "--hold-at-step", "1000", "--set", "solver.duration_s=1", "--out", o],
+            "--hold-at-step 1000 is past the run's last step, 100",
+        ),
+        (
+            vec![
+                "launch",
+                "--hold-at-step",
+                "10",
+                "--release-file",
+                "/nonexistent/dir/go",
+                "--set",
+                "solver.duration_s=1",
+                "--overwrite",
+                "--out",
+                o,
+            ],
             "--release-file /nonexistent/dir/go: its directory does not exist",
         ),
         (
-            vec!["launch", "--nodes", "trailer,recorder", "--connect", "tcp/127.0.0.1:9", "--hold-at-step", "10", "--out", o],
+            vec![
+                "launch",
+                "--nodes",
+                "trailer,recorder",
+                "--connect",
+                "tcp/127.0.0.1:9",
+                "--hold-at-step",
+                "10",
+                "--out",
+                o,
+            ],
             "--hold-at-step holds the ship-motion node",
         ),
     ] {
@@ -946,7 +973,8 @@ fn a_run_and_its_monitors_refuse_services_the_run_did_not_make() {
         // Made as the reproducer does: room for four publishers, one of them its own.
         let (_keep, _event): (Option<Box<dyn std::any::Any>>, _) = match topic {
             "live/trailer/lashings" => {
-                let s = node.service_builder(&name).publish_subscribe::<LashingsMsg>().max_publishers(4).create().unwrap();
+                let s =
+                    node.service_builder(&name).publish_subscribe::<LashingsMsg>().max_publishers(4).create().unwrap();
                 let p = s.publisher_builder().create().unwrap();
                 p.send_copy(forged()).unwrap();
                 (Some(Box::new((s, p))), None)
@@ -974,11 +1002,15 @@ fn a_run_and_its_monitors_refuse_services_the_run_did_not_make() {
             }
         };
         let o = run_cmd_launch(&run, &path, "2");
-        refused(&o, &format!("service lashsim/{run}/{topic} already exists, made or held by a process this run did not start"));
+        refused(
+            &o,
+            &format!("service lashsim/{run}/{topic} already exists, made or held by a process this run did not start"),
+        );
         assert!(!path.exists(), "{topic}: the refused launch made a file");
         if topic == "live/trailer/lashings" {
             // No run of this id holds its lock: the monitor does not take the foreign copy.
-            let e = lashsim().args(["echo", "--run", &run, "trailer/lashings", "-n", "1", "--wait", "1"]).output().unwrap();
+            let e =
+                lashsim().args(["echo", "--run", &run, "trailer/lashings", "-n", "1", "--wait", "1"]).output().unwrap();
             let out = String::from_utf8_lossy(&e.stdout);
             assert!(!e.status.success() && !out.contains("9990000"), "echo printed the foreign copy: {out}");
             assert!(stderr(&e).contains(&format!("no run `{run}` is live")), "{}", stderr(&e));
@@ -1043,7 +1075,9 @@ fn devices_and_fifos_as_text_inputs_are_refused_at_once() {
     let f = fifo.to_str().unwrap().to_string();
     for dev in ["/dev/zero", "/dev/urandom", f.as_str()] {
         let sweep_out = tmp("devzero-sweep");
-        let rao = format!("motion={{ regular-wave = {{ period_s = 10.0, height_m = 2.0, heading_deg = 90.0, rao = {{ file = \"{dev}\" }} }} }}");
+        let rao = format!(
+            "motion={{ regular-wave = {{ period_s = 10.0, height_m = 2.0, heading_deg = 90.0, rao = {{ file = \"{dev}\" }} }} }}"
+        );
         let csv = format!("motion={{ csv = {{ file = \"{dev}\" }} }}");
         let cases: Vec<Vec<String>> = vec![
             vec!["simulate".into(), dev.into()],

@@ -130,7 +130,8 @@ fn a_monitor_in_the_ships_domain_sees_the_trailers_lashings() {
     let run = run_id("monitor");
     let out = tmp("monitor.mcap");
     // At five times real time, for as long as the monitors take: stopped then.
-    let (ship, trailer) = split_run(&run, &a, &b, port(), &out, &["--realtime", "5", "--set", "solver.duration_s=1000"]);
+    let (ship, trailer) =
+        split_run(&run, &a, &b, port(), &out, &["--realtime", "5", "--set", "solver.duration_s=1000"]);
     // The description crosses first: the trailer node hands it out once it runs.
     let d = in_domain(&a).args(["echo", "--run", &run, "run/description", "-n", "1", "--wait", "30"]).output().unwrap();
     let described = String::from_utf8_lossy(&d.stdout).into_owned();
@@ -433,14 +434,18 @@ fn a_foreign_zenoh_peer_changes_nothing_in_an_authenticated_run() {
             .spawn()
             .unwrap();
         let mut attacker = Command::new(common::python());
-        attacker
-            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/zenoh_attacker.py"))
-            .args([run.as_str(), "6", &format!("tcp/127.0.0.1:{pa}"), &format!("tcp/127.0.0.1:{pb}")]);
+        attacker.arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/zenoh_attacker.py")).args([
+            run.as_str(),
+            "6",
+            &format!("tcp/127.0.0.1:{pa}"),
+            &format!("tcp/127.0.0.1:{pb}"),
+        ]);
         if knows_password {
             attacker.arg("--zenoh-password-of").arg(&key);
         }
         let attacker = attacker.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-        let echo = in_domain(&a).args(["echo", "--run", &run, "trailer/lashings", "-n", "150", "--wait", "20"]).output();
+        let echo =
+            in_domain(&a).args(["echo", "--run", &run, "trailer/lashings", "-n", "150", "--wait", "20"]).output();
         let (ok_b, err_b) = finish(trailer, "B");
         let (ok_a, err_a) = finish(ship, "A");
         let atk = common::output_within_deadline("the attacker", attacker);
@@ -467,7 +472,10 @@ fn a_foreign_zenoh_peer_changes_nothing_in_an_authenticated_run() {
             // It was in: it saw the genuine samples, forged from them, and all was dropped.
             assert_eq!(report["peers"], 2, "{report}");
             assert!(sent["inject"].as_u64().unwrap() > 100 && sent["live"].as_u64().unwrap() > 10, "{report}");
-            assert!(err_b.contains("ship/motion: dropped") && err_b.contains("whose tag did not verify dropped"), "{err_b}");
+            assert!(
+                err_b.contains("ship/motion: dropped") && err_b.contains("whose tag did not verify dropped"),
+                "{err_b}"
+            );
             assert!(err_a.contains("whose tag does not verify"), "{err_a}");
         } else {
             assert_eq!(report["peers"], 0, "zenoh let a peer without the secret in: {report}");
@@ -487,8 +495,11 @@ fn a_link_without_a_secret_stays_on_loopback_and_a_secret_is_its_users_alone() {
     let short = tmp("secret-short");
     std::fs::write(&short, "hunter2\n").unwrap();
     let lan = tmp("zenoh-lan.json5");
-    std::fs::write(&lan, r#"{ listen: { endpoints: ["tcp/10.1.2.3:7447"] }, scouting: { multicast: { enabled: false } } }"#)
-        .unwrap();
+    std::fs::write(
+        &lan,
+        r#"{ listen: { endpoints: ["tcp/10.1.2.3:7447"] }, scouting: { multicast: { enabled: false } } }"#,
+    )
+    .unwrap();
     let scouting = tmp("zenoh-scouting.json5");
     std::fs::write(&scouting, r#"{ listen: { endpoints: ["tcp/127.0.0.1:0"] } }"#).unwrap();
     {
@@ -496,14 +507,21 @@ fn a_link_without_a_secret_stays_on_loopback_and_a_secret_is_its_users_alone() {
         std::fs::set_permissions(&open, std::fs::Permissions::from_mode(0o644)).unwrap();
         std::fs::set_permissions(&short, std::fs::Permissions::from_mode(0o600)).unwrap();
     }
-    let (o, s, l, sc) = (open.to_str().unwrap(), short.to_str().unwrap(), lan.to_str().unwrap(), scouting.to_str().unwrap());
+    let (o, s, l, sc) =
+        (open.to_str().unwrap(), short.to_str().unwrap(), lan.to_str().unwrap(), scouting.to_str().unwrap());
     let cases: [(&[&str], &str); 8] = [
-        (&["--listen", "tcp/192.168.1.10:7447"], "--listen `tcp/192.168.1.10:7447`: a link without --secret talks to the loopback interface only"),
+        (
+            &["--listen", "tcp/192.168.1.10:7447"],
+            "--listen `tcp/192.168.1.10:7447`: a link without --secret talks to the loopback interface only",
+        ),
         (&["--listen", "tcp/0.0.0.0:7447"], "--listen `tcp/0.0.0.0:7447`: a link without --secret"),
         (&["--connect", "tcp/10.0.0.1:7447"], "--connect `tcp/10.0.0.1:7447`: a link without --secret"),
         (&["--zenoh-config", l], "`tcp/10.1.2.3:7447` (from --zenoh-config"),
         (&["--zenoh-config", sc], "scouting/multicast/enabled is on (from --zenoh-config"),
-        (&["--listen", "tcp/127.0.0.1:7447", "--secret", o], "its mode is 644, readable or writable by others: `chmod 600"),
+        (
+            &["--listen", "tcp/127.0.0.1:7447", "--secret", o],
+            "its mode is 644, readable or writable by others: `chmod 600",
+        ),
         (&["--listen", "tcp/127.0.0.1:7447", "--secret", s], "7 bytes: a secret is at least 32 bytes"),
         (&["--listen", "tcp/127.0.0.1:7447", "--secret", "/dev/zero"], "--secret /dev/zero: is not a regular file"),
     ];

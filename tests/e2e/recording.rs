@@ -222,3 +222,114 @@ fn an_output_path_that_cannot_be_written_is_refused_before_the_run() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/proc/no/such/dir") && !err.contains("panicked"), "{err}");
 }
+
+/// Issue 31, N7 and the reader: a recording is read with positioned reads, a chunk at a time,
+/// so that reading one back takes the memory of a chunk, not of the file. Before, `info`,
+/// `export`, `plot` and `replay` read the whole file (550 MB for this hour), and `launch` read
+/// its recording back at the end (908 MB resident for a 6000 s run). The bound, 64 MiB, is
+/// the issue's; the file is more than eight times larger, so that a reader that loads it
+/// cannot pass.
+#[test]
+fn an_hour_is_read_back_and_a_6000_s_run_is_made_in_under_64_mb() {
+    const LIMIT: u64 = 64 << 20;
+    let _bus = common::shared();
+    let mb = |b: u64| b as f64 / (1 << 20) as f64;
+    let path = tmp("hour.mcap");
+    record("3600", &path, &["--overwrite"]);
+    let size = std::fs::metadata(&path).unwrap().len();
+    assert!(size > 8 * LIMIT, "a one-hour recording of {:.0} MiB", mb(size));
+    let p = path.to_str().unwrap();
+    let csv = tmp("hour-csv");
+    let figures = tmp("hour-plot");
+    let replay_run = format!("hour-replay-{}", std::process::id());
+    let commands: [(&str, Vec<&str>); 4] = [
+        ("info", vec!["info", p]),
+        ("export", vec!["export", p, "--csv", csv.to_str().unwrap()]),
+        ("plot", vec!["plot", p, "--out", figures.to_str().unwrap()]),
+        ("replay", vec!["replay", p, "--max-speed", "--run", &replay_run]),
+    ];
+    for (name, args) in &commands {
+        let (o, peak) = common::run_measuring_memory(args);
+        let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        assert!(o.status.success(), "{name}: {err}");
+        assert!(!err.contains("warning"), "{name}: {err}");
+        eprintln!("{name} of a {:.0} MiB recording: {:.1} MiB resident at its peak", mb(size), mb(peak));
+        // (Above a floor: the measure sees the process at all.)
+        assert!(peak > 2 << 20 && peak < LIMIT, "{name}: {:.1} MiB resident", mb(peak));
+        // Each read the whole hour.
+        match *name {
+            "info" => {
+                assert!(out.contains("complete  yes"), "{out}");
+                assert!(out.contains("(3600.000 s)"), "{out}");
+            }
+            "export" => assert!(out.contains("360001 rows"), "{out}"),
+            "plot" => assert_eq!(out.lines().count(), 8, "{out}"),
+            _ => assert!(err.contains("replay: 1440004 messages published"), "{err}"),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&csv);
+    std::fs::remove_file(&path).unwrap();
+    let long = tmp("launch-6000.mcap");
+    let run = format!("long-{}", std::process::id());
+    let (o, peak) = common::run_measuring_memory(&[
+        "launch",
+        "--run",
+        &run,
+        "--set",
+        "solver.duration_s=6000",
+        "--out",
+        long.to_str().unwrap(),
+        "--overwrite",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("600000 steps (6000.0 s simulated)"), "{err}");
+    // The peaks it prints are read back from the recording's summary record.
+    assert!(String::from_utf8_lossy(&o.stdout).contains("L4"), "{}", String::from_utf8_lossy(&o.stdout));
+    let size = std::fs::metadata(&long).unwrap().len();
+    eprintln!(
+        "launch of 6000 s ({:.0} MiB recorded): {:.1} MiB resident at its largest process's peak",
+        mb(size),
+        mb(peak)
+    );
+    assert!(peak < LIMIT, "launch: {:.1} MiB resident", mb(peak));
+    std::fs::remove_file(&long).unwrap();
+}
+
+/// A recording that shrinks while it is read (another process truncates or rewrites it) gives
+/// an error that says so, where a mapped file gave SIGBUS (C5) and a whole-file read gave the
+/// old bytes: the reader looks at the file's size again when a read comes up short.
+#[test]
+fn a_recording_that_shrinks_while_it_is_read_is_an_error_that_says_so() {
+    use std::ops::ControlFlow;
+    let path = tmp("shrinks.mcap");
+    record("20", &path, &["--overwrite"]);
+    let whole = std::fs::metadata(&path).unwrap().len();
+    let rec = lashsim_recording::read::Recording::open(&path).unwrap();
+    assert!(rec.indexed() && rec.warnings.is_empty(), "{:?}", rec.warnings);
+    let mut seen = 0u64;
+    let warnings = rec.for_each(0, u64::MAX, |_| {
+        seen += 1;
+        Ok(ControlFlow::Continue(()))
+    });
+    assert!(warnings.unwrap().is_empty());
+    // Cut to a third, then read again through the same open recording.
+    std::fs::OpenOptions::new().write(true).open(&path).unwrap().set_len(whole / 3).unwrap();
+    let mut after = 0u64;
+    let e = rec
+        .for_each(0, u64::MAX, |_| {
+            after += 1;
+            Ok(ControlFlow::Continue(()))
+        })
+        .expect_err("a read past the new end");
+    let e = format!("{e:#}");
+    assert!(e.contains(&format!("shrank from {whole} to {} bytes", whole / 3)), "{e}");
+    assert!(after > 0 && after < seen, "{after} of {seen} messages before the error");
+    // Without a summary (the footer is gone), read from the start: the same error if the file
+    // shrinks again under that pass.
+    let rec = lashsim_recording::read::Recording::open(&path).unwrap();
+    assert!(!rec.indexed());
+    std::fs::OpenOptions::new().write(true).open(&path).unwrap().set_len(whole / 6).unwrap();
+    let e = format!("{:#}", rec.for_each(0, u64::MAX, |_| Ok(ControlFlow::Continue(()))).expect_err("shrank"));
+    assert!(e.contains(&format!("shrank from {} to {} bytes", whole / 3, whole / 6)), "{e}");
+}

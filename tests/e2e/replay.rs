@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use crate::common::{lashsim};
+use crate::common::lashsim;
 
 use std::collections::BTreeMap;
 use std::process::{Command, Stdio};
@@ -142,7 +142,19 @@ fn replay_keeps_the_recorded_order_and_seeks() {
     let run = run_id("pace");
     let subs = Subscribers::new(&run);
     let replay = lashsim()
-        .args(["replay", "--speed", "20", "--topics", "ship/motion", "--subscribers", "1", "--from", "1", "--to", "3.5"])
+        .args([
+            "replay",
+            "--speed",
+            "20",
+            "--topics",
+            "ship/motion",
+            "--subscribers",
+            "1",
+            "--from",
+            "1",
+            "--to",
+            "3.5",
+        ])
         .args(["--run", &run])
         .arg(&file)
         .stderr(Stdio::piped())

@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use crate::common::{lashsim};
+use crate::common::lashsim;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -787,7 +787,8 @@ fn a_resumed_sweep_reruns_cases_made_by_another_build_or_base_scenario() {
     let mut m: Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
     for i in [0, 1] {
         use sha2::Digest as _;
-        let d: String = sha2::Sha256::digest(std::fs::read(case_file(i)).unwrap()).iter().map(|b| format!("{b:02x}")).collect();
+        let d: String =
+            sha2::Sha256::digest(std::fs::read(case_file(i)).unwrap()).iter().map(|b| format!("{b:02x}")).collect();
         m["digests"][rows[i]["case"]["id"].as_str().unwrap()] = Value::from(d);
     }
     std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
@@ -824,7 +825,8 @@ fn a_resumed_sweep_reruns_cases_made_by_another_build_or_base_scenario() {
     let mut m = m.clone();
     {
         use sha2::Digest as _;
-        m["digests"][id] = Value::from(sha2::Sha256::digest(&text).iter().map(|b| format!("{b:02x}")).collect::<String>());
+        m["digests"][id] =
+            Value::from(sha2::Sha256::digest(&text).iter().map(|b| format!("{b:02x}")).collect::<String>());
     }
     std::fs::write(shard.join("shard.json"), serde_json::to_string(&m).unwrap()).unwrap();
     let o = lashsim().args(["sweep", "merge"]).arg(&shard).arg("--out").arg(dir.join("merged")).output().unwrap();
@@ -866,14 +868,18 @@ fn edited_case_files_and_another_sweeps_directory_are_refused() {
     assert_ne!(flipped, original, "the case file has a verdict to turn: {original}");
     for edited in [peak_edit, flipped] {
         std::fs::write(&case, &edited).unwrap();
-        let o = lashsim().args(["sweep", "merge"]).args(&dirs).arg("--out").arg(tmp("tamper-merged2")).output().unwrap();
+        let o =
+            lashsim().args(["sweep", "merge"]).args(&dirs).arg("--out").arg(tmp("tamper-merged2")).output().unwrap();
         let e = String::from_utf8_lossy(&o.stderr).into_owned();
         assert!(!o.status.success(), "an edited case file was merged");
         assert!(e.contains(&case.display().to_string()) && e.contains("was edited since"), "{e}");
         // Resuming that shard refuses it too, rather than take it as done.
         let o = lashsim().arg("sweep").arg(&file).args(["--shard", "2/2", "--out"]).arg(&dirs[1]).output().unwrap();
         let e = String::from_utf8_lossy(&o.stderr).into_owned();
-        assert!(!o.status.success() && e.contains(&format!("case {i} ({id})")) && e.contains("was edited since"), "{e}");
+        assert!(
+            !o.status.success() && e.contains(&format!("case {i} ({id})")) && e.contains("was edited since"),
+            "{e}"
+        );
     }
     std::fs::write(&case, &original).unwrap();
     run_ok(lashsim().args(["sweep", "merge"]).args(&dirs).arg("--out").arg(tmp("tamper-merged3")));

@@ -139,9 +139,8 @@ pub fn load_scenario(path: Option<&std::path::Path>, overrides: &[String]) -> Re
 fn read_scenario(path: Option<&std::path::Path>) -> Result<(String, String, Option<PathBuf>)> {
     match path {
         Some(p) => {
-            let text =
-                lashsim_scenario::bounded::read_text(p, "the scenario", lashsim_scenario::bounded::CONFIG_LIMIT)
-                    .map_err(|e| anyhow::anyhow!("{e}"))?;
+            let text = lashsim_scenario::bounded::read_text(p, "the scenario", lashsim_scenario::bounded::CONFIG_LIMIT)
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
             Ok((p.display().to_string(), text, p.parent().map(|d| d.to_path_buf())))
         }
         None => {

@@ -171,7 +171,8 @@ impl RunLock {
         let path = lock_path(run)?;
         let dir = path.parent().expect("a lock path has a directory");
         // Private to the user, as the user's runs are (0700).
-        if let Err(e) = std::os::unix::fs::DirBuilderExt::mode(std::fs::DirBuilder::new().recursive(true), 0o700).create(dir)
+        if let Err(e) =
+            std::os::unix::fs::DirBuilderExt::mode(std::fs::DirBuilder::new().recursive(true), 0o700).create(dir)
         {
             if e.kind() == std::io::ErrorKind::PermissionDenied {
                 bail!(

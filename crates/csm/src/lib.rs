@@ -587,7 +587,10 @@ pub fn validate(u: &CargoUnit) -> Result<(), CsmError> {
         if let Some(i) = u.lashings[..j].iter().position(|k| k.id == l.id) {
             return Err(field(
                 format!("lashings[{j}].id"),
-                format!("\"{}\" is the id of lashings[{i}] too: each lashing is counted once, so each needs an id of its own", l.id),
+                format!(
+                    "\"{}\" is the id of lashings[{i}] too: each lashing is counted once, so each needs an id of its own",
+                    l.id
+                ),
             ));
         }
     }

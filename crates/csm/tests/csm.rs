@@ -214,7 +214,8 @@ fn bad_input_is_refused_with_field_and_reason() {
     assert!(e.contains("unknown field `mas_t`") && e.starts_with("line "), "{e}");
     // Every lashing on one side: the other side is unsecured.
     let e = refused_field(edited("side = \"starboard\"", "side = \"port\"").and_then(|_| {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/cargo-unit.toml")).unwrap();
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/cargo-unit.toml")).unwrap();
         parse_cargo_unit(&text.replace("side = \"starboard\"", "side = \"port\""))
     }));
     assert!(e.contains("no lashing on the starboard side"), "{e}");

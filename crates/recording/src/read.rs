@@ -1,11 +1,15 @@
 //! Reading recordings back, for `info`, `export`, `plot` and `replay`.
 //!
-//! The file is read into memory (not mapped: see [`load`]). A whole
-//! recording is read through its summary: its chunk index lets a reader start at a time
-//! without decompressing what comes before. A recording without a readable summary
-//! (truncated, still being written, or damaged at its end) is read from the start, record
-//! by record, up to the first damaged one; [`Recording::warnings`] then says what is
-//! missing. Nothing here panics on a damaged file.
+//! A recording is read with positioned reads, never loaded whole and never mapped: its
+//! footer, its summary section (through mcap's sans-IO summary reader), then one chunk at a
+//! time as the chunk index points. Memory therefore stays at a chunk (about 0.7 MB) plus the
+//! summary (about 100 bytes a chunk) whatever the file's length, and a file that another
+//! process truncates or rewrites while it is read gives a read error, reported as a warning,
+//! where a mapping would have made the reader die of SIGBUS. A chunk index lets a reader start
+//! at a time without reading what comes before. A recording without a readable summary
+//! (truncated, still being written, or damaged at its end) is read from the start, record by
+//! record, up to the first damaged one; [`Recording::warnings`] then says what is missing.
+//! Nothing here panics on a damaged file.
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
@@ -14,77 +18,247 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use lashsim_messages::{AnyMsg, TOPICS};
 
-/// A recording read into memory. It is read, not mapped: a file that another process
-/// truncates or rewrites while a mapping is in use makes the reader die of SIGBUS, where a
-/// read gives whatever the file held at that moment, and the checks below then report any
-/// damage as an error. (The price is memory equal to the file's size: 363 MB per simulated
-/// hour at the default step.)
-/// The most a summary section may hold for [`summary_metadata`]: a chunk index is about 100
+/// The most a summary section, or a metadata record, may hold: a chunk index is about 100
 /// bytes and a chunk holds 500 steps, so a simulated day (8.6 million steps) has a summary of
 /// about 2 MB.
 pub const MAX_SUMMARY_BYTES: u64 = 64 << 20;
 
-/// The metadata record `name` of a finished recording, read through its footer, its summary
-/// section and the record alone, with positioned reads: what `launch` prints at the end of a
-/// run, whatever the recording's size (it used to read the whole file into memory, 908 MB for a
-/// 6000 s run). `None` if the file has no summary section or no such record; an error for a
-/// file that is not a finished MCAP recording.
-pub fn summary_metadata(path: &Path, name: &str) -> Result<Option<BTreeMap<String, String>>> {
-    use std::os::unix::fs::FileExt;
-    let p = path.display();
-    let file = std::fs::File::open(path).with_context(|| format!("{p}: cannot open the recording"))?;
-    let len = file.metadata().with_context(|| format!("{p}: cannot read its size"))?.len();
-    // The footer record (opcode, length, 20 bytes) and the closing magic.
-    const TAIL: u64 = 1 + 8 + 20 + 8;
-    if len < mcap::MAGIC.len() as u64 + TAIL {
-        bail!("{p}: {len} bytes: not a finished MCAP recording");
+/// The largest record believed (a chunk, compressed): lashsim's are about 0.3 MB.
+const MAX_RECORD: u64 = 1 << 30;
+
+/// The largest decompressed chunk believed: lashsim's chunks are about 0.7 MB.
+const MAX_CHUNK: u64 = 1 << 30;
+
+/// Where a recording's bytes come from: a file read with positioned reads, or bytes already
+/// in memory (the fuzzer's).
+enum Source {
+    File { file: std::fs::File, len: u64 },
+    Bytes(Vec<u8>),
+}
+
+impl Source {
+    /// The file at `path`, which must be a regular file (a FIFO or device is refused before
+    /// it is opened, and opened without blocking in case one is swapped in).
+    fn open(path: &Path) -> Result<Self> {
+        use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+        let p = path.display();
+        let kind = |t: std::fs::FileType| -> Result<()> {
+            if t.is_dir() {
+                bail!("{p}: is a directory, not a recording");
+            }
+            if t.is_fifo() || t.is_socket() || t.is_char_device() || t.is_block_device() {
+                bail!("{p}: is not a regular file (a FIFO, socket or device); a recording is a file");
+            }
+            Ok(())
+        };
+        kind(std::fs::metadata(path).with_context(|| format!("{p}: cannot open the recording"))?.file_type())?;
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .custom_flags(libc::O_NONBLOCK)
+            .open(path)
+            .with_context(|| format!("{p}: cannot open the recording"))?;
+        let m = file.metadata().with_context(|| format!("{p}: cannot read its size"))?;
+        kind(m.file_type())?;
+        Ok(Self::File { file, len: m.len() })
     }
-    let read_at = |at: u64, n: u64| -> Result<Vec<u8>> {
-        let mut b = vec![0u8; n as usize];
-        file.read_exact_at(&mut b, at).with_context(|| format!("{p}: cannot read {n} bytes at {at}"))?;
-        Ok(b)
-    };
-    let mut tail = mcap::MAGIC.to_vec();
-    tail.extend(read_at(len - TAIL, TAIL)?);
-    let footer = mcap::read::footer(&tail).map_err(|e| anyhow::anyhow!("{p}: no MCAP footer at its end ({e})"))?;
-    if footer.summary_start == 0 {
-        return Ok(None);
-    }
-    let end = len - TAIL;
-    if footer.summary_start >= end || end - footer.summary_start > MAX_SUMMARY_BYTES {
-        bail!("{p}: its footer puts the summary section at {} of {len} bytes", footer.summary_start);
-    }
-    let summary = read_at(footer.summary_start, end - footer.summary_start)?;
-    let mut index = None;
-    for r in mcap::read::LinearReader::sans_magic(&summary) {
-        match r {
-            Ok(mcap::records::Record::MetadataIndex(m)) if m.name == name => index = Some(m),
-            Ok(_) => {}
-            Err(e) => bail!("{p}: a damaged summary section ({e})"),
+
+    /// The size, as it was when the file was opened.
+    fn len(&self) -> u64 {
+        match self {
+            Self::File { len, .. } => *len,
+            Self::Bytes(b) => b.len() as u64,
         }
     }
-    let Some(m) = index else { return Ok(None) };
-    if m.offset.checked_add(m.length).is_none_or(|e| e > len) || m.length > MAX_SUMMARY_BYTES {
-        bail!("{p}: the index of its {name} record points outside the file");
+
+    /// The file's size now, if it is smaller than it was when it was opened: another process
+    /// truncated it or is rewriting it.
+    fn shrank(&self) -> Option<u64> {
+        match self {
+            Self::File { file, len } => file.metadata().ok().map(|m| m.len()).filter(|now| now < len),
+            Self::Bytes(_) => None,
+        }
     }
-    let bytes = read_at(m.offset, m.length)?;
-    match mcap::read::LinearReader::sans_magic(&bytes).next() {
-        Some(Ok(mcap::records::Record::Metadata(r))) => Ok(Some(r.metadata)),
-        _ => bail!("{p}: its {name} record is not where its index says"),
+
+    /// An error for a read that failed because the file shrank under it, naming both sizes.
+    fn shrank_error(&self, path: &Path) -> Result<()> {
+        match self.shrank() {
+            Some(now) => bail!(
+                "{}: the file shrank from {} to {now} bytes while it was read: another process truncated or is \
+                 rewriting it; read it again once it is written",
+                path.display(),
+                self.len()
+            ),
+            None => Ok(()),
+        }
+    }
+
+    /// Up to `buf.len()` bytes at `at`: fewer at the end of the file (or of what is left of it).
+    fn read_some(&self, at: u64, buf: &mut [u8]) -> std::io::Result<usize> {
+        match self {
+            Self::File { file, .. } => {
+                use std::os::unix::fs::FileExt;
+                loop {
+                    match file.read_at(buf, at) {
+                        Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                        r => return r,
+                    }
+                }
+            }
+            Self::Bytes(b) => {
+                let start = usize::try_from(at).unwrap_or(usize::MAX).min(b.len());
+                let n = buf.len().min(b.len() - start);
+                buf[..n].copy_from_slice(&b[start..start + n]);
+                Ok(n)
+            }
+        }
+    }
+
+    /// Exactly `n` bytes at `at`: an error if they lie outside the file as it was opened
+    /// (checked before anything is allocated), or if the file has since shrunk.
+    fn read_at(&self, at: u64, n: u64) -> std::io::Result<Vec<u8>> {
+        use std::io::{Error, ErrorKind};
+        if at.checked_add(n).is_none_or(|end| end > self.len()) {
+            return Err(Error::new(
+                ErrorKind::UnexpectedEof,
+                format!("{n} bytes at byte {at} lie past the end of the file ({} bytes)", self.len()),
+            ));
+        }
+        let mut b = vec![0u8; n as usize];
+        let mut got = 0;
+        while got < b.len() {
+            match self.read_some(at + got as u64, &mut b[got..])? {
+                0 => {
+                    return Err(Error::new(
+                        ErrorKind::UnexpectedEof,
+                        format!(
+                            "the file ends at byte {} where it held {} bytes: it shrank while it was read",
+                            at + got as u64,
+                            self.len()
+                        ),
+                    ));
+                }
+                k => got += k,
+            }
+        }
+        Ok(b)
+    }
+
+    /// The summary section, through mcap's sans-IO summary reader: `Ok(None)` for a file
+    /// without one.
+    fn summary(&self) -> mcap::McapResult<Option<mcap::Summary>> {
+        use mcap::sans_io::summary_reader::{SummaryReadEvent, SummaryReader, SummaryReaderOptions};
+        let options = SummaryReaderOptions::default()
+            .with_file_size(self.len())
+            .with_record_length_limit(MAX_SUMMARY_BYTES as usize);
+        let mut reader = SummaryReader::new_with_options(options);
+        let mut pos = 0u64;
+        while let Some(event) = reader.next_event() {
+            match event? {
+                SummaryReadEvent::ReadRequest(need) => {
+                    let n = self.read_some(pos, reader.insert(need))?;
+                    pos += n as u64;
+                    reader.notify_read(n);
+                }
+                SummaryReadEvent::SeekRequest(to) => {
+                    let target = match to {
+                        std::io::SeekFrom::Start(x) => Some(x),
+                        std::io::SeekFrom::End(x) => self.len().checked_add_signed(x),
+                        std::io::SeekFrom::Current(x) => pos.checked_add_signed(x),
+                    };
+                    pos = target.ok_or(mcap::McapError::UnexpectedEof)?;
+                    reader.notify_seeked(pos);
+                }
+            }
+        }
+        Ok(reader.finish())
+    }
+
+    /// The metadata record an index points at.
+    fn metadata(&self, i: &mcap::records::MetadataIndex) -> Result<mcap::records::Metadata> {
+        if i.length > MAX_SUMMARY_BYTES {
+            bail!("its index gives it {} bytes", i.length);
+        }
+        let bytes = self.read_at(i.offset, i.length)?;
+        match record_at(&bytes, 0).map(|(op, body)| mcap::read::parse_record(op, body)) {
+            Some(Ok(mcap::records::Record::Metadata(m))) => Ok(m),
+            Some(Err(e)) => bail!("{e}"),
+            _ => bail!("it is not where its index says"),
+        }
+    }
+
+    /// Every record after the start magic, in file order, as (its byte, its opcode, its
+    /// body), up to the footer, the end of the file, or the first record that is damaged or
+    /// runs past the end, which is reported in `warnings`. For a file without a readable
+    /// summary only: it reads the whole file, a record at a time.
+    fn records(
+        &self,
+        warnings: &mut Vec<String>,
+        mut f: impl FnMut(u64, mcap::records::Record<'_>) -> Result<ControlFlow<()>>,
+    ) -> Result<()> {
+        let len = self.len();
+        let mut pos = mcap::MAGIC.len() as u64;
+        while pos < len {
+            if len - pos < 9 {
+                if len - pos != mcap::MAGIC.len() as u64 {
+                    warnings.push(format!("the records end early: {} stray bytes at byte {pos}", len - pos));
+                }
+                break;
+            }
+            let head = match self.read_at(pos, 9) {
+                Ok(h) => h,
+                Err(e) => {
+                    warnings.push(format!("the records end early: {e}"));
+                    break;
+                }
+            };
+            let n = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
+            if n > MAX_RECORD || n > len - pos - 9 {
+                // The closing magic can look like a record's start only at the very end.
+                if !(len - pos == mcap::MAGIC.len() as u64) {
+                    warnings.push(format!(
+                        "the records end early: the record at byte {pos} says it holds {n} bytes, past the end of the file"
+                    ));
+                }
+                break;
+            }
+            let body = match self.read_at(pos + 9, n) {
+                Ok(b) => b,
+                Err(e) => {
+                    warnings.push(format!("the records end early: {e}"));
+                    break;
+                }
+            };
+            match mcap::read::parse_record(head[0], &body) {
+                Ok(mcap::records::Record::Footer(_)) => break,
+                Ok(rec) => {
+                    if f(pos, rec)?.is_break() {
+                        break;
+                    }
+                }
+                Err(e) => {
+                    warnings.push(format!("the records end early: the record at byte {pos} is damaged ({e})"));
+                    break;
+                }
+            }
+            pos += 9 + n;
+        }
+        Ok(())
     }
 }
 
-fn load(path: &Path) -> Result<Vec<u8>> {
-    use std::os::unix::fs::FileTypeExt;
-    let m = std::fs::metadata(path).with_context(|| format!("{}: cannot open the recording", path.display()))?;
-    let t = m.file_type();
-    if t.is_dir() {
-        bail!("{}: is a directory, not a recording", path.display());
-    }
-    if t.is_fifo() || t.is_socket() || t.is_char_device() || t.is_block_device() {
-        bail!("{}: is not a regular file (a FIFO, socket or device); a recording is a file", path.display());
-    }
-    std::fs::read(path).with_context(|| format!("{}: cannot read the recording", path.display()))
+/// The metadata record `name` of a finished recording, read through its footer, its summary
+/// section and the record alone: what `launch` prints at the end of a run, whatever the
+/// recording's size (it used to read the whole file into memory, 908 MB for a 6000 s run).
+/// `None` if the file has no summary section or no such record; an error for a file that is
+/// not a finished MCAP recording.
+pub fn summary_metadata(path: &Path, name: &str) -> Result<Option<BTreeMap<String, String>>> {
+    let p = path.display();
+    let source = Source::open(path)?;
+    let summary = source.summary().map_err(|e| anyhow::anyhow!("{p}: not a finished MCAP recording ({e})"))?;
+    let Some(summary) = summary else { return Ok(None) };
+    let Some(i) = summary.metadata_indexes.iter().find(|m| m.name == name) else { return Ok(None) };
+    let m = source.metadata(i).with_context(|| format!("{p}: its {name} record"))?;
+    Ok(Some(m.metadata))
 }
 
 /// One message read back.
@@ -158,7 +332,7 @@ pub struct ChannelInfo {
 pub struct Recording {
     /// Where it is.
     pub path: PathBuf,
-    map: Vec<u8>,
+    source: Source,
     summary: Option<mcap::Summary>,
     /// The `lashsim` metadata (run id, version, scenario).
     pub meta: BTreeMap<String, String>,
@@ -177,23 +351,28 @@ impl std::fmt::Debug for Recording {
 impl Recording {
     /// Open a recording: an error if it is not MCAP at all; warnings if it is not whole.
     pub fn open(path: &Path) -> Result<Self> {
-        Self::from_bytes(load(path)?, path)
+        Self::from_source(Source::open(path)?, path)
     }
 
     /// A recording's bytes, read from `path` (named in its messages).
-    pub fn from_bytes(map: Vec<u8>, path: &Path) -> Result<Self> {
-        if map.len() < mcap::MAGIC.len() || &map[..mcap::MAGIC.len()] != mcap::MAGIC {
+    pub fn from_bytes(bytes: Vec<u8>, path: &Path) -> Result<Self> {
+        Self::from_source(Source::Bytes(bytes), path)
+    }
+
+    fn from_source(source: Source, path: &Path) -> Result<Self> {
+        let magic = source.read_at(0, mcap::MAGIC.len() as u64).ok();
+        if magic.as_deref() != Some(mcap::MAGIC) {
             bail!("{}: not an MCAP recording (it does not start with the MCAP magic bytes)", path.display());
         }
         let mut r = Self {
             path: path.to_path_buf(),
-            map,
+            source,
             summary: None,
             meta: BTreeMap::new(),
             end_meta: None,
             warnings: Vec::new(),
         };
-        match mcap::Summary::read(&r.map) {
+        match r.source.summary() {
             Ok(Some(s)) if !s.chunk_indexes.is_empty() || s.stats.as_ref().is_some_and(|st| st.message_count == 0) => {
                 r.summary = Some(s)
             }
@@ -211,25 +390,22 @@ impl Recording {
         let mut found = Vec::new();
         if let Some(s) = &self.summary {
             for i in &s.metadata_indexes {
-                match mcap::read::metadata(&self.map, i) {
+                match self.source.metadata(i) {
                     Ok(m) => found.push((m.name, m.metadata)),
-                    Err(e) => self.warnings.push(format!("metadata record `{}` is damaged: {e}", i.name)),
+                    Err(e) => self.warnings.push(format!("metadata record `{}` is damaged: {e:#}", i.name)),
                 }
             }
         } else {
-            let reader =
-                mcap::read::LinearReader::new_with_options(&self.map, mcap::read::Options::IgnoreEndMagic.into());
-            match reader {
-                Ok(reader) => {
-                    for rec in reader {
-                        match rec {
-                            Ok(mcap::records::Record::Metadata(m)) => found.push((m.name, m.metadata)),
-                            Ok(_) => {}
-                            Err(_) => break, // reported by the message pass
-                        }
-                    }
+            // Damage is reported by the message pass.
+            let mut ignored = Vec::new();
+            let pass = self.source.records(&mut ignored, |_, rec| {
+                if let mcap::records::Record::Metadata(m) = rec {
+                    found.push((m.name, m.metadata));
                 }
-                Err(e) => self.warnings.push(format!("cannot read the records: {e}")),
+                Ok(ControlFlow::Continue(()))
+            });
+            if let Err(e) = pass {
+                self.warnings.push(format!("cannot read the records: {e:#}"));
             }
         }
         for (name, m) in found {
@@ -249,9 +425,9 @@ impl Recording {
         self.summary.is_some()
     }
 
-    /// The bytes of the file.
-    pub fn bytes(&self) -> &[u8] {
-        &self.map
+    /// The file's size in bytes, as it was when it was opened.
+    pub fn size(&self) -> u64 {
+        self.source.len()
     }
 
     /// The run id recorded in the metadata.
@@ -347,9 +523,21 @@ impl Recording {
             chunks.sort_by_key(|c| c.chunk_start_offset);
             for c in chunks {
                 let at = c.chunk_start_offset;
-                let record = usize::try_from(at).ok().and_then(|at| record_at(&self.map, at));
-                let Some((op, body)) = record else {
-                    warnings.push(format!("chunk at byte {at}: the index points outside the file: skipped"));
+                if c.chunk_length > MAX_RECORD {
+                    warnings.push(format!("chunk at byte {at}: its index gives it {} bytes: skipped", c.chunk_length));
+                    continue;
+                }
+                let bytes = match self.source.read_at(at, c.chunk_length) {
+                    Ok(b) => b,
+                    Err(e) => {
+                        self.source.shrank_error(&self.path)?;
+                        warnings.push(format!("chunk at byte {at} cannot be read ({e}): skipped"));
+                        continue;
+                    }
+                };
+                let Some((op, body)) = record_at(&bytes, 0) else {
+                    warnings
+                        .push(format!("chunk at byte {at}: the index points at a record that does not fit: skipped"));
                     continue;
                 };
                 match mcap::read::parse_record(op, body) {
@@ -364,33 +552,17 @@ impl Recording {
             }
             return Ok(warnings);
         }
-        let reader =
-            match mcap::read::LinearReader::new_with_options(&self.map, mcap::read::Options::IgnoreEndMagic.into()) {
-                Ok(r) => r,
-                Err(e) => {
-                    warnings.push(format!("cannot read the records: {e}"));
-                    return Ok(warnings);
-                }
-            };
-        for rec in reader {
-            match rec {
-                Ok(mcap::records::Record::Chunk { header, data }) => {
-                    let at = (data.as_ptr() as usize).saturating_sub(self.map.as_ptr() as usize);
-                    if chunk(&header, &data, at as u64, from, to, &mut topics, &mut warnings, &mut f)?.is_break() {
-                        break;
-                    }
-                }
-                Ok(rec) => {
-                    if inner(rec, from, to, &mut topics, &mut f)?.is_break() {
-                        break;
-                    }
-                }
-                Err(e) => {
-                    warnings.push(format!("the records end early: {e}"));
-                    break;
-                }
+        let mut ended = Vec::new();
+        self.source.records(&mut ended, |at, rec| match rec {
+            mcap::records::Record::Chunk { header, data } => {
+                chunk(&header, &data, at, from, to, &mut topics, &mut warnings, &mut f)
             }
+            rec => inner(rec, from, to, &mut topics, &mut f),
+        })?;
+        if !ended.is_empty() {
+            self.source.shrank_error(&self.path)?;
         }
+        warnings.extend(ended);
         Ok(warnings)
     }
 }
@@ -403,9 +575,6 @@ fn record_at(bytes: &[u8], at: usize) -> Option<(u8, &[u8])> {
     let end = start.checked_add(usize::try_from(len).ok()?)?;
     Some((op, bytes.get(start..end)?))
 }
-
-/// The largest decompressed chunk believed: lashsim's chunks are about 0.7 MB.
-const MAX_CHUNK: u64 = 1 << 30;
 
 /// Decompress and check one chunk, then hand its messages on.
 #[allow(clippy::too_many_arguments)]

@@ -48,9 +48,8 @@ pub fn read_to_limit(r: impl std::io::Read, name: &str, what: &str, limit: u64) 
     if bytes.len() as u64 > limit {
         return Err(format!("{name}: more than {limit} bytes: {what} is at most {limit} bytes"));
     }
-    String::from_utf8(bytes).map_err(|e| {
-        format!("{name}: {what} is not UTF-8 text (byte {} is not valid)", e.utf8_error().valid_up_to())
-    })
+    String::from_utf8(bytes)
+        .map_err(|e| format!("{name}: {what} is not UTF-8 text (byte {} is not valid)", e.utf8_error().valid_up_to()))
 }
 
 #[cfg(test)]

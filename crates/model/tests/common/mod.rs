@@ -91,4 +91,3 @@ pub fn advance(sim: &mut Simulator, source: &MotionSource, step: f64, substeps: 
     }
     prev
 }
-
