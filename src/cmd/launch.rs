@@ -80,6 +80,19 @@ fn signal(pid: u32, sig: i32) {
     }
 }
 
+/// Whether process `pid` is stopped (by SIGSTOP, SIGTSTP, or a debugger): its state in
+/// `/proc/<pid>/stat` is `T` or `t`. The state follows the command's name, which is in
+/// parentheses and may itself hold any character, so it is read after the last `)`.
+fn is_stopped(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|s| s.rsplit_once(')').map(|(_, rest)| rest.trim_start().starts_with(['T', 't'])))
+        .unwrap_or(false)
+}
+
+/// How often the launcher looks whether one of its processes is stopped.
+const STOPPED_LOOK: Duration = Duration::from_millis(500);
+
 fn describe(status: std::process::ExitStatus) -> String {
     use std::os::unix::process::ExitStatusExt;
     match (status.code(), status.signal()) {
@@ -410,8 +423,46 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
     let mut interrupted: Option<&str> = None;
     let mut deadline: Option<tokio::time::Instant> = None;
     let mut link_termed = false;
+    // A process of the run that is stopped (SIGSTOP, a debugger) leaves the others waiting for
+    // it without a word: the run's consumers wait for a producer, and a producer waits for a
+    // consumer only until its buffer is full. Once one has been stopped for the stall timeout
+    // (10 s, `lashsim_bus::stall_timeout`), counted in looks the launcher made while it ran itself
+    // (so that Ctrl-Z, which stops the launcher with its nodes, and `fg` do not count), it is
+    // named and the run is stopped; it is let go on (SIGCONT) after SIGTERM, so that it ends as
+    // the others do. Across a link the other side's link sees this side's go within its zenoh
+    // lease and stops too.
+    let mut stopped_looks = vec![0u32; n];
+    let looks_to_stall =
+        (lashsim_bus::stall_timeout().as_secs_f64() / STOPPED_LOOK.as_secs_f64()).ceil().max(1.0) as u32;
+    let mut stalled: Option<(usize, String)> = None;
+    let mut look = tokio::time::interval(STOPPED_LOOK);
+    look.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     while done.iter().any(|d| !d) {
         tokio::select! {
+            _ = look.tick(), if stalled.is_none() && interrupted.is_none() => {
+                for (i, pid) in pids.iter().enumerate() {
+                    stopped_looks[i] = if !done[i] && is_stopped(*pid) { stopped_looks[i] + 1 } else { 0 };
+                }
+                if let Some(i) = (0..n).find(|&i| stopped_looks[i] >= looks_to_stall) {
+                    let what = if procs[i].name == LINK { "process" } else { "node" };
+                    let why = format!(
+                        "the {} {what} (pid {}) has been stopped for {} s (SIGSTOP, or a debugger): the rest of the \
+                         run waits for it",
+                        procs[i].name,
+                        pids[i],
+                        lashsim_bus::stall_timeout().as_secs_f64()
+                    );
+                    bar.suspend(|| lashsim_bus::writeln_err(&format!("launch: {why}; stopping the run")));
+                    for (j, pid) in pids.iter().enumerate() {
+                        if !done[j] {
+                            signal(*pid, libc::SIGTERM);
+                        }
+                    }
+                    signal(pids[i], libc::SIGCONT);
+                    stalled = Some((i, why));
+                    deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
+                }
+            }
             e = ended.recv() => {
                 let Some((i, s)) = e else { break };
                 done[i] = true;
@@ -419,7 +470,7 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
                 if !status.success() && interrupted.is_none() {
                     failed.push((i, describe(status)));
                 }
-                if !status.success() && interrupted.is_none() && failed.len() == 1 {
+                if !status.success() && interrupted.is_none() && stalled.is_none() && failed.len() == 1 {
                     // The first failure: stop the others; SIGTERM lets the recorder finish its file.
                     for (j, pid) in pids.iter().enumerate() {
                         if !done[j] {
@@ -474,6 +525,9 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
         let _ = tokio::time::timeout(Duration::from_secs(2), r).await;
     }
     bar.finish_and_clear();
+    if let Some((_, why)) = stalled {
+        bail!("{why}");
+    }
     if !failed.is_empty() {
         // Blame the process whose error is a cause, not a consequence of another's end
         // (a peer that has gone, a stop it was asked for), and say why it failed.

@@ -353,17 +353,49 @@ fn a_stalled_subscriber_is_named_and_the_run_stops() {
     cmd.env("LASHSIM_STALL_TIMEOUT_S", "0.5")
         .args(["launch", "--run", &run, "--set", "solver.duration_s=100000", "--out"])
         .arg(&path);
-    let mut l = Launch::spawn(cmd);
+    let l = Launch::spawn(cmd);
     wait_until_connected(&run);
     let recorder = pid_of(&format!("lashsim-recorder --run {run}")).expect("the recorder");
     kill(recorder, "-STOP");
-    // Named: then the recorder may go on, to finish its file as the run stops.
-    l.wait_for_line("has taken nothing for 0.5 s");
-    kill(recorder, "-CONT");
+    // Named, by whichever looks first: its publisher, whose buffer to it is full, or the
+    // launcher, which sees its process stopped (and lets it go on, to finish its file).
     let (status, e) = l.finish();
     assert!(!status.success());
-    assert!(e.contains("has taken nothing for 0.5 s") && e.contains(&format!("lashsim/{run}/")), "{e}");
+    let by_publisher = e.contains("has taken nothing for 0.5 s") && e.contains(&format!("lashsim/{run}/"));
+    let by_launcher = e.contains(&format!("the recorder node (pid {recorder}) has been stopped for 0.5 s"));
+    assert!(by_publisher || by_launcher, "{e}");
     none_left(&format!("--run {run}"));
+}
+
+/// N11: a stopped producer was not named: with the ship-motion node stopped the trailer node
+/// and the recorder waited for its next sample without a word (25 s, and then for ever). The
+/// launcher now looks at its processes' states; one stopped for the stall timeout (0.5 s here,
+/// 10 s by default) is named and the run stops, its recording finished with what it holds.
+#[test]
+fn a_stopped_producer_is_named_and_the_run_stops() {
+    let _bus = common::shared();
+    for (node, binary) in [("ship-motion", "lashsim-ship-motion"), ("trailer-dynamics", "lashsim-trailer-dynamics")] {
+        let run = run_id(&format!("stopped-{node}"));
+        let path = fresh(&format!("stopped-{node}.mcap"));
+        let mut cmd = lashsim();
+        cmd.env("LASHSIM_STALL_TIMEOUT_S", "0.5")
+            .args(["launch", "--run", &run, "--set", "solver.duration_s=100000", "--out"])
+            .arg(&path);
+        let l = Launch::spawn(cmd);
+        wait_until_connected(&run);
+        let pid = pid_of(&format!("{binary} --run {run}")).expect("the node");
+        kill(pid, "-STOP");
+        let (status, e) = l.finish();
+        assert!(!status.success(), "{node}: {e}");
+        let named = format!("the {node} node (pid {pid}) has been stopped for 0.5 s");
+        assert!(e.contains(&named), "{node}: {e}");
+        // The last line says why the run ended: the stopped node, not what followed from it.
+        assert!(e.trim_end().lines().last().is_some_and(|l| l.contains(&named)), "{node}: {e}");
+        none_left(&format!("--run {run}"));
+        let s = common::summary(&path);
+        assert_eq!(s["completed"], "false", "{node}");
+        assert!(s["messages.trailer/lashings"].parse::<u64>().unwrap() > 0, "{node}");
+    }
 }
 
 /// S1: a scenario or sweep name such as `../../..` used to write files outside the output

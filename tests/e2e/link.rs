@@ -195,6 +195,50 @@ fn killing_the_link_mid_run_stops_both_sides_and_the_next_run_goes_on() {
     assert_eq!(payloads(&again)["trailer/lashings"].len(), 2001);
 }
 
+/// N11 across the link: with domain B's link process stopped, B's trailer node and recorder
+/// waited for it without a word (9.7 minutes in the campaign, until killed). B's launcher now
+/// names its stopped link after the stall timeout and stops B's run, and A, whose importer has
+/// gone, stops too.
+#[test]
+fn a_stopped_link_is_named_and_both_sides_stop() {
+    let _bus = common::shared();
+    let (a, b) = (domain("a-stop"), domain("b-stop"));
+    let run = run_id("stopped-link");
+    let out = tmp("stopped-link.mcap");
+    let _ = std::fs::remove_file(&out);
+    let port = port();
+    let mut ship = in_domain(&a);
+    let mut trailer = in_domain(&b);
+    for c in [&mut ship, &mut trailer] {
+        c.env("LASHSIM_STALL_TIMEOUT_S", "0.5");
+    }
+    let ship = ship
+        .args(["launch", "--run", &run, "--nodes", "ship", "--listen", &format!("tcp/127.0.0.1:{port}")])
+        .args(["--set", "solver.duration_s=100000", "--realtime", "5"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let trailer = trailer
+        .args(["launch", "--run", &run, "--nodes", "trailer,recorder", "--connect", &format!("tcp/127.0.0.1:{port}")])
+        .args(["--set", "solver.duration_s=100000", "--realtime", "5", "--out"])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    common::wait_for_recorded(&out, "trailer/lashings", 500);
+    let link = pid_of(&format!("lashsim link --run {run} --here trailer")).expect("the link of domain B");
+    kill(link, "-STOP");
+    let (ok_b, err_b) = finish(trailer, "B");
+    let (ok_a, err_a) = finish(ship, "A");
+    assert!(!ok_b && err_b.contains(&format!("the link process (pid {link}) has been stopped for 0.5 s")), "{err_b}");
+    assert!(!ok_a && err_a.contains("has gone"), "{err_a}");
+    common::none_left(&format!("--run {run}"));
+    let s = common::summary(&out);
+    assert_eq!(s["completed"], "false");
+}
+
 /// Bad input to a linked launch is refused before anything starts, naming the flag.
 #[test]
 fn bad_link_arguments_start_nothing() {
