@@ -151,11 +151,12 @@ fn no_command_overwrites_a_recording_or_its_own_input() {
 
 /// D3: two launches with one run id started together both used to fail with nothing
 /// recorded. Exactly one records now, the other is refused without touching anything, and no
-/// shared memory is left once both have ended.
+/// shared memory is left once both have ended: 20 rounds in a row (issue 31, N8: on a fresh
+/// clone under load one of 3 rounds once left "shared memory of … is left").
 #[test]
 fn of_two_racing_launches_exactly_one_records() {
     let _bus = common::serial();
-    for round in 0..3 {
+    for round in 0..20 {
         let run = run_id(&format!("race{round}"));
         let a = tmp(&format!("race{round}-a.mcap"));
         let b = tmp(&format!("race{round}-b.mcap"));
