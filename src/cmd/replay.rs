@@ -166,9 +166,15 @@ pub fn run(args: Args) -> Result<()> {
     eprintln!("replay: publishing {} under lashsim/{run}/", args.file.display());
 
     let mut sent = 0u64;
+    // A recording lashsim made holds finite values and each channel's steps once, in order; a
+    // file altered since may not. Such samples are not published (a monitor would show them as
+    // the run's), and are counted: [non-finite, repeated or going back].
+    let mut skipped = [0u64; 2];
+    let mut row = Vec::new();
     loop {
         let started = Instant::now();
         let mut t0: Option<u64> = None;
+        let mut last_step: [Option<u64>; 4] = [None; 4];
         let warnings = rec.for_each(from, to, |m| {
             if m.index.is_none() && lashsim_recording::read::is_events(&m.topic) {
                 if !events_selected {
@@ -199,6 +205,29 @@ pub fn run(args: Args) -> Result<()> {
                 }
             }
             let d = m.decode().expect("a lashsim topic")?;
+            row.clear();
+            d.values(&mut row);
+            let step = d.step();
+            let fault = if row.iter().any(|v| !v.is_finite()) {
+                Some((0, "holds a value that is not finite (NaN or ±inf)".to_string()))
+            } else if let Some(last) = last_step[i].filter(|l| step <= *l) {
+                Some((1, format!("comes after step {last} of its channel (repeated, or going back)")))
+            } else {
+                None
+            };
+            if let Some((kind, why)) = fault {
+                if skipped[kind] == 0 {
+                    eprintln!(
+                        "warning: {}: {} step {step} {why}: not published, nor any other such (the file was \
+                         altered since it was recorded?)",
+                        args.file.display(),
+                        m.topic
+                    );
+                }
+                skipped[kind] += 1;
+                return Ok(ControlFlow::Continue(()));
+            }
+            last_step[i] = Some(step);
             outlets.send(&d)?;
             sent += 1;
             if sent.is_multiple_of(256) {
@@ -220,6 +249,15 @@ pub fn run(args: Args) -> Result<()> {
     }
     outlets.drain(&node);
     eprintln!("replay: {sent} messages published");
+    if skipped.iter().any(|n| *n > 0) {
+        eprintln!(
+            "warning: {}: {} message(s) with a value that is not finite and {} repeating or going back on an \
+             earlier step were not published",
+            args.file.display(),
+            skipped[0],
+            skipped[1]
+        );
+    }
     if let Some(s) = server {
         // What the live copies still hold is the last of it.
         std::thread::sleep(Duration::from_millis(100));

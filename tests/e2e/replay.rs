@@ -467,3 +467,79 @@ fn a_looping_replay_feeds_a_live_monitor() {
     }
     common::output_within_deadline("replay --loop after SIGINT", replay);
 }
+
+/// N20: `replay` published NaN, infinities and repeated steps from an altered file, without a
+/// word, and monitors showed them as the run's. A copy of a recording, written with the mcap
+/// crate, with a NaN roll at ship step 50, an infinite heave rate at ship step 70 and lashings
+/// step 60 written twice: the replay publishes every other message, byte for byte, says what
+/// it left out, and counts it.
+#[test]
+fn an_altered_recordings_nan_infinite_and_repeated_steps_are_not_published() {
+    use lashsim_messages::Message as _;
+    let _bus = common::shared();
+    let file = record("alter-src.mcap", "5");
+    let bytes = std::fs::read(&file).unwrap();
+    let altered = tmp("altered.mcap");
+    {
+        let mut w = mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(&altered).unwrap())).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        for i in &summary.metadata_indexes {
+            w.write_metadata(&mcap::read::metadata(&bytes, i).unwrap()).unwrap();
+        }
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let mut m = m.unwrap();
+            let topic = m.channel.topic.clone();
+            if topic.ends_with("/ship/motion") && (m.sequence == 50 || m.sequence == 70) {
+                let mut s = ShipMotionMsg::read_cdr(&m.data).unwrap();
+                if m.sequence == 50 {
+                    s.disp[3] = f64::NAN;
+                } else {
+                    s.vel[2] = f64::INFINITY;
+                }
+                m.data = s.to_cdr().into();
+            }
+            w.write(&m).unwrap();
+            if topic.ends_with("/trailer/lashings") && m.sequence == 60 {
+                w.write(&m).unwrap();
+            }
+        }
+        w.finish().unwrap();
+    }
+    let recorded = read(&file);
+    let run = run_id("altered");
+    let subs = Subscribers::new(&run);
+    let replay = lashsim()
+        .args(["replay", "--max-speed", "--subscribers", "1", "--run", &run])
+        .arg(&altered)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (mut ship, mut lashings) = (Vec::new(), Vec::new());
+    let want = recorded["ship/motion"].len();
+    common::within_deadline("the replayed messages", || {
+        while let Some(s) = subs.ship.receive().unwrap() {
+            ship.push(cdr(&*s));
+        }
+        while let Some(s) = subs.lashings.receive().unwrap() {
+            lashings.push(cdr(&*s));
+        }
+        while subs.state.receive().unwrap().is_some() {}
+        while subs.supports.receive().unwrap().is_some() {}
+        ship.len() >= want - 2 && lashings.len() >= want
+    });
+    drop(subs);
+    let out = common::output_within_deadline("replay of the altered file", replay);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    // Every recorded ship step but 50 and 70, unchanged; every lashings step once.
+    let expected: Vec<&Vec<u8>> =
+        recorded["ship/motion"].iter().filter(|(seq, ..)| *seq != 50 && *seq != 70).map(|m| &m.2).collect();
+    assert_eq!(ship.iter().collect::<Vec<_>>(), expected);
+    assert_eq!(
+        lashings.iter().collect::<Vec<_>>(),
+        recorded["trailer/lashings"].iter().map(|m| &m.2).collect::<Vec<_>>()
+    );
+    assert!(err.contains("ship/motion step 50 holds a value that is not finite (NaN or ±inf): not published"), "{err}");
+    assert!(err.contains("trailer/lashings step 60 comes after step 60 of its channel"), "{err}");
+    assert!(err.contains("2 message(s) with a value that is not finite and 1 repeating"), "{err}");
+}

@@ -33,6 +33,12 @@ pub struct ReplayError {
     pub reason: String,
 }
 
+/// A number as a person reads it: `1e300`, not 301 digits (the rule of `lashsim_scenario::num`,
+/// which this crate is below).
+fn short(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
+}
+
 /// A natural cubic spline.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spline {
@@ -111,10 +117,33 @@ fn unit_scale(dofi: usize, unit: &str) -> Option<f64> {
     }
 }
 
+/// The largest magnitude a recorded ship motion may have, in SI units (m, rad and their rates),
+/// per degree of freedom (surge, sway, heave, roll, pitch, yaw) and kind (displacement, rate,
+/// acceleration): far beyond any ship's motion about its mean position, so that a record with
+/// more is a mistake of the file (a unit, a column, a corrupted value such as a heave of
+/// 10³⁰⁰ m) and not a sea state. Translations: 1 000 m of surge and sway (a slow drift), 50 m
+/// of heave, 50 m/s and 100 m/s² (10 g); rotations: 90° of roll and pitch (a capsized ship),
+/// 180° of yaw (about the mean heading), 180 °/s and 1 000 °/s².
+pub const MOTION_LIMITS: [[f64; 3]; 6] = {
+    const DEG: f64 = std::f64::consts::PI / 180.0;
+    [
+        [1000.0, 50.0, 100.0],
+        [1000.0, 50.0, 100.0],
+        [50.0, 50.0, 100.0],
+        [90.0 * DEG, 180.0 * DEG, 1000.0 * DEG],
+        [90.0 * DEG, 180.0 * DEG, 1000.0 * DEG],
+        [180.0 * DEG, 180.0 * DEG, 1000.0 * DEG],
+    ]
+};
+
+/// The largest wave elevation a record may have, m: twice the highest wave ever measured.
+pub const WAVE_LIMIT_M: f64 = 60.0;
+
 impl Replay {
     /// Parse CSV text. Refuses, with the line: a header column without a unit or of an
     /// unknown name, a missing `time_s`, a row with a missing or extra field, a value that is
-    /// not a finite number, and time that does not increase.
+    /// not a finite number or is beyond [`MOTION_LIMITS`] (or [`WAVE_LIMIT_M`]), and time that
+    /// does not increase.
     pub fn parse(text: &str, file: &str) -> Result<Self, ReplayError> {
         let err = |line: usize, reason: String| ReplayError { file: file.to_string(), line, reason };
         let mut rdr = csv::ReaderBuilder::new()
@@ -204,6 +233,22 @@ impl Replay {
                     field.parse().map_err(|_| err(line, format!("`{}`: `{field}` is not a number", &header[c])))?;
                 if !v.is_finite() {
                     return Err(err(line, format!("`{}` is {field}: values must be finite", &header[c])));
+                }
+                let limit = match cols[c] {
+                    Some((d, kind, scale)) => Some(MOTION_LIMITS[d][kind] / scale),
+                    None if Some(c) == wave_col => Some(WAVE_LIMIT_M),
+                    None => None,
+                };
+                if let Some(limit) = limit.filter(|l| v.abs() > *l) {
+                    return Err(err(
+                        line,
+                        format!(
+                            "`{}` is {}: beyond ±{} (no ship moves so; a wrong unit, column or value?)",
+                            &header[c],
+                            short(v),
+                            short(limit)
+                        ),
+                    ));
                 }
                 if c == time_col {
                     if let Some(&last) = t.last()

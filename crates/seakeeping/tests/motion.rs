@@ -530,6 +530,19 @@ fn bad_csv_is_refused_with_line_and_reason() {
     assert!(e.reason.contains("no `time_s` column"), "{e}");
     let e = Replay::parse("time_s,roll_m\n0,0\n0.1,1\n0.2,2\n0.3,3\n", "m.csv").unwrap_err();
     assert!(e.reason.contains("unit `m` is not one of deg, rad"), "{e}");
+    // Issue 31, N20: a heave of 10³⁰⁰ m was accepted. Each limit is named in the unit of its
+    // column, and the number is printed short.
+    let e = Replay::parse("time_s,heave_m\n0,0\n0.1,1e300\n0.2,2\n0.3,3\n", "m.csv").unwrap_err();
+    assert_eq!(e.line, 3, "{e}");
+    assert!(e.reason.contains("`heave_m` is 1e300: beyond ±50"), "{e}");
+    let e = Replay::parse("time_s,roll_rad\n0,0\n0.1,1\n0.2,1.6\n0.3,0\n", "m.csv").unwrap_err();
+    assert!(e.reason.contains("`roll_rad` is 1.6: beyond ±1.5707963267948966"), "{e}");
+    let e = Replay::parse("time_s,pitch_deg\n0,0\n0.1,1\n0.2,-90.5\n0.3,0\n", "m.csv").unwrap_err();
+    assert!(e.reason.contains("`pitch_deg` is -90.5: beyond ±90"), "{e}");
+    let e = Replay::parse("time_s,wave_elevation_m\n0,0\n0.1,61\n0.2,0\n0.3,0\n", "m.csv").unwrap_err();
+    assert!(e.reason.contains("beyond ±60"), "{e}");
+    // At the limits, accepted: a capsizing roll of 89.9°, a heave of 49 m.
+    Replay::parse("time_s,roll_deg,heave_m\n0,0,0\n0.1,89.9,49\n0.2,0,-49\n0.3,0,0\n", "m.csv").unwrap();
 }
 
 /// The RAO path against the built-in model, a second formulation: a table written from the
