@@ -202,7 +202,8 @@ fn label(v: &toml::Value) -> (String, Option<f64>) {
     match v {
         toml::Value::String(s) => (s.clone(), None),
         toml::Value::Integer(i) => (i.to_string(), Some(*i as f64)),
-        toml::Value::Float(f) => (format!("{f}"), Some(*f)),
+        // As a person reads it: 1e308, not 309 digits.
+        toml::Value::Float(f) => (lashsim_scenario::num(*f), Some(*f)),
         other => (other.to_string(), None),
     }
 }
@@ -298,7 +299,7 @@ impl Sweep {
                             let v = ((r.from + k as f64 * r.step) * 1e9).round() / 1e9;
                             AxisValue {
                                 axis: field.clone(),
-                                label: format!("{v}"),
+                                label: lashsim_scenario::num(v),
                                 number: Some(v),
                                 set: vec![format!("{field}={v:?}")],
                             }
@@ -902,6 +903,18 @@ pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateS
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 31, N18: a case was named with its value in 309 digits.
+    #[test]
+    fn a_case_is_named_with_its_value_as_given() {
+        let text = "name = \"n18\"\n[[axis]]\nfield = \"csm.breadth_m\"\nvalues = [2.5, 1e308]\n";
+        let e = format!("{:#}", Sweep::parse(text, Path::new("n18.toml"), usize::MAX).unwrap_err());
+        assert!(e.contains("case 1 (csm.breadth_m=1e308)"), "{e}");
+        let text = "name = \"n18\"\n[[axis]]\nfield = \"placement.x_over_l\"\nvalues = [0.00005, 0.5]\n";
+        let s = Sweep::parse(text, Path::new("n18.toml"), 0).unwrap();
+        assert_eq!(s.cases[0].describe(), "placement.x_over_l=5e-5");
+        assert_eq!(s.cases[1].describe(), "placement.x_over_l=0.5");
+    }
 
     #[test]
     fn peaks_of_a_sine_are_its_crests() {

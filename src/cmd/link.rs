@@ -423,6 +423,9 @@ impl OtherEnd {
 
 /// Run.
 pub fn run(args: Args) -> Result<()> {
+    // iceoryx2's warnings (a default configuration in use) are not the user's business; its
+    // errors are, and each is also returned and said in words here.
+    iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
     lashsim_bus::check_run_id(&args.run)?;
     let linked = args.zenoh.config()?;
     lashsim_bus::install_stop_handler();

@@ -46,7 +46,8 @@ impl ScenarioArgs {
     pub fn overrides(&self) -> Vec<String> {
         let mut overrides = self.set.clone();
         if let Some(d) = self.duration {
-            overrides.push(format!("solver.duration_s={d}"));
+            // `{:?}`: a number TOML reads back as it is, and short (1e308, not 309 digits).
+            overrides.push(format!("solver.duration_s={d:?}"));
         }
         overrides
     }

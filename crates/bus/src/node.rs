@@ -154,7 +154,7 @@ fn read_scenario(path: Option<&std::path::Path>) -> Result<(String, String, Opti
 pub fn chain(e: &anyhow::Error) -> String {
     let mut parts: Vec<String> = Vec::new();
     for c in e.chain() {
-        let t = c.to_string();
+        let t = without_source_paths(&c.to_string());
         // A context that already ends with its cause's text (`{0}` wrappers) says it twice.
         if let Some(last) = parts.last_mut()
             && let Some(head) = last.strip_suffix(&t)
@@ -169,6 +169,32 @@ pub fn chain(e: &anyhow::Error) -> String {
     parts.join(": ")
 }
 
+/// A dependency's error text without the source locations some put in it (zenoh's "Address
+/// already in use (os error 98) at /root/.cargo/registry/src/…/tcp.rs:61."): they tell a user
+/// nothing, and name the build machine's paths.
+pub fn without_source_paths(t: &str) -> String {
+    let mut out = String::with_capacity(t.len());
+    let mut rest = t;
+    while let Some(i) = rest.find(" at /") {
+        let after = &rest[i + 4..];
+        let end = after.find(|c: char| c.is_whitespace() || c == ']').unwrap_or(after.len());
+        let path = after[..end].trim_end_matches('.');
+        let located = path.rsplit_once(':').is_some_and(|(file, line)| {
+            file.ends_with(".rs") && !line.is_empty() && line.bytes().all(|b| b.is_ascii_digit())
+        });
+        if located {
+            out.push_str(&rest[..i]);
+            rest = &after[path.len()..];
+            rest = rest.strip_prefix('.').unwrap_or(rest);
+        } else {
+            out.push_str(&rest[..i + 4]);
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 /// Run a node's main, printing the error chain and exiting non-zero on failure.
 pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCode {
     // Read the stall timeout now, so that a bad LASHSIM_STALL_TIMEOUT_S is named at the
@@ -180,6 +206,27 @@ pub fn main(label: &str, f: impl FnOnce() -> Result<()>) -> std::process::ExitCo
             // A closed stderr (the launcher has gone) must not turn an error into a panic.
             crate::writeln_err(&format!("{label}: error: {}", chain(&e)));
             std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod source_path_tests {
+    use super::without_source_paths;
+
+    /// Issue 31, N18: zenoh's errors showed the build machine's source paths.
+    #[test]
+    fn source_locations_are_left_out_and_nothing_else() {
+        let zenoh = "Can not create a new TCP listener bound to tcp/127.0.0.1:54135: [127.0.0.1:54135: Address \
+                     already in use (os error 98) at /root/.cargo/registry/src/index/zenoh-link-commons-1.10.2/src/tcp.rs:61.] \
+                     at /root/.cargo/registry/src/index/zenoh-link-tcp-1.10.2/src/unicast.rs:338.";
+        assert_eq!(
+            without_source_paths(zenoh),
+            "Can not create a new TCP listener bound to tcp/127.0.0.1:54135: [127.0.0.1:54135: Address already in \
+             use (os error 98)]"
+        );
+        for kept in ["cannot open /tmp/x.mcap", "stopped at /dev/null", "at /src/main.rs:x", "at /a.rs: 12", "plain"] {
+            assert_eq!(without_source_paths(kept), kept);
         }
     }
 }

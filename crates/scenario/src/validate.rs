@@ -135,7 +135,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
     if !(0.0..=1.0).contains(&p.x_over_l) {
         return fail(
             "placement.x_over_l",
-            format!("must be within 0..1 (a fraction of L_BP from the AP), got {}", p.x_over_l),
+            format!("must be within 0..1 (a fraction of L_BP from the AP), got {}", num(p.x_over_l)),
         );
     }
     finite("placement.y_from_centreline_m", p.y_from_centreline_m)?;
@@ -287,6 +287,14 @@ pub(crate) fn check(s: &Scenario) -> Check {
         within(&f("damping_kn_s_per_m"), l.damping_kn_s_per_m, 0.0, 1e4, "kN·s/m")?;
         within(&f("msl_kn"), l.msl_kn, 0.1, 1e4, "kN")?;
         non_negative(&f("pretension_kn"), l.pretension_kn)?;
+        // Before the rules that compare the pretension with other loads, so that a pretension
+        // out of all proportion is named as itself.
+        if l.pretension_kn > l.msl_kn {
+            return fail(
+                f("pretension_kn"),
+                format!("is {} kN: exceeds the lashing's MSL of {} kN", num(l.pretension_kn), num(l.msl_kn)),
+            );
+        }
         if let Some(b) = l.breaking_load_kn {
             within(&f("breaking_load_kn"), b, 0.1, 1e5, "kN")?;
         }
@@ -311,9 +319,6 @@ pub(crate) fn check(s: &Scenario) -> Check {
         rule(&f("deck_point_m"), rules::lashing_length(d))?;
         let stretch = l.element().pretension_stretch(d, l.pretension_kn * 1e3);
         rule(&f("pretension_kn"), rules::pretension_stretch(stretch, d))?;
-        if l.pretension_kn > l.msl_kn {
-            return fail(f("pretension_kn"), format!("exceeds the lashing's MSL of {} kN", l.msl_kn));
-        }
     }
 
     // The runaway limit stops a run as an error; the cargo limits must come first.
@@ -401,7 +406,7 @@ pub(crate) fn check(s: &Scenario) -> Check {
             within(&format!("{p}.tp_s"), w.tp_s, 1.0, 40.0, "s")?;
             finite(&format!("{p}.gamma"), w.gamma)?;
             if w.gamma < 1.0 {
-                return fail(format!("{p}.gamma"), format!("must be at least 1, got {}", w.gamma));
+                return fail(format!("{p}.gamma"), format!("must be at least 1, got {}", num(w.gamma)));
             }
             within(&format!("{p}.heading_deg"), w.heading_deg, -360.0, 360.0, "°")?;
             within(&format!("{p}.ramp_s"), w.ramp_s, 0.0, 3600.0, "s")?;
@@ -462,15 +467,17 @@ pub(crate) fn check(s: &Scenario) -> Check {
         return fail("solver.duration_s", "is shorter than one step");
     }
     let work = s.solver.duration_s / s.solver.step_s * s.solver.substeps as f64;
-    if work > MAX_TOTAL_SUBSTEPS {
+    if !(work <= MAX_TOTAL_SUBSTEPS) {
+        let longest = MAX_TOTAL_SUBSTEPS * s.solver.step_s / s.solver.substeps as f64;
         return fail(
             "solver.duration_s",
             format!(
-                "needs {} RK4 substeps in all ({} s / {} s × {} substeps); at most {} (about three hours of one core)",
-                num(work),
+                "{} s is too long: at solver.step_s = {} s with {} substep(s) a run may last at most {} s \
+                 ({} RK4 substeps, about three hours of one core)",
                 num(s.solver.duration_s),
                 num(s.solver.step_s),
                 s.solver.substeps,
+                num(longest),
                 num(MAX_TOTAL_SUBSTEPS)
             ),
         );

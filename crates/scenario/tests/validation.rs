@@ -305,3 +305,31 @@ fn bad_spine_fields_are_refused_with_the_field_and_the_reason() {
     let s = Scenario::parse(&no_preset, "case.toml", &[]).unwrap();
     assert_eq!(s.trailer.spine.lateral_bending_stiffness_mn_m2(), Some(300.0), "the vertical");
 }
+
+/// Issue 31, N18: messages named the wrong field (a pretension of 10³⁰⁸ kN was "the
+/// breaking load must be above the pretension of inf kN"), printed numbers in 309 digits, and
+/// said that a run of 10³⁰⁸ s "needs inf RK4 substeps". Each now names the field given, with
+/// the number as given.
+#[test]
+fn absurd_numbers_are_named_as_given_in_their_own_field() {
+    let set = |o: &str| Scenario::parse(PAPER_SCENARIO, "case.toml", &[o.to_string()]).unwrap_err();
+    let e = set("lashings[0].pretension_kn=1e308");
+    assert_eq!(e.field.as_deref(), Some("lashings[0].pretension_kn"), "{e}");
+    assert!(e.reason.contains("is 1e308 kN: exceeds the lashing's MSL of 98.1 kN"), "{e}");
+    let e = set("placement.x_over_l=1e308");
+    assert!(e.reason.contains("got 1e308"), "{e}");
+    let e = set("solver.duration_s=1e308");
+    assert_eq!(e.field.as_deref(), Some("solver.duration_s"), "{e}");
+    // 10¹⁰ substeps at 0.01 s a step, one substep each: 10⁸ s.
+    assert!(e.reason.contains("1e308 s is too long") && e.reason.contains("at most 100000000 s"), "{e}");
+    assert!(!e.reason.contains("inf"), "{e}");
+    for o in [
+        "lashings[0].pretension_kn=1e308",
+        "placement.x_over_l=1e308",
+        "solver.duration_s=1e308",
+        "motion.regular-wave.period_s=1e300",
+    ] {
+        let e = set(o).to_string();
+        assert!(!e.chars().collect::<Vec<_>>().windows(20).any(|w| w.iter().all(char::is_ascii_digit)), "{o}: {e}");
+    }
+}
