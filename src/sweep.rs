@@ -373,12 +373,14 @@ impl Sweep {
             axis_names,
             cases,
         };
-        // A value the scenario refuses, a model it cannot build, or (when recording) a model
-        // the messages cannot carry, is an error now, not in the middle of the sweep.
+        // A value the scenario refuses, a model it cannot build, a unit the prescriptive check
+        // refuses, or (when recording) a model the messages cannot carry, is an error now, not
+        // in the middle of the sweep after other cases have run.
         for i in 0..sweep.cases.len().min(check) {
             let c = &sweep.cases[i];
             let cost = sweep
                 .scenario(c)
+                .and_then(|s| csm(&s, &sweep.base_name, sweep.csm_method).map(|_| s))
                 .and_then(|s| Ok(s.build(&sweep.base_name)?))
                 .and_then(|b| match sweep.record {
                     true => {
@@ -403,6 +405,17 @@ impl Sweep {
             let raw = o.split_once('=').map_or("", |(_, v)| v.trim());
             let n: usize =
                 raw.parse().map_err(|_| anyhow!("{LASHINGS_PER_SIDE}: `{raw}` is not a whole number of lashings"))?;
+            let mut per: BTreeMap<&str, usize> = BTreeMap::new();
+            for l in &s.lashings {
+                *per.entry(l.side.name()).or_default() += 1;
+            }
+            let most = per.values().copied().max().unwrap_or(0);
+            if !(1..=most).contains(&n) {
+                bail!(
+                    "{LASHINGS_PER_SIDE}: {n}: keep 1 to {most} (the base scenario {} has {most} a side at most)",
+                    self.base_name
+                );
+            }
             let mut kept = BTreeMap::new();
             s.lashings.retain(|l| {
                 let k = kept.entry(l.side.name()).or_insert(0usize);
@@ -903,6 +916,18 @@ pub fn sea_state_stats(results: &[CaseResult], seed_axis: &str) -> Vec<SeaStateS
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 31, N17: `lashings_per_side = 0` was refused by the prescriptive check of its
+    /// case, after the cases before it had run; 100 (of 4) kept all four without a word. Both
+    /// are refused now by the check of every case that comes before any runs.
+    #[test]
+    fn every_case_is_checked_before_any_runs() {
+        for (v, want) in [("0", "lashings_per_side: 0: keep 1 to 4"), ("100", "lashings_per_side: 100: keep 1 to 4")] {
+            let text = format!("name = \"n17\"\n[[axis]]\nfield = \"lashings_per_side\"\nvalues = [2, {v}]\n");
+            let e = format!("{:#}", Sweep::parse(&text, Path::new("n17.toml"), usize::MAX).unwrap_err());
+            assert!(e.contains(&format!("case 1 (lashings_per_side={v})")) && e.contains(want), "{e}");
+        }
+    }
 
     /// Issue 31, N18: a case was named with its value in 309 digits.
     #[test]
