@@ -413,6 +413,10 @@ impl OtherEnd {
     fn count(&self) -> usize {
         self.nonces.lock().unwrap_or_else(|e| e.into_inner()).len()
     }
+    /// The ends that came after the first, which is the other end.
+    fn others(&self) -> Vec<[u8; 16]> {
+        self.nonces.lock().unwrap_or_else(|e| e.into_inner()).iter().skip(1).copied().collect()
+    }
     fn came(&self) -> bool {
         self.count() > 0
     }
@@ -673,9 +677,31 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         }
         std::thread::sleep(Duration::from_millis(2));
     };
-    if importer.count() > 1 {
-        bail!("{topic}: two domains import it: a run's reliable channel is linked to one other domain");
-    }
+    // A run's reliable channel is linked to one other domain: the first importer to announce
+    // itself is served, and any other is told, under its own nonce, that it is refused (again
+    // every second, in case its subscriber was not yet there), and stops with that word.
+    let (mut looked, mut told): (Option<Instant>, Option<Instant>) = (None, None);
+    let mut refuse_others = || -> Result<()> {
+        if looked.is_some_and(|t| t.elapsed() < Duration::from_millis(200)) {
+            return Ok(());
+        }
+        looked = Some(Instant::now());
+        if told.is_some_and(|t| t.elapsed() < Duration::from_secs(1)) {
+            return Ok(());
+        }
+        let others = importer.others();
+        if !others.is_empty() {
+            told = Some(Instant::now());
+            for n in others {
+                s.session
+                    .put(control(run, "refused", topic), control_tag(&s.auth, run, "refused", topic, &n, 0).to_vec())
+                    .wait()
+                    .map_err(|e| anyhow!("{topic}: zenoh put: {e}"))?;
+            }
+        }
+        Ok(())
+    };
+    refuse_others()?;
     let service = reliable::<ipc::Service, T>(&node, run, expected_subscribers(topic, here).max(1))?;
     let sub = service
         .subscriber_builder()
@@ -706,6 +732,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
         if stopped() {
             return Ok(format!("stopped after {sent} samples"));
         }
+        refuse_others()?;
         if sent - credit.load(Ordering::SeqCst).min(sent) >= WINDOW {
             std::thread::sleep(Duration::from_micros(20));
             continue;
@@ -788,6 +815,23 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
         _ => "the recorder here",
     };
     let exporter = OtherEnd::watch(s, "export", topic, dropped.clone())?;
+    // The exporter's word, under this importer's nonce, that it serves another domain.
+    let refused = Arc::new(AtomicBool::new(false));
+    let _refused = {
+        let (flag, auth, r) = (refused.clone(), s.auth.clone(), run.clone());
+        s.session
+            .declare_subscriber(control(run, "refused", topic))
+            .callback(move |sample| {
+                if link_auth::same_tag(
+                    &control_tag(&auth, &r, "refused", topic, &nonce, 0),
+                    &sample.payload().to_bytes(),
+                ) {
+                    flag.store(true, Ordering::SeqCst);
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("zenoh: {e}"))?
+    };
     out.wait_for_subscribers(&node, consumers_here, who)?;
     let ready_at = Instant::now();
     let _ready = s
@@ -861,6 +905,12 @@ fn import_reliable<T: Channel + Copy>(s: &Shared, consumers_here: usize) -> Resu
                 }
                 if exporter.went() {
                     bail!("after {delivered} samples: the other end of the link (its exporter of {topic}) has gone");
+                }
+                if refused.load(Ordering::SeqCst) {
+                    bail!(
+                        "refused by the other end: its exporter serves another domain already (a run's \
+                         reliable channel is linked to one other domain: is another side of run `{run}` running?)"
+                    );
                 }
                 if !exporter.came() && ready_at.elapsed() > lashsim_bus::CONNECT_TIMEOUT {
                     bail!(

@@ -239,6 +239,43 @@ fn a_stopped_link_is_named_and_both_sides_stop() {
     assert_eq!(s["completed"], "false");
 }
 
+/// N13: a second importer of a run's channel was not refused as documented. With the ship in
+/// domain A serving domain B, a domain C that imports the same run (its own trailer and
+/// recorder, the same run id and endpoint) is told by A's exporter that it serves another
+/// domain, and stops with that word; A and B go on and complete, B's recording whole.
+#[test]
+fn a_second_importing_domain_is_refused_and_the_first_goes_on() {
+    let _bus = common::shared();
+    let (a, b, c) = (domain("a-two"), domain("b-two"), domain("c-two"));
+    let run = run_id("two-importers");
+    let (out, other) = (tmp("two-importers.mcap"), tmp("two-importers-c.mcap"));
+    let _ = std::fs::remove_file(&out);
+    let _ = std::fs::remove_file(&other);
+    let port = port();
+    let go = tmp("two-importers.release");
+    let _ = std::fs::remove_file(&go);
+    let hold = ["--hold-at-step", "1500", "--release-file", go.to_str().unwrap()];
+    let (ship, trailer) = split_run_holding(&run, &a, &b, port, &out, &["--set", "solver.duration_s=20"], &hold);
+    // B is in the stream: its recorder has written two chunks.
+    common::wait_for_recorded(&out, "trailer/lashings", 1000);
+    let third = in_domain(&c)
+        .args(["launch", "--run", &run, "--nodes", "trailer,recorder", "--connect", &format!("tcp/127.0.0.1:{port}")])
+        .args(["--set", "solver.duration_s=20", "--out"])
+        .arg(&other)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (ok_c, err_c) = finish(third, "C");
+    assert!(!ok_c && err_c.contains("refused by the other end: its exporter serves another domain already"), "{err_c}");
+    common::release(&go);
+    let (ok_b, err_b) = finish(trailer, "B");
+    let (ok_a, err_a) = finish(ship, "A");
+    assert!(ok_a && ok_b, "A: {err_a}\nB: {err_b}");
+    assert_eq!(payloads(&out)["trailer/lashings"].len(), 2001);
+    common::none_left(&format!("--run {run}"));
+}
+
 /// Bad input to a linked launch is refused before anything starts, naming the flag.
 #[test]
 fn bad_link_arguments_start_nothing() {
