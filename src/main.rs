@@ -109,7 +109,10 @@ fn main() -> std::process::ExitCode {
         Command::Layout(a) => cmd::layout::run(a),
         Command::Link(a) => cmd::link::run(a),
         Command::LinkSecret { file } => lashsim::link_auth::make_secret(&file).map(|()| {
-            eprintln!("{}: a new secret; give it to both sides' `launch` or `link` as --secret", file.display());
+            lashsim_bus::writeln_err(&format!(
+                "{}: a new secret; give it to both sides' `launch` or `link` as --secret",
+                file.display()
+            ));
         }),
     });
     // Everything printed is in the pipe or the file before the exit status says so: a

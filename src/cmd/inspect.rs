@@ -43,14 +43,14 @@ pub struct PlotArgs {
 fn open(path: &Path) -> Result<Recording> {
     let r = Recording::open(path)?;
     for w in &r.warnings {
-        eprintln!("warning: {}: {w}", path.display());
+        lashsim_bus::writeln_err(&format!("warning: {}: {w}", path.display()));
     }
     Ok(r)
 }
 
 fn warn(path: &Path, warnings: &[String]) {
     for w in warnings {
-        eprintln!("warning: {}: {w}", path.display());
+        lashsim_bus::writeln_err(&format!("warning: {}: {w}", path.display()));
     }
 }
 
@@ -265,7 +265,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
         let d = match decoded {
             Ok(d) => d,
             Err(e) => {
-                eprintln!("warning: {}: {e:#}: message skipped", args.file.display());
+                lashsim_bus::writeln_err(&format!("warning: {}: {e:#}: message skipped", args.file.display()));
                 return Ok(ControlFlow::Continue(()));
             }
         };
@@ -354,7 +354,7 @@ pub fn plot(args: PlotArgs) -> Result<()> {
             || tension.is_empty() && (name == "lashing-tensions" || name == "peak-utilisation")
             || supports.is_empty() && name == "support-forces"
         {
-            eprintln!("warning: {}: no data for the {name} figure", args.file.display());
+            lashsim_bus::writeln_err(&format!("warning: {}: no data for the {name} figure", args.file.display()));
             return Ok(());
         }
         for ext in ["png", "svg"] {

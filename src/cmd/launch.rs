@@ -190,7 +190,7 @@ pub fn run(args: Args) -> Result<()> {
     // A run killed with SIGKILL leaves shared memory behind: clean it before starting.
     let cleaned = lashsim_bus::clean_dead_nodes();
     if cleaned > 0 {
-        eprintln!("launch: removed the shared memory of {cleaned} dead node(s)");
+        lashsim_bus::writeln_err(&format!("launch: removed the shared memory of {cleaned} dead node(s)"));
     }
     if lashsim_bus::run_is_live(&run_id)? {
         bail!(
@@ -233,7 +233,10 @@ pub fn run(args: Args) -> Result<()> {
         .map(|addr| super::foxglove::Server::start(&run_id, super::foxglove::scene_source(&built), addr, false))
         .transpose()?;
     if let Some(s) = &server {
-        eprintln!("launch: serving lashsim/{run_id}/ to Foxglove on ws://{} (in Foxglove: Open connection)", s.addr);
+        lashsim_bus::writeln_err(&format!(
+            "launch: serving lashsim/{run_id}/ to Foxglove on ws://{} (in Foxglove: Open connection)",
+            s.addr
+        ));
     }
     // The processes to start: the link first (its importers make this domain's end of the
     // other side's channels), then the nodes here, consumers before producers.
@@ -261,16 +264,16 @@ pub fn run(args: Args) -> Result<()> {
     let outcome = rt.block_on(supervise(&procs, steps, step));
     if let Some(s) = server {
         match s.stop() {
-            Ok(x) => eprintln!("launch: Foxglove: {x}"),
-            Err(e) => eprintln!("warning: launch: the Foxglove server: {e:#}"),
+            Ok(x) => lashsim_bus::writeln_err(&format!("launch: Foxglove: {x}")),
+            Err(e) => lashsim_bus::writeln_err(&format!("warning: launch: the Foxglove server: {e:#}")),
         }
     }
     match outcome {
         Ok((wall, verdict)) if !has(NodeKind::Recorder) => {
-            eprintln!(
+            lashsim_bus::writeln_err(&format!(
                 "launch: run `{run_id}` complete here ({}) in {wall:.2} s wall; its recording is in the domain of its recorder",
                 here.iter().map(|n| format!("{n:?}").to_lowercase()).collect::<Vec<_>>().join(", ")
-            );
+            ));
             match verdict.as_deref().map(serde_json::from_str::<lashsim::verdict::Verdict>) {
                 Some(Ok(v)) => {
                     let mut o = std::io::stdout().lock();
@@ -284,11 +287,11 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         Ok((wall, verdict)) => {
-            eprintln!(
+            lashsim_bus::writeln_err(&format!(
                 "launch: run `{run_id}` complete: {steps} steps ({:.1} s simulated) in {wall:.2} s wall; recording {}",
                 steps as f64 * step,
                 out.display()
-            );
+            ));
             print_peaks(&out, &built)?;
             // The trailer node's verdict, made step by step as the run went; without it (a
             // node that could not say it), the recording read back.
@@ -563,7 +566,7 @@ fn print_peaks(path: &Path, built: &lashsim_scenario::Built) -> Result<()> {
     let p = built.model.params();
     // A device or a FIFO as --out (`--out /dev/null`) is a sink: nothing to read back.
     if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
-        eprintln!("launch: {} is not a file: the peaks are not read back", path.display());
+        lashsim_bus::writeln_err(&format!("launch: {} is not a file: the peaks are not read back", path.display()));
         return Ok(());
     }
     // The summary record alone, not the whole recording: launch's memory does not grow with

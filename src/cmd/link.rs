@@ -449,7 +449,7 @@ pub fn run(args: Args) -> Result<()> {
     let zid = session.zid().to_string();
     let run = args.run.clone();
     let auth = linked.auth;
-    eprintln!(
+    lashsim_bus::writeln_err(&format!(
         "link: run `{run}`, zenoh peer {zid}; here: {}; {}",
         if args.here.is_empty() {
             "monitors only".to_string()
@@ -461,7 +461,7 @@ pub fn run(args: Args) -> Result<()> {
         } else {
             "unauthenticated (no --secret): loopback only"
         }
-    );
+    ));
     let shared = Arc::new(Shared { session, run: run.clone(), auth, described: AtomicBool::new(false) });
 
     let mut threads: Vec<(String, std::thread::JoinHandle<Result<String>>)> = Vec::new();
@@ -513,7 +513,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut first_error: Option<anyhow::Error> = None;
     for (name, t) in reliable {
         match t.join() {
-            Ok(Ok(how)) => eprintln!("link: {name}: {how}"),
+            Ok(Ok(how)) => lashsim_bus::writeln_err(&format!("link: {name}: {how}")),
             Ok(Err(e)) => {
                 writeln_err(&format!("link: {name}: {}", lashsim_bus::node::chain(&e)));
                 // One channel's failure stops the others: the run cannot go on.
@@ -567,7 +567,7 @@ pub fn run(args: Args) -> Result<()> {
                 l.0 && l.1.is_empty()
             };
             if monitors_only && all_gone {
-                eprintln!("link: the run's exporters have all gone: the run has ended");
+                lashsim_bus::writeln_err("link: the run's exporters have all gone: the run has ended");
                 break;
             }
             std::thread::sleep(Duration::from_millis(20));
@@ -672,7 +672,7 @@ fn export_reliable<T: Channel + Copy>(s: &Shared, here: &[NodeKind]) -> Result<S
             return Ok("stopped before the other side was ready".into());
         }
         if !said && started.elapsed() > Duration::from_secs(2) {
-            eprintln!("link: {topic}: waiting for the other side's consumers");
+            lashsim_bus::writeln_err(&format!("link: {topic}: waiting for the other side's consumers"));
             said = true;
         }
         std::thread::sleep(Duration::from_millis(2));

@@ -85,7 +85,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let rec = Recording::open(&args.file)?;
     for w in &rec.warnings {
-        eprintln!("warning: {}: {w}", args.file.display());
+        lashsim_bus::writeln_err(&format!("warning: {}: {w}", args.file.display()));
     }
     let run = args.run.clone().or_else(|| rec.run_id().map(String::from)).unwrap_or_else(|| "replay".into());
     lashsim_bus::check_run_id(&run)?;
@@ -135,7 +135,10 @@ pub fn run(args: Args) -> Result<()> {
     let description = match description(trailer.as_ref(), &run) {
         Some(d) => Some(lashsim_bus::Description::publish(&node, &run, &d)?),
         None => {
-            eprintln!("warning: {}: no readable scenario: replaying without a run description", args.file.display());
+            lashsim_bus::writeln_err(&format!(
+                "warning: {}: no readable scenario: replaying without a run description",
+                args.file.display()
+            ));
             None
         }
     };
@@ -151,19 +154,25 @@ pub fn run(args: Args) -> Result<()> {
                     rate_hz: scenario.output.scene_rate_hz,
                 }),
                 None => {
-                    eprintln!("warning: {}: no readable scenario: serving without the 3D scene", args.file.display());
+                    lashsim_bus::writeln_err(&format!(
+                        "warning: {}: no readable scenario: serving without the 3D scene",
+                        args.file.display()
+                    ));
                     None
                 }
             };
             let s = super::foxglove::Server::start(&run, scene, addr, false)?;
-            eprintln!("replay: serving lashsim/{run}/ to Foxglove on ws://{} (in Foxglove: Open connection)", s.addr);
+            lashsim_bus::writeln_err(&format!(
+                "replay: serving lashsim/{run}/ to Foxglove on ws://{} (in Foxglove: Open connection)",
+                s.addr
+            ));
             Some(s)
         }
         None => None,
     };
     let mut outlets = Outlets::new(&node, &run, selected, args.subscribers)?;
     outlets.wait(&node, args.subscribers)?;
-    eprintln!("replay: publishing {} under lashsim/{run}/", args.file.display());
+    lashsim_bus::writeln_err(&format!("replay: publishing {} under lashsim/{run}/", args.file.display()));
 
     let mut sent = 0u64;
     // A recording lashsim made holds finite values and each channel's steps once, in order; a
@@ -187,7 +196,11 @@ pub fn run(args: Args) -> Result<()> {
                         outlets.1.send(&e)?;
                         sent += 1;
                     }
-                    Err(e) => eprintln!("warning: {}: {}: {e}: event skipped", args.file.display(), m.topic),
+                    Err(e) => lashsim_bus::writeln_err(&format!(
+                        "warning: {}: {}: {e}: event skipped",
+                        args.file.display(),
+                        m.topic
+                    )),
                 }
                 return Ok(ControlFlow::Continue(()));
             }
@@ -217,12 +230,12 @@ pub fn run(args: Args) -> Result<()> {
             };
             if let Some((kind, why)) = fault {
                 if skipped[kind] == 0 {
-                    eprintln!(
+                    lashsim_bus::writeln_err(&format!(
                         "warning: {}: {} step {step} {why}: not published, nor any other such (the file was \
                          altered since it was recorded?)",
                         args.file.display(),
                         m.topic
-                    );
+                    ));
                 }
                 skipped[kind] += 1;
                 return Ok(ControlFlow::Continue(()));
@@ -241,28 +254,28 @@ pub fn run(args: Args) -> Result<()> {
             Ok(if lashsim_bus::stopped() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
         })?;
         for w in &warnings {
-            eprintln!("warning: {}: {w}", args.file.display());
+            lashsim_bus::writeln_err(&format!("warning: {}: {w}", args.file.display()));
         }
         if !args.repeat || lashsim_bus::stopped() {
             break;
         }
     }
     outlets.drain(&node);
-    eprintln!("replay: {sent} messages published");
+    lashsim_bus::writeln_err(&format!("replay: {sent} messages published"));
     if skipped.iter().any(|n| *n > 0) {
-        eprintln!(
+        lashsim_bus::writeln_err(&format!(
             "warning: {}: {} message(s) with a value that is not finite and {} repeating or going back on an \
              earlier step were not published",
             args.file.display(),
             skipped[0],
             skipped[1]
-        );
+        ));
     }
     if let Some(s) = server {
         // What the live copies still hold is the last of it.
         std::thread::sleep(Duration::from_millis(100));
         let x = s.stop()?;
-        eprintln!("replay: Foxglove: {x}");
+        lashsim_bus::writeln_err(&format!("replay: Foxglove: {x}"));
     }
     if lashsim_bus::stopped() {
         bail!("interrupted after {sent} messages");
@@ -376,7 +389,7 @@ fn resimulate(args: Args) -> Result<()> {
     // ship-motion node reads the motion in its own process.
     let rec = Recording::open(&args.file)?;
     for w in &rec.warnings {
-        eprintln!("warning: {}: {w}", args.file.display());
+        lashsim_bus::writeln_err(&format!("warning: {}: {w}", args.file.display()));
     }
     let Some(out) = args.out.clone() else { bail!("--resimulate needs --out NEW.mcap") };
     let given = args.resimulate.clone().filter(|p| p.as_os_str() != RECORDED);

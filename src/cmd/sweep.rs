@@ -270,12 +270,12 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         if let Some((id, made_by)) = stale.first() {
-            eprintln!(
+            lashsim_bus::writeln_err(&format!(
                 "sweep {}: {} finished case(s) were made by another build or from another version of the sweep file or its \
                  base scenario (case {id}: {made_by}; this run: {this}): running them again",
                 sweep.name,
                 stale.len()
-            );
+            ));
         }
     }
     write_atomic(&manifest_path, &(serde_json::to_string_pretty(&manifest)? + "\n"))?;
@@ -286,14 +286,14 @@ pub fn run(args: Args) -> Result<()> {
         Some((k, n, _)) => format!(", shard {k}/{n} of {} cases", mine.len()),
         None => String::new(),
     };
-    eprintln!(
+    lashsim_bus::writeln_err(&format!(
         "sweep {}: {} cases{part}, {} finished before, {} to run on {workers} worker(s); results in {}",
         sweep.name,
         sweep.cases.len(),
         done_before,
         todo.len(),
         out.display()
-    );
+    ));
     let stop = Arc::new(AtomicBool::new(false));
     {
         let s = stop.clone();
@@ -343,7 +343,7 @@ pub fn run(args: Args) -> Result<()> {
     let unfinished = mine.iter().filter(|&&i| results[i].is_none()).count();
     let ran = todo.len() - unfinished;
     let wall = started.elapsed().as_secs_f64();
-    eprintln!("sweep {}: ran {ran} case(s) in {wall:.2} s", sweep.name);
+    lashsim_bus::writeln_err(&format!("sweep {}: ran {ran} case(s) in {wall:.2} s", sweep.name));
     if unfinished > 0 {
         bail!(
             "interrupted: {} of {} cases are finished; run the sweep again to finish the rest",
@@ -354,12 +354,12 @@ pub fn run(args: Args) -> Result<()> {
     if let Some((k, n, _)) = shard {
         let mut o = std::io::stdout().lock();
         writeln!(o, "{}", out.join(MANIFEST).display())?;
-        eprintln!(
+        lashsim_bus::writeln_err(&format!(
             "shard {k}/{n}: its {} cases are in {}; once every shard has run, `lashsim sweep merge DIR...` \
              writes the sweep's tables",
             mine.len(),
             cases_dir.display()
-        );
+        ));
         return Ok(());
     }
     let results: Vec<CaseResult> = results.into_iter().map(|r| r.expect("checked")).collect();
@@ -506,7 +506,12 @@ fn merge(args: MergeArgs) -> Result<()> {
     let results: Vec<CaseResult> = results.into_iter().map(|r| r.expect("checked").0).collect();
     let out = args.out.unwrap_or_else(|| PathBuf::from("sweep-results").join(&first.sweep));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
-    eprintln!("sweep {}: {n} cases merged from {} shards into {}", first.sweep, shards.len(), out.display());
+    lashsim_bus::writeln_err(&format!(
+        "sweep {}: {n} cases merged from {} shards into {}",
+        first.sweep,
+        shards.len(),
+        out.display()
+    ));
     finish(&first.axis_names, &results, &out, args.plot, args.check)
 }
 

@@ -676,6 +676,15 @@ fn no_command_panics_on_a_closed_or_full_stdout() {
                 assert_eq!(e.lines().filter(|l| l.starts_with("error")).count(), 1, "{c:?} [full]: {e}");
             }
         }
+        // And with stderr a pipe whose reader has gone (a launcher killed under its nodes: its
+        // link panicked on its next line, issue 31, N12): whatever the command says there is
+        // lost, but it must not panic.
+        let mut child =
+            lashsim().args(c).current_dir(&scratch).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+        drop(child.stderr.take());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.signal(), None, "{c:?} [stderr closed]: killed by a signal");
+        assert_ne!(o.status.code(), Some(101), "{c:?} [stderr closed]: panicked");
     }
 }
 

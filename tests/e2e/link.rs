@@ -276,6 +276,34 @@ fn a_second_importing_domain_is_refused_and_the_first_goes_on() {
     common::none_left(&format!("--run {run}"));
 }
 
+/// N12: with the ship's launcher killed (SIGKILL), its link, told by the parent-death signal
+/// to stop, panicked on its first line to the dead launcher's stderr (EPIPE), and left its
+/// latched services as a dead node's. Every line a lashsim process writes to stderr now goes
+/// through `lashsim_bus::writeln_err`, which a closed stderr cannot turn into a panic: domain A
+/// is left clean, and B stops naming the link's end.
+#[test]
+fn killing_the_ships_launcher_leaves_its_domain_clean() {
+    let _bus = common::shared();
+    let (a, b) = (domain("a-n12"), domain("b-n12"));
+    let run = run_id("n12");
+    let out = tmp("n12.mcap");
+    let _ = std::fs::remove_file(&out);
+    let go = tmp("n12.release");
+    let _ = std::fs::remove_file(&go);
+    let hold = ["--hold-at-step", "1500", "--release-file", go.to_str().unwrap(), "--realtime", "5"];
+    let (ship, trailer) = split_run_holding(&run, &a, &b, port(), &out, &["--set", "solver.duration_s=60"], &hold);
+    common::wait_for_recorded(&out, "trailer/lashings", 1000);
+    common::release(&go);
+    kill(ship.id(), "-KILL");
+    let _ = common::output_within_deadline("side A", ship);
+    let (ok_b, err_b) = finish(trailer, "B");
+    assert!(!ok_b && err_b.contains("has gone"), "{err_b}");
+    common::none_left(&format!("--run {run}"));
+    let list = common::run_within_deadline(in_domain(&a).args(["list"]));
+    let text = String::from_utf8_lossy(&list.stdout);
+    assert!(!text.contains("dead") && !text.contains("stale"), "domain A after its launcher's SIGKILL:\n{text}");
+}
+
 /// Bad input to a linked launch is refused before anything starts, naming the flag.
 #[test]
 fn bad_link_arguments_start_nothing() {

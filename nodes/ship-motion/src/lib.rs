@@ -133,9 +133,12 @@ impl Hold {
             std::thread::sleep(Duration::from_millis(1));
         }
         if seen {
-            eprintln!("held at step {}", self.step);
+            lashsim_bus::writeln_err(&format!("held at step {}", self.step));
         } else {
-            eprintln!("held at step {} (the trailer's step {} not seen here)", self.step, self.step);
+            lashsim_bus::writeln_err(&format!(
+                "held at step {} (the trailer's step {} not seen here)",
+                self.step, self.step
+            ));
         }
         loop {
             if stopped() {
