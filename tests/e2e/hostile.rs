@@ -1140,11 +1140,14 @@ fn devices_and_fifos_as_text_inputs_are_refused_at_once() {
             ],
         ];
         for c in cases {
-            let child = lashsim().args(&c).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
-            let o = output_within_deadline(format!("{c:?}"), child);
+            // Each with its peak memory: the bound is 64 MiB (a read without end grew
+            // about 1.5 GB/s).
+            let args: Vec<&str> = c.iter().map(String::as_str).collect();
+            let (o, peak) = common::run_measuring_memory(&args);
             let e = stderr(&o);
             assert!(!o.status.success() && e.contains(dev) && e.contains("not a regular file"), "{c:?}: {e}");
             assert!(!e.contains("panicked"), "{c:?}: {e}");
+            assert!(peak < 64 << 20, "{c:?}: {} MiB resident", peak >> 20);
         }
     }
 }
