@@ -6,9 +6,16 @@
 //! samples it gets of the `ros2msg` channels (CDR, as recorded), at most [`MAX_FORWARD_PER_S`]
 //! a second each (every sample in real time; the run's events all), and draws the 3D scene
 //! ([`lashsim_recording::scene`]) at the scenario's `output.scene_rate_hz` of simulated time,
-//! at most [`MAX_SCENES_PER_S`] a second of wall time. The SDK queues each client's messages
-//! and drops the oldest when a client falls behind ([`BACKLOG`]): a slow, stalled or vanished
-//! client costs the run nothing. Clients connect and disconnect at any time.
+//! at most [`MAX_SCENES_PER_S`] a second of wall time. Clients connect and disconnect at any
+//! time.
+//!
+//! The SDK's server listens on the loopback interface at a port of its own, behind lashsim's
+//! own listener on the address asked for ([`super::foxglove_door`], which says why): at most
+//! [`super::foxglove_door::MAX_CLIENTS`] connections, the next answered 503, and at most
+//! [`super::foxglove_door::CLIENT_BACKLOG_BYTES`] waiting for each client, its oldest samples
+//! dropped past them. A slow, stalled or vanished client costs the run nothing, and the serving
+//! process a bounded amount of memory. An address off the loopback interface is served with a
+//! warning: the protocol has no authentication.
 //!
 //! Its threads run at a lower priority than the run's (nice 10), so that on a machine with
 //! fewer free cores than busy threads the run goes first.
@@ -31,8 +38,12 @@ use lashsim_recording::scene::{self, Scene};
 pub const DEFAULT_PORT: u16 = 8765;
 /// The default address: the loopback interface on Foxglove's usual port.
 pub const DEFAULT_ADDR: SocketAddr = SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), DEFAULT_PORT);
-/// Messages the server queues per client before it drops the oldest.
-pub const BACKLOG: usize = 4096;
+/// Messages the SDK queues per client before it drops the oldest. The door in front of it reads
+/// each client's messages as they come (and holds the client's own backlog, in bytes), so this
+/// queue only covers the moments the door's task waits for the thread they share: 256 is half
+/// a second of the most the server sends (about 540 messages a second: four channels at
+/// [`MAX_FORWARD_PER_S`], the scene's two at [`MAX_SCENES_PER_S`]).
+pub const BACKLOG: usize = 256;
 /// The live scene is drawn at most this often per second of wall time (a run at full speed
 /// would otherwise ask for thousands).
 pub const MAX_SCENES_PER_S: f64 = 30.0;
@@ -93,12 +104,50 @@ pub struct Served {
     pub scenes: u64,
     /// The most clients connected at once.
     pub clients: usize,
+    /// Connections refused past the limit.
+    pub refused: u64,
+    /// Messages dropped for clients that fell behind.
+    pub dropped: u64,
+    /// Clients disconnected by a limit.
+    pub cut: u64,
 }
 
 impl std::fmt::Display for Served {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} messages and {} scenes served to at most {} client(s)", self.forwarded, self.scenes, self.clients)
+        write!(
+            f,
+            "{} messages and {} scenes served to at most {} client(s)",
+            self.forwarded, self.scenes, self.clients
+        )?;
+        if self.dropped > 0 {
+            write!(f, "; {} messages dropped for clients that fell behind", self.dropped)?;
+        }
+        if self.cut > 0 {
+            write!(f, "; {} client(s) disconnected by a limit", self.cut)?;
+        }
+        if self.refused > 0 {
+            write!(
+                f,
+                "; {} connection(s) refused past the limit of {}",
+                self.refused,
+                super::foxglove_door::MAX_CLIENTS
+            )?;
+        }
+        Ok(())
     }
+}
+
+/// The warning for an address off the loopback interface (`addr` as bound), if it is one.
+pub fn exposure_warning(addr: SocketAddr) -> Option<String> {
+    let port = addr.port();
+    (!addr.ip().to_canonical().is_loopback()).then(|| {
+        format!(
+            "warning: --foxglove: serving on {addr}, which is not the loopback interface: the Foxglove protocol has no \
+             authentication, so anyone who can reach this host on port {port} can watch the run; to keep it on this \
+             machine, serve on 127.0.0.1 (the default), and watch from another through an SSH tunnel \
+             (ssh -L {port}:127.0.0.1:{port} THIS-HOST, then ws://127.0.0.1:{port} there)"
+        )
+    })
 }
 
 /// A live server on its own threads.
@@ -132,7 +181,12 @@ impl Server {
             .spawn(move || serve(&run, scene, addr, until_run_ends, &flag, tx))
             .context("starting the Foxglove server's thread")?;
         match rx.recv() {
-            Ok(Ok(addr)) => Ok(Self { stop, thread: Some(thread), addr }),
+            Ok(Ok(addr)) => {
+                if let Some(w) = exposure_warning(addr) {
+                    eprintln!("{w}");
+                }
+                Ok(Self { stop, thread: Some(thread), addr })
+            }
             Ok(Err(e)) => {
                 let _ = thread.join();
                 Err(e)
@@ -288,21 +342,33 @@ fn serve(
             .enable_all()
             .build()
             .context("starting the Foxglove server's runtime")?;
+        // The address asked for is lashsim's (the door); the SDK's server is behind it.
+        let listener = std::net::TcpListener::bind(addr)
+            .and_then(|l| l.set_nonblocking(true).map(|()| l))
+            .map_err(|e| anyhow!("--foxglove: cannot serve on {addr}: {e}"))?;
+        let bound = listener.local_addr().map_err(|e| anyhow!("--foxglove: cannot serve on {addr}: {e}"))?;
+        let listener = {
+            let _in = runtime.enter();
+            tokio::net::TcpListener::from_std(listener)
+                .map_err(|e| anyhow!("--foxglove: cannot serve on {addr}: {e}"))?
+        };
         let ctx = foxglove::Context::new();
         let handle = runtime
             .block_on(
                 foxglove::WebSocketServer::new()
                     .name(format!("lashsim {run}"))
-                    .bind(addr.ip().to_string(), addr.port())
+                    .bind(Ipv4Addr::LOCALHOST.to_string(), 0)
                     .message_backlog_size(BACKLOG)
                     .context(&ctx)
                     .start(),
             )
-            .map_err(|e| anyhow!("--foxglove: cannot serve on {addr}: {e}"))?;
-        let bound = SocketAddr::new(addr.ip(), handle.port());
-        Ok((runtime, ctx, handle, bound))
+            .map_err(|e| anyhow!("--foxglove: cannot start the Foxglove server on the loopback interface: {e}"))?;
+        let sdk = SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), handle.port());
+        let stats = Arc::new(super::foxglove_door::Stats::default());
+        let door = runtime.spawn(super::foxglove_door::accept(listener, sdk, stats.clone()));
+        Ok((runtime, ctx, handle, bound, door, stats))
     })();
-    let (runtime, ctx, handle, bound) = match started {
+    let (runtime, ctx, handle, bound, door, stats) = match started {
         Ok(x) => x,
         Err(e) => {
             let _ = ready.send(Err(anyhow!("{e:#}")));
@@ -312,12 +378,24 @@ fn serve(
     let r = forward(run, source, &ctx, &handle, until_run_ends, stop, || {
         let _ = ready.send(Ok(bound));
     });
-    // Close every connection; a client that does not answer (stopped, gone) is not waited for.
+    // Take no more connections, and close every one: the SDK's close frames pass through the
+    // door, which gives each client a moment to take what waits for it; a client that does not
+    // read (stopped, gone) is not waited for.
+    door.abort();
     runtime.block_on(async {
         let _ = tokio::time::timeout(Duration::from_secs(1), handle.stop().wait()).await;
+        let by = tokio::time::Instant::now() + Duration::from_secs(1);
+        while stats.open.load(Ordering::Relaxed) > 0 && tokio::time::Instant::now() < by {
+            tokio::time::sleep(Duration::from_millis(10)).await;
+        }
     });
     runtime.shutdown_background();
-    r
+    r.map(|served| Served {
+        refused: stats.refused.load(Ordering::Relaxed),
+        dropped: stats.dropped.load(Ordering::Relaxed),
+        cut: stats.cut.load(Ordering::Relaxed),
+        ..served
+    })
 }
 
 /// Keep `m` as the latest of its channel, in the box already there (a state is kilobytes, and a
@@ -458,4 +536,20 @@ pub fn run(args: Args) -> Result<()> {
         bail!("interrupted");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_addresses_off_the_loopback_interface_are_warned_of() {
+        for quiet in ["127.0.0.1:8765", "127.8.9.10:1", "[::1]:8765", "[::ffff:127.0.0.1]:8765"] {
+            assert_eq!(exposure_warning(quiet.parse().unwrap()), None, "{quiet}");
+        }
+        for loud in ["0.0.0.0:8765", "[::]:8765", "192.168.1.20:8765", "[fe80::1]:8765"] {
+            let w = exposure_warning(loud.parse().unwrap()).unwrap_or_else(|| panic!("{loud}: no warning"));
+            assert!(w.contains("no authentication") && w.contains("ssh -L 8765:127.0.0.1:8765"), "{w}");
+        }
+    }
 }

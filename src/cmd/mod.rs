@@ -2,6 +2,7 @@
 
 pub mod csm;
 pub mod foxglove;
+pub mod foxglove_door;
 pub mod inspect;
 pub mod launch;
 pub mod layout;

@@ -515,3 +515,402 @@ fn parted_lashings_and_lifted_supports_show_in_the_scene() {
     }
     assert!(lifted > 0, "no support lifted off in the scenes: nothing was tested");
 }
+
+/// The door's limits, as `src/cmd/foxglove_door.rs` states them (a test of the documented figures:
+/// if they change, this test and the docs change with them).
+const MAX_CLIENTS: usize = 16;
+const CLIENT_BACKLOG_BYTES: u64 = 1 << 20;
+
+/// A raw WebSocket client of the Foxglove protocol on a plain socket: what it got in answer to
+/// its handshake.
+enum Attempt {
+    /// Upgraded (`101`), the advertisement read, every one of its channels subscribed to: the
+    /// socket, never read again, and how many channels.
+    Subscribed(std::net::TcpStream, usize),
+    /// Anything else: the whole answer, as text.
+    Answered(String),
+}
+
+/// Connect to `port` on the loopback interface, ask for `foxglove.sdk.v1`, and (once upgraded)
+/// read up to the advertisement of run `run`'s channels and subscribe to each, with one masked
+/// text frame, as the protocol asks of a client. The port it connected from, beside.
+fn raw_client(port: u16, run: &str) -> (Attempt, u16) {
+    let mut s = std::net::TcpStream::connect(("127.0.0.1", port)).unwrap();
+    let local = s.local_addr().unwrap().port();
+    (handshake(&mut s, port, run), local)
+}
+
+fn handshake(s: &mut std::net::TcpStream, port: u16, run: &str) -> Attempt {
+    use std::io::{Read as _, Write as _};
+    s.set_read_timeout(Some(common::DEADLINE)).unwrap();
+    write!(
+        s,
+        "GET / HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n\
+         Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\
+         Sec-WebSocket-Protocol: foxglove.sdk.v1\r\n\r\n"
+    )
+    .unwrap();
+    let mut buf = Vec::new();
+    let mut chunk = [0u8; 65536];
+    let head_end = loop {
+        if let Some(i) = buf.windows(4).position(|w| w == b"\r\n\r\n") {
+            break i + 4;
+        }
+        let n = s.read(&mut chunk).unwrap();
+        if n == 0 {
+            return Attempt::Answered(String::from_utf8_lossy(&buf).into_owned());
+        }
+        buf.extend_from_slice(&chunk[..n]);
+    };
+    if !buf.starts_with(b"HTTP/1.1 101") {
+        // The rest of the answer, to its end.
+        let _ = s.read_to_end(&mut buf);
+        return Attempt::Answered(String::from_utf8_lossy(&buf).into_owned());
+    }
+    buf.drain(..head_end);
+    // Server frames: unmasked. The server's info comes first, then the advertisement.
+    let channels: Vec<u64> = loop {
+        let need = |buf: &Vec<u8>| -> Option<(usize, usize)> {
+            if buf.len() < 2 {
+                return None;
+            }
+            let (off, len) = match buf[1] & 0x7f {
+                126 => (4, u16::from_be_bytes(buf.get(2..4)?.try_into().unwrap()) as usize),
+                127 => (10, u64::from_be_bytes(buf.get(2..10)?.try_into().unwrap()) as usize),
+                n => (2, n as usize),
+            };
+            (buf.len() >= off + len).then_some((off, len))
+        };
+        while need(&buf).is_none() {
+            let n = s.read(&mut chunk).unwrap();
+            assert!(n > 0, "the server closed before it advertised its channels");
+            buf.extend_from_slice(&chunk[..n]);
+        }
+        let (off, len) = need(&buf).unwrap();
+        let frame: Vec<u8> = buf.drain(..off + len).collect();
+        if frame[0] & 0x0f == 1 {
+            let m: serde_json::Value = serde_json::from_slice(&frame[off..]).unwrap();
+            if m["op"] == "advertise" {
+                let prefix = format!("lashsim/{run}/");
+                break m["channels"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter(|c| c["topic"].as_str().unwrap().starts_with(&prefix))
+                    .map(|c| c["id"].as_u64().unwrap())
+                    .collect();
+            }
+        }
+    };
+    let subs: Vec<serde_json::Value> =
+        channels.iter().enumerate().map(|(i, c)| serde_json::json!({"id": i + 1, "channelId": c})).collect();
+    let text = serde_json::to_vec(&serde_json::json!({"op": "subscribe", "subscriptions": subs})).unwrap();
+    let mask = [0x5a, 0x13, 0xc7, 0x2e];
+    let mut frame = vec![0x81];
+    assert!(text.len() < 65536);
+    if text.len() < 126 {
+        frame.push(0x80 | text.len() as u8);
+    } else {
+        frame.push(0x80 | 126);
+        frame.extend_from_slice(&(text.len() as u16).to_be_bytes());
+    }
+    frame.extend_from_slice(&mask);
+    frame.extend(text.iter().enumerate().map(|(i, b)| b ^ mask[i % 4]));
+    s.write_all(&frame).unwrap();
+    Attempt::Subscribed(s.try_clone().unwrap(), channels.len())
+}
+
+/// A process's resident memory, and its peak, in bytes (`/proc/<pid>/status`); `None` once it
+/// has gone.
+fn rss(pid: u32) -> Option<(u64, u64)> {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let kb = |key: &str| -> Option<u64> {
+        let line = status.lines().find(|l| l.starts_with(key))?;
+        Some(line.split_whitespace().nth(1)?.parse::<u64>().ok()? * 1024)
+    };
+    Some((kb("VmRSS:")?, kb("VmHWM:")?))
+}
+
+/// What a reading client got is the run's data: every lashings message with its advertised
+/// schema, eight finite tensions and steps that only go forward (none reordered or torn on the
+/// way), L1 loaded in some; the scene with its entities.
+fn check_client_data(got: &serde_json::Value, run: &str, count: usize) {
+    let lashings = got["lashings"].as_array().unwrap();
+    assert!(lashings.len() >= count, "{} lashings messages", lashings.len());
+    let mut last = None;
+    let mut loaded = 0;
+    for m in lashings {
+        let step = m[0].as_u64().unwrap();
+        assert!(last.is_none_or(|l| step > l), "step {step} after {last:?}");
+        last = Some(step);
+        let t: Vec<f64> = m[2].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert!(t.len() == 8 && t.iter().all(|x| x.is_finite() && *x >= 0.0), "step {step}: {t:?}");
+        loaded += usize::from(t[0] > 0.0);
+    }
+    assert!(loaded > 0, "L1 carried load in none of the messages");
+    assert_eq!(got["schemas"][format!("lashsim/{run}/trailer/lashings")][0], "lashsim/msg/Lashings");
+    assert!(got["scenes"].as_u64().unwrap() > 0, "no scene");
+    let ids: Vec<&str> = got["scene_ids"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    assert!(ids.contains(&"lashing/L1"), "the scene has no L1: {ids:?}");
+}
+
+/// Issue 31, N9: the live server is bounded. Against `launch --foxglove` of a run at 400 times
+/// real time (full speed on a busy host; the server forwards at its caps from 1.2 times up):
+/// MAX_CLIENTS − 1 raw clients connect, subscribe to every channel and never read; the Node
+/// client takes the last place and gets its data while they stay; 17 more raw clients are
+/// answered 503 with the reason, and the launcher names each refused peer. Through the rest of
+/// the run the launcher's resident memory stays within what the limits allow:
+///
+///   peak − (its resident memory when held, before any client)
+///     < MAX_CLIENTS × (CLIENT_BACKLOG_BYTES + 1 MiB) + 8 MiB = 40 MiB,
+///
+/// the 1 MiB a client for its buffers (the door's 96 KiB of buffers, the SDK's queue of 256 messages,
+/// tungstenite's write buffer of 128 KiB, the advertisement's 15 KB) and 8 MiB for the
+/// allocator and the launcher's own growth over a run. Before the door every one of the 32
+/// raw clients was taken, and the launcher grew by 92.6 MiB: about 3 MiB a stalled client once
+/// the kernel's socket buffers (4 MB a client) were full. The recording is byte for byte the
+/// run's without the server.
+#[test]
+fn stalled_clients_past_the_limit_are_refused_and_memory_stays_bounded() {
+    let _bus = common::shared();
+    let run = run_id("bounded");
+    let go = tmp("bounded.release");
+    // 37.5 s of wall time at least, however fast the host: long enough for a stalled client's
+    // socket buffers and then the server's queue to fill before the door (about 25 s). Decimated,
+    // so that the two recordings are small (20 MB): their bytes are compared, not the client's
+    // steps with the recording's (the server forwards steps a multiple of 64 apart at this
+    // speed, which a decimated recording keeps few of; the tests above compare them).
+    let args = [
+        "--set",
+        "solver.duration_s=15000",
+        "--set",
+        "output.decimation=100",
+        "--overwrite",
+        "--hold-at-step",
+        "100",
+        "--release-file",
+        go.to_str().unwrap(),
+    ];
+    // The run without the server, at full speed (a recording does not depend on the pace).
+    let plain = tmp("bounded-plain.mcap");
+    release(&go);
+    let mut cmd = lashsim();
+    cmd.args(["launch", "--run", &run]).args(args).arg("--out").arg(&plain);
+    let (status, err) = Launch::spawn(cmd).finish();
+    assert!(status.success(), "{err}");
+    let reference = std::fs::read(&plain).unwrap();
+
+    let _ = std::fs::remove_file(&go);
+    let path = tmp("bounded.mcap");
+    let mut cmd = lashsim();
+    cmd.args(["launch", "--run", &run]).args(args).arg("--out").arg(&path);
+    cmd.args(["--realtime", "400", "--foxglove", "127.0.0.1:0"]);
+    let (mut launch, url) = spawn_serving(cmd);
+    launch.wait_for_line("held at step 100");
+    let pid = launch.child.id();
+    let port: u16 = url.rsplit(':').next().unwrap().parse().unwrap();
+    let (base, _) = rss(pid).unwrap();
+    // The launcher's memory, sampled until it exits: the largest resident size seen, and the
+    // kernel's own peak (VmHWM) at the last look.
+    let sampler = std::thread::spawn(move || {
+        let mut peak = 0;
+        while let Some((now, hwm)) = rss(pid) {
+            peak = peak.max(now).max(hwm);
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        peak
+    });
+
+    let mut stalled = Vec::new();
+    for i in 0..MAX_CLIENTS - 1 {
+        match raw_client(port, &run).0 {
+            Attempt::Subscribed(s, n) => {
+                assert_eq!(n, 7, "client {i}: the run's channels: five of its messages and the scene's two");
+                stalled.push(s);
+            }
+            Attempt::Answered(a) => panic!("client {i} of {MAX_CLIENTS} refused: {a}"),
+        }
+    }
+    // The last place: a client that reads (1000 lashings messages, 8 s of the server's 120 a
+    // second).
+    let mut client = spawn_client(&url, &run, 1000);
+    let _rest = client_says(&mut client, "subscribed");
+    let mut refused_ports = Vec::new();
+    for i in 0..17 {
+        let (attempt, local) = raw_client(port, &run);
+        refused_ports.push(local);
+        match attempt {
+            Attempt::Answered(a) => {
+                assert!(a.starts_with("HTTP/1.1 503 "), "extra client {i}: {a}");
+                let body = a.split("\r\n\r\n").nth(1).unwrap_or_default();
+                assert!(
+                    body.lines().count() == 1 && body.contains("16 connections") && body.contains("limit"),
+                    "extra client {i}: the reason: {body:?}"
+                );
+            }
+            Attempt::Subscribed(..) => panic!("extra client {i}: admitted past the limit of {MAX_CLIENTS}"),
+        }
+    }
+    release(&go);
+    let got = client_output(client);
+    check_client_data(&got, &run, 1000);
+    let (status, err) = launch.finish();
+    let peak = sampler.join().unwrap();
+    assert!(status.success(), "{err}");
+    let n_stalled = stalled.len();
+    drop(stalled);
+    eprintln!(
+        "resident memory of the launcher: {:.1} MiB held, {:.1} MiB at its peak ({:.1} MiB more)",
+        base as f64 / 1048576.0,
+        peak as f64 / 1048576.0,
+        (peak - base) as f64 / 1048576.0
+    );
+    let bound = MAX_CLIENTS as u64 * (CLIENT_BACKLOG_BYTES + (1 << 20)) + (8 << 20);
+    assert!(
+        peak.saturating_sub(base) < bound,
+        "the launcher grew by {} MiB with {} stalled clients: more than the {} MiB the limits allow",
+        (peak - base) >> 20,
+        n_stalled,
+        bound >> 20
+    );
+    // Each refused connection named.
+    let refusals: Vec<&str> = err.lines().filter(|l| l.contains("foxglove: refused 127.0.0.1:")).collect();
+    assert_eq!(refusals.len(), 17, "{err}");
+    for p in &refused_ports {
+        assert!(refusals.iter().any(|l| l.contains(&format!("127.0.0.1:{p}:"))), "no line names port {p}: {err}");
+    }
+    assert!(err.contains("17 connection(s) refused past the limit of 16"), "{err}");
+    assert!(err.contains(&format!("to at most {MAX_CLIENTS} client(s)")), "{err}");
+    // The stalled clients' oldest samples were dropped (the bound was reached), and none was
+    // disconnected: what may not be dropped is far below the limit.
+    assert!(err.contains("messages dropped for clients that fell behind"), "nothing was dropped: {err}");
+    assert!(!err.contains("disconnected"), "{err}");
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(bytes == reference, "the recording differs from the run without the server");
+}
+
+/// Issue 31, N14: an address off the loopback interface is served, with a warning that says the
+/// protocol has no authentication and how to keep it on loopback; the loopback interface
+/// (the default) has none. The client connects to the loopback interface only.
+#[test]
+fn serving_off_the_loopback_interface_warns() {
+    let _bus = common::shared();
+    for (addr, warns) in [("0.0.0.0:0", true), ("127.0.0.1:0", false)] {
+        let run = run_id(if warns { "exposed" } else { "loopback" });
+        let go = tmp(&format!("{run}.release"));
+        let _ = std::fs::remove_file(&go);
+        let path = tmp(&format!("{run}.mcap"));
+        let mut cmd = lashsim();
+        cmd.args(["launch", "--run", &run, "--set", "solver.duration_s=2", "--overwrite", "--hold-at-step", "10"])
+            .args(["--release-file", go.to_str().unwrap(), "--foxglove", addr, "--out"])
+            .arg(&path);
+        let (mut launch, url) = spawn_serving(cmd);
+        launch.wait_for_line("held at step 10");
+        let port: u16 = url.rsplit(':').next().unwrap().parse().unwrap();
+        match raw_client(port, &run).0 {
+            Attempt::Subscribed(_, n) => assert_eq!(n, 7, "{addr}"),
+            Attempt::Answered(a) => panic!("{addr}: {a}"),
+        }
+        release(&go);
+        let (status, err) = launch.finish();
+        assert!(status.success(), "{addr}: {err}");
+        let warning = err.lines().find(|l| l.contains("not the loopback interface"));
+        if warns {
+            let w = warning.unwrap_or_else(|| panic!("{addr}: no warning: {err}"));
+            assert!(w.starts_with("warning: --foxglove: serving on 0.0.0.0:"), "{w}");
+            for needed in ["no authentication", "anyone who can reach this host", "127.0.0.1", "ssh -L"] {
+                assert!(w.contains(needed), "{addr}: the warning does not say `{needed}`: {w}");
+            }
+        } else {
+            assert!(warning.is_none(), "{addr}: {err}");
+        }
+    }
+}
+
+/// The door's other limits (issue 31, N9), on a held run: a connection that sends nothing is
+/// closed (the handshake has 10 s), a client that sends a message past 64 KiB is disconnected
+/// and named, the SDK's own refusal of a handshake without its subprotocol passes through, and
+/// closed connections free their places: then MAX_CLIENTS subscribe at once, and one more is
+/// refused.
+#[test]
+fn the_door_closes_silent_and_oversized_clients_and_frees_their_places() {
+    use std::io::{Read as _, Write as _};
+    let _bus = common::shared();
+    let run = run_id("door");
+    let go = tmp("door.release");
+    let _ = std::fs::remove_file(&go);
+    let path = tmp("door.mcap");
+    let mut cmd = lashsim();
+    cmd.args(["launch", "--run", &run, "--set", "solver.duration_s=2", "--overwrite", "--hold-at-step", "10"])
+        .args(["--release-file", go.to_str().unwrap(), "--foxglove", "127.0.0.1:0", "--out"])
+        .arg(&path);
+    let (mut launch, url) = spawn_serving(cmd);
+    launch.wait_for_line("held at step 10");
+    let port: u16 = url.rsplit(':').next().unwrap().parse().unwrap();
+    let connect = || {
+        let s = std::net::TcpStream::connect(("127.0.0.1", port)).unwrap();
+        s.set_read_timeout(Some(common::DEADLINE)).unwrap();
+        s
+    };
+    // Until the door closes it: all it reads is the end (or a reset, for what it sent unread).
+    let closed = |s: &mut std::net::TcpStream| -> Vec<u8> {
+        let mut got = Vec::new();
+        let mut chunk = [0u8; 65536];
+        loop {
+            match s.read(&mut chunk) {
+                Ok(0) => return got,
+                Ok(n) => got.extend_from_slice(&chunk[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::ConnectionReset => return got,
+                Err(e) => panic!("not closed: {e}"),
+            }
+        }
+    };
+    let mut silent = connect();
+
+    // A binary message of 1 MiB announced: the door cuts it at the header.
+    let mut big = connect();
+    let big_port = big.local_addr().unwrap().port();
+    match handshake(&mut big, port, &run) {
+        Attempt::Subscribed(..) => {}
+        Attempt::Answered(a) => panic!("{a}"),
+    }
+    let mut frame = vec![0x82, 0x80 | 127];
+    frame.extend_from_slice(&(1u64 << 20).to_be_bytes());
+    frame.extend_from_slice(&[0; 4]);
+    frame.resize(frame.len() + 4096, 0);
+    let _ = big.write_all(&frame);
+    closed(&mut big);
+    launch.wait_for_line(&format!("foxglove: disconnected 127.0.0.1:{big_port}: it sent a message of 1048576 bytes"));
+
+    // No subprotocol: the SDK's 400, through the door.
+    let mut plain = connect();
+    plain
+        .write_all(
+            b"GET / HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n\
+              Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n",
+        )
+        .unwrap();
+    let answer = String::from_utf8_lossy(&closed(&mut plain)).into_owned();
+    assert!(answer.starts_with("HTTP/1.1 400 ") && answer.contains("sec-websocket-protocol"), "{answer}");
+
+    // The silent one is closed without a word from it.
+    assert!(closed(&mut silent).is_empty());
+
+    // Every place is free again: MAX_CLIENTS at once, and one more refused.
+    let mut held = Vec::new();
+    for i in 0..MAX_CLIENTS {
+        match raw_client(port, &run).0 {
+            Attempt::Subscribed(s, _) => held.push(s),
+            Attempt::Answered(a) => panic!("client {i}: {a}"),
+        }
+    }
+    match raw_client(port, &run).0 {
+        Attempt::Answered(a) => assert!(a.starts_with("HTTP/1.1 503 "), "{a}"),
+        Attempt::Subscribed(..) => panic!("admitted past the limit"),
+    }
+    release(&go);
+    let (status, err) = launch.finish();
+    drop(held);
+    assert!(status.success(), "{err}");
+    assert!(err.contains("1 client(s) disconnected by a limit; 1 connection(s) refused past the limit of 16"), "{err}");
+}
