@@ -183,7 +183,7 @@ impl Server {
         match rx.recv() {
             Ok(Ok(addr)) => {
                 if let Some(w) = exposure_warning(addr) {
-                    eprintln!("{w}");
+                    lashsim_bus::writeln_err(&format!("{w}"));
                 }
                 Ok(Self { stop, thread: Some(thread), addr })
             }
@@ -519,19 +519,26 @@ pub fn run(args: Args) -> Result<()> {
         Some(resolved) => match resolved.load() {
             Ok(loaded) => scene_source(&loaded.built),
             Err(e) => {
-                eprintln!("warning: run {run}: its scenario does not load here ({e:#}): serving without the 3D scene");
+                lashsim_bus::writeln_err(&format!(
+                    "warning: run {run}: its scenario does not load here ({e:#}): serving without the 3D scene"
+                ));
                 None
             }
         },
         None => {
-            eprintln!("warning: run {run} publishes no scenario: serving without the 3D scene");
+            lashsim_bus::writeln_err(&format!(
+                "warning: run {run} publishes no scenario: serving without the 3D scene"
+            ));
             None
         }
     };
     drop(node);
     let mut server = Server::start(&run, source, addr, true)?;
-    eprintln!("foxglove: serving lashsim/{run}/ on ws://{} (in Foxglove: Open connection)", server.addr);
-    eprintln!("foxglove: {}", server.join()?);
+    lashsim_bus::writeln_err(&format!(
+        "foxglove: serving lashsim/{run}/ on ws://{} (in Foxglove: Open connection)",
+        server.addr
+    ));
+    lashsim_bus::writeln_err(&format!("foxglove: {}", server.join()?));
     if lashsim_bus::stopped() {
         bail!("interrupted");
     }

@@ -121,7 +121,7 @@ impl Lines {
         b.1 = now;
         if b.0 >= 1.0 {
             b.0 -= 1.0;
-            eprintln!("{line}");
+            lashsim_bus::writeln_err(&format!("{line}"));
         }
     }
 }
@@ -562,7 +562,7 @@ pub async fn accept(listener: TcpListener, sdk: SocketAddr, stats: Arc<Stats>) {
                 // Out of descriptors, or a connection reset before it was taken: go on after a
                 // pause (the SDK's own loop would stop listening for good); said once a spell.
                 if !failing {
-                    eprintln!("warning: foxglove: accepting a connection: {e}");
+                    lashsim_bus::writeln_err(&format!("warning: foxglove: accepting a connection: {e}"));
                 }
                 failing = true;
                 tokio::time::sleep(Duration::from_millis(100)).await;

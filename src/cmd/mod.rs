@@ -47,8 +47,9 @@ impl ScenarioArgs {
     pub fn overrides(&self) -> Vec<String> {
         let mut overrides = self.set.clone();
         if let Some(d) = self.duration {
-            // `{:?}`: a number TOML reads back as it is, and short (1e308, not 309 digits).
-            overrides.push(format!("solver.duration_s={d:?}"));
+            // Short (1e308, not 309 digits), and as before for every plausible duration: the
+            // override is recorded, and the sample recording is remade byte for byte.
+            overrides.push(format!("solver.duration_s={}", lashsim_scenario::num(d)));
         }
         overrides
     }

@@ -374,3 +374,35 @@ pub fn summary(path: &std::path::Path) -> std::collections::BTreeMap<String, Str
     }
     panic!("no lashsim.summary record");
 }
+
+/// A copy of the recording `src` at `dst`, written with the mcap crate (not lashsim's writer):
+/// its metadata, then each message as `f` leaves it, written once or, when `f` says so, twice.
+/// For tests of what lashsim does with a file someone has altered.
+pub fn altered_recording(
+    src: &std::path::Path,
+    dst: &std::path::Path,
+    mut f: impl FnMut(&mut mcap::Message<'static>) -> bool,
+) {
+    let bytes = std::fs::read(src).unwrap();
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(dst).unwrap())).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    for i in &summary.metadata_indexes {
+        w.write_metadata(&mcap::read::metadata(&bytes, i).unwrap()).unwrap();
+    }
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let mut m = mcap::Message {
+            channel: m.channel,
+            sequence: m.sequence,
+            log_time: m.log_time,
+            publish_time: m.publish_time,
+            data: std::borrow::Cow::Owned(m.data.into_owned()),
+        };
+        let twice = f(&mut m);
+        w.write(&m).unwrap();
+        if twice {
+            w.write(&m).unwrap();
+        }
+    }
+    w.finish().unwrap();
+}

@@ -384,6 +384,8 @@ fn a_stopped_producer_is_named_and_the_run_stops() {
             .arg(&path);
         let l = Launch::spawn(cmd);
         wait_until_connected(&run);
+        // In the stream: the trailer has published step 2000 (so the recording holds steps).
+        common::wait_for_step(&run, 2000);
         let pid = pid_of(&format!("{binary} --run {run}")).expect("the node");
         kill(pid, "-STOP");
         let (status, e) = l.finish();
@@ -725,24 +727,30 @@ fn live_views_end_quietly_on_a_closed_or_full_stdout() {
     let _ = wait_output(launch);
 }
 
-/// C8: `plot` looped for ever inside plotters on inf, NaN or values near f64::MAX, including
-/// a recording lashsim writes itself when a motion CSV has a 1e307 rad spike. Such values are
-/// now left out with a warning, and the axes are bounded.
+/// C8: `plot` looped for ever inside plotters on inf, NaN or values near f64::MAX, which a
+/// motion CSV with a 1e307 rad spike once made lashsim record itself (such a CSV is refused
+/// now: issue 31, N20). A recording altered to hold them (a roll of 1e307 rad, an infinite
+/// and a NaN tension) is drawn: such values are left out with a warning, the axes bounded.
 #[test]
 fn plot_finishes_on_a_recording_with_absurd_values() {
+    use lashsim_messages::Message as _;
     let _bus = common::shared();
-    let csv = tmp("spike.csv");
-    let mut text = String::from("time_s,roll_rad\n");
-    for k in 0..=300 {
-        let t = k as f64 * 0.01;
-        let v = if k == 150 { 1e307 } else { 0.02 * (t * 0.7).sin() };
-        text += &format!("{t},{v:e}\n");
-    }
-    std::fs::write(&csv, text).unwrap();
+    let plain = fresh("spike-src.mcap");
+    assert!(run(&["simulate", "--duration", "3", "--out", plain.to_str().unwrap()]).status.success());
     let rec = fresh("spike.mcap");
-    let set = format!("motion={{ csv = {{ file = \"{}\" }} }}", csv.display());
-    let o = run(&["simulate", "--duration", "3", "--set", &set, "--out", rec.to_str().unwrap()]);
-    assert!(rec.exists(), "{}", stderr(&o));
+    common::altered_recording(&plain, &rec, |m| {
+        if m.channel.topic.ends_with("/ship/motion") && m.sequence == 150 {
+            let mut s = lashsim_messages::ShipMotionMsg::read_cdr(&m.data).unwrap();
+            s.disp[3] = 1e307;
+            m.data = s.to_cdr().into();
+        }
+        if m.channel.topic.ends_with("/trailer/lashings") && (m.sequence == 100 || m.sequence == 200) {
+            let mut l = lashsim_messages::LashingsMsg::read_cdr(&m.data).unwrap();
+            l.lashings[0].tension = if m.sequence == 100 { f64::INFINITY } else { f64::NAN };
+            m.data = l.to_cdr().into();
+        }
+        false
+    });
     let out = tmp("spike-plots");
     let child = lashsim()
         .args(["plot", rec.to_str().unwrap(), "--out", out.to_str().unwrap()])
@@ -961,15 +969,16 @@ fn export_warns_of_channels_it_does_not_know() {
 }
 
 /// `launch` sometimes dropped a node's last log line: its reader tasks were not awaited. A
-/// node that fails at run time (here the trailer, driven by a motion with a 1e307 rad
-/// spike) now always has its error line in launch's output.
+/// node that fails at run time (here the trailer, driven by a motion with a 1.5 rad roll
+/// spike one sample long, which makes it run away) now always has its error line in launch's
+/// output.
 #[test]
 fn launch_keeps_a_failing_nodes_last_line() {
     let _bus = common::shared();
     let csv = tmp("spike-launch.csv");
     let mut text = String::from("time_s,roll_rad\n");
     for k in 0..=300 {
-        let v = if k == 150 { 1e307 } else { 0.0 };
+        let v = if k == 150 { 1.5 } else { 0.0 };
         text += &format!("{},{v:e}\n", k as f64 * 0.01);
     }
     std::fs::write(&csv, text).unwrap();

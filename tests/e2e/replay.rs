@@ -478,33 +478,20 @@ fn an_altered_recordings_nan_infinite_and_repeated_steps_are_not_published() {
     use lashsim_messages::Message as _;
     let _bus = common::shared();
     let file = record("alter-src.mcap", "5");
-    let bytes = std::fs::read(&file).unwrap();
     let altered = tmp("altered.mcap");
-    {
-        let mut w = mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(&altered).unwrap())).unwrap();
-        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-        for i in &summary.metadata_indexes {
-            w.write_metadata(&mcap::read::metadata(&bytes, i).unwrap()).unwrap();
-        }
-        for m in mcap::MessageStream::new(&bytes).unwrap() {
-            let mut m = m.unwrap();
-            let topic = m.channel.topic.clone();
-            if topic.ends_with("/ship/motion") && (m.sequence == 50 || m.sequence == 70) {
-                let mut s = ShipMotionMsg::read_cdr(&m.data).unwrap();
-                if m.sequence == 50 {
-                    s.disp[3] = f64::NAN;
-                } else {
-                    s.vel[2] = f64::INFINITY;
-                }
-                m.data = s.to_cdr().into();
+    common::altered_recording(&file, &altered, |m| {
+        let topic = m.channel.topic.clone();
+        if topic.ends_with("/ship/motion") && (m.sequence == 50 || m.sequence == 70) {
+            let mut s = ShipMotionMsg::read_cdr(&m.data).unwrap();
+            if m.sequence == 50 {
+                s.disp[3] = f64::NAN;
+            } else {
+                s.vel[2] = f64::INFINITY;
             }
-            w.write(&m).unwrap();
-            if topic.ends_with("/trailer/lashings") && m.sequence == 60 {
-                w.write(&m).unwrap();
-            }
+            m.data = s.to_cdr().into();
         }
-        w.finish().unwrap();
-    }
+        topic.ends_with("/trailer/lashings") && m.sequence == 60
+    });
     let recorded = read(&file);
     let run = run_id("altered");
     let subs = Subscribers::new(&run);

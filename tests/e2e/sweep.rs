@@ -316,8 +316,12 @@ fn an_interrupted_sweep_resumes_and_ends_with_the_same_table() {
     common::within_deadline("two cases of the sweep finished", || count(&a) >= 2);
     child.kill().unwrap();
     child.wait().unwrap();
-    let finished = count(&a);
-    assert!((2..6).contains(&finished), "{finished} cases finished before the kill");
+    // Finished: the cases the manifest vouches for. (The kill may fall between a case's file
+    // and the manifest's line for it: that case is run again.)
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("sweep.json")).unwrap()).unwrap();
+    let finished = manifest["digests"].as_object().unwrap().len();
+    assert!((1..6).contains(&finished) && count(&a) >= 2, "{finished} cases finished before the kill");
     let again = lashsim().arg("sweep").arg(&file).arg("--out").arg(&a).output().unwrap();
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
     let err = String::from_utf8_lossy(&again.stderr);
