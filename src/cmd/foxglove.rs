@@ -183,7 +183,7 @@ impl Server {
         match rx.recv() {
             Ok(Ok(addr)) => {
                 if let Some(w) = exposure_warning(addr) {
-                    lashsim_bus::writeln_err(&format!("{w}"));
+                    lashsim_bus::writeln_err(&w.to_string());
                 }
                 Ok(Self { stop, thread: Some(thread), addr })
             }

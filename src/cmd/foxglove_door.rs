@@ -121,7 +121,7 @@ impl Lines {
         b.1 = now;
         if b.0 >= 1.0 {
             b.0 -= 1.0;
-            lashsim_bus::writeln_err(&format!("{line}"));
+            lashsim_bus::writeln_err(&line.to_string());
         }
     }
 }

@@ -223,10 +223,10 @@ pub fn run(args: Args) -> Result<()> {
             let step = d.step();
             let fault = if row.iter().any(|v| !v.is_finite()) {
                 Some((0, "holds a value that is not finite (NaN or ±inf)".to_string()))
-            } else if let Some(last) = last_step[i].filter(|l| step <= *l) {
-                Some((1, format!("comes after step {last} of its channel (repeated, or going back)")))
             } else {
-                None
+                last_step[i]
+                    .filter(|l| step <= *l)
+                    .map(|last| (1, format!("comes after step {last} of its channel (repeated, or going back)")))
             };
             if let Some((kind, why)) = fault {
                 if skipped[kind] == 0 {

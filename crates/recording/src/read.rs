@@ -214,7 +214,7 @@ impl Source {
             let n = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
             if n > MAX_RECORD || n > len - pos - 9 {
                 // The closing magic can look like a record's start only at the very end.
-                if !(len - pos == mcap::MAGIC.len() as u64) {
+                if len - pos != mcap::MAGIC.len() as u64 {
                     warnings.push(format!(
                         "the records end early: the record at byte {pos} says it holds {n} bytes, past the end of the file"
                     ));

@@ -467,7 +467,8 @@ pub(crate) fn check(s: &Scenario) -> Check {
         return fail("solver.duration_s", "is shorter than one step");
     }
     let work = s.solver.duration_s / s.solver.step_s * s.solver.substeps as f64;
-    if !(work <= MAX_TOTAL_SUBSTEPS) {
+    // (Written so that a NaN or an infinite count is refused too.)
+    if work.is_nan() || work > MAX_TOTAL_SUBSTEPS {
         let longest = MAX_TOTAL_SUBSTEPS * s.solver.step_s / s.solver.substeps as f64;
         return fail(
             "solver.duration_s",
