@@ -235,6 +235,20 @@ fn an_hour_is_read_back_and_a_6000_s_run_is_made_in_under_64_mb() {
     let _bus = common::shared();
     let mb = |b: u64| b as f64 / (1 << 20) as f64;
     let path = tmp("hour.mcap");
+    // The hour (525 MiB) and its CSV export (1.2 GB) are on disk at once, then the 6000 s run
+    // (875 MiB): a full disk would fail the commands for another reason than the one tested.
+    let df = std::process::Command::new("df").arg("-Pk").arg(path.parent().unwrap()).output().unwrap();
+    let free_kib: u64 = String::from_utf8_lossy(&df.stdout)
+        .lines()
+        .nth(1)
+        .and_then(|l| l.split_whitespace().nth(3)?.parse().ok())
+        .expect("df -Pk gives the free space");
+    assert!(
+        free_kib > 3 << 20,
+        "this test needs 3 GiB free in {}; {} MiB are",
+        path.parent().unwrap().display(),
+        free_kib >> 10
+    );
     record("3600", &path, &["--overwrite"]);
     let size = std::fs::metadata(&path).unwrap().len();
     assert!(size > 8 * LIMIT, "a one-hour recording of {:.0} MiB", mb(size));
