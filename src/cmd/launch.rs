@@ -80,6 +80,13 @@ fn signal(pid: u32, sig: i32) {
     }
 }
 
+/// Send `sig` to every process of the run that has not ended.
+fn signal_running(pids: &[u32], done: &[bool], sig: i32) {
+    for (pid, _) in pids.iter().zip(done).filter(|(_, d)| !**d) {
+        signal(*pid, sig);
+    }
+}
+
 /// Whether process `pid` is stopped (by SIGSTOP, SIGTSTP, or a debugger): its state in
 /// `/proc/<pid>/stat` is `T` or `t`. The state follows the command's name, which is in
 /// parentheses and may itself hold any character, so it is read after the last `)`.
@@ -437,7 +444,7 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
     let mut stopped_looks = vec![0u32; n];
     let looks_to_stall =
         (lashsim_bus::stall_timeout().as_secs_f64() / STOPPED_LOOK.as_secs_f64()).ceil().max(1.0) as u32;
-    let mut stalled: Option<(usize, String)> = None;
+    let mut stalled: Option<String> = None;
     let mut look = tokio::time::interval(STOPPED_LOOK);
     look.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     while done.iter().any(|d| !d) {
@@ -456,13 +463,9 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
                         lashsim_bus::stall_timeout().as_secs_f64()
                     );
                     bar.suspend(|| lashsim_bus::writeln_err(&format!("launch: {why}; stopping the run")));
-                    for (j, pid) in pids.iter().enumerate() {
-                        if !done[j] {
-                            signal(*pid, libc::SIGTERM);
-                        }
-                    }
+                    signal_running(&pids, &done, libc::SIGTERM);
                     signal(pids[i], libc::SIGCONT);
-                    stalled = Some((i, why));
+                    stalled = Some(why);
                     deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
                 }
             }
@@ -475,11 +478,7 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
                 }
                 if !status.success() && interrupted.is_none() && stalled.is_none() && failed.len() == 1 {
                     // The first failure: stop the others; SIGTERM lets the recorder finish its file.
-                    for (j, pid) in pids.iter().enumerate() {
-                        if !done[j] {
-                            signal(*pid, libc::SIGTERM);
-                        }
-                    }
+                    signal_running(&pids, &done, libc::SIGTERM);
                     deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
                 }
                 // The nodes here have ended: the link has nothing more to carry.
@@ -500,9 +499,7 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
             }, if interrupted.is_none() => {
                 interrupted = Some(sig);
                 bar.suspend(|| lashsim_bus::writeln_err(&format!("launch: {sig}: stopping every node; the recorder finishes its file")));
-                for (i, pid) in pids.iter().enumerate() {
-                    if !done[i] { signal(*pid, libc::SIGTERM); }
-                }
+                signal_running(&pids, &done, libc::SIGTERM);
                 deadline = Some(tokio::time::Instant::now() + Duration::from_secs(10));
             }
             _ = async { match deadline { Some(d) => tokio::time::sleep_until(d).await, None => std::future::pending().await } } => {
@@ -510,14 +507,10 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
                 if only_link && !link_termed && interrupted.is_none() && failed.is_empty() {
                     // The nodes here have ended and the link has not: ask it to stop.
                     link_termed = true;
-                    for (i, pid) in pids.iter().enumerate() {
-                        if !done[i] { signal(*pid, libc::SIGTERM); }
-                    }
+                    signal_running(&pids, &done, libc::SIGTERM);
                     deadline = Some(tokio::time::Instant::now() + Duration::from_secs(5));
                 } else {
-                    for (i, pid) in pids.iter().enumerate() {
-                        if !done[i] { signal(*pid, libc::SIGKILL); }
-                    }
+                    signal_running(&pids, &done, libc::SIGKILL);
                     deadline = None;
                 }
             }
@@ -528,7 +521,7 @@ async fn supervise(procs: &[Proc], steps: u64, step: f64) -> Result<(f64, Option
         let _ = tokio::time::timeout(Duration::from_secs(2), r).await;
     }
     bar.finish_and_clear();
-    if let Some((_, why)) = stalled {
+    if let Some(why) = stalled {
         bail!("{why}");
     }
     if !failed.is_empty() {

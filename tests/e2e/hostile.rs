@@ -169,22 +169,27 @@ fn of_two_racing_launches_exactly_one_records() {
         let hold = ["--hold-at-step", "100", "--release-file", go.to_str().unwrap()];
         let ca = spawn_launch(&run, "1000", "3", &a, &hold);
         let cb = spawn_launch(&run, "1000", "3", &b, &hold);
-        // One is refused and exits; then the other may go on.
-        within_deadline("one of the racing launches is refused", || {
-            let ea = pid_of(&format!("--out {}", a.display())).is_none();
-            let eb = pid_of(&format!("--out {}", b.display())).is_none();
-            ea || eb
-        });
-        release(&go);
-        let (oa, ob) = (output_within_deadline("launch a", ca), output_within_deadline("launch b", cb));
-        let wins = [&oa, &ob].iter().filter(|o| o.status.success()).count();
-        assert_eq!(wins, 1, "round {round}: a: {} b: {}", stderr(&oa), stderr(&ob));
-        let (winner, loser, loser_file) = if oa.status.success() { (&a, &ob, &b) } else { (&b, &oa, &a) };
-        refused(loser, "is live");
-        assert!(!loser_file.exists(), "the refused launch made {}", loser_file.display());
-        assert_eq!(common::payloads(winner)["trailer/lashings"].len(), 301);
-        assert!(no_shared_memory_of(&run), "round {round}: shared memory of {run} is left");
+        exactly_one_records(&run, [(&a, ca), (&b, cb)], &go, &format!("round {round}"));
     }
+}
+
+/// Of two launches of run `run` (3 s each, held at step 100 until `go` exists), recording to
+/// the two files given: one is refused and exits, touching nothing; then the other is let go,
+/// and records the whole run; and no shared memory of the run is left.
+fn exactly_one_records(run: &str, launches: [(&Path, std::process::Child); 2], go: &Path, what: &str) {
+    let [(a, ca), (b, cb)] = launches;
+    within_deadline("one of the two launches is refused", || {
+        pid_of(&format!("--out {}", a.display())).is_none() || pid_of(&format!("--out {}", b.display())).is_none()
+    });
+    release(go);
+    let (oa, ob) = (output_within_deadline("launch a", ca), output_within_deadline("launch b", cb));
+    let wins = [&oa, &ob].iter().filter(|o| o.status.success()).count();
+    assert_eq!(wins, 1, "{what}: a: {} b: {}", stderr(&oa), stderr(&ob));
+    let (winner, loser, loser_file) = if oa.status.success() { (a, &ob, b) } else { (b, &oa, a) };
+    refused(loser, "is live");
+    assert!(!loser_file.exists(), "the refused launch made {}", loser_file.display());
+    assert_eq!(common::payloads(winner)["trailer/lashings"].len(), 301);
+    assert!(no_shared_memory_of(run), "{what}: shared memory of {run} is left");
 }
 
 /// Whether no iceoryx2 service of `run` exists and no node is dead.
@@ -1188,16 +1193,5 @@ fn two_launches_with_one_id_and_different_tmpdirs_do_not_both_start() {
             .unwrap()
     };
     let (ca, cb) = (spawn(&a, "tmpdir-a"), spawn(&b, "tmpdir-b"));
-    within_deadline("one of the two launches is refused", || {
-        pid_of(&format!("--out {}", a.display())).is_none() || pid_of(&format!("--out {}", b.display())).is_none()
-    });
-    release(&go);
-    let (oa, ob) = (output_within_deadline("launch a", ca), output_within_deadline("launch b", cb));
-    let wins = [&oa, &ob].iter().filter(|o| o.status.success()).count();
-    assert_eq!(wins, 1, "a: {} b: {}", stderr(&oa), stderr(&ob));
-    let (winner, loser, loser_file) = if oa.status.success() { (&a, &ob, &b) } else { (&b, &oa, &a) };
-    refused(loser, "is live");
-    assert!(!loser_file.exists(), "the refused launch made {}", loser_file.display());
-    assert_eq!(common::payloads(winner)["trailer/lashings"].len(), 301);
-    assert!(no_shared_memory_of(&run), "shared memory of {run} is left");
+    exactly_one_records(&run, [(&a, ca), (&b, cb)], &go, "different TMPDIRs");
 }

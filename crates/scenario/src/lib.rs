@@ -117,11 +117,9 @@ impl Scenario {
     }
 }
 
-/// A number for a message: the shortest text that reads back as the same `f64`, in
-/// scientific notation when it is very large or very small (`1e300`, not 301 digits).
-pub fn num(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
-}
+/// A number for a message ([`lashsim_seakeeping::num`], defined in the lowest crate that
+/// prints one, so that the motion CSV's messages use it too).
+pub use lashsim_seakeeping::num;
 
 /// A name that becomes part of a file name (a scenario's, a sweep's): letters, digits, `.`,
 /// `-` and `_`, not starting with `.`, at most 100 characters, so that no name can lead out

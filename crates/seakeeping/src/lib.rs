@@ -16,6 +16,13 @@
 //!   starboard side; positive pitch lowers the bow.
 #![warn(missing_docs)]
 
+/// A number for a message: the shortest text that reads back as the same `f64`, in
+/// scientific notation when it is very large or very small (`1e300`, not 301 digits). Every
+/// crate above this one prints numbers with it (`lashsim_scenario::num` is this).
+pub fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
+}
+
 mod generator;
 mod kinematics;
 pub mod rao;

@@ -33,12 +33,6 @@ pub struct ReplayError {
     pub reason: String,
 }
 
-/// A number as a person reads it: `1e300`, not 301 digits (the rule of `lashsim_scenario::num`,
-/// which this crate is below).
-fn short(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
-}
-
 /// A natural cubic spline.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spline {
@@ -245,8 +239,8 @@ impl Replay {
                         format!(
                             "`{}` is {}: beyond ±{} (no ship moves so; a wrong unit, column or value?)",
                             &header[c],
-                            short(v),
-                            short(limit)
+                            crate::num(v),
+                            crate::num(limit)
                         ),
                     ));
                 }
